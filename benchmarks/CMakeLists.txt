@@ -1,0 +1,1 @@
+# Google Benchmark programs (not tests). Run them with `adam bench` or directly.

@@ -1,0 +1,7 @@
+# adam_geometry: placement (Eigen), FCL validation, CGAL descriptors. Depends on adam_core.
+add_library(adam_geometry
+  placement.cpp
+)
+target_include_directories(adam_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adam_geometry PUBLIC adam_core Eigen3::Eigen)

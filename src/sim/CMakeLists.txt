@@ -1,0 +1,1 @@
+# adam_sim: ODE simulation of placed robots. Depends on adam_geometry.

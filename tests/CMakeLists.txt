@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# One test executable per library folder; sources mirror the tree.
+add_executable(adam_core_tests
+  src/robot_spec_test.cpp
+  src/lexer_test.cpp
+  src/parser_test.cpp
+  src/expand_test.cpp
+  src/writer_test.cpp
+  src/limits_test.cpp
+  src/data_files_test.cpp
+)
+target_link_libraries(adam_core_tests PRIVATE adam_core GTest::gtest_main)
+target_compile_definitions(adam_core_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(adam_core_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(adam_geometry_tests
+  geometry/placement_test.cpp
+)
+target_link_libraries(adam_geometry_tests PRIVATE adam_geometry GTest::gtest_main)
+target_compile_definitions(adam_geometry_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(adam_geometry_tests DISCOVERY_TIMEOUT 60)
+
+# Command-line tests run the built executable.
+add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}/data)
