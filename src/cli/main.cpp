@@ -1,1 +1,93 @@
-int main() { return 0; }
+// The `adam` executable: dispatches to the subcommands, and accepts the seed's own
+// single-dash options (`-open FILE`, `-pop N`, `-mut R`, `-debug`) as aliases.
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+const Command kCommands[] = {
+    {"check", adam::cli::run_check, "parse, expand, place and validate a robot; report modules and geometry"},
+    {"fmt", adam::cli::run_fmt, "print (or rewrite with -i) the canonical form of a script"},
+};
+
+void usage(std::ostream& out) {
+  out << "adam: evolve and simulate modular robots\n\n"
+         "usage: adam <command> [options]   (adam <command> --help for its options)\n\n"
+         "commands:\n";
+  for (const Command& c : kCommands) out << "  " << c.name << std::string(10 - std::strlen(c.name), ' ') << c.summary << "\n";
+  out << "\nThe seed's options are accepted too: adam -open FILE [-debug]\n";
+}
+
+/// Rewrites the seed's single-dash spelling into a subcommand line.
+std::vector<std::string> translate_seed_options(int argc, char** argv) {
+  std::vector<std::string> out;
+  std::string file;
+  std::vector<std::string> rest;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-open" && i + 1 < argc) {
+      file = argv[++i];
+    } else if (a == "-debug") {
+      rest.push_back("--debug");
+    } else if ((a == "-pop" || a == "-mut") && i + 1 < argc) {
+      rest.push_back("-" + a);
+      rest.push_back(argv[++i]);
+    } else {
+      rest.push_back(a);
+    }
+  }
+  if (!file.empty()) {
+    out.push_back("check");
+    out.push_back(file);
+  }
+  for (auto& r : rest) out.push_back(r);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(std::cerr);
+    return 2;
+  }
+  const std::string first = argv[1];
+  if (first == "--help" || first == "-h" || first == "help") {
+    usage(std::cout);
+    return 0;
+  }
+  if (first == "--version") {
+    std::cout << "adam 0.1.0\n";
+    return 0;
+  }
+  std::vector<std::string> args;
+  if (first.size() > 1 && first[0] == '-' && first[1] != '-') {
+    args = translate_seed_options(argc, argv);
+  } else {
+    for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
+  }
+  if (args.empty()) {
+    usage(std::cerr);
+    return 2;
+  }
+  for (const Command& c : kCommands) {
+    if (args[0] != c.name) continue;
+    std::vector<char*> cargv;
+    for (auto& a : args) cargv.push_back(a.data());
+    cargv.push_back(nullptr);
+    return c.run(static_cast<int>(args.size()), cargv.data());
+  }
+  std::cerr << "adam: unknown command '" << args[0] << "'\n\n";
+  usage(std::cerr);
+  return 2;
+}

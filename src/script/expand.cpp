@@ -1,1 +1,292 @@
-// placeholder, being written
+// Expansion of body parts into one robot (DESIGN.md, "Body parts").
+//
+// Each use of a part copies it; its modules are renamed `<module>__<part><n>`, n counting
+// the part's uses from 1 over the whole expansion, depth first in text order, names
+// growing inside out. The size of the expansion is computed per part before anything is
+// copied, so an exponential "body-part bomb" is refused at once. The expansion itself
+// walks an explicit stack: no recursion, whatever the nesting.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "adam/script.hpp"
+
+namespace adam {
+namespace {
+
+[[noreturn]] void fail(const SourceLocation& loc, const std::string& message) { throw ParseError(loc, message); }
+
+/// One function call's effect on a module's parameters.
+void apply(HingeParams& p, const ParamCall& c) {
+  switch (c.function) {
+    case ParamCall::Function::InitAngle:
+      p.init_angle_deg = c.args.at(0);
+      break;
+    case ParamCall::Function::Powered:
+      p.powered = c.args.at(0) != 0;
+      p.lo_stop_deg = std::fabs(c.args.at(1));
+      p.hi_stop_deg = std::fabs(c.args.at(2));
+      p.fmax = c.args.at(3);
+      p.amplitude_deg = c.args.at(4);
+      p.frequency_hz = c.args.at(5);
+      p.phase_deg = c.args.at(6);
+      break;
+    case ParamCall::Function::Soft:
+      p.soft = c.args.at(0) != 0;
+      p.spring = c.args.at(1);
+      p.damping = c.args.at(2);
+      break;
+  }
+}
+
+std::size_t arity(ParamCall::Function f) {
+  switch (f) {
+    case ParamCall::Function::InitAngle: return 1;
+    case ParamCall::Function::Powered: return 7;
+    case ParamCall::Function::Soft: return 3;
+  }
+  return 0;
+}
+
+struct Instance {
+  int part = -1;          ///< index into script.parts, -1 for the main section
+  int parent = -1;        ///< enclosing instance
+  std::string suffix;     ///< "__leg1": appended to every module created inside
+  std::vector<int> node_module;  ///< global module index of each node (head module for part uses)
+  // Where the instance's head attaches (from the use site).
+  int attach_parent = -1;
+  Face attach_at = kDefaultAtFace, attach_with = kDefaultWithFace;
+  Orientation attach_orient = Orientation::N;
+  SourceLocation use_loc;
+  std::size_t next_node = 0;
+};
+
+}  // namespace
+
+std::string check_params(const HingeParams& p) {
+  auto out = [](const char* what, double v, double lo, double hi) -> std::string {
+    if (std::isfinite(v) && v >= lo && v <= hi) return {};
+    return std::string(what) + " " + format_number(v) + " is out of range [" + format_number(lo) + ", " +
+           format_number(hi) + "]";
+  };
+  for (const std::string& m : {out("initial angle", p.init_angle_deg, -150, 150),
+                               out("low stop", p.lo_stop_deg, 0, 150), out("high stop", p.hi_stop_deg, 0, 150),
+                               out("maximal force", p.fmax, 0, 10000), out("amplitude", p.amplitude_deg, 0, 180),
+                               out("frequency", p.frequency_hz, 0, 100), out("phase", p.phase_deg, -360, 360),
+                               out("spring constant", p.spring, 0, 100000),
+                               out("damping constant", p.damping, 0, 100000)})
+    if (!m.empty()) return m;
+  return {};
+}
+
+RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
+  const int nparts = static_cast<int>(script.parts.size());
+  std::unordered_map<std::string, int> part_index;
+  for (int i = 0; i < nparts; ++i) {
+    const BodyPartSpec& p = script.parts[i];
+    auto [it, fresh] = part_index.emplace(p.name, i);
+    if (!fresh)
+      fail(p.loc, "duplicate body part '" + p.name + "' (first declared at " + script.parts[it->second].loc.str() + ")");
+  }
+
+  // Per section: names unique, part uses resolved, faces of the section's own nodes, settings
+  // naming the section's own modules, argument counts. Sizes saturate above the limit.
+  const std::size_t cap = limits.max_modules + 1;
+  std::vector<std::size_t> size(nparts, 0);
+  std::vector<std::vector<int>> resolved(nparts + 1);  // part index of each node (-1 for modules)
+  auto check_section = [&](const BodyPartSpec& sec, int self, std::vector<int>& use) -> std::size_t {
+    if (sec.nodes.empty()) fail(sec.loc, "expected a structure with at least one module");
+    std::unordered_map<std::string, const NodeSpec*> names;
+    std::vector<std::uint16_t> used(sec.nodes.size(), 0);
+    std::size_t total = 0;
+    use.assign(sec.nodes.size(), -1);
+    for (std::size_t i = 0; i < sec.nodes.size(); ++i) {
+      const NodeSpec& n = sec.nodes[i];
+      if (n.parent >= static_cast<int>(i) || (i > 0 && n.parent < 0) || (i == 0 && n.parent != -1))
+        fail(n.loc, "internal: node '" + n.name + "' has an invalid parent");
+      if (n.at < 0 || n.at >= kFaceCount || n.with < 0 || n.with >= kFaceCount)
+        fail(n.loc, "position out of range for '" + n.name + "': expected P0..P9");
+      if (n.is_part) {
+        auto it = part_index.find(n.name);
+        if (it == part_index.end()) fail(n.loc, "unknown body part '" + n.name + "'");
+        if (it->second == self) fail(n.loc, "body part '" + n.name + "' uses itself");
+        if (self >= 0 && it->second > self) fail(n.loc, "body part '" + n.name + "' is used before it is declared");
+        use[i] = it->second;
+        total = std::min(cap, total + size[it->second]);
+      } else {
+        auto [it, fresh] = names.emplace(n.name, &n);
+        if (!fresh) fail(n.loc, "duplicate identifier '" + n.name + "' (first at " + it->second->loc.str() + ")");
+        total = std::min(cap, total + 1);
+      }
+      if (n.parent >= 0) {
+        const NodeSpec& p = sec.nodes[n.parent];
+        const std::uint16_t bit = static_cast<std::uint16_t>(1u << n.at);
+        if ((used[n.parent] & bit) || (p.parent >= 0 && p.with == n.at))
+          fail(n.loc, "face P" + std::to_string(n.at) + " of '" + p.name + "' is already used");
+        used[n.parent] |= bit;
+      }
+    }
+    for (const ParamCall& c : sec.params) {
+      if (c.args.size() != arity(c.function)) fail(c.loc, "internal: wrong number of arguments");
+      if (c.target != "H" && self >= 0 && !names.count(c.target))
+        fail(c.loc, "unknown module '" + c.target + "' in body part '" + sec.name + "'");
+    }
+    return total;
+  };
+  for (int i = 0; i < nparts; ++i) size[i] = check_section(script.parts[i], i, resolved[i]);
+  const std::size_t total = check_section(script.main, -1, resolved[nparts]);
+  if (total > limits.max_modules)
+    fail(script.main.loc, "the robot expands to more than " + std::to_string(limits.max_modules) +
+                              " modules (the limit); body parts used too often?");
+
+  // The last node of each part's head chain (following the non-limb children from the head).
+  std::vector<int> tail(nparts, 0);
+  for (int i = 0; i < nparts; ++i) {
+    const auto& nodes = script.parts[i].nodes;
+    for (std::size_t k = 1; k < nodes.size(); ++k)
+      if (!nodes[k].is_limb && nodes[k].parent == tail[i]) tail[i] = static_cast<int>(k);
+  }
+
+  // Expansion, depth first in text order, on an explicit stack.
+  std::vector<Module> modules;
+  modules.reserve(total);
+  std::vector<std::uint16_t> used;          // faces in use per module
+  std::vector<int> module_instance;         // instance that created each module
+  std::vector<Instance> instances;
+  std::vector<int> use_count(nparts, 0);
+  instances.push_back(Instance{});
+  instances[0].node_module.assign(script.main.nodes.size(), -1);
+  std::vector<int> stack{0};
+  while (!stack.empty()) {
+    Instance& inst = instances[stack.back()];
+    const int inst_id = stack.back();
+    const BodyPartSpec& sec = inst.part < 0 ? script.main : script.parts[inst.part];
+    const std::vector<int>& use = resolved[inst.part < 0 ? nparts : inst.part];
+    if (inst.next_node >= sec.nodes.size()) {
+      stack.pop_back();
+      if (!stack.empty()) {
+        // What follows a part use (its limbs, the chain) hangs from the part's chain tail.
+        Instance& outer = instances[stack.back()];
+        outer.node_module[outer.next_node - 1] = inst.node_module[tail[inst.part]];
+      }
+      continue;
+    }
+    const std::size_t k = inst.next_node++;
+    const NodeSpec& n = sec.nodes[k];
+    // Where this node attaches: a section's head takes the use site's attachment.
+    int parent = -1;
+    Face at = n.at, with = n.with;
+    Orientation orient = n.orient;
+    SourceLocation where = n.loc;
+    if (k == 0) {
+      parent = inst.attach_parent;
+      at = inst.attach_at;
+      with = inst.attach_with;
+      orient = inst.attach_orient;
+      if (inst.part >= 0) where = inst.use_loc;
+    } else {
+      parent = inst.node_module[n.parent];
+    }
+    if (n.is_part) {
+      const int pi = use[k];
+      Instance child;
+      child.part = pi;
+      child.parent = inst_id;
+      child.suffix = "__" + script.parts[pi].name + std::to_string(++use_count[pi]);
+      child.node_module.assign(script.parts[pi].nodes.size(), -1);
+      child.attach_parent = parent;
+      child.attach_at = at;
+      child.attach_with = with;
+      child.attach_orient = orient;
+      child.use_loc = where;
+      instances.push_back(std::move(child));  // invalidates `inst`
+      stack.push_back(static_cast<int>(instances.size()) - 1);
+      continue;
+    }
+    if (parent >= 0) {
+      const std::uint16_t bit = static_cast<std::uint16_t>(1u << at);
+      if (used[parent] & bit)
+        fail(where, "face P" + std::to_string(at) + " of module '" + modules[parent].name + "' is already used");
+      used[parent] |= bit;
+    }
+    Module m;
+    m.name = n.name;
+    for (int i = inst_id; i > 0; i = instances[i].parent) m.name += instances[i].suffix;
+    m.parent = parent;
+    m.at = parent >= 0 ? at : kDefaultAtFace;
+    m.with = parent >= 0 ? with : kDefaultWithFace;
+    m.orient = parent >= 0 ? orient : Orientation::N;
+    m.loc = n.loc;
+    modules.push_back(std::move(m));
+    used.push_back(parent >= 0 ? static_cast<std::uint16_t>(1u << with) : 0);
+    module_instance.push_back(inst_id);
+    inst.node_module[k] = static_cast<int>(modules.size()) - 1;
+  }
+
+  // Names unique over the whole expansion.
+  std::unordered_map<std::string, int> lookup;
+  for (std::size_t i = 0; i < modules.size(); ++i) {
+    auto [it, fresh] = lookup.emplace(modules[i].name, static_cast<int>(i));
+    if (!fresh)
+      fail(modules[i].loc, "module name '" + modules[i].name + "' of the expansion collides with the module at " +
+                               modules[it->second].loc.str());
+  }
+
+  // Parameters: built-in < main H. < part H. (outer to inner) < part settings < main settings.
+  for (const ParamCall& c : script.main.params)
+    if (c.target != "H" && !lookup.count(c.target)) fail(c.loc, "unknown module '" + c.target + "'");
+  for (std::size_t i = 0; i < modules.size(); ++i) {
+    HingeParams p;
+    for (const ParamCall& c : script.main.params)
+      if (c.target == "H") apply(p, c);
+    std::vector<int> chain;  // instances from innermost to outermost (main excluded)
+    for (int j = module_instance[i]; j > 0; j = instances[j].parent) chain.push_back(j);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+      for (const ParamCall& c : script.parts[instances[*it].part].params)
+        if (c.target == "H") apply(p, c);
+    if (!chain.empty()) {
+      const Instance& inner = instances[chain.front()];
+      const std::string local = modules[i].name.substr(
+          0, modules[i].name.size() - [&] {
+            std::size_t n = 0;
+            for (int j : chain) n += instances[j].suffix.size();
+            return n;
+          }());
+      for (const ParamCall& c : script.parts[inner.part].params)
+        if (c.target == local) apply(p, c);
+    }
+    for (const ParamCall& c : script.main.params)
+      if (c.target == modules[i].name) apply(p, c);
+    const std::string bad = check_params(p);
+    if (!bad.empty()) fail(modules[i].loc, "module '" + modules[i].name + "': " + bad);
+    modules[i].params = p;
+  }
+
+  std::array<double, 3> orientation{0, 0, 0};
+  if (script.head_orientation_deg) orientation = *script.head_orientation_deg;
+  return RobotSpec::from_modules(std::move(modules), orientation);
+}
+
+std::string read_script_file(const std::string& path, std::size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(SourceLocation{path, 0, 0}, "cannot open the file");
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw ParseError(SourceLocation{path, 0, 0},
+                       "the file is larger than the limit of " + std::to_string(max_bytes) + " bytes");
+  }
+  if (in.bad()) throw ParseError(SourceLocation{path, 0, 0}, "cannot read the file");
+  return text;
+}
+
+RobotSpec load_robot(const std::string& path, const ParseOptions& options) {
+  return parse_robot(read_script_file(path, options.limits.max_file_bytes), path, options);
+}
+
+}  // namespace adam

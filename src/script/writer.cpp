@@ -1,1 +1,221 @@
-// placeholder, being written
+// Writers of the Adam script, following the seed's formatting rules (chapter 3.6):
+// a new line for every limb, indented one level deeper than the module it hangs from;
+// the chain goes on at the module's own level; one parameter call per line. Both writers
+// walk the tree with an explicit stack, so deep robots never recurse.
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "adam/script.hpp"
+
+namespace adam {
+namespace {
+
+constexpr const char* kIndent = "  ";
+const char kOrientationLetter[4] = {'N', 'E', 'S', 'W'};
+
+/// A tree to write: for each node its name, attachment, limbs (in order) and chain child.
+struct WriteNode {
+  std::string name;
+  Face at = kDefaultAtFace, with = kDefaultWithFace;
+  Orientation orient = Orientation::N;
+  std::vector<int> limbs;
+  int chain = -1;
+  const std::vector<std::string>* comments = nullptr;
+};
+
+std::string prefix(const WriteNode& n) {
+  std::string s;
+  if (n.with != kDefaultWithFace) s += "P" + std::to_string(n.with) + " ";
+  if (n.orient != Orientation::N) s += std::string(1, kOrientationLetter[static_cast<int>(n.orient)]) + " ";
+  return s;
+}
+
+void write_comments(std::string& out, const std::vector<std::string>* comments, const std::string& indent) {
+  if (!comments) return;
+  for (const auto& c : *comments) out += indent + c + "\n";
+}
+
+/// Writes the structure rooted at node 0, every line starting with `base`.
+void write_structure(std::string& out, const std::vector<WriteNode>& nodes, const std::string& base) {
+  struct Frame {
+    int node;          // current node of this chain
+    int depth;         // limb depth of this chain
+    std::size_t limb;  // next limb of `node` to write
+    bool started;      // `node` itself has been written
+  };
+  auto indent = [&](int depth) {
+    std::string s = base;
+    for (int i = 0; i < depth; ++i) s += kIndent;
+    return s;
+  };
+  bool line_open = false;  // something has been written on the current line
+  auto begin_node = [&](const WriteNode& n, int depth, bool limb_open) {
+    if (n.comments && !n.comments->empty()) {
+      if (line_open) out += "\n";
+      write_comments(out, n.comments, indent(depth));
+      out += indent(depth);
+      if (limb_open) out += "P" + std::to_string(n.at) + "(";
+    } else if (!line_open) {
+      out += indent(depth);
+      if (limb_open) out += "P" + std::to_string(n.at) + "(";
+    } else if (!limb_open) {
+      out += " ";
+    } else {
+      out += "P" + std::to_string(n.at) + "(";
+    }
+    out += prefix(n) + n.name;
+    line_open = true;
+  };
+  std::vector<Frame> stack{{0, 0, 0, false}};
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    const WriteNode& n = nodes[f.node];
+    if (!f.started) {
+      begin_node(n, f.depth, /*limb_open=*/false);
+      f.started = true;
+    }
+    if (f.limb < n.limbs.size()) {
+      const int l = n.limbs[f.limb++];
+      out += "\n";
+      line_open = false;
+      const int depth = f.depth + 1;
+      begin_node(nodes[l], depth, /*limb_open=*/true);
+      stack.push_back({l, depth, 0, true});
+      continue;
+    }
+    if (n.chain >= 0) {
+      if (!n.limbs.empty()) {
+        out += "\n";
+        line_open = false;
+      }
+      f.node = n.chain;
+      f.limb = 0;
+      f.started = false;
+      continue;
+    }
+    const bool is_limb = stack.size() > 1;
+    stack.pop_back();
+    if (is_limb) out += ")";
+  }
+  out += "\n";
+}
+
+const char* function_name(ParamCall::Function f) {
+  switch (f) {
+    case ParamCall::Function::InitAngle: return "initAngle";
+    case ParamCall::Function::Powered: return "powered";
+    case ParamCall::Function::Soft: return "soft";
+  }
+  return "?";
+}
+
+std::string call_text(const std::string& target, ParamCall::Function f, const std::vector<double>& args) {
+  std::string s = target + "." + function_name(f) + "(";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (i > 0) s += ", ";
+    const bool is_bool = i == 0 && f != ParamCall::Function::InitAngle;
+    s += is_bool ? (args[i] != 0 ? "true" : "false") : format_number(args[i]);
+  }
+  return s + ")";
+}
+
+void write_section(std::string& out, const BodyPartSpec& sec, const std::string& base) {
+  std::vector<WriteNode> nodes(sec.nodes.size());
+  for (std::size_t i = 0; i < sec.nodes.size(); ++i) {
+    const NodeSpec& n = sec.nodes[i];
+    nodes[i].name = n.name;
+    nodes[i].at = n.at;
+    nodes[i].with = n.with;
+    nodes[i].orient = n.orient;
+    nodes[i].comments = &n.comments;
+    if (n.parent >= 0) {
+      if (n.is_limb)
+        nodes[n.parent].limbs.push_back(static_cast<int>(i));
+      else
+        nodes[n.parent].chain = static_cast<int>(i);
+    }
+  }
+  out += base + "STRUCTURE\n";
+  if (!nodes.empty()) write_structure(out, nodes, base + kIndent);
+  write_comments(out, &sec.params_comments, base);
+  out += base + "PARAMETERS\n";
+  for (const ParamCall& c : sec.params) {
+    write_comments(out, &c.comments, base + kIndent);
+    out += base + kIndent + call_text(c.target, c.function, c.args) + "\n";
+  }
+  write_comments(out, &sec.end_comments, base + kIndent);
+}
+
+}  // namespace
+
+std::string format_number(double v) {
+  if (v == 0) return "0";  // also for -0
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string write_script(const ScriptSpec& script) {
+  std::string out;
+  for (const BodyPartSpec& part : script.parts) {
+    write_comments(out, &part.comments, "");
+    out += part.name + " {\n";
+    write_section(out, part, kIndent);
+    out += "}\n\n";
+  }
+  write_comments(out, &script.orientation_comments, "");
+  if (script.head_orientation_deg) {
+    const auto& r = *script.head_orientation_deg;
+    out += "ORIENTATION(" + format_number(r[0]) + ", " + format_number(r[1]) + ", " + format_number(r[2]) + ")\n";
+  }
+  write_comments(out, &script.main.comments, "");
+  write_section(out, script.main, "");
+  return out;
+}
+
+std::string write_robot(const RobotSpec& robot) {
+  std::string out;
+  const auto& r = robot.head_orientation_deg();
+  if (r[0] != 0 || r[1] != 0 || r[2] != 0)
+    out += "ORIENTATION(" + format_number(r[0]) + ", " + format_number(r[1]) + ", " + format_number(r[2]) + ")\n";
+  std::vector<WriteNode> nodes(robot.size());
+  for (std::size_t i = 0; i < robot.size(); ++i) {
+    const Module& m = robot[i];
+    nodes[i].name = m.name;
+    nodes[i].at = m.at;
+    nodes[i].with = m.with;
+    nodes[i].orient = m.orient;
+    if (m.parent >= 0) {
+      // Children are in canonical order (increasing face); P9 continues the chain.
+      if (m.at == kDefaultAtFace)
+        nodes[m.parent].chain = static_cast<int>(i);
+      else
+        nodes[m.parent].limbs.push_back(static_cast<int>(i));
+    }
+  }
+  out += "STRUCTURE\n";
+  if (!nodes.empty()) write_structure(out, nodes, kIndent);
+  out += "PARAMETERS\n";
+  const HingeParams d;
+  for (const Module& m : robot.modules()) {
+    const HingeParams& p = m.params;
+    if (p.init_angle_deg != d.init_angle_deg)
+      out += std::string(kIndent) + call_text(m.name, ParamCall::Function::InitAngle, {p.init_angle_deg}) + "\n";
+    if (p.powered != d.powered || p.lo_stop_deg != d.lo_stop_deg || p.hi_stop_deg != d.hi_stop_deg ||
+        p.fmax != d.fmax || p.amplitude_deg != d.amplitude_deg || p.frequency_hz != d.frequency_hz ||
+        p.phase_deg != d.phase_deg)
+      out += std::string(kIndent) +
+             call_text(m.name, ParamCall::Function::Powered,
+                       {p.powered ? 1.0 : 0.0, p.lo_stop_deg, p.hi_stop_deg, p.fmax, p.amplitude_deg, p.frequency_hz,
+                        p.phase_deg}) +
+             "\n";
+    if (p.soft != d.soft || p.spring != d.spring || p.damping != d.damping)
+      out += std::string(kIndent) +
+             call_text(m.name, ParamCall::Function::Soft, {p.soft ? 1.0 : 0.0, p.spring, p.damping}) + "\n";
+  }
+  return out;
+}
+
+}  // namespace adam

@@ -37,6 +37,7 @@ struct ParamCall {
   std::vector<double> args;         ///< booleans as 0/1, stops as written (sign kept)
   SourceLocation loc;               ///< of the target
   std::vector<SourceLocation> arg_locs;  ///< one per argument
+  std::vector<std::string> comments;     ///< `//` comments written before the call
 
   bool operator==(const ParamCall& o) const {
     return target == o.target && function == o.function && args == o.args;
@@ -55,6 +56,7 @@ struct NodeSpec {
   bool wrote_with = false;    ///< the WITH position was written explicitly
   bool wrote_orient = false;  ///< the orientation was written explicitly
   SourceLocation loc;
+  std::vector<std::string> comments;  ///< `//` comments written before the node
 
   bool operator==(const NodeSpec& o) const {
     return name == o.name && is_part == o.is_part && parent == o.parent && is_limb == o.is_limb &&
@@ -68,6 +70,9 @@ struct BodyPartSpec {
   SourceLocation loc;
   std::vector<NodeSpec> nodes;   ///< in text order; parents come before children
   std::vector<ParamCall> params; ///< in text order
+  std::vector<std::string> comments;         ///< before the declaration (or STRUCTURE)
+  std::vector<std::string> params_comments;  ///< before PARAMETERS
+  std::vector<std::string> end_comments;     ///< after the last call (before '}' or the end)
 
   bool operator==(const BodyPartSpec& o) const {
     return name == o.name && nodes == o.nodes && params == o.params;
@@ -80,6 +85,7 @@ struct ScriptSpec {
   std::vector<BodyPartSpec> parts;                       ///< declared body parts, in order
   std::optional<std::array<double, 3>> head_orientation_deg;  ///< ORIENTATION(rx, ry, rz)
   SourceLocation orientation_loc;
+  std::vector<std::string> orientation_comments;  ///< before ORIENTATION
   BodyPartSpec main;
 
   bool operator==(const ScriptSpec& o) const {

@@ -1,0 +1,11 @@
+// Subcommands of the `adam` executable. Each takes the arguments after `adam`
+// (argv[0] is the subcommand's name) and returns the process exit code:
+// 0 success, 1 an invalid robot or a failed run, 2 a usage or parse error.
+#pragma once
+
+namespace adam::cli {
+
+int run_check(int argc, char** argv);     ///< adam check FILE [--json] [--sweep]
+int run_fmt(int argc, char** argv);       ///< adam fmt FILE [-i] [--check] [--expand]
+
+}  // namespace adam::cli

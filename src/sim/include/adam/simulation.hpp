@@ -1,0 +1,178 @@
+// ODE simulation of a placed robot (DESIGN.md, "Control and physics"; seed chapters 3.1, 5.2, 6).
+//
+// A Simulation is one evaluation: it owns its ODE world, space and contact group (RAII) and
+// is built from a const robot and its placement, which it never changes. Cubes joined
+// rigidly (attachments, rigid hinges) are merged by union-find into one ODE body with one box
+// geom per cube; every powered or elastic hinge becomes a dHingeJoint at the module's hinge
+// axis, oriented so that the ODE hinge angle equals the DESIGN.md hinge angle q (positive q
+// lifts the front of cube 1), measured from the initial angle.
+//
+// Determinism: the same robot and options give bit-identical results, in any thread and
+// next to any number of other simulations running in other threads. QuickStep's constraint
+// reordering draws from a generator that Adam gives to each Simulation (see
+// detail/ode_rng.hpp and docs/simulation.md); nothing else in a step depends on global state.
+//
+// A numerical blow-up (NaN, a body faster or accelerating harder than the sanity bounds)
+// never throws: the run stops, valid() turns false and invalid_reason() says why.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adam/placement.hpp"
+#include "adam/robot_spec.hpp"
+
+namespace adam {
+
+/// The ODE step function.
+enum class Stepper : std::uint8_t {
+  Quick,  ///< dWorldQuickStep: iterative (projected Gauss-Seidel), O(constraints) per iteration
+  Exact,  ///< dWorldStep: Dantzig LCP, O(constraints^3); uses no random generator
+};
+
+/// Everything that sets up one evaluation. Get the documented defaults from
+/// default_simulation_options() (the same values as a value-initialised struct).
+struct SimulationOptions {
+  // Run.
+  double time_s = 10.0;             ///< simulated duration of run() (s)
+  double dt_s = 0.01;               ///< step size (s); docs/simulation.md explains the choice
+  Stepper stepper = Stepper::Quick;
+  int quick_iterations = 20;        ///< QuickStep SOR iterations per step
+  double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
+  std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator
+
+  // World.
+  double gravity_mps2 = 9.81;       ///< along -z
+  double cube_size_m = 1.0;         ///< edge s of every cube, used by simulate() to place the robot
+  double cube_mass_kg = 1.0;        ///< mass m of every cube
+  double world_erp = 0.2;           ///< joint error reduction
+  double world_cfm = 1e-9;          ///< joint constraint force mixing
+
+  // Control (seed chapter 5.2): motor velocity = motor_gain_per_s * (target - actual).
+  double motor_gain_per_s = 10.0;   ///< alpha (1/s)
+
+  // Contacts with the plane and between the robot's bodies.
+  double friction = 1.0;            ///< Coulomb friction coefficient mu (pyramid approximation)
+  double contact_erp = 0.2;         ///< contact softness: error reduction per step
+  double contact_cfm = 1e-5;        ///< contact softness: constraint force mixing
+  int max_contacts = 4;             ///< contact points per colliding geom pair, 1..16
+
+  // Sanity guard: exceeding a bound makes the run invalid.
+  double max_speed_mps = 100.0;         ///< linear speed of any body's centre of mass
+  double max_angular_speed_rps = 500.0; ///< angular speed of any body (rad/s)
+  double max_accel_mps2 = 1.0e4;        ///< |change of linear velocity| / dt of any body
+
+  // Recording (0 = off): body poses this many times per simulated second.
+  double record_rate_hz = 0.0;
+};
+
+/// The defaults above, in one place (Box2D's b2DefaultWorldDef pattern).
+SimulationOptions default_simulation_options();
+
+/// Checks options; returns an empty string when usable, otherwise "field: expected X, got Y".
+std::string check_options(const SimulationOptions& options);
+
+/// Outcome of one evaluation. Plain data, so a worker process can send it back.
+struct SimResult {
+  bool valid = false;
+  std::string reason;                    ///< why the run is invalid; empty when valid
+  double fitness = 0.0;                  ///< sqrt(x^2 + y^2) of the head at the end (m); 0 when invalid
+  std::array<double, 3> head_start{};    ///< head module origin at t = 0 (m)
+  std::array<double, 3> head_end{};      ///< head module origin at the end (m)
+  double time_s = 0.0;                   ///< simulated time reached
+  std::int64_t steps = 0;                ///< steps taken
+  double energy_j = 0.0;                 ///< motor energy: integral of |tau * omega| dt (J)
+  double wall_time_s = 0.0;              ///< wall-clock time of building and stepping
+  std::uint64_t state_hash = 0;          ///< FNV-1a over the bits of every body's final state
+  int bodies = 0;                        ///< ODE bodies
+  int joints = 0;                        ///< ODE hinge joints
+  int ode_messages = 0;                  ///< ODE warnings (e.g. LCP trouble) during the run, counted not printed
+};
+
+/// Body poses sampled during a run (for a viewer). Body b holds cubes body_cubes[b].
+struct Trajectory {
+  double cube_size_m = 1.0;
+  std::vector<std::vector<int>> body_cubes;      ///< [bodies] cube indices 2*module + k
+  std::vector<std::array<double, 7>> cube_local; ///< [2*modules] cube pose in its body: x y z qw qx qy qz
+  std::vector<double> times_s;                   ///< [frames]
+  std::vector<std::vector<std::array<double, 7>>> frames;  ///< [frames][bodies] x y z qw qx qy qz
+};
+
+/// Writes a trajectory as JSON: {"cube_size", "bodies": [{"cubes": [...], "local": [...]}],
+/// "frames": [{"t", "poses": [[x,y,z,qw,qx,qy,qz], ...]}]}. Throws std::runtime_error when the
+/// file cannot be written.
+void write_trajectory_json(const Trajectory& trajectory, const std::string& path);
+
+/// One evaluation of one robot in its own ODE world.
+class Simulation {
+ public:
+  /// Builds the world. `placement` must come from place(robot, ...); its cube size is used and
+  /// it may be moved as a whole (e.g. lifted to drop the robot). Throws std::invalid_argument when the
+  /// options or hinge parameters are unusable (expected X, got Y) or the placement does not
+  /// match the robot.
+  Simulation(const RobotSpec& robot, const Placement& placement,
+             const SimulationOptions& options = default_simulation_options());
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Advances one step of dt_s. Returns false (and does nothing) once the run is invalid.
+  bool step();
+  /// Steps until `time_s` of simulated time has passed (or the run turns invalid); returns result().
+  SimResult run(double time_s);
+  /// Steps until options.time_s.
+  SimResult run();
+  /// The outcome so far.
+  SimResult result() const;
+
+  bool valid() const;
+  const std::string& invalid_reason() const;
+  double time_s() const;
+  std::int64_t steps() const;
+  /// Motor energy used so far (J).
+  double energy_j() const;
+
+  /// Number of ODE bodies (groups of rigidly joined cubes) and hinge joints.
+  int body_count() const;
+  int joint_count() const;
+  /// Body that carries cube k of module i.
+  int body_of_cube(std::size_t module, int k) const;
+
+  /// Origin of the head module's frame in world coordinates (m).
+  Eigen::Vector3d head_position() const;
+  /// World pose of cube k of module i.
+  Pose cube_pose(std::size_t module, int k) const;
+  /// Linear velocity of a body's centre of mass (m/s).
+  Eigen::Vector3d body_velocity(int body) const;
+
+  /// Hinge angle of module i relative to its initial angle (rad, unwrapped). 0 for rigid hinges.
+  double hinge_angle_rad(std::size_t module) const;
+  /// Target angle of a powered hinge at the current time, relative to the initial angle,
+  /// clamped to the stops (rad). 0 for other hinges.
+  double hinge_target_rad(std::size_t module) const;
+
+  /// FNV-1a hash over the bits of each body's position, quaternion, linear and angular velocity.
+  std::uint64_t state_hash() const;
+
+  /// Recorded poses (empty unless options.record_rate_hz > 0).
+  const Trajectory& trajectory() const;
+
+  /// Makes the run invalid with `reason` (used by the guard; public for tests of callers).
+  void invalidate(const std::string& reason);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m;
+};
+
+/// Places `robot` (cube size from the options) and simulates it for options.time_s. Never
+/// throws for a bad robot or options: the result is invalid with the reason.
+SimResult simulate(const RobotSpec& robot, const SimulationOptions& options = default_simulation_options());
+
+}  // namespace adam

@@ -1,0 +1,563 @@
+#include "adam/simulation.hpp"
+
+#include <ode/ode.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "detail/ode_runtime.hpp"
+
+namespace adam {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kMaxStopRad = kPi - 1e-6;  // ODE ignores stops outside (-pi, pi)
+constexpr int kMaxContactsCap = 16;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// Union-find over cube indices 2*module + k.
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n) : m_parent(n) { std::iota(m_parent.begin(), m_parent.end(), 0); }
+  int find(int x) {
+    while (m_parent[x] != x) x = m_parent[x] = m_parent[m_parent[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) m_parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
+  }
+
+ private:
+  std::vector<int> m_parent;
+};
+
+void to_ode(const Eigen::Matrix3d& r, dMatrix3 out) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) out[4 * i + j] = r(i, j);
+    out[4 * i + 3] = 0;
+  }
+}
+
+Eigen::Matrix3d from_ode(const dReal* r) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = r[4 * i + j];
+  return m;
+}
+
+Eigen::Vector3d vec(const dReal* v) { return {v[0], v[1], v[2]}; }
+
+Pose body_pose(dBodyID b) { return {from_ode(dBodyGetRotation(b)), vec(dBodyGetPosition(b))}; }
+
+std::array<double, 7> pose7(const Pose& p) {
+  const Eigen::Quaterniond q(p.rotation);
+  return {p.position.x(), p.position.y(), p.position.z(), q.w(), q.x(), q.y(), q.z()};
+}
+
+void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+}
+
+/// Checks hinge parameters before ODE sees them; empty when usable.
+std::string check_hinge(const Module& m) {
+  const HingeParams& p = m.params;
+  auto bad = [&](const char* field, const std::string& expected, double got) {
+    return "module " + m.name + ": " + field + ": expected " + expected + ", got " + num(got);
+  };
+  if (!std::isfinite(p.init_angle_deg)) return bad("initAngle", "a finite angle", p.init_angle_deg);
+  if (p.powered) {
+    if (!(p.lo_stop_deg >= 0 && p.lo_stop_deg * kDegToRad < kMaxStopRad))
+      return bad("loStop", "a deviation in [0, 180) degrees", p.lo_stop_deg);
+    if (!(p.hi_stop_deg >= 0 && p.hi_stop_deg * kDegToRad < kMaxStopRad))
+      return bad("hiStop", "a deviation in [0, 180) degrees", p.hi_stop_deg);
+    if (!(p.fmax >= 0 && std::isfinite(p.fmax))) return bad("Fmax", "a finite torque >= 0", p.fmax);
+    if (!std::isfinite(p.amplitude_deg)) return bad("amplitude", "a finite angle", p.amplitude_deg);
+    if (!std::isfinite(p.frequency_hz)) return bad("frequency", "a finite frequency", p.frequency_hz);
+    if (!std::isfinite(p.phase_deg)) return bad("phase", "a finite angle", p.phase_deg);
+  } else if (p.soft) {
+    if (!(p.spring >= 0 && std::isfinite(p.spring))) return bad("spring", "a finite constant >= 0", p.spring);
+    if (!(p.damping >= 0 && std::isfinite(p.damping))) return bad("damping", "a finite constant >= 0", p.damping);
+  }
+  return {};
+}
+
+enum class HingeKind : std::uint8_t { Rigid, Powered, Elastic };
+
+struct Hinge {
+  HingeKind kind = HingeKind::Rigid;
+  dJointID joint = nullptr;
+  dJointFeedback feedback{};
+  double lo_rad = 0, hi_rad = 0;         // allowed deviation: [-lo, hi]
+  double fmax = 0;
+  double amp_rad = 0, omega_rps = 0, phase_rad = 0;
+  double angle_rad = 0;                  // unwrapped, relative to the initial angle
+  double raw_angle_rad = 0;              // last dJointGetHingeAngle
+  int body2 = -1;                        // body of cube 1 (for the feedback lever arm)
+};
+
+}  // namespace
+
+SimulationOptions default_simulation_options() { return SimulationOptions{}; }
+
+std::string check_options(const SimulationOptions& o) {
+  auto bad = [](const char* field, const char* expected, double got) {
+    return std::string(field) + ": expected " + expected + ", got " + num(got);
+  };
+  if (!(o.time_s >= 0 && std::isfinite(o.time_s))) return bad("time_s", "a finite time >= 0", o.time_s);
+  if (!(o.dt_s > 0 && o.dt_s <= 1)) return bad("dt_s", "a step in (0, 1] s", o.dt_s);
+  if (o.quick_iterations < 1) return bad("quick_iterations", ">= 1", o.quick_iterations);
+  if (!(o.quick_sor_w > 0 && o.quick_sor_w < 2)) return bad("quick_sor_w", "a value in (0, 2)", o.quick_sor_w);
+  if (!std::isfinite(o.gravity_mps2)) return bad("gravity_mps2", "a finite value", o.gravity_mps2);
+  if (!(o.cube_size_m > 0 && std::isfinite(o.cube_size_m))) return bad("cube_size_m", "> 0", o.cube_size_m);
+  if (!(o.cube_mass_kg > 0 && std::isfinite(o.cube_mass_kg))) return bad("cube_mass_kg", "> 0", o.cube_mass_kg);
+  if (!(o.world_erp >= 0 && o.world_erp <= 1)) return bad("world_erp", "a value in [0, 1]", o.world_erp);
+  if (!(o.world_cfm >= 0 && std::isfinite(o.world_cfm))) return bad("world_cfm", ">= 0", o.world_cfm);
+  if (!(o.motor_gain_per_s >= 0 && std::isfinite(o.motor_gain_per_s)))
+    return bad("motor_gain_per_s", "a finite gain >= 0", o.motor_gain_per_s);
+  if (!(o.friction >= 0)) return bad("friction", ">= 0 (infinity allowed)", o.friction);
+  if (!(o.contact_erp >= 0 && o.contact_erp <= 1)) return bad("contact_erp", "a value in [0, 1]", o.contact_erp);
+  if (!(o.contact_cfm >= 0 && std::isfinite(o.contact_cfm))) return bad("contact_cfm", ">= 0", o.contact_cfm);
+  if (o.max_contacts < 1 || o.max_contacts > kMaxContactsCap) return bad("max_contacts", "1..16", o.max_contacts);
+  if (!(o.max_speed_mps > 0)) return bad("max_speed_mps", "> 0", o.max_speed_mps);
+  if (!(o.max_angular_speed_rps > 0)) return bad("max_angular_speed_rps", "> 0", o.max_angular_speed_rps);
+  if (!(o.max_accel_mps2 > 0)) return bad("max_accel_mps2", "> 0", o.max_accel_mps2);
+  if (!(o.record_rate_hz >= 0 && std::isfinite(o.record_rate_hz)))
+    return bad("record_rate_hz", "a finite rate >= 0", o.record_rate_hz);
+  return {};
+}
+
+struct Simulation::Impl {
+  SimulationOptions opt;
+  dWorldID world = nullptr;
+  dSpaceID space = nullptr;
+  dJointGroupID contacts = nullptr;
+  dGeomID plane = nullptr;
+
+  std::vector<dBodyID> bodies;
+  std::vector<int> cube_body;        // [2*modules]
+  std::vector<Pose> cube_in_body;    // [2*modules]
+  std::vector<Hinge> hinges;         // [modules]
+  std::vector<int> powered;          // modules with a powered hinge
+  std::vector<int> jointed;          // modules with any hinge joint
+  std::vector<Eigen::Vector3d> prev_velocity;  // [bodies]
+  Eigen::Vector3d head_local = Eigen::Vector3d::Zero();  // head origin in its body's frame
+  std::array<double, 3> head_start{};
+  double cube_size = 1.0;
+  int joint_count = 0;
+
+  std::uint32_t rng_state = 0;
+  std::int64_t steps = 0;
+  double energy = 0;
+  bool valid = true;
+  std::string reason;
+  double wall_s = 0;
+  std::int64_t messages_at_start = 0;
+  double next_record_s = 0;
+  Trajectory traj;
+  dContact contact_buf[kMaxContactsCap];
+
+  ~Impl() {
+    if (contacts) dJointGroupDestroy(contacts);
+    if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode on)
+    if (world) dWorldDestroy(world);  // destroys bodies and joints
+  }
+
+  double time() const { return static_cast<double>(steps) * opt.dt_s; }
+
+  static void near_callback(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<Impl*>(data);
+    dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+    // Geoms of one body are never paired by ODE; bodies joined by a hinge are not tested.
+    if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
+    dContact* c = self->contact_buf;
+    const int n = dCollide(a, b, self->opt.max_contacts, &c[0].geom, sizeof(dContact));
+    for (int i = 0; i < n; ++i) {
+      c[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      c[i].surface.mu = self->opt.friction;
+      c[i].surface.soft_erp = self->opt.contact_erp;
+      c[i].surface.soft_cfm = self->opt.contact_cfm;
+      dJointID j = dJointCreateContact(self->world, self->contacts, &c[i]);
+      dJointAttach(j, ba, bb);
+    }
+  }
+
+  void build(const RobotSpec& robot, const Placement& pl);
+  void control();
+  void after_step();
+  void record();
+};
+
+void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
+  const std::size_t n = robot.size();
+  if (n == 0) throw std::invalid_argument("Simulation: expected a robot with at least one module, got 0");
+  if (pl.module_count() != n || pl.cubes.size() != 2 * n)
+    throw std::invalid_argument("Simulation: expected a placement of " + std::to_string(n) + " modules, got " +
+                                std::to_string(pl.module_count()));
+  if (std::string e = check_options(opt); !e.empty()) throw std::invalid_argument("Simulation: " + e);
+  for (const Module& m : robot.modules())
+    if (std::string e = check_hinge(m); !e.empty()) throw std::invalid_argument("Simulation: " + e);
+  cube_size = pl.cube_size_m;
+  const double s = cube_size;
+
+  // Rigid groups: every attachment joins the parent's AT cube with the child's WITH cube;
+  // a rigid hinge joins its module's two cubes.
+  DisjointSets sets(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Module& m = robot[i];
+    if (!m.params.is_jointed()) sets.unite(static_cast<int>(2 * i), static_cast<int>(2 * i + 1));
+    if (m.parent >= 0)
+      sets.unite(2 * m.parent + cube_of_face(m.at), static_cast<int>(2 * i) + cube_of_face(m.with));
+  }
+  cube_body.assign(2 * n, -1);
+  std::vector<int> root_body(2 * n, -1);
+  std::vector<std::vector<int>> members;
+  for (int c = 0; c < static_cast<int>(2 * n); ++c) {
+    const int r = sets.find(c);
+    if (root_body[r] < 0) {
+      root_body[r] = static_cast<int>(members.size());
+      members.emplace_back();
+    }
+    cube_body[c] = root_body[r];
+    members[root_body[r]].push_back(c);
+  }
+
+  detail::ensure_ode_thread();
+  messages_at_start = detail::ode_messages_on_thread();
+  world = dWorldCreate();
+  dWorldSetGravity(world, 0, 0, -opt.gravity_mps2);
+  dWorldSetERP(world, opt.world_erp);
+  dWorldSetCFM(world, opt.world_cfm);
+  dWorldSetQuickStepNumIterations(world, opt.quick_iterations);
+  dWorldSetQuickStepW(world, opt.quick_sor_w);
+  dWorldSetAutoDisableFlag(world, 0);
+  dWorldSetContactSurfaceLayer(world, 0.0);
+  space = dHashSpaceCreate(nullptr);
+  dHashSpaceSetLevels(space, static_cast<int>(std::floor(std::log2(s))) - 1,
+                      static_cast<int>(std::ceil(std::log2(s))) + 1);
+  contacts = dJointGroupCreate(0);
+  plane = dCreatePlane(space, 0, 0, 1, 0);
+  rng_state = static_cast<std::uint32_t>(opt.rng_seed ^ (opt.rng_seed >> 32));
+
+  // One body per group: at the centre of mass, axes of its first cube; one box geom per cube.
+  cube_in_body.resize(2 * n);
+  bodies.resize(members.size());
+  traj.cube_size_m = s;
+  traj.body_cubes = members;
+  traj.cube_local.resize(2 * n);
+  for (std::size_t b = 0; b < members.size(); ++b) {
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+    for (int c : members[b]) com += pl.cubes[c].position;
+    com /= static_cast<double>(members[b].size());
+    const Pose frame{pl.cubes[members[b][0]].rotation, com};
+    const Pose inv = frame.inverse();
+    dBodyID body = dBodyCreate(world);
+    dMass total;
+    dMassSetZero(&total);
+    for (int c : members[b]) {
+      const Pose local = inv * pl.cubes[c];
+      cube_in_body[c] = local;
+      traj.cube_local[c] = pose7(local);
+      dMatrix3 r;
+      to_ode(local.rotation, r);
+      dMass mc;
+      dMassSetBoxTotal(&mc, opt.cube_mass_kg, s, s, s);
+      dMassRotate(&mc, r);
+      dMassTranslate(&mc, local.position.x(), local.position.y(), local.position.z());
+      dMassAdd(&total, &mc);
+      dGeomID g = dCreateBox(space, s, s, s);
+      dGeomSetBody(g, body);
+      dGeomSetOffsetPosition(g, local.position.x(), local.position.y(), local.position.z());
+      dGeomSetOffsetRotation(g, r);
+    }
+    // The centre of mass is the body origin up to round-off; ODE requires it exactly.
+    dMassTranslate(&total, -total.c[0], -total.c[1], -total.c[2]);
+    dBodySetMass(body, &total);
+    dMatrix3 r;
+    to_ode(frame.rotation, r);
+    dBodySetPosition(body, com.x(), com.y(), com.z());
+    dBodySetRotation(body, r);
+    bodies[b] = body;
+  }
+  prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
+
+  // Hinge joints. ODE's angle is the rotation of body 2 relative to body 1 about the joint
+  // axis; with body 1 = cube 0, body 2 = cube 1 and axis -y of the module, it equals q.
+  hinges.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const HingeParams& p = robot[i].params;
+    Hinge& h = hinges[i];
+    if (!p.is_jointed()) continue;
+    const int b1 = cube_body[2 * i], b2 = cube_body[2 * i + 1];
+    if (b1 == b2)
+      throw std::invalid_argument("Simulation: module " + robot[i].name + ": expected its cubes on two bodies, got one");
+    h.joint = dJointCreateHinge(world, nullptr);
+    dJointAttach(h.joint, bodies[b1], bodies[b2]);
+    const Eigen::Vector3d anchor = pl.hinge_anchor(i), axis = -pl.hinge_axis(i);
+    dJointSetHingeAnchor(h.joint, anchor.x(), anchor.y(), anchor.z());
+    dJointSetHingeAxis(h.joint, axis.x(), axis.y(), axis.z());
+    h.body2 = b2;
+    ++joint_count;
+    jointed.push_back(static_cast<int>(i));
+    if (p.powered) {
+      h.kind = HingeKind::Powered;
+      h.lo_rad = p.lo_stop_deg * kDegToRad;
+      h.hi_rad = p.hi_stop_deg * kDegToRad;
+      h.fmax = p.fmax;
+      h.amp_rad = p.amplitude_deg * kDegToRad;
+      h.omega_rps = 2 * kPi * p.frequency_hz;
+      h.phase_rad = p.phase_deg * kDegToRad;
+      dJointSetHingeParam(h.joint, dParamLoStop, -h.lo_rad);
+      dJointSetHingeParam(h.joint, dParamHiStop, h.hi_rad);
+      dJointSetHingeParam(h.joint, dParamFMax, h.fmax);
+      dJointSetHingeParam(h.joint, dParamVel, 0);
+      dJointSetFeedback(h.joint, &h.feedback);
+      powered.push_back(static_cast<int>(i));
+    } else {
+      // Elastic: torque -k q - c dq/dt as an implicit spring-damper on a zero-width stop
+      // (ODE manual, "springs": ERP = h k / (h k + c), CFM = 1 / (h k + c)). Unconditionally
+      // stable for any k, unlike applying the torque explicitly.
+      h.kind = HingeKind::Elastic;
+      const double hk = opt.dt_s * p.spring, denom = hk + p.damping;
+      if (denom > 0) {
+        dJointSetHingeParam(h.joint, dParamLoStop, 0);
+        dJointSetHingeParam(h.joint, dParamHiStop, 0);
+        dJointSetHingeParam(h.joint, dParamStopERP, hk / denom);
+        dJointSetHingeParam(h.joint, dParamStopCFM, 1.0 / denom);
+        dJointSetHingeParam(h.joint, dParamBounce, 0);
+      }
+    }
+  }
+
+  // The head's frame is fixed to the body of its cube 0.
+  const Pose head_body = body_pose(bodies[cube_body[0]]);
+  head_local = head_body.inverse().apply(pl.hinge_anchor(0));
+  const Eigen::Vector3d h0 = pl.hinge_anchor(0);
+  head_start = {h0.x(), h0.y(), h0.z()};
+  if (opt.record_rate_hz > 0) record();
+}
+
+void Simulation::Impl::control() {
+  const double t = time();
+  for (int i : powered) {
+    Hinge& h = hinges[i];
+    const double target = std::clamp(h.amp_rad * std::sin(h.omega_rps * t + h.phase_rad), -h.lo_rad, h.hi_rad);
+    dJointSetHingeParam(h.joint, dParamVel, opt.motor_gain_per_s * (target - h.angle_rad));
+  }
+}
+
+void Simulation::Impl::after_step() {
+  const double dt = opt.dt_s;
+  // Angles (unwrapped) and motor energy.
+  for (int i : jointed) {
+    Hinge& h = hinges[i];
+    const double raw = dJointGetHingeAngle(h.joint);
+    double d = raw - h.raw_angle_rad;
+    if (d > kPi) d -= 2 * kPi;
+    else if (d < -kPi) d += 2 * kPi;
+    h.raw_angle_rad = raw;
+    h.angle_rad += d;
+    if (h.kind != HingeKind::Powered) continue;
+    // Axial torque of the joint on body 2 about the anchor: only the motor and stop rows
+    // contribute (the point rows act at the anchor, the two angular rows are normal to the axis).
+    dVector3 anchor, axis;
+    dJointGetHingeAnchor2(h.joint, anchor);
+    dJointGetHingeAxis(h.joint, axis);
+    const Eigen::Vector3d c2 = vec(dBodyGetPosition(bodies[h.body2]));
+    const Eigen::Vector3d r = vec(anchor) - c2;
+    const Eigen::Vector3d tau = vec(h.feedback.t2) - r.cross(vec(h.feedback.f2));
+    energy += std::fabs(tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint)) * dt;
+  }
+  // Sanity guard.
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const Eigen::Vector3d p = vec(dBodyGetPosition(bodies[b]));
+    const Eigen::Vector3d v = vec(dBodyGetLinearVel(bodies[b]));
+    const Eigen::Vector3d w = vec(dBodyGetAngularVel(bodies[b]));
+    const dReal* q = dBodyGetQuaternion(bodies[b]);
+    if (!p.allFinite() || !v.allFinite() || !w.allFinite() || !std::isfinite(q[0] + q[1] + q[2] + q[3])) {
+      reason = "NaN in the state of body " + std::to_string(b) + " at t = " + num(time()) + " s";
+      valid = false;
+      return;
+    }
+    if (v.norm() > opt.max_speed_mps) {
+      reason = "body " + std::to_string(b) + " speed " + num(v.norm()) + " m/s above the bound " +
+               num(opt.max_speed_mps) + " at t = " + num(time()) + " s";
+      valid = false;
+      return;
+    }
+    if (w.norm() > opt.max_angular_speed_rps) {
+      reason = "body " + std::to_string(b) + " angular speed " + num(w.norm()) + " rad/s above the bound " +
+               num(opt.max_angular_speed_rps) + " at t = " + num(time()) + " s";
+      valid = false;
+      return;
+    }
+    const double accel = (v - prev_velocity[b]).norm() / dt;
+    if (accel > opt.max_accel_mps2) {
+      reason = "body " + std::to_string(b) + " acceleration " + num(accel) + " m/s^2 above the bound " +
+               num(opt.max_accel_mps2) + " at t = " + num(time()) + " s";
+      valid = false;
+      return;
+    }
+    prev_velocity[b] = v;
+  }
+  if (opt.record_rate_hz > 0 && time() + 0.5 * dt >= next_record_s) record();
+}
+
+void Simulation::Impl::record() {
+  traj.times_s.push_back(time());
+  auto& frame = traj.frames.emplace_back();
+  frame.reserve(bodies.size());
+  for (dBodyID b : bodies) frame.push_back(pose7(body_pose(b)));
+  next_record_s = static_cast<double>(traj.times_s.size()) / opt.record_rate_hz;
+}
+
+Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options)
+    : m(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  m->opt = options;
+  m->build(robot, placement);
+  m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+bool Simulation::step() {
+  Impl& s = *m;
+  if (!s.valid) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  detail::ensure_ode_thread();
+  s.control();
+  dSpaceCollide(s.space, &s, &Impl::near_callback);
+  const bool stepped = s.opt.stepper == Stepper::Quick ? detail::quick_step(s.world, s.opt.dt_s, &s.rng_state)
+                                                       : dWorldStep(s.world, s.opt.dt_s) != 0;
+  dJointGroupEmpty(s.contacts);
+  ++s.steps;
+  if (stepped)
+    s.after_step();
+  else
+    invalidate("ODE could not allocate its step memory at t = " + num(s.time()) + " s");
+  s.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s.valid;
+}
+
+SimResult Simulation::run(double time_s) {
+  // Step count from the time, so that the end time is steps * dt exactly.
+  const auto target = static_cast<std::int64_t>(std::llround(time_s / m->opt.dt_s));
+  while (m->steps < target && step()) {
+  }
+  return result();
+}
+
+SimResult Simulation::run() { return run(m->opt.time_s); }
+
+SimResult Simulation::result() const {
+  const Impl& s = *m;
+  SimResult r;
+  r.valid = s.valid;
+  r.reason = s.reason;
+  r.head_start = s.head_start;
+  const Eigen::Vector3d h = head_position();
+  r.head_end = {h.x(), h.y(), h.z()};
+  r.fitness = s.valid ? std::hypot(h.x(), h.y()) : 0.0;
+  r.time_s = s.time();
+  r.steps = s.steps;
+  r.energy_j = s.energy;
+  r.wall_time_s = s.wall_s;
+  r.state_hash = state_hash();
+  r.bodies = body_count();
+  r.joints = joint_count();
+  r.ode_messages = static_cast<int>(detail::ode_messages_on_thread() - s.messages_at_start);
+  return r;
+}
+
+bool Simulation::valid() const { return m->valid; }
+const std::string& Simulation::invalid_reason() const { return m->reason; }
+double Simulation::time_s() const { return m->time(); }
+std::int64_t Simulation::steps() const { return m->steps; }
+double Simulation::energy_j() const { return m->energy; }
+int Simulation::body_count() const { return static_cast<int>(m->bodies.size()); }
+int Simulation::joint_count() const { return m->joint_count; }
+
+int Simulation::body_of_cube(std::size_t module, int k) const {
+  if (2 * module + k >= m->cube_body.size() || k < 0 || k > 1)
+    throw std::invalid_argument("body_of_cube: expected module < " + std::to_string(m->cube_body.size() / 2) +
+                                " and k in {0, 1}, got " + std::to_string(module) + ", " + std::to_string(k));
+  return m->cube_body[2 * module + k];
+}
+
+Eigen::Vector3d Simulation::head_position() const {
+  return body_pose(m->bodies[m->cube_body[0]]).apply(m->head_local);
+}
+
+Pose Simulation::cube_pose(std::size_t module, int k) const {
+  const int c = static_cast<int>(2 * module) + k;
+  return body_pose(m->bodies[body_of_cube(module, k)]) * m->cube_in_body[c];
+}
+
+Eigen::Vector3d Simulation::body_velocity(int body) const {
+  if (body < 0 || body >= body_count())
+    throw std::invalid_argument("body_velocity: expected a body in [0, " + std::to_string(body_count()) + "), got " +
+                                std::to_string(body));
+  return vec(dBodyGetLinearVel(m->bodies[body]));
+}
+
+double Simulation::hinge_angle_rad(std::size_t module) const { return m->hinges.at(module).angle_rad; }
+
+double Simulation::hinge_target_rad(std::size_t module) const {
+  const Hinge& h = m->hinges.at(module);
+  if (h.kind != HingeKind::Powered) return 0.0;
+  return std::clamp(h.amp_rad * std::sin(h.omega_rps * m->time() + h.phase_rad), -h.lo_rad, h.hi_rad);
+}
+
+std::uint64_t Simulation::state_hash() const {
+  std::uint64_t h = 14695981039346656037ull;
+  for (dBodyID b : m->bodies) {
+    hash_bytes(h, dBodyGetPosition(b), 3 * sizeof(dReal));
+    hash_bytes(h, dBodyGetQuaternion(b), 4 * sizeof(dReal));
+    hash_bytes(h, dBodyGetLinearVel(b), 3 * sizeof(dReal));
+    hash_bytes(h, dBodyGetAngularVel(b), 3 * sizeof(dReal));
+  }
+  return h;
+}
+
+const Trajectory& Simulation::trajectory() const { return m->traj; }
+
+void Simulation::invalidate(const std::string& reason) {
+  if (!m->valid) return;
+  m->valid = false;
+  m->reason = reason;
+}
+
+SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
+  try {
+    PlacementOptions po;
+    po.cube_size_m = options.cube_size_m;
+    Simulation sim(robot, place(robot, po), options);
+    return sim.run();
+  } catch (const std::exception& e) {
+    SimResult r;
+    r.reason = e.what();
+    return r;
+  }
+}
+
+}  // namespace adam
