@@ -16,6 +16,10 @@ option(ADAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports a false -Wrestrict on "literal" + std::string (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
 
 add_subdirectory(src)        # adam_core (model, script)
 add_subdirectory(geometry)   # adam_geometry (placement, FCL validation, CGAL descriptors)

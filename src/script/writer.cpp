@@ -152,8 +152,12 @@ void write_section(std::string& out, const BodyPartSpec& sec, const std::string&
 
 std::string format_number(double v) {
   if (v == 0) return "0";  // also for -0
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  char buf[512];
+  // Plain decimals for everyday magnitudes, exponent notation beyond; both the shortest
+  // text that reads back as exactly v.
+  const double a = std::fabs(v);
+  const auto fmt = (a >= 1e-4 && a < 1e15) ? std::chars_format::fixed : std::chars_format::general;
+  auto res = std::to_chars(buf, buf + sizeof buf, v, fmt);
   return std::string(buf, res.ptr);
 }
 

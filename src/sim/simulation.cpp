@@ -108,6 +108,8 @@ struct Hinge {
   double lo_rad = 0, hi_rad = 0;         // allowed deviation: [-lo, hi]
   double fmax = 0;
   double amp_rad = 0, omega_rps = 0, phase_rad = 0;
+  double spring = 0, damping = 0;        // elastic (N m/rad, N m s/rad)
+  bool explicit_spring = false;          // elastic torque applied explicitly (else implicit stop)
   double angle_rad = 0;                  // unwrapped, relative to the initial angle
   double raw_angle_rad = 0;              // last dJointGetHingeAngle
   int body2 = -1;                        // body of cube 1 (for the feedback lever arm)
@@ -157,6 +159,7 @@ struct Simulation::Impl {
   std::vector<Hinge> hinges;         // [modules]
   std::vector<int> powered;          // modules with a powered hinge
   std::vector<int> jointed;          // modules with any hinge joint
+  std::vector<int> elastic;          // modules with an explicitly applied spring torque
   std::vector<Eigen::Vector3d> prev_velocity;  // [bodies]
   Eigen::Vector3d head_local = Eigen::Vector3d::Zero();  // head origin in its body's frame
   std::array<double, 3> head_start{};
@@ -200,6 +203,7 @@ struct Simulation::Impl {
   }
 
   void build(const RobotSpec& robot, const Placement& pl);
+  double inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const;
   void control();
   void after_step();
   void record();
@@ -298,8 +302,10 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   }
   prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
 
-  // Hinge joints. ODE's angle is the rotation of body 2 relative to body 1 about the joint
-  // axis; with body 1 = cube 0, body 2 = cube 1 and axis -y of the module, it equals q.
+  // Hinge joints. ODE 0.16's hinge angle is the rotation of body 1 relative to body 2 about
+  // the joint axis (measured: tests/sim/simulation_test.cpp, HingeAngleSignAgreesWithPlacement).
+  // With body 1 = cube 0, body 2 = cube 1 and axis +y of the module it is the rotation of
+  // cube 1 about -y, which is DESIGN.md's q.
   hinges.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const HingeParams& p = robot[i].params;
@@ -310,7 +316,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       throw std::invalid_argument("Simulation: module " + robot[i].name + ": expected its cubes on two bodies, got one");
     h.joint = dJointCreateHinge(world, nullptr);
     dJointAttach(h.joint, bodies[b1], bodies[b2]);
-    const Eigen::Vector3d anchor = pl.hinge_anchor(i), axis = -pl.hinge_axis(i);
+    const Eigen::Vector3d anchor = pl.hinge_anchor(i), axis = pl.hinge_axis(i).normalized();
     dJointSetHingeAnchor(h.joint, anchor.x(), anchor.y(), anchor.z());
     dJointSetHingeAxis(h.joint, axis.x(), axis.y(), axis.z());
     h.body2 = b2;
@@ -331,18 +337,26 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       dJointSetFeedback(h.joint, &h.feedback);
       powered.push_back(static_cast<int>(i));
     } else {
-      // Elastic: torque -k q - c dq/dt as an implicit spring-damper on a zero-width stop
-      // (ODE manual, "springs": ERP = h k / (h k + c), CFM = 1 / (h k + c)). Unconditionally
-      // stable for any k, unlike applying the torque explicitly.
       h.kind = HingeKind::Elastic;
-      const double hk = opt.dt_s * p.spring, denom = hk + p.damping;
-      if (denom > 0) {
+      h.spring = p.spring;
+      h.damping = p.damping;
+      // Torque -k q - c dq/dt. Applied explicitly (symplectic in ODE's integrator, no numerical
+      // damping) while the fastest mode of the hinge is well resolved: w dt < 0.5 with
+      // w^2 = k (1/I1 + 1/I2), I the bodies' inertias about the axis, and c dt (1/I1 + 1/I2) < 0.5.
+      // Stiffer hinges use the implicit form, a zero-width stop with ERP = h k / (h k + c),
+      // CFM = 1 / (h k + c) (ODE manual, "springs"): stable for any k, with some numerical damping.
+      const double inv_i = 1.0 / inertia_about(b1, anchor, axis) + 1.0 / inertia_about(b2, anchor, axis);
+      const double dt = opt.dt_s;
+      h.explicit_spring = p.spring * inv_i * dt * dt < 0.25 && p.damping * inv_i * dt < 0.5;
+      const double hk = dt * p.spring, denom = hk + p.damping;
+      if (!h.explicit_spring && denom > 0) {
         dJointSetHingeParam(h.joint, dParamLoStop, 0);
         dJointSetHingeParam(h.joint, dParamHiStop, 0);
         dJointSetHingeParam(h.joint, dParamStopERP, hk / denom);
         dJointSetHingeParam(h.joint, dParamStopCFM, 1.0 / denom);
         dJointSetHingeParam(h.joint, dParamBounce, 0);
       }
+      if (h.explicit_spring && denom > 0) elastic.push_back(static_cast<int>(i));
     }
   }
 
@@ -354,7 +368,22 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   if (opt.record_rate_hz > 0) record();
 }
 
+double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const {
+  dMass mass;
+  dBodyGetMass(bodies[body], &mass);
+  Eigen::Matrix3d inertia = from_ode(mass.I);  // about the centre of mass, body axes
+  const Pose pose = body_pose(bodies[body]);
+  const Eigen::Vector3d a = pose.rotation.transpose() * axis;
+  const Eigen::Vector3d r = pose.position - point;
+  const double d2 = (r - r.dot(axis) * axis).squaredNorm();
+  return a.dot(inertia * a) + mass.mass * d2;
+}
+
 void Simulation::Impl::control() {
+  for (int i : elastic) {
+    const Hinge& h = hinges[i];
+    dJointAddHingeTorque(h.joint, -h.spring * h.angle_rad - h.damping * dJointGetHingeAngleRate(h.joint));
+  }
   const double t = time();
   for (int i : powered) {
     Hinge& h = hinges[i];
@@ -392,7 +421,7 @@ void Simulation::Impl::after_step() {
     const Eigen::Vector3d w = vec(dBodyGetAngularVel(bodies[b]));
     const dReal* q = dBodyGetQuaternion(bodies[b]);
     if (!p.allFinite() || !v.allFinite() || !w.allFinite() || !std::isfinite(q[0] + q[1] + q[2] + q[3])) {
-      reason = "NaN in the state of body " + std::to_string(b) + " at t = " + num(time()) + " s";
+      reason = "non-finite (NaN or infinite) state of body " + std::to_string(b) + " at t = " + num(time()) + " s";
       valid = false;
       return;
     }

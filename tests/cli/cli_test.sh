@@ -1,2 +1,83 @@
-#!/bin/sh
-exit 0
+#!/usr/bin/env bash
+# Command-line behaviour of `adam`: exit codes, messages with file:line:column, --help on
+# every subcommand, the seed's aliases, fmt -i rewriting atomically and only when needed.
+# usage: cli_test.sh ADAM DATA_DIR
+set -u
+ADAM=$1
+DATA=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+check() {  # check NAME EXPECTED_RC COMMAND...
+  local name=$1 want=$2
+  shift 2
+  "$@" >"$T/out" 2>"$T/err"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name: exit $rc, expected $want"
+    sed 's/^/  | /' "$T/out" "$T/err" | head -20
+  fi
+}
+contains() {  # contains NAME FILE TEXT
+  if grep -qF -- "$3" "$2"; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $1: '$3' not in $(basename "$2"):"
+    sed 's/^/  | /' "$2" | head -20
+  fi
+}
+
+check "no arguments" 2 "$ADAM"
+check "help" 0 "$ADAM" --help
+contains "help lists check" "$T/out" "check"
+for sub in check fmt; do
+  check "$sub --help" 0 "$ADAM" "$sub" --help
+  contains "$sub --help usage" "$T/out" "FILE"
+done
+check "unknown command" 2 "$ADAM" fly
+contains "unknown command message" "$T/err" "unknown command 'fly'"
+check "missing file argument" 2 "$ADAM" check
+check "unknown option" 2 "$ADAM" check "$DATA/worm.adam" --frobnicate
+
+check "check quadruped" 0 "$ADAM" check "$DATA/quadruped.adam"
+contains "check counts modules" "$T/out" "14 modules"
+check "check --json" 0 "$ADAM" check --json "$DATA/quadruped.adam"
+contains "json modules" "$T/out" '"modules": 14'
+contains "json cubes" "$T/out" '"cubes"'
+check "seed alias -open" 0 "$ADAM" -open "$DATA/worm.adam"
+
+printf 'STRUCTURE Ha\nPARAMETERS H.soft(true, 10, 1) Ha.soft(false)\n' >"$T/bad.adam"
+check "parse error exits 2" 2 "$ADAM" check "$T/bad.adam"
+contains "parse error location" "$T/err" "bad.adam:2:45: expected ',' found ')'"
+check "seed -debug trace" 2 "$ADAM" -open "$T/bad.adam" -debug
+contains "trace shows progress" "$T/err" "Ha . soft ( false --> "
+check "missing file" 2 "$ADAM" check "$T/nope.adam"
+contains "missing file message" "$T/err" "nope.adam: cannot open the file"
+check "directory as file" 2 "$ADAM" check "$T"
+
+# fmt: prints canonical text; -i rewrites only what changed, atomically, keeping comments.
+printf '// keep me\nSTRUCTURE Ha   P5( Hb )\n PARAMETERS Hb.initAngle( 30 )' >"$T/messy.adam"
+check "fmt prints" 0 "$ADAM" fmt "$T/messy.adam"
+cp "$T/out" "$T/expected.adam"
+contains "fmt keeps comment" "$T/out" "// keep me"
+check "fmt --check on messy" 1 "$ADAM" fmt --check "$T/messy.adam"
+check "fmt -i" 0 "$ADAM" fmt -i "$T/messy.adam"
+if cmp -s "$T/messy.adam" "$T/expected.adam"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL fmt -i content"; fi
+check "fmt --check after -i" 0 "$ADAM" fmt --check "$T/messy.adam"
+check "fmt is a fixed point" 0 "$ADAM" fmt "$T/messy.adam"
+if cmp -s "$T/out" "$T/expected.adam"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL fmt fixed point"; fi
+cp "$T/bad.adam" "$T/bad_copy.adam"
+check "fmt -i on a bad file fails" 2 "$ADAM" fmt -i "$T/bad.adam"
+if cmp -s "$T/bad.adam" "$T/bad_copy.adam"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL fmt -i touched a bad file"; fi
+if ls -a "$T" | grep -q 'adam-fmt.tmp'; then fail=$((fail + 1)); echo "FAIL temporary file left behind"; else pass=$((pass + 1)); fi
+check "fmt --expand" 0 "$ADAM" fmt --expand "$DATA/quadruped.adam"
+contains "expanded names" "$T/out" "H_leg__leg4"
+
+for f in "$DATA"/*.adam; do
+  check "fmt --check $(basename "$f")" 0 "$ADAM" fmt --check "$f"
+done
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,1 +1,138 @@
 #include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.hpp"
+
+namespace adam {
+namespace {
+
+TEST(Writer, FollowsTheSeedsFormattingRules) {
+  const ScriptSpec s = parse_script("STRUCTURE Ha P3(Hb P5(Hc)) Hd P7(P4 E He) PARAMETERS Ha.initAngle(30) Hd.soft(true,1,2)");
+  EXPECT_EQ(write_script(s),
+            "STRUCTURE\n"
+            "  Ha\n"
+            "    P3(Hb\n"
+            "      P5(Hc))\n"
+            "  Hd\n"
+            "    P7(P4 E He)\n"
+            "PARAMETERS\n"
+            "  Ha.initAngle(30)\n"
+            "  Hd.soft(true, 1, 2)\n");
+}
+
+TEST(Writer, RobotWriterOmitsDefaults) {
+  const RobotSpec r = parse_robot(
+      "STRUCTURE Ha P4 Hb PARAMETERS H.initAngle(0) Hb.powered(true, -60, 60, 100, 60, 0.2, 0) Ha.soft(false, 0, 0)");
+  EXPECT_EQ(write_robot(r),
+            "STRUCTURE\n"
+            "  Ha P4 Hb\n"
+            "PARAMETERS\n"
+            "  Hb.powered(true, 60, 60, 100, 60, 0.2, 0)\n");
+}
+
+TEST(Writer, KeepsBodyPartsCommentsAndOrientation) {
+  const char* text = R"(// a leg
+leg {
+  STRUCTURE
+    // the thigh
+    H_l H_f
+  PARAMETERS
+    H_l.initAngle(-60)
+}
+
+ORIENTATION(0, 0, 90)
+STRUCTURE
+  Ha
+    P2(E leg)
+PARAMETERS
+  // the phase of the one leg
+  H_l__leg1.powered(true, -60, 60, 100, 60, 0.2, 90)
+  // end
+)";
+  const ScriptSpec s = parse_script(text);
+  EXPECT_EQ(write_script(s), text);
+}
+
+TEST(Writer, NumbersReadBackExactly) {
+  for (double v : {0.1, 1.0 / 3.0, -2.5e-7, 149.99999999999997, 1e-300, 123456789.125})
+    EXPECT_EQ(std::stod(format_number(v)), v) << format_number(v);
+  EXPECT_EQ(format_number(-0.0), "0");
+  EXPECT_EQ(format_number(60), "60");
+}
+
+/// A random robot with random faces, orientations and parameters (faces kept free).
+RobotSpec random_robot(std::mt19937& rng, int n) {
+  std::vector<Module> ms;
+  std::vector<std::uint16_t> used;
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < n; ++i) {
+    Module m;
+    m.name = "H" + std::to_string(i);
+    if (i > 0) {
+      for (int tries = 0;; ++tries) {
+        const int p = static_cast<int>(rng() % i);
+        const int f = static_cast<int>(rng() % 10);
+        if (used[p] & (1u << f)) continue;
+        m.parent = p;
+        m.at = f;
+        used[p] |= static_cast<std::uint16_t>(1u << f);
+        break;
+      }
+      m.with = static_cast<int>(rng() % 10);
+      m.orient = static_cast<Orientation>(rng() % 4);
+    }
+    used.push_back(i > 0 ? static_cast<std::uint16_t>(1u << m.with) : 0);
+    HingeParams& p = m.params;
+    p.init_angle_deg = std::round(u(rng) * 300 - 150);
+    p.powered = rng() % 2;
+    p.lo_stop_deg = u(rng) * 150;
+    p.hi_stop_deg = u(rng) * 150;
+    p.fmax = u(rng) * 1000;
+    p.amplitude_deg = u(rng) * 180;
+    p.frequency_hz = u(rng) * 5;
+    p.phase_deg = (rng() % 12) * 30.0;
+    p.soft = rng() % 3 == 0;
+    p.spring = u(rng) * 100;
+    p.damping = u(rng) * 10;
+    ms.push_back(m);
+  }
+  return RobotSpec::from_modules(std::move(ms), {u(rng) * 90, 0, -u(rng) * 45});
+}
+
+TEST(Writer, ParseOfWriteIsTheIdentityOnRandomRobots) {
+  std::mt19937 rng(7);
+  for (int k = 0; k < 300; ++k) {
+    const RobotSpec r = random_robot(rng, 1 + k % 40);
+    const std::string text = write_robot(r);
+    const RobotSpec back = parse_robot(text);
+    ASSERT_EQ(back, r) << text;
+    EXPECT_EQ(write_robot(back), text);
+    // And fmt is a fixed point on its own output.
+    EXPECT_EQ(write_script(parse_script(text)), text);
+  }
+}
+
+TEST(Writer, DeepRobotsAreWrittenWithoutRecursion) {
+  // A robot whose limbs nest 1000 deep: each module hangs at P5 of the previous one.
+  // (Indentation makes the text quadratic in the depth: 1000 levels is about 1 MB.)
+  std::vector<Module> ms(1000);
+  for (int i = 0; i < 1000; ++i) {
+    ms[i].name = "H" + std::to_string(i);
+    ms[i].parent = i - 1;
+    ms[i].at = 5;
+  }
+  const RobotSpec r = RobotSpec::from_modules(std::move(ms));
+  const std::string text = write_robot(r);
+  EXPECT_EQ(text.find("P5(H1"), text.find("P5("));
+  // Reading it back is refused by the nesting limit, with a clear message.
+  try {
+    parse_robot(text);
+    FAIL() << "expected a nesting error";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("limbs nested deeper than 200 levels"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace adam

@@ -64,7 +64,7 @@ struct SimulationOptions {
   // Sanity guard: exceeding a bound makes the run invalid.
   double max_speed_mps = 100.0;         ///< linear speed of any body's centre of mass
   double max_angular_speed_rps = 500.0; ///< angular speed of any body (rad/s)
-  double max_accel_mps2 = 1.0e4;        ///< |change of linear velocity| / dt of any body
+  double max_accel_mps2 = 1.0e5;        ///< |change of linear velocity| / dt of any body (m/s^2)
 
   // Recording (0 = off): body poses this many times per simulated second.
   double record_rate_hz = 0.0;
@@ -151,7 +151,8 @@ class Simulation {
   /// Linear velocity of a body's centre of mass (m/s).
   Eigen::Vector3d body_velocity(int body) const;
 
-  /// Hinge angle of module i relative to its initial angle (rad, unwrapped). 0 for rigid hinges.
+  /// Hinge angle of module i relative to its initial angle (rad, unwrapped), as of the last step.
+  /// 0 for rigid hinges.
   double hinge_angle_rad(std::size_t module) const;
   /// Target angle of a powered hinge at the current time, relative to the initial angle,
   /// clamped to the stops (rad). 0 for other hinges.

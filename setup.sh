@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Sets Adam up on a Debian machine and runs one job.
+#
+#   ./setup.sh demo    install what is missing, build (Release), run the main job
+#   ./setup.sh test    install what is missing, build (Release), run the whole test suite
+#   ./setup.sh build   install what is missing and build
+#
+# Idempotent: packages are installed only when missing (apt-get, as root or with sudo),
+# and the build is incremental. Quiet when everything is already there.
+set -euo pipefail
+
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+BUILD="${ADAM_BUILD_DIR:-$ROOT/build}"
+JOBS="${ADAM_JOBS:-$(nproc)}"
+
+# Debian packages of every dependency (cmake/Dependencies.cmake lists how each is found).
+PACKAGES=(
+  build-essential cmake pkg-config
+  libode-dev libfcl-dev libeigen3-dev libnlopt-cxx-dev libcgal-dev
+  libopenmpi-dev openmpi-bin
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+  libmujoco-dev libpagmo-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "setup: installing ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 2; }
+    sudo="sudo"
+  fi
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+    cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >"$BUILD.configure.log" 2>&1 ||
+      { cat "$BUILD.configure.log" >&2; exit 1; }
+  fi
+  cmake --build "$BUILD" -j "$JOBS" >"$BUILD.build.log" 2>&1 || { tail -50 "$BUILD.build.log" >&2; exit 1; }
+}
+
+demo() {
+  local adam="$BUILD/adam"
+  echo "== adam check data/quadruped.adam"
+  "$adam" check data/quadruped.adam
+  echo
+  echo "== adam fmt data/quadruped.adam (canonical form)"
+  "$adam" fmt data/quadruped.adam
+  echo
+  echo "== every example robot in data/ parses and is in canonical form"
+  for f in data/*.adam; do
+    "$adam" check "$f" | head -1
+    "$adam" fmt --check "$f"
+  done
+}
+
+run_tests() {
+  # The default suite; long suites carry CTest labels (soak, ...) and stay out of it.
+  ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'soak'
+}
+
+case "${1:-demo}" in
+  demo) install_missing; build; demo ;;
+  test) install_missing; build; run_tests ;;
+  build) install_missing; build ;;
+  *) echo "usage: ./setup.sh [demo|test|build]" >&2; exit 2 ;;
+esac
