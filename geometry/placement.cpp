@@ -11,19 +11,26 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-/// Rotation of -q about +y: positive q lifts +x towards +z. Exact at multiples of 90°.
+/// Exact quarter-turn cosines and sines, so orientations introduce no round-off.
+constexpr int kQuarterCos[4] = {1, 0, -1, 0};
+constexpr int kQuarterSin[4] = {0, 1, 0, -1};
+
+/// Rotation of -q about +y: positive q lifts +x towards +z. Exact at multiples of 90°
+/// (std::cos(pi/2) is 6e-17), so that robots folded by quarter turns stay on the exact lattice.
 Eigen::Matrix3d hinge_rotation(double q) {
   double c = std::cos(q), s = std::sin(q);
+  const double turns = q / (kDegToRad * 90.0);
+  if (std::fabs(turns - std::round(turns)) < 1e-12) {
+    const int k = ((static_cast<int>(std::llround(turns)) % 4) + 4) % 4;
+    c = kQuarterCos[k];
+    s = kQuarterSin[k];
+  }
   Eigen::Matrix3d r;
   r << c, 0, -s,
        0, 1, 0,
        s, 0, c;
   return r;
 }
-
-/// Exact quarter-turn cosines and sines, so orientations introduce no round-off.
-constexpr int kQuarterCos[4] = {1, 0, -1, 0};
-constexpr int kQuarterSin[4] = {0, 1, 0, -1};
 
 Eigen::Matrix3d axis_rotation(int axis, double deg) {
   // Exact for multiples of 90° so that ORIENTATION(0, 90, 0) stays an exact permutation.

@@ -1,8 +1,13 @@
 // adam check FILE [--json] [--sweep]: parse, expand, place and validate a robot.
+#include <cmath>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
-#include "adam/placement.hpp"
+#include <optional>
+
+#include "adam/geometry_json.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 
@@ -34,45 +39,58 @@ nlohmann::json module_json(const RobotSpec& robot, std::size_t i) {
   return j;
 }
 
+/// A number for people: four significant digits, no exponent for everyday sizes.
+std::string human(double v) {
+  std::ostringstream o;
+  o << std::setprecision(4) << (std::fabs(v) < 1e-12 ? 0.0 : v);
+  return o.str();
+}
+
 }  // namespace
 
 int run_check(int argc, char** argv) {
   CLI::App app{"Parse, expand, place and validate an Adam robot; report its modules and geometry.", "adam check"};
   std::string file;
-  bool json = false, debug = false;
-  double cube_size = 1.0;
+  bool json = false, debug = false, sweep = false, list = false;
+  double cube_size = 1.0, cube_mass = 1.0, tolerance = 1e-6;
+  int sweep_samples = 13;
   app.add_option("FILE", file, "Adam script")->required();
-  app.add_flag("--json", json, "print one JSON object");
+  app.add_flag("--json", json, "print one JSON object (valid, modules, cubes, intersections, descriptors)");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
-  app.add_option("--cube-size", cube_size, "edge of a cube in metres")->check(CLI::PositiveNumber);
+  app.add_flag("--modules", list, "list every module with its attachment and kind");
+  app.add_flag("--sweep", sweep, "also sweep every powered or elastic hinge across its stop range");
+  app.add_option("--sweep-samples", sweep_samples, "angles tested per hinge by --sweep")->check(CLI::Range(2, 1000));
+  app.add_option("--cube-size", cube_size, "edge of a cube (m)")->check(CLI::PositiveNumber);
+  app.add_option("--cube-mass", cube_mass, "mass of a cube (kg)")->check(CLI::PositiveNumber);
+  app.add_option("--tolerance", tolerance, "overlap depth, in cube edges, that counts as an intersection")
+      ->check(CLI::NonNegativeNumber);
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   return guarded("check", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
-    PlacementOptions popt;
-    popt.cube_size_m = cube_size;
-    const Placement placement = place(robot, popt);
+    GeometryOptions gopt;
+    gopt.placement.cube_size_m = cube_size;
+    gopt.validation.tolerance_rel = tolerance;
+    gopt.descriptors.cube_mass_kg = cube_mass;
+    const GeometryCheck geo = check_geometry(robot, gopt);
+    std::optional<SweepReport> swept;
+    if (sweep) {
+      SweepOptions sopt;
+      sopt.samples = sweep_samples;
+      sopt.validation = gopt.validation;
+      swept = sweep_hinges(robot, gopt.placement, sopt);
+    }
+    const int rc = geo.validation.valid ? kExitOk : kExitFailure;
     if (json) {
-      nlohmann::json out;
+      nlohmann::json out = geometry_json(robot, geo);
       out["file"] = file;
-      out["modules"] = robot.size();
+      out["body_parts"] = script.parts.size();
       nlohmann::json mods = nlohmann::json::array();
       for (std::size_t i = 0; i < robot.size(); ++i) mods.push_back(module_json(robot, i));
       out["module_list"] = mods;
-      nlohmann::json cubes = nlohmann::json::array();
-      for (std::size_t i = 0; i < robot.size(); ++i)
-        for (int k = 0; k < 2; ++k) {
-          const Pose& c = placement.cube(i, k);
-          nlohmann::json rot = nlohmann::json::array();
-          for (int r = 0; r < 3; ++r) rot.push_back({c.rotation(r, 0), c.rotation(r, 1), c.rotation(r, 2)});
-          cubes.push_back({{"module", robot[i].name},
-                           {"cube", k},
-                           {"center", {c.position.x(), c.position.y(), c.position.z()}},
-                           {"rotation", rot}});
-        }
-      out["cubes"] = cubes;
+      if (swept) out["sweep"] = sweep_json(robot, *swept);
       std::cout << out.dump(2) << "\n";
-      return kExitOk;
+      return rc;
     }
     int powered = 0, elastic = 0;
     for (const Module& m : robot.modules()) {
@@ -81,19 +99,44 @@ int run_check(int argc, char** argv) {
       else if (m.params.soft)
         ++elastic;
     }
-    std::cout << file << ": " << robot.size() << " modules (" << powered << " powered, " << elastic
-              << " elastic, " << robot.size() - powered - elastic << " rigid), " << script.parts.size()
-              << " body parts, tree depth " << robot.tree_depth() << "\n";
-    for (std::size_t i = 0; i < robot.size(); ++i) {
-      const Module& m = robot[i];
-      std::cout << "  " << std::string(2 * robot.depth(static_cast<int>(i)), ' ') << m.name << "  " << kind_of(m.params);
-      if (m.parent >= 0)
-        std::cout << "  at P" << m.at << " of " << robot[m.parent].name << " with P" << m.with << " "
-                  << orientation_name(m.orient);
-      if (m.params.init_angle_deg != 0) std::cout << "  initAngle " << format_number(m.params.init_angle_deg);
-      std::cout << "\n";
+    const Descriptors& d = geo.descriptors;
+    std::cout << file << ": " << (geo.validation.valid ? "valid" : "INVALID") << ", " << robot.size()
+              << " modules (" << powered << " powered, " << elastic << " elastic, "
+              << robot.size() - powered - elastic << " rigid), " << script.parts.size() << " body parts\n";
+    if (!geo.validation.valid) std::cout << "  " << validation_message(robot, geo.validation) << "\n";
+    std::cout << "  tree depth " << d.tree_depth << ", " << d.limbs << " limbs, mass " << human(d.total_mass_kg)
+              << " kg, extents " << human(d.extents().x()) << " x " << human(d.extents().y()) << " x "
+              << human(d.extents().z()) << " m\n"
+              << "  convex hull " << human(d.hull_volume_m3) << " m^3, footprint "
+              << human(d.footprint_area_m2) << " m^2, centre of mass "
+              << (d.com_inside_footprint ? "inside" : "outside") << " the footprint (margin "
+              << human(d.stability_margin_m) << " m)\n";
+    if (swept) {
+      std::cout << "  hinge sweep: " << swept->hinges.size() << " jointed hinges, "
+                << (swept->collision_free ? "no motion collides" : "some motions collide") << "\n";
+      for (const HingeSweep& h : swept->hinges) {
+        if (h.collisions.empty()) continue;
+        const SweepCollision& c = h.collisions.front();
+        std::cout << "    " << robot[h.module].name << " (" << human(h.lo_deg) << ".."
+                  << human(h.hi_deg) << " deg): " << h.collisions.size() << " collisions, first at "
+                  << human(c.angle_deg) << " deg between '" << robot[c.module_a].name << "' and '"
+                  << robot[c.module_b].name << "'\n";
+      }
     }
-    return kExitOk;
+    if (list) {
+      for (std::size_t i = 0; i < robot.size(); ++i) {
+        const Module& m = robot[i];
+        std::cout << "  " << std::string(2 * robot.depth(static_cast<int>(i)), ' ') << m.name << "  "
+                  << kind_of(m.params);
+        if (m.parent >= 0)
+          std::cout << "  at P" << m.at << " of " << robot[m.parent].name << " with P" << m.with << " "
+                    << orientation_name(m.orient);
+        if (m.params.init_angle_deg != 0) std::cout << "  initAngle " << human(m.params.init_angle_deg);
+        std::cout << "\n";
+      }
+    }
+    if (!geo.validation.valid) throw_if_invalid(robot, geo.validation);
+    return rc;
   });
 }
 

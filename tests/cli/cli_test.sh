@@ -46,6 +46,14 @@ contains "check counts modules" "$T/out" "14 modules"
 check "check --json" 0 "$ADAM" check --json "$DATA/quadruped.adam"
 contains "json modules" "$T/out" '"modules": 14'
 contains "json cubes" "$T/out" '"cubes"'
+printf 'STRUCTURE\n  Ha\n    P1(Hc)\n    P5(Hb)\nPARAMETERS\n  Hb.initAngle(-90)\n' >"$T/folded.adam"
+check "intersecting robot exits 1" 1 "$ADAM" check "$T/folded.adam"
+contains "names the modules" "$T/out" "modules 'Hc' and 'Hb' intersect"
+contains "error has the place" "$T/err" "folded.adam:4:8: modules 'Hc' and 'Hb' intersect"
+check "intersecting robot --json exits 1" 1 "$ADAM" check --json "$T/folded.adam"
+contains "json valid false" "$T/out" '"valid": false'
+check "check --sweep" 0 "$ADAM" check --sweep "$DATA/quadruped.adam"
+contains "sweep reports" "$T/out" "hinge sweep: 8 jointed hinges"
 check "seed alias -open" 0 "$ADAM" -open "$DATA/worm.adam"
 
 printf 'STRUCTURE Ha\nPARAMETERS H.soft(true, 10, 1) Ha.soft(false)\n' >"$T/bad.adam"

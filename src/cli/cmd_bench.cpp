@@ -1,0 +1,65 @@
+// adam bench sim [--json] [--steps N] [--repeats R]: simulation throughput of Adam against
+// raw ODE and MuJoCo on the benchmark robots (the measuring code is benchmarks/sim_measure).
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#if ADAM_HAVE_SIM_MEASURE
+#include "sim_measure.hpp"
+#endif
+
+namespace adam::cli {
+
+int run_bench(int argc, char** argv) {
+  CLI::App app{"Benchmark suites.", "adam bench"};
+  app.require_subcommand(1);
+  CLI::App* sim = app.add_subcommand("sim", "simulation steps/s: Adam, raw ODE and MuJoCo on worms and the quadruped");
+  bool json = false;
+  int steps = 1000, repeats = 3;
+  sim->add_flag("--json", json, "print one JSON array of rows");
+  sim->add_option("--steps", steps, "steps per measured run")->check(CLI::PositiveNumber)->capture_default_str();
+  sim->add_option("--repeats", repeats, "runs per robot and simulator; the best counts")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+#if !ADAM_HAVE_SIM_MEASURE
+  std::cerr << "adam bench sim: this adam was built without benchmarks (configure with ADAM_BUILD_BENCHMARKS=ON)\n";
+  return kExitFailure;
+#else
+  return guarded("bench", [&] {
+    const auto rows = bench::run_sim_bench(steps, repeats);
+    if (json) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& r : rows)
+        out.push_back({{"robot", r.robot},
+                       {"modules", r.modules},
+                       {"bodies", r.bodies},
+                       {"joints", r.joints},
+                       {"dt", r.dt_s},
+                       {"adam_steps_per_s", r.adam_steps_per_s},
+                       {"raw_ode_steps_per_s", r.raw_ode_steps_per_s},
+                       {"mujoco_steps_per_s", r.mujoco_steps_per_s},
+                       {"adam_rtf", r.adam_steps_per_s * r.dt_s},
+                       {"raw_ode_rtf", r.raw_ode_steps_per_s * r.dt_s},
+                       {"mujoco_rtf", r.mujoco_steps_per_s * r.dt_s},
+                       {"overhead_ratio", r.overhead_ratio()},
+                       {"adam_over_mujoco", r.adam_over_mujoco()}});
+      std::cout << out.dump(2) << "\n";
+      return kExitOk;
+    }
+    std::printf("%-10s %7s %6s %12s %12s %12s %8s %9s %9s\n", "robot", "modules", "bodies", "adam_st/s",
+                "raw_ode_st/s", "mujoco_st/s", "adam_rtf", "overhead", "adam/mjc");
+    for (const auto& r : rows)
+      std::printf("%-10s %7d %6d %12.0f %12.0f %12.0f %8.1f %9.3f %9.2f\n", r.robot.c_str(), r.modules, r.bodies,
+                  r.adam_steps_per_s, r.raw_ode_steps_per_s, r.mujoco_steps_per_s, r.adam_steps_per_s * r.dt_s,
+                  r.overhead_ratio(), r.adam_over_mujoco());
+    std::printf("dt = %g s; overhead = raw ODE steps/s over Adam's; adam/mjc = Adam steps/s over MuJoCo's\n",
+                rows.empty() ? 0.0 : rows[0].dt_s);
+    return kExitOk;
+  });
+#endif
+}
+
+}  // namespace adam::cli
