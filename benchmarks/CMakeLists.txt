@@ -1,1 +1,15 @@
 # Google Benchmark programs (not tests). Run them with `adam bench` or directly.
+
+# Simulation throughput (adam_sim) against raw ODE and MuJoCo. The measuring code is a small
+# library so that `adam bench sim` runs the same code; MuJoCo is linked only here.
+add_library(adam_sim_measure sim_measure.cpp)
+target_include_directories(adam_sim_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adam_sim_measure PUBLIC adam_sim adam_core PRIVATE PkgConfig::ODE adam_mujoco)
+
+add_executable(adam_sim_bench sim_bench.cpp)
+target_link_libraries(adam_sim_bench PRIVATE adam_sim_measure adam_sim benchmark::benchmark)
+
+# Placement + FCL validation (broadphase vs all-pairs) and CGAL descriptors.
+add_executable(adam_geometry_bench geometry_bench.cpp)
+target_link_libraries(adam_geometry_bench PRIVATE adam_geometry benchmark::benchmark)
+target_include_directories(adam_geometry_bench PRIVATE ${PROJECT_SOURCE_DIR}/geometry)

@@ -94,7 +94,11 @@ Descriptors compute_descriptors(const RobotSpec& robot, const Placement& placeme
   d.total_mass_kg = options.cube_mass_kg * static_cast<double>(2 * n);
   d.center_of_mass = com / static_cast<double>(2 * n);  // equal masses: the mean of the centres
 
-  hull_3(corners, d.hull_volume_m3, d.hull_area_m2);
+  // Touching cubes share corners; exact duplicates only slow the hull down.
+  std::vector<Point3> distinct = corners;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  hull_3(distinct, d.hull_volume_m3, d.hull_area_m2);
 
   const double ground = d.bbox_min.z() + options.ground_tolerance_rel * placement.cube_size_m;
   std::vector<Point2> touching;

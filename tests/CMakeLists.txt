@@ -10,16 +10,32 @@ add_executable(adam_core_tests
   src/limits_test.cpp
   src/data_files_test.cpp
 )
-target_link_libraries(adam_core_tests PRIVATE adam_core GTest::gtest_main)
+target_link_libraries(adam_core_tests PRIVATE adam_core GTest::gtest_main Threads::Threads)
+target_include_directories(adam_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(adam_core_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_core_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(adam_geometry_tests
   geometry/placement_test.cpp
+  geometry/validation_test.cpp
+  geometry/descriptors_test.cpp
+  geometry/geometry_json_test.cpp
+  geometry/script_geometry_test.cpp
 )
-target_link_libraries(adam_geometry_tests PRIVATE adam_geometry GTest::gtest_main)
+target_link_libraries(adam_geometry_tests PRIVATE adam_geometry GTest::gtest_main Threads::Threads)
+# The tests use the deterministic random robots of geometry/detail/random_robot.hpp.
+target_include_directories(adam_geometry_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
 target_compile_definitions(adam_geometry_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_geometry_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line tests run the built executable.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}/data)
+
+# adam_sim: physics behaviour and determinism (a few simulated seconds per test).
+add_executable(adam_sim_tests
+  sim/simulation_test.cpp
+  sim/evaluation_test.cpp
+)
+target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
+target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(adam_sim_tests DISCOVERY_TIMEOUT 60)

@@ -18,6 +18,8 @@ struct Command {
 const Command kCommands[] = {
     {"check", adam::cli::run_check, "parse, expand, place and validate a robot; report modules and geometry"},
     {"fmt", adam::cli::run_fmt, "print (or rewrite with -i) the canonical form of a script"},
+    {"simulate", adam::cli::run_simulate, "simulate a robot in ODE; report fitness, energy, validity"},
+    {"bench", adam::cli::run_bench, "run a benchmark suite (adam bench sim)"},
 };
 
 void usage(std::ostream& out) {
@@ -33,6 +35,7 @@ std::vector<std::string> translate_seed_options(int argc, char** argv) {
   std::vector<std::string> out;
   std::string file;
   std::vector<std::string> rest;
+  bool evolve = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-open" && i + 1 < argc) {
@@ -40,14 +43,22 @@ std::vector<std::string> translate_seed_options(int argc, char** argv) {
     } else if (a == "-debug") {
       rest.push_back("--debug");
     } else if ((a == "-pop" || a == "-mut") && i + 1 < argc) {
+      evolve = true;
       rest.push_back("-" + a);
       rest.push_back(argv[++i]);
     } else {
       rest.push_back(a);
     }
   }
-  if (!file.empty()) {
-    out.push_back("check");
+  if (evolve) {
+    // `Adam -pop N -mut R` runs the GA; with -open FILE it starts from that robot.
+    out.push_back("evolve");
+    if (!file.empty()) {
+      out.push_back("--from");
+      out.push_back(file);
+    }
+  } else if (!file.empty()) {
+    out.push_back("simulate");  // the seed's `Adam -open file` builds and simulates the robot
     out.push_back(file);
   }
   for (auto& r : rest) out.push_back(r);

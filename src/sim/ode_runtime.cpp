@@ -34,6 +34,8 @@ class RngScope {
 bool probe_interposition() {
   // Two boxes on a hinge: QuickStep draws from dRandInt at every 8th SOR iteration.
   dWorldID w = dWorldCreate();
+  dThreadingImplementationID threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading), threading);
   dBodyID a = dBodyCreate(w), b = dBodyCreate(w);
   dBodySetPosition(b, 1, 0, 0);
   dJointID j = dJointCreateHinge(w, nullptr);
@@ -51,6 +53,7 @@ bool probe_interposition() {
     dWorldQuickStep(w, 0.01);
   }
   dWorldDestroy(w);
+  dThreadingFreeImplementation(threading);
   return t_rng_calls > before;
 }
 

@@ -152,6 +152,7 @@ struct Simulation::Impl {
   dSpaceID space = nullptr;
   dJointGroupID contacts = nullptr;
   dGeomID plane = nullptr;
+  dThreadingImplementationID threading = nullptr;
 
   std::vector<dBodyID> bodies;
   std::vector<int> cube_body;        // [2*modules]
@@ -181,6 +182,7 @@ struct Simulation::Impl {
     if (contacts) dJointGroupDestroy(contacts);
     if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode on)
     if (world) dWorldDestroy(world);  // destroys bodies and joints
+    if (threading) dThreadingFreeImplementation(threading);
   }
 
   double time() const { return static_cast<double>(steps) * opt.dt_s; }
@@ -246,6 +248,12 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   detail::ensure_ode_thread();
   messages_at_start = detail::ode_messages_on_thread();
   world = dWorldCreate();
+  // A world without its own threading implementation steps through ODE's process-wide
+  // default one, whose job queue has no locks: two worlds stepped in two threads corrupt it
+  // ("ODE INTERNAL ERROR 1", seen in Determinism.SameHashAtOneAndTwoWorkers). Each world
+  // therefore gets a self-threaded implementation of its own.
+  threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
   dWorldSetGravity(world, 0, 0, -opt.gravity_mps2);
   dWorldSetERP(world, opt.world_erp);
   dWorldSetCFM(world, opt.world_cfm);

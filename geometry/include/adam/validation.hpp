@@ -5,8 +5,9 @@
 //
 // How a pair is decided:
 //  1. Broadphase: an FCL DynamicAABBTreeCollisionManager over the world AABBs of all cubes
-//     passes on only the pairs whose AABBs overlap or touch (about six per cube in a
-//     compact robot), so the cost grows as n log n instead of n².
+//     passes on only the pairs whose AABBs overlap or touch (2 to 6.3 per cube in the
+//     benchmark's robots of 300 modules, against 299 per cube for all pairs), so the cost
+//     grows about as n log n instead of n².
 //  2. Narrowphase: fcl::collide() on the two boxes (FCL's exact box-box test). FCL reports
 //     exactly touching boxes as colliding, and it pads its edge-edge axes, so its answer is
 //     "touching or overlapping", never a missed overlap.

@@ -1,0 +1,78 @@
+// Simulation throughput: Adam's Simulation against two anchors on the same robots.
+//
+//   raw ODE  the same bodies, geoms and hinge joints built and stepped with bare ODE calls
+//            (no guard, no energy, no angle unwrapping, no feedback): Adam's overhead is
+//            raw_ode_steps_per_s / adam_steps_per_s.
+//   MuJoCo   the same placed robot written as MJCF (one MuJoCo body per ODE body, hinge
+//            joints, velocity actuators with the same control law), MuJoCo's default solver
+//            at the same step size.
+// Used by benchmarks/sim_bench.cpp (Google Benchmark) and by `adam bench sim`.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adam/robot_spec.hpp"
+#include "adam/simulation.hpp"
+
+namespace adam::bench {
+
+/// A worm of n powered modules with a travelling wave (60 degrees between neighbours).
+RobotSpec worm(int modules);
+/// The seed's quadruped (data/quadruped.adam, embedded so the command needs no data files).
+RobotSpec quadruped();
+/// The benchmark robots: worm2, worm5, worm10, worm20, worm50, quadruped.
+std::vector<std::pair<std::string, RobotSpec>> benchmark_robots();
+
+/// The same robot stepped with bare ODE calls.
+class RawOdeWorld {
+ public:
+  RawOdeWorld(const RobotSpec& robot, const SimulationOptions& options);
+  ~RawOdeWorld();
+  RawOdeWorld(const RawOdeWorld&) = delete;
+  RawOdeWorld& operator=(const RawOdeWorld&) = delete;
+  void step();
+  int body_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m;
+};
+
+/// MJCF of the placed robot: one body per rigid group, hinge joints, velocity actuators.
+std::string mjcf(const RobotSpec& robot, const SimulationOptions& options);
+
+/// The same robot in MuJoCo. Throws std::runtime_error when MuJoCo rejects the model.
+class MujocoWorld {
+ public:
+  MujocoWorld(const RobotSpec& robot, const SimulationOptions& options);
+  ~MujocoWorld();
+  MujocoWorld(const MujocoWorld&) = delete;
+  MujocoWorld& operator=(const MujocoWorld&) = delete;
+  void step();
+  int body_count() const;  ///< bodies without the world body
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m;
+};
+
+/// One row of `adam bench sim`. Rates are steps per wall-clock second; rtf = rate * dt.
+struct SimBenchRow {
+  std::string robot;
+  int modules = 0;
+  int bodies = 0;
+  int joints = 0;
+  double dt_s = 0;
+  double adam_steps_per_s = 0;
+  double raw_ode_steps_per_s = 0;
+  double mujoco_steps_per_s = 0;
+  double overhead_ratio() const { return raw_ode_steps_per_s / adam_steps_per_s; }
+  double adam_over_mujoco() const { return adam_steps_per_s / mujoco_steps_per_s; }
+};
+
+/// Measures every benchmark robot: `steps` steps per run, best of `repeats` runs each.
+std::vector<SimBenchRow> run_sim_bench(int steps = 1000, int repeats = 3);
+
+}  // namespace adam::bench
