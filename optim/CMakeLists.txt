@@ -1,1 +1,7 @@
-# adam_optim: the tree GA, NLopt refinement and the evaluation farm (later issues).
+# adam_optim: the tree GA, NLopt refinement and the evaluation farm. Depends on adam_sim.
+add_library(adam_optim
+  refine.cpp
+)
+target_include_directories(adam_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adam_optim PUBLIC adam_sim adam_geometry PRIVATE NLopt::nlopt)

@@ -39,3 +39,11 @@ add_executable(adam_sim_tests
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_sim_tests DISCOVERY_TIMEOUT 60)
+
+# NLopt refinement (optim/refine).
+add_executable(adam_refine_tests
+  optim/refine_test.cpp
+)
+target_link_libraries(adam_refine_tests PRIVATE adam_optim adam_core GTest::gtest_main)
+target_compile_definitions(adam_refine_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(adam_refine_tests DISCOVERY_TIMEOUT 60)

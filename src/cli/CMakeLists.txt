@@ -5,8 +5,9 @@ add_executable(adam
   cmd_fmt.cpp
   cmd_simulate.cpp
   cmd_bench.cpp
+  cmd_optimize.cpp
 )
-target_link_libraries(adam PRIVATE adam_core adam_geometry adam_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(adam PRIVATE adam_core adam_geometry adam_sim adam_optim CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `adam bench sim` runs benchmarks/sim_measure (which links MuJoCo) when benchmarks are built.
 target_link_libraries(adam PRIVATE $<TARGET_NAME_IF_EXISTS:adam_sim_measure>)
 target_compile_definitions(adam PRIVATE ADAM_HAVE_SIM_MEASURE=$<BOOL:$<TARGET_EXISTS:adam_sim_measure>>)

@@ -19,6 +19,7 @@ const Command kCommands[] = {
     {"check", adam::cli::run_check, "parse, expand, place and validate a robot; report modules and geometry"},
     {"fmt", adam::cli::run_fmt, "print (or rewrite with -i) the canonical form of a script"},
     {"simulate", adam::cli::run_simulate, "simulate a robot in ODE; report fitness, energy, validity"},
+    {"optimize", adam::cli::run_optimize, "refine oscillator parameters of a fixed morphology with NLopt"},
     {"bench", adam::cli::run_bench, "run a benchmark suite (adam bench sim)"},
 };
 

@@ -1,0 +1,111 @@
+// NLopt refinement of a fixed morphology (seed, chapter 3.7: "evolve only the phases").
+//
+// The structure of the robot stays as it is; chosen continuous parameters of its powered
+// hinges become one vector x that NLopt maximises the fitness over. A ParameterMap is the
+// vector <-> robot mapping: bounds come from the script's ranges (docs/script.md), phases
+// are periodic (wrapped into [-180, 180)) and one reference phase stays fixed because only
+// relative phases matter. Candidates that move geometry (initial angles) pass the FCL gate
+// before they are simulated; an invalid or failed simulation scores a finite penalty.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "adam/robot_spec.hpp"
+#include "adam/simulation.hpp"
+
+namespace adam {
+
+/// A continuous hinge parameter that refinement can tune.
+enum class TunedParam { Phase, Amplitude, Frequency, InitAngle, LoStop, HiStop, Fmax };
+
+/// Parses "phase,amplitude,..." (names: phase, amplitude, frequency, initAngle, loStop,
+/// hiStop, fmax). Throws std::invalid_argument naming the unknown entry.
+std::vector<TunedParam> parse_tuned_params(const std::string& list);
+/// The script's name of a parameter ("phase", "initAngle", ...).
+const char* tuned_param_name(TunedParam p);
+
+/// One coordinate of the vector.
+struct ParamSlot {
+  int module = 0;       ///< index into the robot
+  TunedParam param = TunedParam::Phase;
+  double lower = 0, upper = 0;  ///< bounds in script units (degrees, Hz, N·m)
+};
+
+/// The vector <-> robot mapping of one robot.
+class ParameterMap {
+ public:
+  /// Tunes `params` of the powered hinges named in `modules` (empty: every powered hinge).
+  /// The first tuned module keeps its phase (the reference). Throws std::invalid_argument for
+  /// an unknown or unpowered module, or when nothing is left to tune.
+  ParameterMap(const RobotSpec& robot, const std::vector<TunedParam>& params,
+               const std::vector<std::string>& modules = {});
+
+  std::size_t dimension() const { return m_slots.size(); }
+  const std::vector<ParamSlot>& slots() const { return m_slots; }
+  std::vector<double> lower() const;
+  std::vector<double> upper() const;
+  /// Index of the module whose phase stays fixed (-1 when phases are not tuned).
+  int reference_module() const { return m_reference; }
+  /// True when some coordinate moves geometry (initial angles).
+  bool moves_geometry() const;
+
+  /// The robot's current values (phases wrapped into the bounds).
+  std::vector<double> encode(const RobotSpec& robot) const;
+  /// `base` with the values of x written in; x is clamped into the bounds and phases are
+  /// wrapped first (NLopt's COBYLA may step outside the bounds). Throws std::invalid_argument
+  /// when x has the wrong size or a NaN.
+  RobotSpec decode(const RobotSpec& base, const std::vector<double>& x) const;
+
+ private:
+  std::vector<ParamSlot> m_slots;
+  int m_reference = -1;
+};
+
+/// The NLopt algorithms Adam offers, by NLopt's own names (LN_BOBYQA, GN_CRS2_LM, ...).
+const std::vector<std::string>& refine_algorithms();
+
+/// One evaluation during refinement.
+struct RefineEval {
+  int index = 0;               ///< 1-based evaluation count
+  double fitness = 0;          ///< score given to NLopt (the penalty when invalid)
+  bool valid = false;
+  std::string reason;          ///< why the candidate was invalid
+  double best = 0;             ///< best score so far
+  std::vector<double> x;       ///< the candidate, after clamping
+};
+
+/// Options of refine(); defaults documented in docs/refinement.md.
+struct RefineOptions {
+  std::string algorithm = "LN_BOBYQA";
+  std::string local_algorithm = "LN_BOBYQA";  ///< the local method of G_MLSL / G_MLSL_LDS
+  int max_evals = 200;                        ///< evaluation budget, start point included
+  std::uint64_t seed = 0;                     ///< NLopt's random generator (global methods)
+  double initial_step_rel = 0.1;              ///< local methods: first step, share of each range
+  double penalty = -1.0;                      ///< score of an invalid or failed candidate
+  SimulationOptions simulation = default_simulation_options();
+  /// Score of a valid run; default: SimResult::fitness (head distance, seed chapter 6).
+  std::function<double(const SimResult&)> objective;
+  std::function<void(const RefineEval&)> on_eval;  ///< called after every evaluation
+  const std::atomic<bool>* stop = nullptr;         ///< set to stop early (Ctrl-C); best kept
+};
+
+/// Outcome of a refinement.
+struct RefineResult {
+  RobotSpec best_robot;
+  std::vector<double> start_x, best_x;
+  double start_fitness = 0;
+  double best_fitness = 0;
+  int evaluations = 0;
+  std::string status;          ///< NLopt's result, or "FORCED_STOP"/"ROUNDOFF_LIMITED"/"MAXEVAL_REACHED"
+  std::vector<RefineEval> trace;
+};
+
+/// Refines `start`'s parameters in `map`. The start point is evaluated first (it counts
+/// against the budget). Throws std::invalid_argument for an unknown algorithm or a budget < 1.
+RefineResult refine(const RobotSpec& start, const ParameterMap& map, const RefineOptions& options);
+
+}  // namespace adam

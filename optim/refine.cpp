@@ -1,0 +1,300 @@
+#include "adam/refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "adam/validation.hpp"
+
+namespace adam {
+namespace {
+
+struct ParamInfo {
+  TunedParam param;
+  const char* name;
+  double lower, upper;
+};
+
+// Bounds in script units. Phases are periodic: [-180, 180) covers every value once.
+// Frequencies are bounded to [0, 5] Hz, well inside the script's [0, 100], because faster
+// oscillations of cube-sized modules only shake them (docs/refinement.md).
+const ParamInfo kParams[] = {
+    {TunedParam::Phase, "phase", -180, 180},
+    {TunedParam::Amplitude, "amplitude", 0, 180},
+    {TunedParam::Frequency, "frequency", 0, 5},
+    {TunedParam::InitAngle, "initAngle", -150, 150},
+    {TunedParam::LoStop, "loStop", 0, 150},
+    {TunedParam::HiStop, "hiStop", 0, 150},
+    {TunedParam::Fmax, "fmax", 0, 10000},
+};
+
+const ParamInfo& info(TunedParam p) {
+  for (const auto& i : kParams)
+    if (i.param == p) return i;
+  throw std::invalid_argument("unknown tuned parameter");
+}
+
+double& field(HingeParams& h, TunedParam p) {
+  switch (p) {
+    case TunedParam::Phase: return h.phase_deg;
+    case TunedParam::Amplitude: return h.amplitude_deg;
+    case TunedParam::Frequency: return h.frequency_hz;
+    case TunedParam::InitAngle: return h.init_angle_deg;
+    case TunedParam::LoStop: return h.lo_stop_deg;
+    case TunedParam::HiStop: return h.hi_stop_deg;
+    case TunedParam::Fmax: return h.fmax;
+  }
+  throw std::invalid_argument("unknown tuned parameter");
+}
+
+/// Wraps a phase into [-180, 180).
+double wrap_phase(double deg) {
+  double w = std::fmod(deg + 180.0, 360.0);
+  if (w < 0) w += 360.0;
+  return w - 180.0;
+}
+
+}  // namespace
+
+std::vector<TunedParam> parse_tuned_params(const std::string& list) {
+  std::vector<TunedParam> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    bool found = false;
+    for (const auto& i : kParams)
+      if (item == i.name) {
+        if (std::find(out.begin(), out.end(), i.param) == out.end()) out.push_back(i.param);
+        found = true;
+      }
+    if (!found)
+      throw std::invalid_argument("unknown parameter '" + item +
+                                  "': expected phase, amplitude, frequency, initAngle, loStop, hiStop or fmax");
+  }
+  if (out.empty()) throw std::invalid_argument("expected at least one parameter to tune, got '" + list + "'");
+  return out;
+}
+
+const char* tuned_param_name(TunedParam p) { return info(p).name; }
+
+ParameterMap::ParameterMap(const RobotSpec& robot, const std::vector<TunedParam>& params,
+                           const std::vector<std::string>& modules) {
+  std::vector<int> chosen;
+  if (modules.empty()) {
+    for (std::size_t i = 0; i < robot.size(); ++i)
+      if (robot[i].params.powered) chosen.push_back(static_cast<int>(i));
+    if (chosen.empty()) throw std::invalid_argument("the robot has no powered hinge to tune");
+  } else {
+    for (const std::string& name : modules) {
+      const int i = robot.find(name);
+      if (i < 0) throw std::invalid_argument("unknown module '" + name + "'");
+      if (!robot[i].params.powered) throw std::invalid_argument("module '" + name + "' is not powered");
+      if (std::find(chosen.begin(), chosen.end(), i) == chosen.end()) chosen.push_back(i);
+    }
+  }
+  const bool phases = std::find(params.begin(), params.end(), TunedParam::Phase) != params.end();
+  if (phases) m_reference = chosen.front();
+  for (int m : chosen)
+    for (TunedParam p : params) {
+      if (p == TunedParam::Phase && m == m_reference) continue;
+      m_slots.push_back({m, p, info(p).lower, info(p).upper});
+    }
+  if (m_slots.empty())
+    throw std::invalid_argument("nothing to tune: one powered hinge keeps the reference phase; tune more hinges or "
+                                "other parameters");
+}
+
+std::vector<double> ParameterMap::lower() const {
+  std::vector<double> v;
+  for (const auto& s : m_slots) v.push_back(s.lower);
+  return v;
+}
+std::vector<double> ParameterMap::upper() const {
+  std::vector<double> v;
+  for (const auto& s : m_slots) v.push_back(s.upper);
+  return v;
+}
+bool ParameterMap::moves_geometry() const {
+  for (const auto& s : m_slots)
+    if (s.param == TunedParam::InitAngle) return true;
+  return false;
+}
+
+std::vector<double> ParameterMap::encode(const RobotSpec& robot) const {
+  std::vector<double> x;
+  for (const auto& s : m_slots) {
+    HingeParams p = robot[s.module].params;
+    double v = field(p, s.param);
+    if (s.param == TunedParam::Phase) v = wrap_phase(v);
+    x.push_back(std::clamp(v, s.lower, s.upper));
+  }
+  return x;
+}
+
+RobotSpec ParameterMap::decode(const RobotSpec& base, const std::vector<double>& x) const {
+  if (x.size() != m_slots.size())
+    throw std::invalid_argument("decode: expected " + std::to_string(m_slots.size()) + " values, got " +
+                                std::to_string(x.size()));
+  RobotSpec out = base;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const ParamSlot& s = m_slots[k];
+    if (std::isnan(x[k])) throw std::invalid_argument("decode: expected a number, got NaN at coordinate " + std::to_string(k));
+    double v = s.param == TunedParam::Phase ? wrap_phase(x[k]) : x[k];
+    field(out.params(static_cast<std::size_t>(s.module)), s.param) = std::clamp(v, s.lower, s.upper);
+  }
+  return out;
+}
+
+const std::vector<std::string>& refine_algorithms() {
+  static const std::vector<std::string> kAlgorithms = {
+      "LN_BOBYQA", "LN_COBYLA",  "LN_SBPLX", "LN_NELDERMEAD", "LN_NEWUOA_BOUND",
+      "GN_CRS2_LM", "GN_ISRES", "GN_ESCH",  "GN_DIRECT_L",   "G_MLSL_LDS",
+  };
+  return kAlgorithms;
+}
+
+namespace {
+
+struct Context {
+  const RobotSpec* start;
+  const ParameterMap* map;
+  const RefineOptions* options;
+  RefineResult* result;
+  bool budget_hit = false;
+};
+
+double score(Context& c, const std::vector<double>& x_in) {
+  RefineResult& r = *c.result;
+  const RefineOptions& o = *c.options;
+  if ((o.stop && o.stop->load()) || r.evaluations >= o.max_evals) {
+    c.budget_hit = r.evaluations >= o.max_evals;
+    throw nlopt::forced_stop();
+  }
+  RefineEval e;
+  e.index = ++r.evaluations;
+  const RobotSpec robot = c.map->decode(*c.start, x_in);
+  e.x = c.map->encode(robot);
+  bool ok = true;
+  if (c.map->moves_geometry()) {
+    PlacementOptions popt;
+    popt.cube_size_m = o.simulation.cube_size_m;
+    ValidationOptions vopt;
+    vopt.stop_at_first = true;
+    if (!validate(robot, popt, vopt).valid) {
+      ok = false;
+      e.reason = "self-intersection";
+    }
+  }
+  if (ok) {
+    const SimResult s = simulate(robot, o.simulation);
+    if (!s.valid) {
+      ok = false;
+      e.reason = s.reason.empty() ? "simulation failed" : s.reason;
+    } else {
+      e.fitness = o.objective ? o.objective(s) : s.fitness;
+      if (!std::isfinite(e.fitness)) {
+        ok = false;
+        e.reason = "non-finite fitness";
+      }
+    }
+  }
+  e.valid = ok;
+  if (!ok) e.fitness = o.penalty;
+  if (r.evaluations == 1) {
+    r.start_fitness = e.fitness;
+    r.start_x = e.x;
+  }
+  if (r.evaluations == 1 || e.fitness > r.best_fitness) {
+    r.best_fitness = e.fitness;
+    r.best_x = e.x;
+    r.best_robot = robot;
+  }
+  e.best = r.best_fitness;
+  if (o.on_eval) o.on_eval(e);
+  r.trace.push_back(std::move(e));
+  return r.trace.back().fitness;
+}
+
+double objective_thunk(const std::vector<double>& x, std::vector<double>& grad, void* data) {
+  (void)grad;  // derivative-free methods only
+  return score(*static_cast<Context*>(data), x);
+}
+
+nlopt::algorithm algorithm_of(const std::string& name) {
+  const auto& list = refine_algorithms();
+  if (std::find(list.begin(), list.end(), name) == list.end()) {
+    std::string all;
+    for (const auto& a : list) all += (all.empty() ? "" : ", ") + a;
+    throw std::invalid_argument("unknown algorithm '" + name + "': expected one of " + all);
+  }
+  return static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(name.c_str()));
+}
+
+}  // namespace
+
+RefineResult refine(const RobotSpec& start, const ParameterMap& map, const RefineOptions& options) {
+  if (options.max_evals < 1)
+    throw std::invalid_argument("refine: expected a budget of at least 1 evaluation, got " +
+                                std::to_string(options.max_evals));
+  const nlopt::algorithm algo = algorithm_of(options.algorithm);
+  RefineResult result;
+  result.best_robot = start;
+  Context ctx{&start, &map, &options, &result};
+
+  const std::size_t n = map.dimension();
+  nlopt::opt opt(algo, static_cast<unsigned>(n));
+  nlopt::srand(static_cast<unsigned long>(options.seed));  // NLopt's generator is global; set per run
+  opt.set_lower_bounds(map.lower());
+  opt.set_upper_bounds(map.upper());
+  opt.set_max_objective(objective_thunk, &ctx);
+  opt.set_maxeval(options.max_evals);
+  if (algo == nlopt::G_MLSL_LDS || algo == nlopt::G_MLSL) {
+    nlopt::opt local(algorithm_of(options.local_algorithm), static_cast<unsigned>(n));
+    local.set_xtol_rel(1e-4);
+    opt.set_local_optimizer(local);
+  }
+  std::vector<double> step(n);
+  const auto lo = map.lower(), hi = map.upper();
+  for (std::size_t k = 0; k < n; ++k) step[k] = options.initial_step_rel * (hi[k] - lo[k]);
+  if (options.algorithm.rfind("LN_", 0) == 0) opt.set_initial_step(step);
+
+  std::vector<double> x = map.encode(start);
+  // Global methods start from their own samples: evaluate the start point first so that
+  // "before" is always measured and refinement never returns something worse.
+  if (options.algorithm.rfind("LN_", 0) != 0) {
+    try {
+      score(ctx, x);
+    } catch (const nlopt::forced_stop&) {
+    }
+  }
+  double value = 0;
+  try {
+    const nlopt::result r = opt.optimize(x, value);
+    switch (r) {
+      case nlopt::MAXEVAL_REACHED: result.status = "MAXEVAL_REACHED"; break;
+      case nlopt::FTOL_REACHED: result.status = "FTOL_REACHED"; break;
+      case nlopt::XTOL_REACHED: result.status = "XTOL_REACHED"; break;
+      case nlopt::STOPVAL_REACHED: result.status = "STOPVAL_REACHED"; break;
+      case nlopt::MAXTIME_REACHED: result.status = "MAXTIME_REACHED"; break;
+      default: result.status = "SUCCESS"; break;
+    }
+  } catch (const nlopt::forced_stop&) {
+    result.status = ctx.budget_hit ? "MAXEVAL_REACHED" : "FORCED_STOP";
+  } catch (const nlopt::roundoff_limited&) {
+    result.status = "ROUNDOFF_LIMITED";
+  } catch (const std::runtime_error& e) {
+    // NLopt's generic failure (e.g. a method that cannot handle the dimension): keep the best.
+    result.status = std::string("FAILURE: ") + e.what();
+  }
+  if (result.evaluations == 0) {  // stopped before anything ran: still report the start
+    result.best_robot = start;
+    result.start_x = result.best_x = map.encode(start);
+  }
+  return result;
+}
+
+}  // namespace adam

@@ -1,0 +1,179 @@
+// adam optimize FILE --params phase[,amplitude,...]: NLopt refinement of a fixed morphology.
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "adam/refine.hpp"
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+
+namespace adam::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+/// The script with the refined values appended as main-section settings, which override
+/// everything else: body parts stay as the user wrote them.
+ScriptSpec patched_script(const ScriptSpec& script, const RobotSpec& before, const RobotSpec& after) {
+  ScriptSpec out = script;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    const HingeParams& a = after[i].params;
+    const HingeParams& b = before[i].params;
+    if (a.init_angle_deg != b.init_angle_deg) {
+      ParamCall c;
+      c.target = after[i].name;
+      c.function = ParamCall::Function::InitAngle;
+      c.args = {a.init_angle_deg};
+      out.main.params.push_back(c);
+    }
+    if (a.phase_deg != b.phase_deg || a.amplitude_deg != b.amplitude_deg || a.frequency_hz != b.frequency_hz ||
+        a.lo_stop_deg != b.lo_stop_deg || a.hi_stop_deg != b.hi_stop_deg || a.fmax != b.fmax) {
+      ParamCall c;
+      c.target = after[i].name;
+      c.function = ParamCall::Function::Powered;
+      c.args = {a.powered ? 1.0 : 0.0, a.lo_stop_deg, a.hi_stop_deg, a.fmax, a.amplitude_deg, a.frequency_hz,
+                a.phase_deg};
+      out.main.params.push_back(c);
+    }
+  }
+  return out;
+}
+
+std::string slot_name(const RobotSpec& robot, const ParamSlot& s) {
+  return robot[s.module].name + "." + tuned_param_name(s.param);
+}
+
+std::string duration(double s) {
+  std::ostringstream o;
+  if (s >= 3600)
+    o << static_cast<int>(s / 3600) << "h" << std::setw(2) << std::setfill('0') << static_cast<int>(s / 60) % 60 << "m";
+  else if (s >= 60)
+    o << static_cast<int>(s / 60) << "m" << std::setw(2) << std::setfill('0') << static_cast<int>(s) % 60 << "s";
+  else
+    o << static_cast<int>(s) << "s";
+  return o.str();
+}
+
+void refuse_existing(const std::string& path, bool force) {
+  if (!force && std::filesystem::exists(path))
+    throw std::invalid_argument(path + " exists; pass --force to overwrite it");
+}
+
+}  // namespace
+
+int run_optimize(int argc, char** argv) {
+  CLI::App app{"Refine the continuous oscillator parameters of a fixed morphology with NLopt.", "adam optimize"};
+  std::string file, params = "phase", modules, out_path, trace_path;
+  RefineOptions ro;
+  double time_s = ro.simulation.time_s;
+  double dt_s = ro.simulation.dt_s;
+  bool list = false, quiet = false, progress = false, force = false, debug = false;
+  app.add_option("FILE", file, "Adam script of the robot to refine");
+  app.add_option("--params", params, "parameters to tune: phase,amplitude,frequency,initAngle,loStop,hiStop,fmax")
+      ->capture_default_str();
+  app.add_option("--modules", modules, "comma-separated powered hinges to tune (default: all powered hinges)");
+  app.add_option("--algorithm", ro.algorithm, "NLopt algorithm (see --list-algorithms)")->capture_default_str();
+  app.add_option("--local-algorithm", ro.local_algorithm, "local method of G_MLSL_LDS")->capture_default_str();
+  app.add_option("--evals", ro.max_evals, "evaluation budget (the start point counts)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--seed", ro.seed, "seed of NLopt's random generator")->capture_default_str();
+  app.add_option("--time", time_s, "simulated time per evaluation (s)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--dt", dt_s, "simulation step (s)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--out", out_path, "write the refined robot here (default: standard output)");
+  app.add_option("--trace", trace_path, "write every evaluation as CSV here");
+  app.add_flag("--force", force, "overwrite existing --out/--trace files");
+  app.add_flag("--list-algorithms", list, "list the NLopt algorithms and exit");
+  app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--progress", progress, "progress line even when standard error is not a terminal");
+  app.add_flag("--debug", debug, "print the parser's progress");
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  if (list) {
+    for (const auto& a : refine_algorithms()) std::cout << a << "\n";
+    return kExitOk;
+  }
+  if (file.empty()) {
+    std::cerr << "adam optimize: FILE is required (run with --help for usage)\n";
+    return kExitUsage;
+  }
+  return guarded("optimize", [&] {
+    const ScriptSpec script = load_script(file, debug);
+    const RobotSpec robot = expand(script);
+    std::vector<std::string> names;
+    std::stringstream ss(modules);
+    for (std::string m; std::getline(ss, m, ',');)
+      if (!m.empty()) names.push_back(m);
+    const ParameterMap map(robot, parse_tuned_params(params), names);
+    if (!out_path.empty()) refuse_existing(out_path, force);
+    if (!trace_path.empty()) refuse_existing(trace_path, force);
+    ro.simulation.time_s = time_s;
+    ro.simulation.dt_s = dt_s;
+    if (const std::string bad = check_options(ro.simulation); !bad.empty()) throw std::invalid_argument(bad);
+
+    const bool show = !quiet && (progress || isatty(STDERR_FILENO));
+    const auto t0 = std::chrono::steady_clock::now();
+    ro.on_eval = [&](const RefineEval& e) {
+      if (!show) return;
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = e.index / std::max(el, 1e-9);
+      std::fprintf(stderr, "\r%s: eval %d/%d  best %.4g m  %.2f evals/s  ETA %s   ", ro.algorithm.c_str(), e.index,
+                   ro.max_evals, e.best, rate, duration((ro.max_evals - e.index) / std::max(rate, 1e-9)).c_str());
+      std::fflush(stderr);
+    };
+    g_stop.store(false);
+    ro.stop = &g_stop;
+    auto old_int = std::signal(SIGINT, on_signal);
+    auto old_term = std::signal(SIGTERM, on_signal);
+    RefineResult r = refine(robot, map, ro);
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+    if (show) std::fprintf(stderr, "\n");
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    if (!trace_path.empty()) {
+      std::ofstream t(trace_path);
+      if (!t) throw std::runtime_error("cannot write " + trace_path);
+      t << "evaluation,fitness,valid,best";
+      for (const auto& s : map.slots()) t << "," << slot_name(robot, s);
+      t << ",reason\n";
+      t << std::setprecision(17);
+      for (const auto& e : r.trace) {
+        t << e.index << "," << e.fitness << "," << (e.valid ? 1 : 0) << "," << e.best;
+        for (double v : e.x) t << "," << v;
+        t << "," << e.reason << "\n";
+      }
+      if (!t) throw std::runtime_error("cannot write " + trace_path);
+    }
+    ScriptSpec refined = patched_script(script, robot, r.best_robot);
+    std::string text = write_script(refined);
+    if (expand(parse_script(text, file)) != r.best_robot) text = write_robot(r.best_robot);  // never wrong
+    if (out_path.empty()) {
+      std::cout << text;
+    } else {
+      const std::string tmp = out_path + ".tmp";
+      {
+        std::ofstream o(tmp);
+        o << text;
+        if (!o) throw std::runtime_error("cannot write " + tmp);
+      }
+      std::filesystem::rename(tmp, out_path);
+    }
+    std::cerr << "adam optimize: " << ro.algorithm << " tuned " << map.dimension() << " values (" << params
+              << ") in " << r.evaluations << " evaluations, " << std::fixed << std::setprecision(1) << wall
+              << " s: fitness " << std::setprecision(4) << r.start_fitness << " -> " << r.best_fitness << " m ("
+              << r.status << ")";
+    if (map.reference_module() >= 0) std::cerr << "; reference phase: " << robot[map.reference_module()].name;
+    std::cerr << "\n";
+    return g_stop.load() ? kExitFailure : kExitOk;
+  });
+}
+
+}  // namespace adam::cli
