@@ -157,29 +157,13 @@ const std::vector<std::string>& refine_algorithms() {
   return kAlgorithms;
 }
 
-namespace {
-
-struct Context {
-  const RobotSpec* start;
-  const ParameterMap* map;
-  const RefineOptions* options;
-  RefineResult* result;
-  bool budget_hit = false;
-};
-
-double score(Context& c, const std::vector<double>& x_in) {
-  RefineResult& r = *c.result;
-  const RefineOptions& o = *c.options;
-  if ((o.stop && o.stop->load()) || r.evaluations >= o.max_evals) {
-    c.budget_hit = r.evaluations >= o.max_evals;
-    throw nlopt::forced_stop();
-  }
+RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
+                              const RefineOptions& o) {
   RefineEval e;
-  e.index = ++r.evaluations;
-  const RobotSpec robot = c.map->decode(*c.start, x_in);
-  e.x = c.map->encode(robot);
+  const RobotSpec robot = map.decode(start, x);
+  e.x = map.encode(robot);
   bool ok = true;
-  if (c.map->moves_geometry()) {
+  if (map.moves_geometry()) {
     PlacementOptions popt;
     popt.cube_size_m = o.simulation.cube_size_m;
     ValidationOptions vopt;
@@ -204,6 +188,28 @@ double score(Context& c, const std::vector<double>& x_in) {
   }
   e.valid = ok;
   if (!ok) e.fitness = o.penalty;
+  return e;
+}
+
+namespace {
+
+struct Context {
+  const RobotSpec* start;
+  const ParameterMap* map;
+  const RefineOptions* options;
+  RefineResult* result;
+  bool budget_hit = false;
+};
+
+double score(Context& c, const std::vector<double>& x_in) {
+  RefineResult& r = *c.result;
+  const RefineOptions& o = *c.options;
+  if ((o.stop && o.stop->load()) || r.evaluations >= o.max_evals) {
+    c.budget_hit = r.evaluations >= o.max_evals;
+    throw nlopt::forced_stop();
+  }
+  RefineEval e = evaluate_candidate(*c.start, *c.map, x_in, o);
+  e.index = ++r.evaluations;
   if (r.evaluations == 1) {
     r.start_fitness = e.fitness;
     r.start_x = e.x;
@@ -211,7 +217,7 @@ double score(Context& c, const std::vector<double>& x_in) {
   if (r.evaluations == 1 || e.fitness > r.best_fitness) {
     r.best_fitness = e.fitness;
     r.best_x = e.x;
-    r.best_robot = robot;
+    r.best_robot = c.map->decode(*c.start, e.x);
   }
   e.best = r.best_fitness;
   if (o.on_eval) o.on_eval(e);

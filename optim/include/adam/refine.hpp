@@ -104,6 +104,12 @@ struct RefineResult {
   std::vector<RefineEval> trace;
 };
 
+/// Scores one candidate exactly as refine() does: decode (clamp, wrap), FCL gate when the
+/// map moves geometry, simulate, objective; the penalty when invalid. Thread safe.
+/// Fills index/best of the result with 0: the caller keeps the count.
+RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
+                              const RefineOptions& options);
+
 /// Refines `start`'s parameters in `map`. The start point is evaluated first (it counts
 /// against the budget). Throws std::invalid_argument for an unknown algorithm or a budget < 1.
 RefineResult refine(const RobotSpec& start, const ParameterMap& map, const RefineOptions& options);

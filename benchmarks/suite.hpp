@@ -1,0 +1,68 @@
+// The refinement benchmark suite (`adam bench suite`): tasks x methods x seeds at equal
+// evaluation budgets, run in parallel workers, resumable.
+//
+// Every method scores candidates with evaluate_candidate() (optim/refine.hpp), so all of
+// them see the same bounds, the same penalties and the same simulation. A run records the
+// best score after each evaluation (its anytime curve); a method that stops before the
+// budget keeps its best, without restarts. pagmo2's CMA-ES is the peer (benchmarks only).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace adam::suite {
+
+/// One refinement task: a robot, the parameters tuned, the simulated time.
+struct Task {
+  std::string name;    ///< "quad_phase"
+  std::string script;  ///< path of the robot's script
+  std::string params;  ///< "phase" or "phase,amplitude"
+  double time_s = 12;  ///< simulated time per evaluation
+};
+
+/// The default tasks of issue 6 (paths relative to the data folder).
+std::vector<Task> default_tasks(const std::string& data_dir, double time_s);
+/// The default methods: each NLopt algorithm, the GA restricted to the parameters ("ga"),
+/// uniform random search ("random") and pagmo2's CMA-ES ("pagmo_cmaes").
+std::vector<std::string> default_methods();
+
+/// One finished run.
+struct RunRecord {
+  std::string task, method;
+  std::uint64_t seed = 0;
+  std::vector<double> best;  ///< [budget] best score after evaluation 1..budget
+  double start_fitness = 0;  ///< score of the unrefined robot
+  double wall_s = 0;
+  std::string status;
+};
+
+/// Runs one (task, method, seed) with `budget` evaluations. Thread safe.
+RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget);
+
+/// Options of the whole suite.
+struct SuiteOptions {
+  std::vector<Task> tasks;
+  std::vector<std::string> methods;
+  int seeds = 5;
+  int budget = 500;
+  std::vector<int> report_budgets{50, 100, 200, 500};
+  int workers = 0;              ///< <= 0: all cores
+  std::string out_dir;          ///< runs.csv (appended, resumable), table.md, plots
+  bool progress = false;        ///< a progress line on stderr
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// Runs every (task, method, seed) not already in out_dir/runs.csv, appending each finished
+/// run, then writes out_dir/table.md (median and IQR per budget) and one SVG convergence
+/// plot per task. Returns the number of runs executed in this call.
+int run_suite(const SuiteOptions& options);
+
+/// Reads out_dir/runs.csv. Missing file: empty.
+std::vector<RunRecord> read_runs(const std::string& path);
+/// Writes table.md and the plots from the runs in out_dir/runs.csv.
+void write_report(const SuiteOptions& options);
+
+}  // namespace adam::suite

@@ -1,0 +1,52 @@
+#include "suite_ga.hpp"
+
+#include <algorithm>
+
+#include "adam/tree_ga.hpp"
+#include "adam/validation.hpp"
+
+namespace adam::suite {
+
+// Settings of the restricted GA in the suite: a population of 20 and a mutation rate of
+// 0.1 per value. The seed's default rate (0.01) is meant for whole robots with dozens of
+// values; with three to seven values it would leave most robots unchanged.
+constexpr int kPopulation = 20;
+constexpr double kMutationRate = 0.1;
+
+std::string run_restricted_ga(const RobotSpec& robot, const std::string& params, std::uint64_t seed, int budget,
+                              const SimulationOptions& simulation, std::vector<double>& best) {
+  GaSettings s;
+  s.population_size = kPopulation;
+  s.operators.mask = GeneMask::parameters_only(params);
+  s.operators.mutation_rate = kMutationRate;
+  s.seed_robot = robot;
+  const TreeGA ga(s);
+  const FitnessFunction& fitness = find_fitness("distance");
+  auto record = [&](double f) {
+    if (static_cast<int>(best.size()) < budget) best.push_back(best.empty() ? f : std::max(best.back(), f));
+  };
+  PlacementOptions popt;
+  popt.cube_size_m = simulation.cube_size_m;
+  ValidationOptions vopt;
+  vopt.stop_at_first = true;
+  const RobotProblem problem(
+      [popt, vopt](const RobotSpec& r) { return validate(r, popt, vopt).valid; },
+      [&](const std::vector<RobotSpec>& robots) {
+        std::vector<SimResult> out;
+        out.reserve(robots.size());
+        for (const RobotSpec& r : robots) {
+          out.push_back(simulate(r, simulation));
+          record(out.back().valid ? fitness.score(out.back()) : -1.0);
+        }
+        return out;
+      },
+      fitness);
+  Population pop = ga.initial_population(problem, seed);
+  for (int g = 0; static_cast<int>(best.size()) < budget; ++g) {
+    if (g > 100 * budget) return "STALLED";
+    pop = ga.evolve(std::move(pop), problem);
+  }
+  return "BUDGET";
+}
+
+}  // namespace adam::suite

@@ -1,0 +1,107 @@
+// adam bench suite: the refinement benchmark suite (benchmarks/suite.hpp). Resumable: runs
+// already in OUT/runs.csv are skipped, so an interrupted suite continues where it stopped.
+#include <unistd.h>
+
+#include <csignal>
+#include <iostream>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+
+#if ADAM_HAVE_SUITE
+#include "suite.hpp"
+#endif
+
+namespace adam::cli {
+namespace {
+
+std::atomic<bool> g_suite_stop{false};
+extern "C" void on_suite_signal(int) { g_suite_stop.store(true); }
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string x; std::getline(ss, x, ',');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+}  // namespace
+
+int run_bench_suite(int argc, char** argv) {
+#if !ADAM_HAVE_SUITE
+  (void)argc;
+  (void)argv;
+  std::cerr << "adam bench suite: this adam was built without benchmarks (ADAM_BUILD_BENCHMARKS=OFF)\n";
+  return kExitFailure;
+#else
+  CLI::App app{"Refinement suite: tasks x methods x seeds at equal evaluation budgets (issue 6).", "adam bench suite"};
+  std::string out = "papers/refinement/results", data = "data", tasks, methods;
+  int seeds = 5, budget = 500, workers = 0;
+  double time_s = 12;
+  bool quiet = false, report_only = false, list = false;
+  app.add_option("--out", out, "results folder (runs.csv is appended: the suite resumes)")->capture_default_str();
+  app.add_option("--data", data, "folder of the task robots")->capture_default_str();
+  app.add_option("--tasks", tasks, "comma-separated tasks (default: all; see --list)");
+  app.add_option("--methods", methods, "comma-separated methods (default: all; see --list)");
+  app.add_option("--seeds", seeds, "seeds per task and method")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--budget", budget, "evaluations per run")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--time", time_s, "simulated seconds per evaluation")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--workers", workers, "parallel runs (<= 0: all cores)")->capture_default_str();
+  app.add_flag("--report-only", report_only, "only rewrite table.md and the plots from runs.csv");
+  app.add_flag("--list", list, "list tasks and methods and exit");
+  app.add_flag("--quiet", quiet, "no progress line");
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  return guarded("bench suite", [&] {
+    suite::SuiteOptions o;
+    o.out_dir = out;
+    o.seeds = seeds;
+    o.budget = budget;
+    o.workers = workers;
+    o.progress = !quiet && isatty(STDERR_FILENO);
+    o.report_budgets.clear();
+    for (int b : {50, 100, 200, 500})
+      if (b <= budget) o.report_budgets.push_back(b);
+    if (o.report_budgets.empty() || o.report_budgets.back() != budget) o.report_budgets.push_back(budget);
+    const auto all_tasks = suite::default_tasks(data, time_s);
+    const auto all_methods = suite::default_methods();
+    if (list) {
+      for (const auto& t : all_tasks) std::cout << "task   " << t.name << "  (" << t.script << ", " << t.params << ")\n";
+      for (const auto& m : all_methods) std::cout << "method " << m << "\n";
+      return kExitOk;
+    }
+    for (const std::string& name : tasks.empty() ? std::vector<std::string>{} : split(tasks)) {
+      bool found = false;
+      for (const auto& t : all_tasks)
+        if (t.name == name) o.tasks.push_back(t), found = true;
+      if (!found) throw std::invalid_argument("unknown task '" + name + "' (see --list)");
+    }
+    if (o.tasks.empty()) o.tasks = all_tasks;
+    o.methods = methods.empty() ? all_methods : split(methods);
+    for (const auto& m : o.methods)
+      if (std::find(all_methods.begin(), all_methods.end(), m) == all_methods.end())
+        throw std::invalid_argument("unknown method '" + m + "' (see --list)");
+    if (report_only) {
+      suite::write_report(o);
+      std::cout << out << "/table.md\n";
+      return kExitOk;
+    }
+    g_suite_stop.store(false);
+    o.stop = &g_suite_stop;
+    auto old_int = std::signal(SIGINT, on_suite_signal);
+    auto old_term = std::signal(SIGTERM, on_suite_signal);
+    const int n = suite::run_suite(o);
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+    std::cout << n << " runs done; results in " << out << "/runs.csv, table in " << out << "/table.md\n";
+    if (g_suite_stop.load()) {
+      std::cerr << "adam bench suite: interrupted; run the same command again to continue\n";
+      return kExitFailure;
+    }
+    return kExitOk;
+  });
+#endif
+}
+
+}  // namespace adam::cli
