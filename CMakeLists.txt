@@ -24,6 +24,7 @@ endif()
 add_subdirectory(src)        # adam_core (model, script)
 add_subdirectory(geometry)   # adam_geometry (placement, FCL validation, CGAL descriptors)
 add_subdirectory(src/sim)    # adam_sim (ODE simulation), depends on adam_geometry
+add_subdirectory(src/viewer) # adam_viewer (replay and report pages with three.js), depends on adam_sim
 add_subdirectory(optim)      # adam_optim (GA, NLopt refinement, evaluation farm)
 add_subdirectory(src/cli)    # the adam executable
 

@@ -7,6 +7,8 @@
 #
 # Idempotent: packages are installed only when missing (apt-get, as root or with sudo),
 # and the build is incremental. Quiet when everything is already there.
+# scripts/setup_web.sh does the same for the web side (Node.js, npm, Chromium, web/'s
+# pinned npm packages, which the build embeds into the replay pages).
 set -euo pipefail
 
 cd "$(dirname "$0")"
@@ -68,8 +70,8 @@ run_tests() {
 }
 
 case "${1:-demo}" in
-  demo) install_missing; build; demo ;;
-  test) install_missing; build; run_tests ;;
-  build) install_missing; build ;;
+  demo) install_missing; bash scripts/setup_web.sh; build; demo ;;
+  test) install_missing; bash scripts/setup_web.sh; build; run_tests ;;
+  build) install_missing; bash scripts/setup_web.sh; build ;;
   *) echo "usage: ./setup.sh [demo|test|build]" >&2; exit 2 ;;
 esac

@@ -13,3 +13,18 @@ target_link_libraries(adam_sim_bench PRIVATE adam_sim_measure adam_sim benchmark
 add_executable(adam_geometry_bench geometry_bench.cpp)
 target_link_libraries(adam_geometry_bench PRIVATE adam_geometry benchmark::benchmark)
 target_include_directories(adam_geometry_bench PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
+
+# Evolution: evaluations/s at 1 and 2 workers, share of wall time outside simulation.
+add_executable(adam_evolve_bench evolve_bench.cpp)
+target_link_libraries(adam_evolve_bench PRIVATE adam_optim adam_sim)
+
+# Refinement suite: tasks x methods x seeds (NLopt, the restricted GA, random search and
+# pagmo2's CMA-ES as the peer). A library so that `adam bench suite` runs it.
+add_library(adam_suite suite.cpp suite_ga.cpp)
+target_include_directories(adam_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adam_suite PUBLIC adam_optim adam_sim adam_core PRIVATE Pagmo::pagmo Threads::Threads)
+
+# The FCL gate against 20 s of simulation of the same 30-module robots (ratio in one run).
+add_executable(adam_gate_bench gate_bench.cpp)
+target_link_libraries(adam_gate_bench PRIVATE adam_sim adam_geometry)
+target_include_directories(adam_gate_bench PRIVATE ${PROJECT_SOURCE_DIR}/geometry)

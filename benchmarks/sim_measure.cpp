@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <ctime>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -131,15 +133,21 @@ struct RawOdeWorld::Impl {
   SimulationOptions opt;
   RobotSpec robot;
   dWorldID world = nullptr;
-  dSpaceID space = nullptr;
+  dSpaceID space = nullptr;  // the robot's geoms
+  dGeomID plane = nullptr;   // in no space
   dJointGroupID group = nullptr;
   std::vector<dBodyID> bodies;
   std::vector<std::pair<dJointID, int>> motors;  // joint, module
+  struct Spring { dJointID joint; double k, c; };
+  std::vector<Spring> springs;                   // elastic hinges with an explicit torque
   std::int64_t steps = 0;
+  dGeomID head = nullptr;  // box of cube 0
+  int contacts = 0;        // created by the last step
   dContact buf[16];
 
   ~Impl() {
     if (group) dJointGroupDestroy(group);
+    if (plane) dGeomDestroy(plane);
     if (space) dSpaceDestroy(space);
     if (world) dWorldDestroy(world);
   }
@@ -155,6 +163,7 @@ struct RawOdeWorld::Impl {
       s->buf[i].surface.soft_cfm = s->opt.contact_cfm;
       dJointAttach(dJointCreateContact(s->world, s->group, &s->buf[i]), ba, bb);
     }
+    s->contacts += n;
   }
 };
 
@@ -177,11 +186,10 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   dWorldSetQuickStepNumIterations(m->world, opt.quick_iterations);
   dWorldSetQuickStepW(m->world, opt.quick_sor_w);
   dWorldSetContactSurfaceLayer(m->world, 0.0);
-  m->space = dHashSpaceCreate(nullptr);
-  dHashSpaceSetLevels(m->space, static_cast<int>(std::floor(std::log2(s))) - 1,
-                      static_cast<int>(std::ceil(std::log2(s))) + 1);
+  // Adam's collision scheme: the robot in a simple space, the plane in none.
+  m->space = dSimpleSpaceCreate(nullptr);
   m->group = dJointGroupCreate(0);
-  dCreatePlane(m->space, 0, 0, 1, 0);
+  m->plane = dCreatePlane(nullptr, 0, 0, 1, 0);
   for (std::size_t b = 0; b < g.members.size(); ++b) {
     const Pose inv = g.frame[b].inverse();
     dBodyID body = dBodyCreate(m->world);
@@ -197,6 +205,7 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
       dMassTranslate(&mc, local.position.x(), local.position.y(), local.position.z());
       dMassAdd(&total, &mc);
       dGeomID geom = dCreateBox(m->space, s, s, s);
+      if (c == 0) m->head = geom;
       dGeomSetBody(geom, body);
       dGeomSetOffsetPosition(geom, local.position.x(), local.position.y(), local.position.z());
       dGeomSetOffsetRotation(geom, r);
@@ -223,8 +232,28 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
       dJointSetHingeParam(j, dParamFMax, p.fmax);
       m->motors.emplace_back(j, static_cast<int>(i));
     } else {
+      // Adam's rule (simulation.cpp): explicit torque while the hinge's fastest mode is
+      // resolved, else the implicit zero-width stop.
+      auto inertia = [&](dBodyID body) {
+        dMass mass;
+        dBodyGetMass(body, &mass);
+        Eigen::Matrix3d in;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) in(r, c) = mass.I[4 * r + c];
+        const dReal* rot = dBodyGetRotation(body);
+        Eigen::Matrix3d rm;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) rm(r, c) = rot[4 * r + c];
+        const dReal* pos = dBodyGetPosition(body);
+        const Eigen::Vector3d axis = x.normalized(), ab = rm.transpose() * axis;
+        const Eigen::Vector3d rr = Eigen::Vector3d(pos[0], pos[1], pos[2]) - a;
+        return ab.dot(in * ab) + mass.mass * (rr - rr.dot(axis) * axis).squaredNorm();
+      };
+      const double inv_i = 1 / inertia(m->bodies[g.cube_group[2 * i]]) + 1 / inertia(m->bodies[g.cube_group[2 * i + 1]]);
       const double hk = opt.dt_s * p.spring, d = hk + p.damping;
-      if (d > 0) {
+      if (p.spring * inv_i * opt.dt_s * opt.dt_s < 0.25 && p.damping * inv_i * opt.dt_s < 0.5) {
+        if (d > 0) m->springs.push_back({j, p.spring, p.damping});
+      } else if (d > 0) {
         dJointSetHingeParam(j, dParamLoStop, 0);
         dJointSetHingeParam(j, dParamHiStop, 0);
         dJointSetHingeParam(j, dParamStopERP, hk / d);
@@ -238,9 +267,13 @@ RawOdeWorld::~RawOdeWorld() = default;
 
 void RawOdeWorld::step() {
   const double t = static_cast<double>(m->steps) * m->opt.dt_s;
+  for (const auto& sp : m->springs)
+    dJointAddHingeTorque(sp.joint, -sp.k * dJointGetHingeAngle(sp.joint) - sp.c * dJointGetHingeAngleRate(sp.joint));
   for (auto [j, i] : m->motors)
     dJointSetHingeParam(j, dParamVel,
                         m->opt.motor_gain_per_s * (target(m->robot[i].params, t) - dJointGetHingeAngle(j)));
+  m->contacts = 0;
+  dSpaceCollide2(reinterpret_cast<dGeomID>(m->space), m->plane, m.get(), &Impl::near);
   dSpaceCollide(m->space, m.get(), &Impl::near);
   dWorldQuickStep(m->world, m->opt.dt_s);
   dJointGroupEmpty(m->group);
@@ -248,6 +281,11 @@ void RawOdeWorld::step() {
 }
 
 int RawOdeWorld::body_count() const { return static_cast<int>(m->bodies.size()); }
+Eigen::Vector3d RawOdeWorld::head_cube() const {
+  const dReal* p = dGeomGetPosition(m->head);
+  return {p[0], p[1], p[2]};
+}
+int RawOdeWorld::contacts() const { return m->contacts; }
 
 // ---------------------------------------------------------------------------------------
 // MuJoCo.
@@ -380,24 +418,24 @@ void MujocoWorld::step() {
 }
 
 int MujocoWorld::body_count() const { return m->model->nbody - 1; }
+// Geom 0 is the floor; geom 1 is the first cube of the root body (the head's group), cube 0.
+Eigen::Vector3d MujocoWorld::head_cube() const {
+  const mjtNum* p = m->data->geom_xpos + 3;
+  return {p[0], p[1], p[2]};
+}
+int MujocoWorld::contacts() const { return m->data->ncon; }
 
 // ---------------------------------------------------------------------------------------
 
 namespace {
-template <class Build>
-double best_rate(Build build, int steps, int repeats) {
-  double best = 0;
-  for (int r = 0; r < repeats; ++r) {
-    auto world = build();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < steps; ++k) world->step();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    best = std::max(best, steps / wall);
-  }
-  return best;
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// Adam's Simulation behind the same step() interface (a run that turns invalid would stop
+/// Adam's Simulation behind the same interface (a run that turns invalid would stop
 /// stepping and look fast, so it is an error here).
 struct AdamWorld {
   explicit AdamWorld(const RobotSpec& r, const SimulationOptions& o) : sim(r, place(r, [&] {
@@ -408,7 +446,32 @@ struct AdamWorld {
   void step() {
     if (!sim.step()) throw std::runtime_error("benchmark run turned invalid: " + sim.invalid_reason());
   }
+  Eigen::Vector3d head_cube() const { return sim.cube_pose(0, 0).position; }
+  int contacts() const { return sim.contact_count(); }
   Simulation sim;
+};
+
+/// Best (smallest) thread CPU time of `steps` steps over the runs so far; the motion and the
+/// contacts of a run (every run of one simulator is the same, all three are deterministic).
+struct Measure {
+  double best_s = std::numeric_limits<double>::infinity();
+  double displacement_m = 0;
+  double contacts_per_step = 0;
+
+  template <class World>
+  void run(World& world, int steps) {
+    const Eigen::Vector3d start = world.head_cube();
+    std::int64_t contacts = 0;
+    const double t0 = thread_cpu_s();
+    for (int k = 0; k < steps; ++k) {
+      world.step();
+      contacts += world.contacts();
+    }
+    best_s = std::min(best_s, thread_cpu_s() - t0);
+    const Eigen::Vector3d d = world.head_cube() - start;
+    displacement_m = std::hypot(d.x(), d.y());
+    contacts_per_step = static_cast<double>(contacts) / steps;
+  }
 };
 }  // namespace
 
@@ -420,14 +483,40 @@ std::vector<SimBenchRow> run_sim_bench(int steps, int repeats) {
     row.robot = name;
     row.modules = static_cast<int>(robot.size());
     row.dt_s = opt.dt_s;
-    {
-      AdamWorld probe(robot, opt);
-      row.bodies = probe.sim.body_count();
-      row.joints = probe.sim.joint_count();
+    row.steps = steps;
+    Measure adam, raw, mujoco;
+    for (int r = 0; r < repeats; ++r) {
+      // Worlds are built outside the timed loops; the order rotates with r.
+      for (int k = 0; k < 3; ++k) {
+        switch ((r + k) % 3) {
+          case 0: {
+            AdamWorld w(robot, opt);
+            row.bodies = w.sim.body_count();
+            row.joints = w.sim.joint_count();
+            adam.run(w, steps);
+            break;
+          }
+          case 1: {
+            RawOdeWorld w(robot, opt);
+            raw.run(w, steps);
+            break;
+          }
+          default: {
+            MujocoWorld w(robot, opt);
+            mujoco.run(w, steps);
+            break;
+          }
+        }
+      }
     }
-    row.adam_steps_per_s = best_rate([&] { return std::make_unique<AdamWorld>(robot, opt); }, steps, repeats);
-    row.raw_ode_steps_per_s = best_rate([&] { return std::make_unique<RawOdeWorld>(robot, opt); }, steps, repeats);
-    row.mujoco_steps_per_s = best_rate([&] { return std::make_unique<MujocoWorld>(robot, opt); }, steps, repeats);
+    row.adam_steps_per_s = steps / adam.best_s;
+    row.raw_ode_steps_per_s = steps / raw.best_s;
+    row.mujoco_steps_per_s = steps / mujoco.best_s;
+    row.adam_displacement_m = adam.displacement_m;
+    row.raw_ode_displacement_m = raw.displacement_m;
+    row.mujoco_displacement_m = mujoco.displacement_m;
+    row.adam_contacts_per_step = adam.contacts_per_step;
+    row.mujoco_contacts_per_step = mujoco.contacts_per_step;
     rows.push_back(row);
   }
   return rows;

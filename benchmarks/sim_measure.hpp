@@ -9,6 +9,7 @@
 // Used by benchmarks/sim_bench.cpp (Google Benchmark) and by `adam bench sim`.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,10 @@ class RawOdeWorld {
   RawOdeWorld& operator=(const RawOdeWorld&) = delete;
   void step();
   int body_count() const;
+  /// Centre of cube 0 (the head module's first cube), world frame (m).
+  Eigen::Vector3d head_cube() const;
+  /// Contact joints created by the last step.
+  int contacts() const;
 
  private:
   struct Impl;
@@ -52,27 +57,41 @@ class MujocoWorld {
   MujocoWorld& operator=(const MujocoWorld&) = delete;
   void step();
   int body_count() const;  ///< bodies without the world body
+  /// Centre of cube 0 (the head module's first cube), world frame (m).
+  Eigen::Vector3d head_cube() const;
+  /// Contacts (mjData::ncon) of the last step.
+  int contacts() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> m;
 };
 
-/// One row of `adam bench sim`. Rates are steps per wall-clock second; rtf = rate * dt.
+/// One row of `adam bench sim`. Rates are steps per second of the measuring thread's CPU
+/// time (CLOCK_THREAD_CPUTIME_ID), best of the repeats; rtf = rate * dt. Displacements are the
+/// horizontal distance travelled by the centre of cube 0 during one measured run.
 struct SimBenchRow {
   std::string robot;
   int modules = 0;
   int bodies = 0;
   int joints = 0;
   double dt_s = 0;
+  int steps = 0;
   double adam_steps_per_s = 0;
   double raw_ode_steps_per_s = 0;
   double mujoco_steps_per_s = 0;
+  double adam_displacement_m = 0;
+  double raw_ode_displacement_m = 0;
+  double mujoco_displacement_m = 0;
+  double adam_contacts_per_step = 0;    ///< mean contact joints per step
+  double mujoco_contacts_per_step = 0;  ///< mean mjData::ncon per step
   double overhead_ratio() const { return raw_ode_steps_per_s / adam_steps_per_s; }
   double adam_over_mujoco() const { return adam_steps_per_s / mujoco_steps_per_s; }
 };
 
-/// Measures every benchmark robot: `steps` steps per run, best of `repeats` runs each.
+/// Measures every benchmark robot: `steps` steps per run, best of `repeats` runs each. The
+/// three simulators are run in turn (Adam, raw ODE, MuJoCo, then again, the order rotated
+/// each repeat), so that a change of machine load hits all three alike.
 std::vector<SimBenchRow> run_sim_bench(int steps = 1000, int repeats = 3);
 
 }  // namespace adam::bench

@@ -16,6 +16,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
 #include "suite_ga.hpp"
@@ -181,6 +185,8 @@ std::string fmt(double v, int digits = 3) {
 
 }  // namespace
 
+bool is_deterministic(const std::string& method) { return method.rfind("LN_", 0) == 0; }
+
 std::vector<RunRecord> read_runs(const std::string& path) {
   std::vector<RunRecord> out;
   std::ifstream in(path);
@@ -208,6 +214,15 @@ std::vector<RunRecord> read_runs(const std::string& path) {
 int run_suite(const SuiteOptions& opt) {
   namespace fs = std::filesystem;
   fs::create_directories(opt.out_dir);
+  // One suite per folder at a time: a second one would run the same jobs twice.
+  const std::string lock_path = opt.out_dir + "/.lock";
+  const int lock_fd = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
+  if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
+    throw std::runtime_error("another adam bench suite is running on " + opt.out_dir);
+  struct Unlock {
+    int fd;
+    ~Unlock() { ::close(fd); }
+  } unlock{lock_fd};
   const std::string runs_path = opt.out_dir + "/runs.csv";
   std::set<std::string> done;
   for (const RunRecord& r : read_runs(runs_path))
@@ -221,7 +236,7 @@ int run_suite(const SuiteOptions& opt) {
   for (const Task& t : opt.tasks) {
     if (!fs::exists(t.script)) throw std::invalid_argument("task " + t.name + ": no script " + t.script);
     for (const std::string& m : opt.methods)
-      for (int s = 1; s <= opt.seeds; ++s)
+      for (int s = 1; s <= (is_deterministic(m) ? 1 : opt.seeds); ++s)
         if (!done.count(key(t.name, m, static_cast<std::uint64_t>(s)))) jobs.push_back({&t, m, static_cast<std::uint64_t>(s)});
   }
   const bool fresh = !fs::exists(runs_path);
@@ -271,12 +286,17 @@ int run_suite(const SuiteOptions& opt) {
 void write_report(const SuiteOptions& opt) {
   const std::vector<RunRecord> runs = read_runs(opt.out_dir + "/runs.csv");
   std::map<std::string, std::map<std::string, std::vector<const RunRecord*>>> by;  // task -> method -> runs
-  for (const RunRecord& r : runs) by[r.task][r.method].push_back(&r);
+  std::set<std::string> seen;  // a run appended twice (two suites on one folder) counts once
+  for (const RunRecord& r : runs)
+    if (static_cast<int>(r.best.size()) >= opt.budget && seen.insert(key(r.task, r.method, r.seed)).second)
+      by[r.task][r.method].push_back(&r);
   std::ofstream md(opt.out_dir + "/table.md");
   md << "# Refinement suite: median [interquartile range] of the best fitness (m)\n\n"
      << "Each cell: best head distance after that many evaluations, over the seeds run (n).\n"
      << "Every method starts from the script's robot and scores candidates the same way\n"
-     << "(invalid candidates score -1). Produced by `adam bench suite`; raw curves in runs.csv.\n";
+     << "(invalid candidates score -1). Local methods (LN_*) start from that robot and use no\n"
+     << "random numbers, so one run stands for every seed. Produced by `adam bench suite`;\n"
+     << "raw curves in runs.csv.\n";
   static const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
                                   "#7f7f7f", "#bcbd22", "#17becf", "#000000", "#aec7e8", "#ffbb78", "#98df8a"};
   for (const Task& t : opt.tasks) {
@@ -292,7 +312,8 @@ void write_report(const SuiteOptions& opt) {
     for (const std::string& m : opt.methods) {
       auto mt = it->second.find(m);
       if (mt == it->second.end()) continue;
-      md << "| " << m << " | " << mt->second.size() << " |";
+      md << "| " << m << " | " << (is_deterministic(m) ? "1 (deterministic)" : std::to_string(mt->second.size()))
+         << " |";
       for (int b : opt.report_budgets) {
         std::vector<double> v;
         for (const RunRecord* r : mt->second)

@@ -60,6 +60,10 @@ struct SuiteOptions {
 /// plot per task. Returns the number of runs executed in this call.
 int run_suite(const SuiteOptions& options);
 
+/// True for methods whose runs do not depend on the seed (NLopt's local methods start from
+/// the robot and draw no random numbers): the suite runs them once.
+bool is_deterministic(const std::string& method);
+
 /// Reads out_dir/runs.csv. Missing file: empty.
 std::vector<RunRecord> read_runs(const std::string& path);
 /// Writes table.md and the plots from the runs in out_dir/runs.csv.

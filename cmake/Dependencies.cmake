@@ -30,3 +30,9 @@ if(ADAM_BUILD_BENCHMARKS)
   target_include_directories(adam_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
   target_link_libraries(adam_mujoco INTERFACE ${MUJOCO_LIBRARY})
 endif()
+
+# --- Benchmarks only: pagmo2, whose CMA-ES is the peer of the refinement suite ------------
+# (benchmarks/suite.cpp, `adam bench suite`). Nothing outside benchmarks/ links it.
+if(ADAM_BUILD_BENCHMARKS)
+  find_package(pagmo REQUIRED)                              # libpagmo-dev (2.18)
+endif()

@@ -1,7 +1,13 @@
 # adam_optim: the tree GA, NLopt refinement and the evaluation farm. Depends on adam_sim.
 add_library(adam_optim
   refine.cpp
+  fitness.cpp
+  selection.cpp
+  genetic_operators.cpp
+  population.cpp
+  tree_ga.cpp
+  evolution_run.cpp
 )
 target_include_directories(adam_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(adam_optim PUBLIC adam_sim adam_geometry PRIVATE NLopt::nlopt)
+target_link_libraries(adam_optim PUBLIC adam_sim adam_geometry PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json)

@@ -47,3 +47,30 @@ add_executable(adam_refine_tests
 target_link_libraries(adam_refine_tests PRIVATE adam_optim adam_core GTest::gtest_main)
 target_compile_definitions(adam_refine_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_refine_tests DISCOVERY_TIMEOUT 60)
+
+# adam_optim: genetic operators, selection, the tree GA and the run driver (fake and short
+# real evaluations; a few seconds in all).
+add_executable(adam_optim_tests
+  optim/rng_test.cpp
+  optim/selection_test.cpp
+  optim/genetic_operators_test.cpp
+  optim/tree_ga_test.cpp
+  optim/evolution_run_test.cpp
+)
+target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTest::gtest_main)
+gtest_discover_tests(adam_optim_tests DISCOVERY_TIMEOUT 60)
+
+
+# ---- Browser tests (label `browser`; docs/viewer.md) -------------------------------------
+# Headless Chromium (Debian's chromium, installed by scripts/setup_web.sh) driven by
+# playwright-core from web/node_modules opens a replay page and an evolution report made by
+# the built `adam`, and asserts on screenshots: not blank, the robot's share of the canvas,
+# no console errors, the time slider changes the picture.
+add_test(NAME browser_pages
+  COMMAND ${ADAM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_test.mjs $<TARGET_FILE:adam>
+          ${PROJECT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/web ${CMAKE_CURRENT_BINARY_DIR}/browser)
+set_tests_properties(browser_pages PROPERTIES LABELS browser TIMEOUT 300)
+# adam_viewer without a browser: page assembly, embedded data, the report's charts.
+add_executable(adam_viewer_tests viewer/viewer_test.cpp)
+target_link_libraries(adam_viewer_tests PRIVATE adam_viewer adam_core nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(adam_viewer_tests DISCOVERY_TIMEOUT 60)

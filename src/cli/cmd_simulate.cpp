@@ -1,12 +1,14 @@
 // adam simulate FILE [--time T] [--dt DT] [--json] [--record traj.json]: simulate a robot
 // and report its fitness (seed chapter 6), head positions, motor energy and validity.
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "adam/placement.hpp"
 #include "adam/simulation.hpp"
 #include "adam/validation.hpp"
+#include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 
@@ -23,13 +25,15 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--dt", opt.dt_s, "step size in seconds")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
   app.add_option("--seed", opt.rng_seed, "seed of QuickStep's constraint reordering")->capture_default_str();
   app.add_flag("--exact", exact, "use ODE's dWorldStep (Dantzig LCP) instead of QuickStep");
-  app.add_option("--record", record, "write body poses to this JSON file (for a viewer)");
+  auto* record_opt = app.add_option("--record", record, "write body poses to this file: .json (raw trajectory) or .html "
+                                    "(3-D replay page); no name: FILE's name with .html")->expected(0, 1);
   app.add_option("--rate", rate, "recording rate in frames per simulated second")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--cube-size", opt.cube_size_m, "edge of a cube in metres")->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "print one JSON object");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   if (exact) opt.stepper = Stepper::Exact;
+  if (record_opt->count() > 0 && record.empty()) record = std::filesystem::path(file).stem().string() + ".html";
   if (!record.empty()) opt.record_rate_hz = rate;
   return guarded("simulate", [&] {
     const RobotSpec robot = expand(load_script(file, debug));
@@ -44,7 +48,10 @@ int run_simulate(int argc, char** argv) {
     } else {
       Simulation sim(robot, placement, opt);
       r = sim.run();
-      if (!record.empty()) write_trajectory_json(sim.trajectory(), record);
+      if (record.ends_with(".html"))  // the replay page (adam_viewer, docs/viewer.md)
+        write_replay_html(record, robot, sim.trajectory(), r, {std::filesystem::path(file).filename().string()});
+      else if (!record.empty())
+        write_trajectory_json(sim.trajectory(), record);
     }
     if (json) {
       nlohmann::json out = {{"file", file},

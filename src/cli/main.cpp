@@ -19,8 +19,11 @@ const Command kCommands[] = {
     {"check", adam::cli::run_check, "parse, expand, place and validate a robot; report modules and geometry"},
     {"fmt", adam::cli::run_fmt, "print (or rewrite with -i) the canonical form of a script"},
     {"simulate", adam::cli::run_simulate, "simulate a robot in ODE; report fitness, energy, validity"},
+    {"evolve", adam::cli::run_evolve, "co-evolve bodies and controllers with the tree GA"},
+    {"view", adam::cli::run_view, "simulate a robot and write its 3-D replay page (HTML)"},
+    {"render", adam::cli::run_render, "simulate a robot and save a picture of it (PNG, headless Chromium)"},
     {"optimize", adam::cli::run_optimize, "refine oscillator parameters of a fixed morphology with NLopt"},
-    {"bench", adam::cli::run_bench, "run a benchmark suite (adam bench sim)"},
+    {"bench", adam::cli::run_bench, "benchmarks: adam bench sim (throughput), adam bench suite (refinement)"},
 };
 
 void usage(std::ostream& out) {
@@ -91,6 +94,13 @@ int main(int argc, char** argv) {
   if (args.empty()) {
     usage(std::cerr);
     return 2;
+  }
+  if (args[0] == "bench" && args.size() > 1 && args[1] == "suite") {
+    args.erase(args.begin());  // argv[0] of the suite is "suite"
+    std::vector<char*> cargv;
+    for (auto& a : args) cargv.push_back(a.data());
+    cargv.push_back(nullptr);
+    return adam::cli::run_bench_suite(static_cast<int>(args.size()), cargv.data());
   }
   for (const Command& c : kCommands) {
     if (args[0] != c.name) continue;

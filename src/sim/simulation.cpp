@@ -166,6 +166,7 @@ struct Simulation::Impl {
   std::array<double, 3> head_start{};
   double cube_size = 1.0;
   int joint_count = 0;
+  int contact_count = 0;  // contact joints of the last step
 
   std::uint32_t rng_state = 0;
   std::int64_t steps = 0;
@@ -180,7 +181,8 @@ struct Simulation::Impl {
 
   ~Impl() {
     if (contacts) dJointGroupDestroy(contacts);
-    if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode on)
+    if (plane) dGeomDestroy(plane);   // in no space
+    if (space) dSpaceDestroy(space);  // destroys the robot's geoms (cleanup mode on)
     if (world) dWorldDestroy(world);  // destroys bodies and joints
     if (threading) dThreadingFreeImplementation(threading);
   }
@@ -202,6 +204,7 @@ struct Simulation::Impl {
       dJointID j = dJointCreateContact(self->world, self->contacts, &c[i]);
       dJointAttach(j, ba, bb);
     }
+    self->contact_count += n;
   }
 
   void build(const RobotSpec& robot, const Placement& pl);
@@ -261,11 +264,14 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   dWorldSetQuickStepW(world, opt.quick_sor_w);
   dWorldSetAutoDisableFlag(world, 0);
   dWorldSetContactSurfaceLayer(world, 0.0);
-  space = dHashSpaceCreate(nullptr);
-  dHashSpaceSetLevels(space, static_cast<int>(std::floor(std::log2(s))) - 1,
-                      static_cast<int>(std::ceil(std::log2(s))) + 1);
+  // The robot's geoms in a simple space of their own, the plane in none: the plane is
+  // collided with the robot's space (dSpaceCollide2), then the robot with itself
+  // (dSpaceCollide). Measured against a hash space holding everything (docs/simulation.md):
+  // the hash space allocates its cell table on every call, and a robot has too few geoms
+  // for its O(n) to beat the simple space's n^2/2 bounding-box tests.
+  space = dSimpleSpaceCreate(nullptr);
   contacts = dJointGroupCreate(0);
-  plane = dCreatePlane(space, 0, 0, 1, 0);
+  plane = dCreatePlane(nullptr, 0, 0, 1, 0);
   rng_state = static_cast<std::uint32_t>(opt.rng_seed ^ (opt.rng_seed >> 32));
 
   // One body per group: at the centre of mass, axes of its first cube; one box geom per cube.
@@ -483,6 +489,8 @@ bool Simulation::step() {
   const auto t0 = std::chrono::steady_clock::now();
   detail::ensure_ode_thread();
   s.control();
+  s.contact_count = 0;
+  dSpaceCollide2(reinterpret_cast<dGeomID>(s.space), s.plane, &s, &Impl::near_callback);
   dSpaceCollide(s.space, &s, &Impl::near_callback);
   const bool stepped = s.opt.stepper == Stepper::Quick ? detail::quick_step(s.world, s.opt.dt_s, &s.rng_state)
                                                        : dWorldStep(s.world, s.opt.dt_s) != 0;
@@ -533,6 +541,7 @@ std::int64_t Simulation::steps() const { return m->steps; }
 double Simulation::energy_j() const { return m->energy; }
 int Simulation::body_count() const { return static_cast<int>(m->bodies.size()); }
 int Simulation::joint_count() const { return m->joint_count; }
+int Simulation::contact_count() const { return m->contact_count; }
 
 int Simulation::body_of_cube(std::size_t module, int k) const {
   if (2 * module + k >= m->cube_body.size() || k < 0 || k > 1)

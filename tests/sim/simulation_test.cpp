@@ -268,6 +268,33 @@ TEST(Simulation, RigidRobotFallsSettlesAndDoesNotSlide) {
   EXPECT_NEAR(lowest, 0.0, 5e-3);
 }
 
+TEST(Simulation, ContactsWithThePlaneAndBetweenBodiesNotJoinedByAHinge) {
+  // A chain of three free hinges (elastic, k = c = 0): bodies B0..B3, a hinge between each
+  // neighbour pair. Neighbours touch face to face across every hinge, so only the exclusion of
+  // jointed pairs keeps them from colliding.
+  auto chain = [](double fold_deg) {
+    std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1)};
+    for (Module& m : ms) m.params.soft = true;
+    ms[1].params.init_angle_deg = ms[2].params.init_angle_deg = fold_deg;
+    return RobotSpec::from_modules(ms);
+  };
+  {
+    const RobotSpec straight = chain(0);
+    Simulation air(straight, lifted(place(straight), 10.0));
+    ASSERT_EQ(air.body_count(), 4);
+    ASSERT_TRUE(air.step());
+    EXPECT_EQ(air.contact_count(), 0);  // in the air, only jointed neighbours touch
+    Simulation ground(straight, place(straight));
+    ASSERT_TRUE(ground.step());
+    EXPECT_GT(ground.contact_count(), 0);  // lying on the plane
+  }
+  // Folded by 150 degrees at two hinges: B0 overlaps B2 (not jointed); still in the air.
+  const RobotSpec folded = chain(150);
+  Simulation sim(folded, lifted(place(folded), 10.0));
+  ASSERT_TRUE(sim.step());
+  EXPECT_GT(sim.contact_count(), 0);
+}
+
 TEST(Simulation, WormWithTravellingWaveMovesForward) {
   const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
   const SimResult r = simulate(worm);  // 10 s

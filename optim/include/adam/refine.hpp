@@ -80,7 +80,7 @@ struct RefineEval {
 
 /// Options of refine(); defaults documented in docs/refinement.md.
 struct RefineOptions {
-  std::string algorithm = "LN_BOBYQA";
+  std::string algorithm = "GN_DIRECT_L";      ///< default chosen by measurement (docs/refinement.md)
   std::string local_algorithm = "LN_BOBYQA";  ///< the local method of G_MLSL / G_MLSL_LDS
   int max_evals = 200;                        ///< evaluation budget, start point included
   std::uint64_t seed = 0;                     ///< NLopt's random generator (global methods)

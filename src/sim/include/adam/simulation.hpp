@@ -41,7 +41,7 @@ struct SimulationOptions {
   double time_s = 10.0;             ///< simulated duration of run() (s)
   double dt_s = 0.01;               ///< step size (s); docs/simulation.md explains the choice
   Stepper stepper = Stepper::Quick;
-  int quick_iterations = 20;        ///< QuickStep SOR iterations per step
+  int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
   std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator
 
@@ -141,6 +141,8 @@ class Simulation {
   /// Number of ODE bodies (groups of rigidly joined cubes) and hinge joints.
   int body_count() const;
   int joint_count() const;
+  /// Contact joints (points) the last step created.
+  int contact_count() const;
   /// Body that carries cube k of module i.
   int body_of_cube(std::size_t module, int k) const;
 

@@ -1,0 +1,487 @@
+#include "adam/evolution_run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "adam/evaluation.hpp"
+#include "adam/fitness.hpp"
+#include "adam/script.hpp"
+#include "adam/selection.hpp"
+#include "adam/validation.hpp"
+
+namespace adam {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kSettingsFile = "settings.json";
+constexpr const char* kLogFile = "log.csv";
+constexpr const char* kCheckpointFile = "checkpoint.json";
+constexpr const char* kBestFile = "best.adam";
+constexpr const char* kPopulationDir = "population";
+constexpr const char* kLogHeader =
+    "generation,evaluations,best,mean,median,worst,invalid_intersection,invalid_too_large,invalid_simulation,"
+    "diversity,mean_modules,evaluated,sim_wall_s,wall_s";
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+json interval_json(const Interval& i) { return json::array({i.lo, i.hi}); }
+Interval interval_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
+
+json sim_json(const SimulationOptions& o) {
+  return {{"time_s", o.time_s},
+          {"dt_s", o.dt_s},
+          {"stepper", o.stepper == Stepper::Quick ? "quick" : "exact"},
+          {"quick_iterations", o.quick_iterations},
+          {"quick_sor_w", o.quick_sor_w},
+          {"rng_seed", o.rng_seed},
+          {"gravity_mps2", o.gravity_mps2},
+          {"cube_size_m", o.cube_size_m},
+          {"cube_mass_kg", o.cube_mass_kg},
+          {"world_erp", o.world_erp},
+          {"world_cfm", o.world_cfm},
+          {"motor_gain_per_s", o.motor_gain_per_s},
+          {"friction", o.friction},
+          {"contact_erp", o.contact_erp},
+          {"contact_cfm", o.contact_cfm},
+          {"max_contacts", o.max_contacts},
+          {"max_speed_mps", o.max_speed_mps},
+          {"max_angular_speed_rps", o.max_angular_speed_rps},
+          {"max_accel_mps2", o.max_accel_mps2}};
+}
+
+SimulationOptions sim_from(const json& j) {
+  SimulationOptions o = default_simulation_options();
+  o.time_s = j.at("time_s").get<double>();
+  o.dt_s = j.at("dt_s").get<double>();
+  const std::string st = j.at("stepper").get<std::string>();
+  if (st != "quick" && st != "exact") throw std::invalid_argument("settings: stepper: expected quick or exact, got " + st);
+  o.stepper = st == "quick" ? Stepper::Quick : Stepper::Exact;
+  o.quick_iterations = j.at("quick_iterations").get<int>();
+  o.quick_sor_w = j.at("quick_sor_w").get<double>();
+  o.rng_seed = j.at("rng_seed").get<std::uint64_t>();
+  o.gravity_mps2 = j.at("gravity_mps2").get<double>();
+  o.cube_size_m = j.at("cube_size_m").get<double>();
+  o.cube_mass_kg = j.at("cube_mass_kg").get<double>();
+  o.world_erp = j.at("world_erp").get<double>();
+  o.world_cfm = j.at("world_cfm").get<double>();
+  o.motor_gain_per_s = j.at("motor_gain_per_s").get<double>();
+  o.friction = j.at("friction").get<double>();
+  o.contact_erp = j.at("contact_erp").get<double>();
+  o.contact_cfm = j.at("contact_cfm").get<double>();
+  o.max_contacts = j.at("max_contacts").get<int>();
+  o.max_speed_mps = j.at("max_speed_mps").get<double>();
+  o.max_angular_speed_rps = j.at("max_angular_speed_rps").get<double>();
+  o.max_accel_mps2 = j.at("max_accel_mps2").get<double>();
+  return o;
+}
+
+std::string csv_row(const GenerationStats& s, double sim_wall_s, double wall_s, std::int64_t evaluated) {
+  std::ostringstream o;
+  o << s.generation << ',' << s.evaluations << ',' << format_number(s.best) << ',' << format_number(s.mean) << ','
+    << format_number(s.median) << ',' << format_number(s.worst) << ',' << s.invalid.intersection << ','
+    << s.invalid.too_large << ',' << s.invalid.simulation << ',' << format_number(s.diversity) << ','
+    << format_number(s.mean_modules) << ',' << evaluated << ',' << std::fixed << std::setprecision(3) << sim_wall_s
+    << ',' << wall_s << '\n';
+  return o.str();
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read " + p.string());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string gen_tag(std::int64_t g) {
+  std::ostringstream o;
+  o << std::setw(4) << std::setfill('0') << g;
+  return o.str();
+}
+
+std::string robot_file_text(const Individual& ind, std::int64_t generation, const RunSettings& s) {
+  const FitnessFunction& f = find_fitness(s.fitness);
+  std::ostringstream o;
+  o << "// evolved by adam evolve --seed " << s.seed << ", generation " << generation << "\n"
+    << "// fitness (" << f.name << ") " << format_number(ind.fitness) << " " << f.unit << "; distance "
+    << format_number(ind.distance_m) << " m, motor energy " << format_number(ind.energy_j) << " J after "
+    << format_number(s.simulation.time_s) << " s\n"
+    << "// reproduce: " << simulate_command(s, "FILE") << "\n"
+    << write_robot(ind.robot);
+  return o.str();
+}
+
+/// The files Adam writes in an output folder (what --force replaces).
+void remove_run_files(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile}) fs::remove(dir / name, ec);
+  if (fs::is_directory(dir, ec)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("best_gen", 0) == 0 && e.path().extension() == ".adam") fs::remove(e.path(), ec);
+    }
+  }
+  fs::remove_all(dir / kPopulationDir, ec);
+}
+
+void append_text(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::app);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
+/// Keeps the header and the rows of generations <= last.
+void truncate_log(const fs::path& p, std::int64_t last) {
+  std::string out = std::string(kLogHeader) + "\n";
+  std::ifstream in(p);
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    const std::int64_t g = std::stoll(line.substr(0, line.find(',')));
+    if (g <= last) out += line + "\n";
+  }
+  write_file_atomically(p.string(), out);
+}
+
+void write_final_population(const fs::path& dir, const Population& pop, const RunSettings& s) {
+  const fs::path pd = dir / kPopulationDir;
+  std::error_code ec;
+  fs::remove_all(pd, ec);
+  fs::create_directories(pd);
+  const std::vector<int> order = rank_order(pop);
+  std::ostringstream csv;
+  csv << "rank,fitness,valid,modules,file\n";
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    const Individual& ind = pop.individuals[static_cast<std::size_t>(order[r])];
+    std::ostringstream name;
+    name << "rank_" << std::setw(3) << std::setfill('0') << r + 1 << ".adam";
+    write_file_atomically((pd / name.str()).string(), robot_file_text(ind, pop.generation, s));
+    csv << r + 1 << ',' << format_number(ind.fitness) << ',' << (ind.valid ? 1 : 0) << ',' << ind.robot.size() << ','
+        << name.str() << '\n';
+  }
+  write_file_atomically((pd / "population.csv").string(), csv.str());
+}
+
+/// The generation loop shared by a new run and a resume.
+class Driver {
+ public:
+  Driver(RunSettings settings, const RunControl& control, fs::path dir)
+      : m_s(std::move(settings)), m_c(control), m_dir(std::move(dir)), m_ga(m_s.ga),
+        m_problem(make_problem()) {}
+
+  RunResult run(std::optional<Population> start, double wall_before) {
+    const Clock::time_point t0 = Clock::now();
+    RunResult result;
+    std::int64_t evals_before = 0;
+    Population pop;
+    if (start) {
+      pop = std::move(*start);
+      evals_before = pop.evaluations;
+    } else {
+      pop = m_ga.initial_population(m_problem, m_s.seed);
+      record(pop, result, t0, wall_before, 0, true);
+    }
+    while (pop.generation < m_s.generations && !(m_c.stop && m_c.stop->load())) {
+      const double best_before = pop.best.fitness;
+      const std::int64_t best_gen_before = pop.best_generation;
+      pop = m_ga.evolve(std::move(pop), m_problem);
+      const bool improved = pop.best_generation != best_gen_before || pop.best.fitness != best_before;
+      record(pop, result, t0, wall_before, evals_before, improved);
+    }
+    result.interrupted = pop.generation < m_s.generations;
+    if (!m_dir.empty()) write_final_population(m_dir, pop, m_s);
+    result.wall_s = seconds_since(t0);
+    result.sim_wall_s = m_sim_wall_total;
+    result.total_wall_s = wall_before + result.wall_s;
+    result.settings = m_s;
+    result.population = std::move(pop);
+    return result;
+  }
+
+ private:
+  RobotProblem make_problem() {
+    PlacementOptions placement;
+    placement.cube_size_m = m_s.simulation.cube_size_m;
+    GeometryGate gate = m_c.gate;
+    if (!gate) {
+      ValidationOptions validation;
+      validation.stop_at_first = true;
+      gate = [placement, validation](const RobotSpec& r) { return validate(r, placement, validation).valid; };
+    }
+    BatchEvaluator inner = m_c.evaluator;
+    if (!inner) {
+      const SimulationOptions o = m_s.simulation;
+      const int workers = m_s.threads;
+      inner = [o, workers](const std::vector<RobotSpec>& robots) { return evaluate_many(robots, o, workers); };
+    }
+    BatchEvaluator timed = [this, inner](const std::vector<RobotSpec>& robots) {
+      const Clock::time_point t = Clock::now();
+      auto r = inner(robots);
+      const double dt = seconds_since(t);
+      m_sim_wall_gen += dt;
+      m_sim_wall_total += dt;
+      return r;
+    };
+    return RobotProblem(gate, timed, find_fitness(m_s.fitness));
+  }
+
+  void record(const Population& pop, RunResult& result, Clock::time_point t0, double wall_before,
+              std::int64_t evals_before, bool improved) {
+    const GenerationStats st = statistics(pop);
+    const double session = seconds_since(t0);
+    const double wall = wall_before + session;
+    if (!m_dir.empty()) {
+      append_text(m_dir / kLogFile, csv_row(st, m_sim_wall_gen, wall, pop.evaluated_last));
+      if (improved && pop.best_generation == pop.generation) {
+        const std::string text = robot_file_text(pop.best, pop.best_generation, m_s);
+        write_file_atomically((m_dir / kBestFile).string(), text);
+        write_file_atomically((m_dir / ("best_gen" + gen_tag(pop.generation) + ".adam")).string(), text);
+      }
+      json cp = {{"format", "adam-evolution-checkpoint"},
+                 {"version", 1},
+                 {"wall_s", wall},
+                 {"population", json::parse(population_to_json(pop))}};
+      write_file_atomically((m_dir / kCheckpointFile).string(), cp.dump(1));
+    }
+    m_sim_wall_gen = 0.0;
+    result.rows.push_back(st);
+    if (m_c.on_generation) {
+      ProgressReport p;
+      p.stats = st;
+      p.target_generations = m_s.generations;
+      p.wall_s = wall;
+      p.evals_per_s = session > 0 ? static_cast<double>(pop.evaluations - evals_before) / session : 0.0;
+      ++m_generations_done;
+      const double per_gen = session / static_cast<double>(m_generations_done);
+      p.eta_s = per_gen * static_cast<double>(std::max<std::int64_t>(0, m_s.generations - pop.generation));
+      p.improved = improved;
+      m_c.on_generation(p);
+    }
+  }
+
+  RunSettings m_s;
+  const RunControl& m_c;
+  fs::path m_dir;
+  TreeGA m_ga;
+  double m_sim_wall_gen = 0.0;
+  double m_sim_wall_total = 0.0;
+  std::int64_t m_generations_done = 0;
+  RobotProblem m_problem;
+};
+
+void check_settings(const RunSettings& s) {
+  find_fitness(s.fitness);
+  if (s.generations < 0)
+    throw std::invalid_argument("generations: expected >= 0, got " + std::to_string(s.generations));
+  if (const std::string e = check_options(s.simulation); !e.empty()) throw std::invalid_argument("simulation: " + e);
+  if (const std::string e = s.ga.check(); !e.empty()) throw std::invalid_argument(e);
+}
+
+void start_folder(const fs::path& dir, const RunSettings& s) {
+  fs::create_directories(dir);
+  write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
+  write_file_atomically((dir / kLogFile).string(), std::string(kLogHeader) + "\n");
+}
+
+}  // namespace
+
+std::string simulate_command(const RunSettings& s, const std::string& file) {
+  const SimulationOptions d = default_simulation_options();
+  std::string c = "adam simulate " + file + " --time " + format_number(s.simulation.time_s);
+  if (s.simulation.dt_s != d.dt_s) c += " --dt " + format_number(s.simulation.dt_s);
+  if (s.simulation.rng_seed != d.rng_seed) c += " --seed " + std::to_string(s.simulation.rng_seed);
+  if (s.simulation.cube_size_m != d.cube_size_m) c += " --cube-size " + format_number(s.simulation.cube_size_m);
+  if (s.simulation.stepper != d.stepper) c += " --exact";
+  // Settings `adam simulate` has no option for: name them, so that nobody expects equality.
+  const json run = sim_json(s.simulation), def = sim_json(d);
+  std::string other;
+  for (const auto& [key, value] : run.items()) {
+    if (key == "time_s" || key == "dt_s" || key == "rng_seed" || key == "cube_size_m" || key == "stepper") continue;
+    if (value != def.at(key)) other += (other.empty() ? "" : ", ") + key + " " + value.dump();
+  }
+  if (!other.empty()) c += "  (differs from its defaults in: " + other + "; see settings.json)";
+  return c;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  }
+}
+
+std::string settings_to_json(const RunSettings& s) {
+  const OperatorOptions& op = s.ga.operators;
+  const GeneRanges& r = op.ranges;
+  const InitOptions& in = op.init;
+  json j = {
+      {"format", "adam-evolution-settings"},
+      {"version", 1},
+      {"seed", s.seed},
+      {"generations", s.generations},
+      {"threads", s.threads},
+      {"fitness", s.fitness},
+      {"population", s.ga.population_size},
+      {"replace", s.ga.children_per_generation()},
+      {"invalid", to_string(s.ga.invalid)},
+      {"max_attempts", s.ga.max_attempts},
+      {"mutation_rate", op.mutation_rate},
+      {"max_modules", op.max_modules},
+      {"evolve", op.mask.to_string()},
+      {"ranges",
+       {{"init_angle_deg", interval_json(r.init_angle_deg)},
+        {"stop_deg", interval_json(r.stop_deg)},
+        {"fmax", interval_json(r.fmax)},
+        {"amplitude_deg", interval_json(r.amplitude_deg)},
+        {"frequency_hz", interval_json(r.frequency_hz)},
+        {"phase_deg", interval_json(r.phase_deg)},
+        {"spring", interval_json(r.spring)},
+        {"damping", interval_json(r.damping)}}},
+      {"init",
+       {{"max_depth", in.max_depth},
+        {"max_limbs", in.max_limbs},
+        {"p_chain", in.p_chain},
+        {"p_limb", in.p_limb},
+        {"p_default_with", in.p_default_with},
+        {"p_default_orient", in.p_default_orient},
+        {"p_zero_angle", in.p_zero_angle},
+        {"p_rigid", in.p_rigid},
+        {"p_powered", in.p_powered},
+        {"frequency_hz", in.frequency_hz},
+        {"phase_step_deg", in.phase_step_deg}}},
+      {"simulation", sim_json(s.simulation)},
+      {"from_file", s.from_file},
+      {"from_robot", s.ga.seed_robot ? write_robot(*s.ga.seed_robot) : std::string()},
+  };
+  return j.dump(2) + "\n";
+}
+
+RunSettings settings_from_json(const std::string& text) {
+  try {
+    const json j = json::parse(text);
+    if (j.at("format").get<std::string>() != "adam-evolution-settings")
+      throw std::invalid_argument("settings: expected format adam-evolution-settings");
+    RunSettings s;
+    s.seed = j.at("seed").get<std::uint64_t>();
+    s.generations = j.at("generations").get<std::int64_t>();
+    s.threads = j.at("threads").get<int>();
+    s.fitness = j.at("fitness").get<std::string>();
+    s.ga.population_size = j.at("population").get<int>();
+    s.ga.replace = j.at("replace").get<int>();
+    s.ga.invalid = parse_invalid_policy(j.at("invalid").get<std::string>());
+    s.ga.max_attempts = j.at("max_attempts").get<int>();
+    OperatorOptions& op = s.ga.operators;
+    op.mutation_rate = j.at("mutation_rate").get<double>();
+    op.max_modules = j.at("max_modules").get<int>();
+    const std::string evolve = j.at("evolve").get<std::string>();
+    op.mask = evolve == "all" ? GeneMask{} : GeneMask::parameters_only(evolve);
+    const json& r = j.at("ranges");
+    op.ranges.init_angle_deg = interval_from(r.at("init_angle_deg"));
+    op.ranges.stop_deg = interval_from(r.at("stop_deg"));
+    op.ranges.fmax = interval_from(r.at("fmax"));
+    op.ranges.amplitude_deg = interval_from(r.at("amplitude_deg"));
+    op.ranges.frequency_hz = interval_from(r.at("frequency_hz"));
+    op.ranges.phase_deg = interval_from(r.at("phase_deg"));
+    op.ranges.spring = interval_from(r.at("spring"));
+    op.ranges.damping = interval_from(r.at("damping"));
+    const json& in = j.at("init");
+    op.init.max_depth = in.at("max_depth").get<int>();
+    op.init.max_limbs = in.at("max_limbs").get<int>();
+    op.init.p_chain = in.at("p_chain").get<double>();
+    op.init.p_limb = in.at("p_limb").get<double>();
+    op.init.p_default_with = in.at("p_default_with").get<double>();
+    op.init.p_default_orient = in.at("p_default_orient").get<double>();
+    op.init.p_zero_angle = in.at("p_zero_angle").get<double>();
+    op.init.p_rigid = in.at("p_rigid").get<double>();
+    op.init.p_powered = in.at("p_powered").get<double>();
+    op.init.frequency_hz = in.at("frequency_hz").get<double>();
+    op.init.phase_step_deg = in.at("phase_step_deg").get<int>();
+    s.simulation = sim_from(j.at("simulation"));
+    s.from_file = j.at("from_file").get<std::string>();
+    const std::string from = j.at("from_robot").get<std::string>();
+    if (!from.empty()) s.ga.seed_robot = parse_robot(from, "<settings.json from_robot>");
+    return s;
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(std::string("settings: malformed settings.json: ") + e.what());
+  }
+}
+
+RunResult run_evolution(const RunSettings& settings, const RunControl& control) {
+  check_settings(settings);
+  fs::path dir;
+  if (!control.out_dir.empty()) {
+    dir = control.out_dir;
+    std::error_code ec;
+    if (fs::exists(dir, ec)) {
+      if (!control.force)
+        throw OutputFolderExists("output folder '" + dir.string() +
+                                 "' exists; choose another --out, --resume it, or add --force to replace its run");
+      remove_run_files(dir);
+    }
+    start_folder(dir, settings);
+  }
+  Driver d(settings, control, dir);
+  return d.run(std::nullopt, 0.0);
+}
+
+RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64_t> generations,
+                           std::optional<int> threads, const RunControl& control) {
+  const fs::path dir = dir_name;
+  std::error_code ec;
+  if (!fs::exists(dir / kSettingsFile, ec))
+    throw std::invalid_argument("'" + dir_name + "' holds no evolution run (no " + kSettingsFile + ")");
+  RunSettings s = settings_from_json(read_text(dir / kSettingsFile));
+  if (generations) s.generations = *generations;
+  if (threads) s.threads = *threads;
+  check_settings(s);
+  if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
+  Driver d(s, control, dir);
+  if (!fs::exists(dir / kCheckpointFile, ec)) {
+    // Killed before the first checkpoint: start again from the recorded settings.
+    remove_run_files(dir);
+    start_folder(dir, s);
+    return d.run(std::nullopt, 0.0);
+  }
+  json cp;
+  try {
+    cp = json::parse(read_text(dir / kCheckpointFile));
+  } catch (const json::exception& e) {
+    throw std::invalid_argument("checkpoint: malformed " + (dir / kCheckpointFile).string() + ": " + e.what());
+  }
+  Population pop = population_from_json(cp.at("population").dump());
+  if (static_cast<int>(pop.individuals.size()) != s.ga.population_size)
+    throw std::invalid_argument("checkpoint: expected " + std::to_string(s.ga.population_size) + " individuals, got " +
+                                std::to_string(pop.individuals.size()));
+  truncate_log(dir / kLogFile, pop.generation);
+  return d.run(std::move(pop), cp.at("wall_s").get<double>());
+}
+
+}  // namespace adam

@@ -1,0 +1,111 @@
+// An evolution run as a research tool: settings, output folder, log, checkpoints, resume.
+//
+// Output folder (RunControl::out_dir), written in this order:
+//   settings.json           every setting of the run, written first (a run killed before its
+//                           first checkpoint restarts from it)
+//   log.csv                 one row per generation: generation,evaluations,best,mean,median,
+//                           worst, then invalid_intersection,invalid_too_large,
+//                           invalid_simulation, diversity (distinct structures / N),
+//                           mean_modules, evaluated (simulations this generation),
+//                           sim_wall_s (in the evaluator this generation), wall_s (since the
+//                           start of the run, resumes included)
+//   best.adam               the best robot so far; best_genNNNN.adam at each improvement
+//   checkpoint.json         the population (with RNG state and counters) after the last
+//                           completed generation, written atomically (temp file + rename)
+//   population/             the final population, rank_NNN.adam fittest first, and
+//                           population.csv (rank, fitness, valid, modules, file)
+// Each generation appends its log row, then writes best files, then the checkpoint. A
+// resume truncates the log to the checkpoint's generation, so a run killed at any moment
+// continues bit-identically and loses at most the generation in progress. Wall-clock
+// columns are the only ones that differ between an interrupted and an uninterrupted run.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adam/population.hpp"
+#include "adam/simulation.hpp"
+#include "adam/tree_ga.hpp"
+
+namespace adam {
+
+/// Everything that determines a run (and a few things that do not: threads, from_file).
+struct RunSettings {
+  GaSettings ga;                      ///< ga.seed_robot holds the --from robot itself
+  SimulationOptions simulation = default_simulation_options();
+  std::string fitness = "distance";   ///< a name of fitness_functions()
+  std::uint64_t seed = 1;             ///< the run's random seed
+  std::int64_t generations = 100;     ///< generations after the initial population
+  int threads = 0;                    ///< evaluation workers, <= 0: all cores (results do not depend on it)
+  std::string from_file;              ///< where the seed robot came from (informational)
+};
+
+/// JSON text of the settings (settings.json).
+std::string settings_to_json(const RunSettings& settings);
+/// Reads settings_to_json's text. Throws std::invalid_argument on malformed input.
+RunSettings settings_from_json(const std::string& text);
+
+/// Thrown when the output folder exists and --force was not given (a usage error, exit 2).
+class OutputFolderExists : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// What the progress callback sees after each generation.
+struct ProgressReport {
+  GenerationStats stats;
+  std::int64_t target_generations = 0;
+  double wall_s = 0.0;         ///< since the start of the run (resumes included)
+  double evals_per_s = 0.0;    ///< in this session
+  double eta_s = 0.0;          ///< for the remaining generations, at this session's pace
+  bool improved = false;       ///< the best so far improved in this generation
+};
+
+/// How a run is driven (nothing here changes its results).
+struct RunControl {
+  std::string out_dir;                 ///< empty: nothing is written
+  bool force = false;                  ///< replace Adam's files in an existing out_dir
+  const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT): checkpoint and return
+  std::function<void(const ProgressReport&)> on_generation;
+  /// Test hooks: replace the FCL gate / evaluate_many (empty: the real ones).
+  GeometryGate gate;
+  BatchEvaluator evaluator;
+};
+
+/// Outcome of run_evolution / resume_evolution.
+struct RunResult {
+  Population population;
+  bool interrupted = false;            ///< stopped by RunControl::stop before the last generation
+  std::vector<GenerationStats> rows;   ///< the log rows produced by this call
+  double wall_s = 0.0;                 ///< of this call
+  double sim_wall_s = 0.0;             ///< of this call, inside the evaluator
+  double total_wall_s = 0.0;           ///< of the whole run, earlier sessions included
+  RunSettings settings;                ///< the settings the run used (the recorded ones on resume)
+};
+
+/// Starts a run. Throws OutputFolderExists, std::invalid_argument for unusable settings,
+/// std::runtime_error when a file cannot be written.
+RunResult run_evolution(const RunSettings& settings, const RunControl& control);
+
+/// Continues the run in `dir` (RunControl::out_dir is ignored) up to `generations` in all
+/// (default: the recorded number), with `threads` workers (default: the recorded number).
+/// Without a checkpoint the run restarts from settings.json. Throws std::invalid_argument
+/// when `dir` holds no run.
+RunResult resume_evolution(const std::string& dir, std::optional<std::int64_t> generations,
+                           std::optional<int> threads, const RunControl& control);
+
+/// The `adam simulate` command line that reproduces a robot's evaluation under `settings`;
+/// simulation settings it has no option for are named after it when they differ from the
+/// defaults.
+std::string simulate_command(const RunSettings& settings, const std::string& file);
+
+/// Writes `text` to `path` atomically (temporary file in the same folder + rename).
+/// Throws std::runtime_error on failure.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace adam

@@ -1,0 +1,34 @@
+// Fitness functions: what an evaluation's SimResult is worth to the GA (larger is better).
+//
+// Extension point: a fitness function is a row of the table in optim/fitness.cpp (name,
+// unit, one-line description, score). Add a row and `adam evolve --fitness NAME` offers it;
+// nothing else changes. A score must be finite for every valid SimResult; the GA ranks
+// invalid results (and non-finite scores) below every valid one and logs them as 0.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "adam/simulation.hpp"
+
+namespace adam {
+
+/// One fitness function.
+struct FitnessFunction {
+  const char* name;         ///< as given to --fitness
+  const char* unit;         ///< unit of the score, for logs
+  const char* description;  ///< one line for --help and docs
+  double (*score)(const SimResult& result);  ///< called only for valid results
+};
+
+/// All fitness functions; the first is the default ("distance", seed chapter 6).
+const std::vector<FitnessFunction>& fitness_functions();
+
+/// The function called `name`. Throws std::invalid_argument listing the known names.
+const FitnessFunction& find_fitness(const std::string& name);
+
+/// Energy (J) added to the motor energy before dividing in "efficiency", so that robots
+/// that use no motor energy do not score infinity.
+inline constexpr double kEfficiencyEnergyFloorJ = 1.0;
+
+}  // namespace adam

@@ -1,0 +1,155 @@
+// Pages for looking at robots (docs/viewer.md): a 3-D replay of one simulation run and a
+// report page of charts (the evolution report of `adam evolve`, refreshed each generation).
+//
+// Every page is ONE self-contained HTML file that opens offline in any browser with WebGL:
+// the page script (web/src, bundled with three.js from web/node_modules at build time) and
+// its style are embedded into this library by the build, and the data of the page is
+// written into it as JSON. Nothing is fetched from the network.
+//
+// Files are written atomically (a temporary file in the same folder, then a rename), so a
+// browser that reloads a report while a run rewrites it never sees half a page.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "adam/robot_spec.hpp"
+#include "adam/simulation.hpp"
+
+namespace adam {
+
+struct Placement;
+
+/// Kind of a module's hinge, which gives its cubes their colour in a replay.
+enum class HingeKind { Rigid, Powered, Elastic };
+/// Powered when params.powered (also when soft too, as the simulation does), Elastic when
+/// only soft, otherwise Rigid.
+HingeKind hinge_kind(const HingeParams& params);
+/// "rigid", "powered" or "elastic".
+const char* hinge_kind_name(HingeKind kind);
+
+/// How a replay starts.
+struct ReplayOptions {
+  std::string title;             ///< shown in the page and its tab; empty: "Adam replay"
+  double start_time_s = 0.0;     ///< time shown first (s), clamped to the run
+  std::string camera = "follow"; ///< "follow" (camera tracks the robot) or "orbit" (circles it)
+};
+
+/// One run to replay: the robot, its recorded trajectory and its result (copies, so a
+/// report can keep one).
+struct Replay {
+  RobotSpec robot;
+  Trajectory trajectory;
+  SimResult result;
+  ReplayOptions options;
+};
+
+/// A trajectory of one frame at t = 0 that holds the robot as placed, each cube its own
+/// body (for showing a robot that cannot be simulated, e.g. a self-intersecting one).
+Trajectory still_trajectory(const Placement& placement);
+
+/// The replay page as HTML text. Throws std::invalid_argument when the trajectory does not
+/// belong to the robot (expected 2 * modules cubes, or a frame with the wrong body count).
+std::string replay_html(const Replay& replay);
+
+/// Writes the replay page to `path`. Throws what replay_html throws, and std::runtime_error
+/// when the file cannot be written.
+void write_replay_html(const std::string& path, const RobotSpec& robot, const Trajectory& trajectory,
+                       const SimResult& result, const ReplayOptions& options = {});
+
+/// Simulates `robot` with `options` (recording at record_rate_hz, 30 when it is 0) and
+/// returns the replay; a robot that cannot be simulated (self-intersecting, or whose
+/// simulation throws) gives a still replay of its placement with result.valid false and
+/// the reason.
+Replay simulate_replay(const RobotSpec& robot, const SimulationOptions& options = default_simulation_options(),
+                       const ReplayOptions& replay_options = {});
+
+// ---- Report pages -------------------------------------------------------------------
+
+/// One curve of a chart.
+struct ChartSeries {
+  std::string name;
+  std::vector<double> y;  ///< [points] same length as the chart's x; NaN leaves a gap
+};
+
+/// A line chart.
+struct Chart {
+  std::string title, x_label, y_label;
+  std::vector<double> x;  ///< [points]
+  std::vector<ChartSeries> series;
+  bool y_from_zero = false;  ///< include 0 in the y range
+};
+
+/// Morphology descriptors of one robot of a population, for the scatter plot.
+struct MorphologyPoint {
+  double fitness = 0.0;
+  bool valid = false;
+  bool best = false;            ///< drawn larger
+  int modules = 0;
+  int limbs = 0;                ///< modules attached at a face other than P9 (descriptors.hpp)
+  int tree_depth = 0;
+  int powered = 0;              ///< modules with a powered hinge
+  int elastic = 0;              ///< modules with an elastic (soft, not powered) hinge
+  double hull_volume_m3 = 0.0;  ///< convex hull of all cube corners, as placed
+  double footprint_area_m2 = 0.0;
+  double height_m = 0.0;        ///< extent along z, as placed
+  double length_m = 0.0;        ///< largest extent in the ground plane, as placed
+};
+
+/// Places `robot` (edge `cube_size_m`) and computes its descriptors. A robot that cannot be
+/// placed or measured keeps zeros for the geometric fields.
+MorphologyPoint describe_morphology(const RobotSpec& robot, double fitness, bool valid, double cube_size_m = 1.0);
+
+/// A page of facts, line charts, an optional replay and an optional population scatter.
+struct ReportPage {
+  std::string title;
+  std::string subtitle;
+  std::vector<std::pair<std::string, std::string>> facts;  ///< (label, value) shown as tiles
+  std::vector<Chart> charts;
+  std::optional<Replay> replay;
+  std::string replay_title = "best robot";
+  std::vector<MorphologyPoint> population;
+  std::string population_title = "population";
+  int refresh_s = 0;            ///< > 0: the page reloads itself every refresh_s seconds
+};
+
+/// The report page as HTML text.
+std::string report_html(const ReportPage& page);
+/// Writes the report page to `path`. Throws std::runtime_error when it cannot be written.
+void write_report_html(const std::string& path, const ReportPage& page);
+
+/// Settings of the evolution report.
+struct EvolutionReportOptions {
+  std::string title = "Adam evolution";
+  /// How the best robot is simulated for its replay (the run's own options; recording at
+  /// record_rate_hz, or 30 Hz when 0). Its cube_size_m also sizes the descriptors.
+  SimulationOptions simulation = default_simulation_options();
+  /// Take the simulation options from the run's settings.json ("simulation" object) when
+  /// it is there, so the replay is the run's own evaluation.
+  bool simulation_from_settings = true;
+  bool running = true;   ///< the run goes on: the page reloads itself every refresh_s
+  int refresh_s = 10;
+  bool replay = true;    ///< simulate best.adam and show its replay
+};
+
+/// Reads the run in `dir`: log.csv (the columns are found by their header names, see
+/// optim/include/adam/evolution_run.hpp; missing ones are left out of the charts).
+/// Returns the charts of the report: fitness (best, mean, median), invalid robots per
+/// generation by cause, evaluations per second, diversity and mean modules.
+/// Throws std::runtime_error when log.csv cannot be read or has no generation column.
+std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector<std::pair<std::string, std::string>>* facts = nullptr);
+
+/// The population's descriptors from the run's checkpoint.json ("population"/"individuals",
+/// each with "robot" script text, "fitness" and "valid"); empty when there is none.
+std::vector<MorphologyPoint> read_population_morphology(const std::string& dir, double cube_size_m = 1.0);
+
+/// Writes `dir`/report.html from `dir`/log.csv, `dir`/best.adam (simulated for the replay)
+/// and `population` (empty: read_population_morphology(dir)). Meant to be called after each
+/// generation. Returns the page's path. Throws std::runtime_error when log.csv cannot be read
+/// or the page cannot be written; a best.adam that does not parse is left out of the page.
+std::string write_evolution_report(const std::string& dir, const EvolutionReportOptions& options = {},
+                                   const std::vector<MorphologyPoint>& population = {});
+
+}  // namespace adam

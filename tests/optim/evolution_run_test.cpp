@@ -1,0 +1,169 @@
+#include "adam/evolution_run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "adam/script.hpp"
+
+namespace adam {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::path(testing::TempDir()) / ("adam_optim_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// log.csv without the two wall-clock columns (the only ones that may differ).
+std::string log_without_wall_time(const fs::path& dir) {
+  std::istringstream in(read(dir / "log.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+RunSettings small_run(int generations) {
+  RunSettings s;
+  s.ga.population_size = 6;
+  s.ga.replace = 2;
+  s.ga.operators.mutation_rate = 0.05;
+  s.ga.operators.max_modules = 12;
+  s.simulation.time_s = 1.0;
+  s.generations = generations;
+  s.seed = 77;
+  s.threads = 2;
+  return s;
+}
+
+TEST(EvolutionRun, SettingsRoundTripThroughJson) {
+  RunSettings s = small_run(9);
+  s.fitness = "efficiency";
+  s.ga.invalid = InvalidPolicy::Retry;
+  s.ga.seed_robot = parse_robot("STRUCTURE Ha Hb PARAMETERS Hb.powered(true, 60, 60, 100, 30, 1, 0)");
+  s.ga.operators.mask = GeneMask::parameters_only("phase,fmax");
+  s.simulation.dt_s = 0.005;
+  const RunSettings back = settings_from_json(settings_to_json(s));
+  EXPECT_EQ(settings_to_json(back), settings_to_json(s));
+  EXPECT_EQ(*back.ga.seed_robot, *s.ga.seed_robot);
+  EXPECT_EQ(back.ga.operators.mask, s.ga.operators.mask);
+  EXPECT_EQ(back.simulation.dt_s, 0.005);
+}
+
+TEST(EvolutionRun, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+  const fs::path whole = fresh_dir("whole"), split = fresh_dir("split");
+  RunControl c;
+  c.out_dir = whole.string();
+  const RunResult a = run_evolution(small_run(4), c);
+  ASSERT_FALSE(a.interrupted);
+
+  c.out_dir = split.string();
+  const RunResult half = run_evolution(small_run(2), c);
+  EXPECT_EQ(half.population.generation, 2);
+  const RunResult b = resume_evolution(split.string(), 4, 1, c);  // and with one worker instead of two
+  EXPECT_EQ(b.population.generation, 4);
+  EXPECT_EQ(b.population, a.population);
+  EXPECT_EQ(log_without_wall_time(split), log_without_wall_time(whole));
+  EXPECT_EQ(read(split / "best.adam"), read(whole / "best.adam"));
+  EXPECT_EQ(read(split / "population" / "population.csv"), read(whole / "population" / "population.csv"));
+}
+
+TEST(EvolutionRun, StopFlagCheckpointsAndTheRunContinuesIdentically) {
+  const fs::path whole = fresh_dir("stop_whole"), cut = fresh_dir("stop_cut");
+  RunControl c;
+  c.out_dir = whole.string();
+  const RunResult a = run_evolution(small_run(4), c);
+
+  std::atomic<bool> stop{false};
+  c.out_dir = cut.string();
+  c.stop = &stop;
+  c.on_generation = [&](const ProgressReport& p) {
+    if (p.stats.generation == 1) stop = true;  // as SIGINT would during generation 1
+  };
+  const RunResult first = run_evolution(small_run(4), c);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_EQ(first.population.generation, 1);
+  stop = false;
+  c.on_generation = nullptr;
+  const RunResult rest = resume_evolution(cut.string(), std::nullopt, std::nullopt, c);
+  EXPECT_FALSE(rest.interrupted);
+  EXPECT_EQ(rest.population, a.population);
+  EXPECT_EQ(log_without_wall_time(cut), log_without_wall_time(whole));
+}
+
+TEST(EvolutionRun, KilledRunsRestartOrContinueFromWhatIsOnDisk) {
+  const fs::path whole = fresh_dir("kill_whole"), killed = fresh_dir("kill_early"), late = fresh_dir("kill_late");
+  RunControl c;
+  c.out_dir = whole.string();
+  const RunResult a = run_evolution(small_run(3), c);
+
+  // Killed before the first checkpoint: only settings.json (and an empty log) exist.
+  c.out_dir = killed.string();
+  run_evolution(small_run(3), c);
+  fs::remove(killed / "checkpoint.json");
+  fs::remove_all(killed / "population");
+  std::ofstream(killed / "log.csv") << "generation,garbage\n";
+  const RunResult b = resume_evolution(killed.string(), std::nullopt, std::nullopt, c);
+  EXPECT_EQ(b.population, a.population);
+  EXPECT_EQ(log_without_wall_time(killed), log_without_wall_time(whole));
+
+  // Killed after writing the log row of generation 3 but before its checkpoint.
+  c.out_dir = late.string();
+  run_evolution(small_run(2), c);
+  const std::string checkpoint = read(late / "checkpoint.json");
+  resume_evolution(late.string(), 3, std::nullopt, c);
+  std::ofstream(late / "checkpoint.json") << checkpoint;  // back to generation 2; the log has row 3
+  const RunResult d = resume_evolution(late.string(), 3, std::nullopt, c);
+  EXPECT_EQ(d.population, a.population);
+  EXPECT_EQ(log_without_wall_time(late), log_without_wall_time(whole));
+}
+
+TEST(EvolutionRun, BestFileReproducesTheLoggedBestExactly) {
+  const fs::path dir = fresh_dir("best");
+  RunControl c;
+  c.out_dir = dir.string();
+  const RunSettings s = small_run(3);
+  const RunResult r = run_evolution(s, c);
+  const RobotSpec best = load_robot((dir / "best.adam").string());
+  EXPECT_EQ(best, r.population.best.robot);
+  const SimResult again = simulate(best, settings_from_json(read(dir / "settings.json")).simulation);
+  ASSERT_TRUE(again.valid);
+  EXPECT_EQ(find_fitness(s.fitness).score(again), r.population.best.fitness);
+  EXPECT_EQ(r.rows.back().best, r.population.best.fitness);
+  EXPECT_TRUE(fs::exists(dir / ("best_gen000" + std::to_string(r.population.best_generation) + ".adam")));
+  // The log's best column is the last row's "best" field, written as the shortest exact text.
+  const std::string log = read(dir / "log.csv");
+  EXPECT_NE(log.find("," + format_number(r.population.best.fitness) + ","), std::string::npos);
+}
+
+TEST(EvolutionRun, AnExistingFolderIsRefusedUnlessForced) {
+  const fs::path dir = fresh_dir("exists");
+  fs::create_directories(dir);
+  std::ofstream(dir / "notes.txt") << "mine\n";
+  RunControl c;
+  c.out_dir = dir.string();
+  EXPECT_THROW(run_evolution(small_run(1), c), OutputFolderExists);
+  EXPECT_FALSE(fs::exists(dir / "settings.json"));
+  c.force = true;
+  EXPECT_NO_THROW(run_evolution(small_run(1), c));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.json"));
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));  // --force replaces Adam's files only
+  EXPECT_THROW(resume_evolution((dir / "nothing").string(), std::nullopt, std::nullopt, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adam

@@ -1,0 +1,258 @@
+#include "adam/genetic_operators.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "adam/script.hpp"
+
+namespace adam {
+namespace {
+
+/// Every invariant the GA relies on: canonical preorder, consistent look-up table and
+/// subtree sizes, unique names, one module per face, parameters in range, script round trip.
+void expect_consistent(const RobotSpec& r) {
+  ASSERT_FALSE(r.empty());
+  EXPECT_EQ(RobotSpec::from_modules(r.modules(), r.head_orientation_deg()), r) << write_robot(r);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const Module& m = r[i];
+    names.insert(m.name);
+    EXPECT_EQ(r.find(m.name), static_cast<int>(i));
+    int size = 1;
+    std::set<int> faces;
+    for (int c : r.children(static_cast<int>(i))) {
+      size += r[static_cast<std::size_t>(c)].subtree_size;
+      EXPECT_TRUE(faces.insert(r[static_cast<std::size_t>(c)].at).second);
+      if (i > 0) {
+        EXPECT_NE(r[static_cast<std::size_t>(c)].at, m.with);
+      }
+    }
+    EXPECT_EQ(m.subtree_size, size);
+    EXPECT_EQ(check_params(m.params), "") << m.name;
+  }
+  EXPECT_EQ(names.size(), r.size());
+  EXPECT_EQ(parse_robot(write_robot(r)), r);
+}
+
+TEST(RandomRobot, FollowsTheSeedsInitialisationRules) {
+  OperatorOptions o;
+  Rng rng(1);
+  std::uint64_t counter = 0;
+  int rigid = 0, powered = 0, elastic = 0, with_default = 0, attached = 0;
+  for (int k = 0; k < 300; ++k) {
+    const RobotSpec r = random_robot(rng, o, counter);
+    expect_consistent(r);
+    EXPECT_LE(r.tree_depth(), 3);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      int limbs = 0;
+      for (int c : r.children(static_cast<int>(i))) limbs += r[static_cast<std::size_t>(c)].at != kDefaultAtFace;
+      EXPECT_LE(limbs, 2);
+      const HingeParams& p = r[i].params;
+      if (p.powered) {
+        ++powered;
+        EXPECT_EQ(p.frequency_hz, o.init.frequency_hz);
+        EXPECT_EQ(std::fmod(p.phase_deg, 30.0), 0.0);
+      } else if (p.soft) {
+        ++elastic;
+      } else {
+        ++rigid;
+      }
+      if (i > 0) {
+        ++attached;
+        with_default += r[i].with == kDefaultWithFace;
+      }
+    }
+  }
+  EXPECT_GT(rigid, 2 * elastic);
+  EXPECT_GT(powered, 2 * elastic);
+  EXPECT_GT(with_default, attached / 2);  // default positions are more likely
+}
+
+TEST(RandomRobot, NeverExceedsTheModuleLimit) {
+  OperatorOptions o;
+  o.max_modules = 3;
+  o.init.p_chain = 1.0;
+  o.init.p_limb = 1.0;  // uncapped: 1 + 3 + 9 + 27 modules
+  Rng rng(2);
+  std::uint64_t counter = 0;
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(random_robot(rng, o, counter).size(), 3u);
+}
+
+TEST(Mutation, KeepsTreesValidAndTheLookUpTableConsistent) {
+  OperatorOptions o;
+  o.mutation_rate = 0.1;
+  o.max_modules = 20;
+  Rng rng(3);
+  std::uint64_t counter = 0;
+  int changed = 0;
+  for (int k = 0; k < 200; ++k) {
+    RobotSpec r = random_robot(rng, o, counter);
+    for (int m = 0; m < 5; ++m) {
+      changed += mutate(r, rng, o, counter);
+      expect_consistent(r);
+      EXPECT_LE(static_cast<int>(r.size()), o.max_modules);
+    }
+  }
+  EXPECT_GT(changed, 500);
+}
+
+TEST(Mutation, RateZeroChangesNothing) {
+  OperatorOptions o;
+  o.mutation_rate = 0.0;
+  Rng rng(4);
+  std::uint64_t counter = 0;
+  RobotSpec r = random_robot(rng, o, counter);
+  const RobotSpec before = r;
+  EXPECT_FALSE(mutate(r, rng, o, counter));
+  EXPECT_EQ(r, before);
+}
+
+TEST(Mutation, FreeFacesGrowAndOccupiedFacesLoseTheirLimb) {
+  // Rate 1: every face of the head mutates. P9 carries Hb (deleted with its subtree); the
+  // nine free faces each grow a new module.
+  RobotSpec r = parse_robot("STRUCTURE Ha Hb Hc PARAMETERS");
+  OperatorOptions o;
+  o.mutation_rate = 1.0;
+  o.max_modules = 100;
+  Rng rng(5);
+  std::uint64_t counter = 0;
+  ASSERT_TRUE(mutate(r, rng, o, counter));
+  expect_consistent(r);
+  EXPECT_EQ(r[0].name, "Ha");
+  EXPECT_EQ(r.find("Hb"), -1);
+  EXPECT_EQ(r.find("Hc"), -1);
+  ASSERT_EQ(r.size(), 10u);
+  for (Face f = 0; f < 9; ++f) EXPECT_GE(r.child_at(0, f), 0) << f;
+  EXPECT_EQ(r.child_at(0, 9), -1);
+}
+
+TEST(Mutation, BooleansFlipAndNumbersFollowTheFlag) {
+  OperatorOptions o;
+  o.mask = GeneMask::parameters_only("powered");
+  o.mutation_rate = 1.0;
+  Rng rng(6);
+  std::uint64_t counter = 0;
+  RobotSpec r = parse_robot("STRUCTURE Ha PARAMETERS");
+  ASSERT_TRUE(mutate(r, rng, o, counter));
+  EXPECT_TRUE(r[0].params.powered);
+  EXPECT_EQ(r[0].params.frequency_hz, o.init.frequency_hz);  // drawn as at initialisation
+  ASSERT_TRUE(mutate(r, rng, o, counter));
+  EXPECT_EQ(r[0].params, HingeParams{});  // unpowered again: the built-in defaults
+}
+
+TEST(Mutation, FrozenStructureChangesOnlyTheNamedParameters) {
+  const RobotSpec base = parse_robot(R"(STRUCTURE Ha Hb P1(Hc) Hd PARAMETERS
+    Ha.powered(true, 60, 60, 100, 30, 1, 0)
+    Hb.powered(true, 60, 60, 100, 30, 1, 90)
+    Hc.soft(true, 10, 1)
+    Hd.initAngle(20))");
+  OperatorOptions o;
+  o.mask = GeneMask::parameters_only("phase,amplitude");
+  o.mutation_rate = 0.5;
+  Rng rng(7);
+  std::uint64_t counter = 0;
+  int changed = 0;
+  for (int k = 0; k < 100; ++k) {
+    RobotSpec r = base;
+    changed += mutate(r, rng, o, counter);
+    ASSERT_TRUE(same_structure(r, base));
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      EXPECT_EQ(r[i].name, base[i].name);
+      HingeParams p = r[i].params;
+      p.phase_deg = base[i].params.phase_deg;
+      p.amplitude_deg = base[i].params.amplitude_deg;
+      EXPECT_EQ(p, base[i].params);
+      if (!base[i].params.powered) {
+        EXPECT_EQ(r[i].params, base[i].params);  // unpowered: nothing acts
+      }
+    }
+  }
+  EXPECT_GT(changed, 50);
+}
+
+TEST(Crossover, SwapsOneSubtreeAndKeepsNamesUnique) {
+  OperatorOptions o;
+  Rng rng(8);
+  std::uint64_t counter = 0;
+  for (int k = 0; k < 300; ++k) {
+    const RobotSpec mother = random_robot(rng, o, counter);
+    RobotSpec father = random_robot(rng, o, counter);
+    if (k % 2) father = mother;  // identical names: every father module clashes
+    const RobotSpec child = crossover(mother, father, rng, o, counter);
+    expect_consistent(child);
+    // Some subtree i of the mother was replaced by some subtree j of the father.
+    bool explained = false;
+    for (std::size_t i = 0; i < mother.size() && !explained; ++i)
+      for (std::size_t j = 0; j < father.size() && !explained; ++j)
+        explained = child.size() == mother.size() - mother[i].subtree_size + father[j].subtree_size;
+    EXPECT_TRUE(explained);
+    // Every module's parameters come from one of the parents.
+    for (const Module& m : child.modules()) {
+      bool found = false;
+      for (const Module& x : mother.modules()) found |= x.params == m.params;
+      for (const Module& x : father.modules()) found |= x.params == m.params;
+      EXPECT_TRUE(found);
+    }
+  }
+}
+
+TEST(Crossover, ChoosesTheMothersSubtreeUniformly) {
+  // The father is one distinctive module: the child is the mother with subtree i replaced
+  // by it, and i = 0 (the head, p = 1/n) gives the father alone.
+  const RobotSpec mother = parse_robot("STRUCTURE Ha Hb Hc Hd PARAMETERS");
+  const RobotSpec father = parse_robot("STRUCTURE Hx PARAMETERS Hx.initAngle(10)");
+  OperatorOptions o;
+  Rng rng(9);
+  std::uint64_t counter = 0;
+  int sizes[5] = {0, 0, 0, 0, 0};
+  const int draws = 8000;
+  for (int k = 0; k < draws; ++k) ++sizes[crossover(mother, father, rng, o, counter).size()];
+  // Replacing Ha, Hb, Hc, Hd gives 1, 2, 3, 4 modules, each with probability 1/4.
+  for (int s = 1; s <= 4; ++s) EXPECT_NEAR(sizes[s] / double(draws), 0.25, 0.02) << s;
+}
+
+TEST(Crossover, FrozenStructureSwapsParametersOfOneSubtree) {
+  const RobotSpec mother = parse_robot(R"(STRUCTURE Ha Hb Hc PARAMETERS
+    H.powered(true, 60, 60, 100, 30, 1, 0))");
+  const RobotSpec father = parse_robot(R"(STRUCTURE Ha Hb Hc PARAMETERS
+    H.powered(true, 60, 60, 100, 45, 1, 90))");
+  OperatorOptions o;
+  o.mask = GeneMask::parameters_only("phase");
+  Rng rng(10);
+  std::uint64_t counter = 0;
+  for (int k = 0; k < 50; ++k) {
+    const RobotSpec child = crossover(mother, father, rng, o, counter);
+    ASSERT_TRUE(same_structure(child, mother));
+    bool from_father = false;
+    for (std::size_t i = 0; i < child.size(); ++i) {
+      EXPECT_EQ(child[i].params.amplitude_deg, 30.0);  // not evolved: the mother's
+      if (child[i].params.phase_deg == 90.0) from_father = true;
+      else EXPECT_FALSE(from_father) << "a swapped subtree is a suffix of this chain";
+    }
+    EXPECT_TRUE(from_father);
+  }
+  EXPECT_THROW(crossover(mother, parse_robot("STRUCTURE Ha PARAMETERS"), rng, o, counter), std::invalid_argument);
+}
+
+TEST(GeneMask, ParsesListsAndRefusesUnknownNames) {
+  const GeneMask m = GeneMask::parameters_only("phase, amplitude");
+  EXPECT_FALSE(m.structure);
+  EXPECT_TRUE(m.phase);
+  EXPECT_TRUE(m.amplitude);
+  EXPECT_FALSE(m.fmax);
+  EXPECT_EQ(m.to_string(), "amplitude,phase");
+  EXPECT_EQ(GeneMask::parameters_only(m.to_string()), m);
+  EXPECT_EQ(GeneMask{}.to_string(), "all");
+  try {
+    GeneMask::parameters_only("phase,colour");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'colour'"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace adam

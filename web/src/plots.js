@@ -1,0 +1,119 @@
+// Small 2-D charts on a canvas (no library): line charts for the evolution log and a
+// scatter plot of the population's morphology descriptors.
+
+export const PALETTE = ['#d62828', '#1d6fb8', '#2a9d8f', '#e9a23b', '#6a4c93', '#555555'];
+
+function niceTicks(lo, hi, n) {
+  if (!(hi > lo)) { hi = lo + 1; }
+  const raw = (hi - lo) / n, mag = Math.pow(10, Math.floor(Math.log10(raw)));
+  const step = [1, 2, 5, 10].map(m => m * mag).find(st => st >= raw);
+  const ticks = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return ticks;
+}
+const fmt = v => (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0)) ? v.toExponential(1) : String(+v.toPrecision(4));
+
+function setup(canvas) {
+  const dpr = window.devicePixelRatio || 1;
+  const w = canvas.clientWidth || 480, h = canvas.clientHeight || 260;
+  canvas.width = Math.round(w * dpr);
+  canvas.height = Math.round(h * dpr);
+  const g = canvas.getContext('2d');
+  g.setTransform(dpr, 0, 0, dpr, 0, 0);
+  g.clearRect(0, 0, w, h);
+  g.font = '12px system-ui, sans-serif';
+  return { g, w, h };
+}
+
+function frame(g, w, h, xr, yr, labels) {
+  const m = { l: 58, r: 12, t: labels.legend ? 42 : 26, b: 38 };
+  const X = v => m.l + (v - xr[0]) / (xr[1] - xr[0] || 1) * (w - m.l - m.r);
+  const Y = v => h - m.b - (v - yr[0]) / (yr[1] - yr[0] || 1) * (h - m.t - m.b);
+  g.strokeStyle = '#e3e3e3';
+  g.fillStyle = '#444';
+  g.lineWidth = 1;
+  g.textAlign = 'right';
+  g.textBaseline = 'middle';
+  for (const v of niceTicks(yr[0], yr[1], 5)) {
+    g.beginPath(); g.moveTo(m.l, Y(v)); g.lineTo(w - m.r, Y(v)); g.stroke();
+    g.fillText(fmt(v), m.l - 6, Y(v));
+  }
+  g.textAlign = 'center';
+  g.textBaseline = 'top';
+  for (const v of niceTicks(xr[0], xr[1], 6)) {
+    g.beginPath(); g.moveTo(X(v), m.t); g.lineTo(X(v), h - m.b); g.stroke();
+    g.fillText(fmt(v), X(v), h - m.b + 5);
+  }
+  g.strokeStyle = '#888';
+  g.strokeRect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
+  g.fillText(labels.x || '', (m.l + w - m.r) / 2, h - 17);
+  g.save();
+  g.translate(13, (m.t + h - m.b) / 2);
+  g.rotate(-Math.PI / 2);
+  g.textBaseline = 'middle';
+  g.fillText(labels.y || '', 0, 0);
+  g.restore();
+  g.textAlign = 'left';
+  g.textBaseline = 'top';
+  g.font = 'bold 13px system-ui, sans-serif';
+  g.fillText(labels.title || '', m.l, 5);
+  g.font = '12px system-ui, sans-serif';
+  return { X, Y, m };
+}
+
+function range(values, pad) {
+  let lo = Infinity, hi = -Infinity;
+  for (const v of values) if (Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  if (lo === Infinity) return [0, 1];
+  if (hi === lo) { lo -= 0.5 * (Math.abs(lo) || 1); hi += 0.5 * (Math.abs(hi) || 1); }
+  const p = (hi - lo) * pad;
+  return [lo - p, hi + p];
+}
+
+/// chart: {title, x_label, y_label, x: [..], series: [{name, y: [..]}]}
+export function lineChart(canvas, chart) {
+  const { g, w, h } = setup(canvas);
+  const all = chart.series.flatMap(s => s.y);
+  const yr = range(all, 0.06);
+  if (chart.y_from_zero && yr[0] > 0) yr[0] = 0;
+  const xr = range(chart.x, 0);
+  const { X, Y, m } = frame(g, w, h, xr, yr, { title: chart.title, x: chart.x_label, y: chart.y_label, legend: true });
+  let lx = m.l;
+  chart.series.forEach((s, i) => {
+    const color = PALETTE[i % PALETTE.length];
+    g.strokeStyle = color;
+    g.lineWidth = i === 0 ? 2.2 : 1.5;
+    g.beginPath();
+    let started = false;
+    s.y.forEach((v, j) => {
+      if (!Number.isFinite(v)) { started = false; return; }
+      if (started) g.lineTo(X(chart.x[j]), Y(v)); else g.moveTo(X(chart.x[j]), Y(v));
+      started = true;
+    });
+    if (chart.x.length === 1 && Number.isFinite(s.y[0])) g.arc(X(chart.x[0]), Y(s.y[0]), 2.5, 0, 7);
+    g.stroke();
+    // Legend: one row under the title, in the order of the series.
+    g.fillStyle = color;
+    g.fillRect(lx, 26, 14, 3);
+    g.fillStyle = '#333';
+    g.fillText(s.name, lx + 18, 21);
+    lx += g.measureText(s.name).width + 34;
+  });
+}
+
+/// points: [{...numbers}], axes chosen by key; colour by `colorKey` (blue low .. red high).
+export function scatterPlot(canvas, points, xKey, yKey, colorKey, labels) {
+  const { g, w, h } = setup(canvas);
+  const jitter = (key, i) => (points.every(p => Number.isInteger(p[key])) ? ((i * 0.618034) % 1 - 0.5) * 0.35 : 0);
+  const xs = points.map((p, i) => p[xKey] + jitter(xKey, i)), ys = points.map((p, i) => p[yKey] + jitter(yKey, i * 7 + 3));
+  const { X, Y } = frame(g, w, h, range(xs, 0.06), range(ys, 0.08), labels);
+  const cr = range(points.map(p => p[colorKey]), 0);
+  points.forEach((p, i) => {
+    const u = (p[colorKey] - cr[0]) / (cr[1] - cr[0] || 1);
+    g.fillStyle = p.valid === false ? 'rgba(120,120,120,0.5)' : `hsla(${240 - 240 * u}, 75%, 45%, 0.8)`;
+    g.beginPath();
+    g.arc(X(xs[i]), Y(ys[i]), p.best ? 6 : 4, 0, 2 * Math.PI);
+    g.fill();
+    if (p.best) { g.strokeStyle = '#000'; g.lineWidth = 1.5; g.stroke(); }
+  });
+}
