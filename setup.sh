@@ -50,18 +50,19 @@ build() {
 }
 
 demo() {
+  # The main job: a short evolution from random robots (the seed's chapter 6), then where
+  # to find the best robot and how to look at it.
   local adam="$BUILD/adam"
-  echo "== adam check data/quadruped.adam"
+  local out="runs/demo-$(date +%Y%m%d-%H%M%S)"
+  echo "== adam check data/quadruped.adam (the seed's quadruped: parse, place, validate)"
   "$adam" check data/quadruped.adam
   echo
-  echo "== adam fmt data/quadruped.adam (canonical form)"
-  "$adam" fmt data/quadruped.adam
+  echo "== adam evolve --generations 100 --seed 1 --out $out   (population 100, the seed's default)"
+  "$adam" evolve --generations 100 --seed 1 --out "$out" --progress
   echo
-  echo "== every example robot in data/ parses and is in canonical form"
-  for f in data/*.adam; do
-    "$adam" check "$f" | head -1
-    "$adam" fmt --check "$f"
-  done
+  echo "Look at the best robot:"
+  echo "  $adam simulate $out/best.adam --record $out/best.html    # then open $out/best.html"
+  echo "  open $out/report.html                                     # fitness curves and the best robot"
 }
 
 run_tests() {

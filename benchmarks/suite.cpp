@@ -22,6 +22,7 @@
 
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
+#include "adam/viewer.hpp"
 #include "suite_ga.hpp"
 
 namespace adam::suite {
@@ -297,6 +298,14 @@ void write_report(const SuiteOptions& opt) {
      << "(invalid candidates score -1). Local methods (LN_*) start from that robot and use no\n"
      << "random numbers, so one run stands for every seed. Produced by `adam bench suite`;\n"
      << "raw curves in runs.csv.\n";
+  ReportPage page;
+  page.title = "Adam refinement suite";
+  page.subtitle = "median best fitness over seeds vs evaluations; table.md has the numbers";
+  page.facts = {{"tasks", std::to_string(opt.tasks.size())},
+                {"methods", std::to_string(opt.methods.size())},
+                {"seeds", std::to_string(opt.seeds)},
+                {"budget", std::to_string(opt.budget)},
+                {"runs", std::to_string(seen.size())}};
   static const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
                                   "#7f7f7f", "#bcbd22", "#17becf", "#000000", "#aec7e8", "#ffbb78", "#98df8a"};
   for (const Task& t : opt.tasks) {
@@ -361,6 +370,28 @@ void write_report(const SuiteOptions& opt) {
     }
     if (med.empty()) continue;
     if (ymax <= ymin) ymax = ymin + 1;
+    {
+      // The same curves in the report page, at about 60 log-spaced evaluation counts.
+      Chart chart;
+      chart.title = t.name + " (" + t.params + ")";
+      chart.x_label = "evaluations";
+      chart.y_label = "median best fitness (m)";
+      std::vector<int> at;
+      for (int k = 0; k <= 60; ++k) {
+        const int e = static_cast<int>(std::lround(std::pow(static_cast<double>(opt.budget), k / 60.0)));
+        if (at.empty() || e > at.back()) at.push_back(e);
+      }
+      for (int e : at) chart.x.push_back(e);
+      for (const std::string& m : opt.methods) {
+        auto mt = med.find(m);
+        if (mt == med.end()) continue;
+        ChartSeries series;
+        series.name = m;
+        for (int e : at) series.y.push_back(mt->second[e - 1]);
+        chart.series.push_back(std::move(series));
+      }
+      page.charts.push_back(std::move(chart));
+    }
     std::ofstream svg(opt.out_dir + "/" + t.name + ".svg");
     svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
         << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
@@ -393,6 +424,7 @@ void write_report(const SuiteOptions& opt) {
     }
     svg << "</svg>\n";
   }
+  write_report_html(opt.out_dir + "/report.html", page);
 }
 
 }  // namespace adam::suite
