@@ -23,6 +23,7 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libmujoco-dev libpagmo-dev
+  clang-14 libclang-rt-14-dev strace
 )
 
 install_missing() {
@@ -66,8 +67,9 @@ demo() {
 }
 
 run_tests() {
-  # The default suite; long suites carry CTest labels (soak, ...) and stay out of it.
-  ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'soak'
+  # The default suite; long suites carry CTest labels (soak: a million robots, crash: 400
+  # kills) and stay out of it (docs/reliability.md runs them).
+  ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -LE 'soak|crash'
 }
 
 case "${1:-demo}" in

@@ -138,8 +138,11 @@ Placement place(const RobotSpec& robot, const PlacementOptions& options, const s
     const int k = static_cast<int>(m.orient);
     Pose child_face;
     child_face.position = parent_face.position;
-    child_face.rotation.col(0) = -np;
-    child_face.rotation.col(1) = kQuarterCos[k] * up + kQuarterSin[k] * vp;
+    // Re-orthonormalised at every attachment (exact on the quarter-turn lattice): without it
+    // the round-off of each frame feeds the next one's cross product and grows ~1.6x per level.
+    child_face.rotation.col(0) = (-np).normalized();
+    const Eigen::Vector3d u = kQuarterCos[k] * up + kQuarterSin[k] * vp;
+    child_face.rotation.col(1) = (u - u.dot(child_face.rotation.col(0)) * child_face.rotation.col(0)).normalized();
     child_face.rotation.col(2) = child_face.rotation.col(0).cross(child_face.rotation.col(1));
     out.module_frames[i] = child_face * face_in_module(m.with, angles[i], s).inverse();
   }

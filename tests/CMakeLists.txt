@@ -60,6 +60,37 @@ add_executable(adam_optim_tests
 target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTest::gtest_main)
 gtest_discover_tests(adam_optim_tests DISCOVERY_TIMEOUT 60)
 
+# ---- Hardening (issue 9; docs/reliability.md): soak, crash safety, fault injection -------
+# adam_soak builds, validates and briefly simulates random robots; `soak` (a million robots,
+# label soak) stays out of the default run, soak_smoke keeps the program working in it.
+add_executable(adam_soak soak/adam_soak.cpp)
+target_link_libraries(adam_soak PRIVATE adam_optim adam_sim adam_geometry adam_core Threads::Threads)
+add_test(NAME soak COMMAND adam_soak --robots 1000000)
+set_tests_properties(soak PROPERTIES LABELS soak TIMEOUT 7200)
+add_test(NAME soak_smoke COMMAND adam_soak --robots 5000 --recheck-every 500)
+set_tests_properties(soak_smoke PROPERTIES TIMEOUT 300)
+# Fault injection: NaN in running simulations (ODE calls interposed by the test), an
+# evaluation farm that dies mid-run (tests/crash/fault_injection_test.cpp).
+add_executable(adam_crash_tests crash/fault_injection_test.cpp)
+target_link_libraries(adam_crash_tests PRIVATE adam_optim adam_sim adam_core PkgConfig::ODE GTest::gtest_main
+                                               ${CMAKE_DL_LIBS})
+target_compile_definitions(adam_crash_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(adam_crash_tests DISCOVERY_TIMEOUT 60)
+# Crash safety: SIGKILL `adam evolve` at random moments and resume. 12 kills in the default
+# run; crash_kill_resume (label crash) does 200.
+add_test(NAME crash_kill_resume_quick
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crash/kill_resume_test.sh $<TARGET_FILE:adam>
+                 ${CMAKE_CURRENT_BINARY_DIR}/crash_kill_resume_quick 12 1)
+set_tests_properties(crash_kill_resume_quick PROPERTIES TIMEOUT 600)
+add_test(NAME crash_kill_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crash/kill_resume_test.sh $<TARGET_FILE:adam>
+                 ${CMAKE_CURRENT_BINARY_DIR}/crash_kill_resume 200 2)
+set_tests_properties(crash_kill_resume PROPERTIES LABELS crash TIMEOUT 3600)
+add_test(NAME crash_script_vanishes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crash/script_vanishes_test.sh $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}/data
+                 ${CMAKE_CURRENT_BINARY_DIR}/crash_script_vanishes)
+set_tests_properties(crash_script_vanishes PROPERTIES TIMEOUT 600)
+# ---- end of the hardening block ------------------------------------------------------------
 
 # ---- Browser tests (label `browser`; docs/viewer.md) -------------------------------------
 # Headless Chromium (Debian's chromium, installed by scripts/setup_web.sh) driven by

@@ -2,6 +2,8 @@
 // already in OUT/runs.csv are skipped, so an interrupted suite continues where it stopped.
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <iostream>
 #include <sstream>

@@ -60,6 +60,11 @@ RobotSpec RobotSpec::from_modules(std::vector<Module> modules,
     Module m = std::move(modules[old]);
     m.parent = m.parent < 0 ? -1 : new_index[m.parent];
     m.subtree_size = 1;
+    if (m.parent < 0) {  // the head is attached to nothing: its attachment is canonical
+      m.at = kDefaultAtFace;
+      m.with = kDefaultWithFace;
+      m.orient = Orientation::N;
+    }
     robot.m_modules.push_back(std::move(m));
   }
   // Subtree sizes: in preorder every child comes after its parent, so a reverse sweep works.

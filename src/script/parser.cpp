@@ -1,7 +1,7 @@
 // Recursive-descent parser of the Adam script (DESIGN.md, "The Adam script").
 //
-// Chains are parsed by iteration and only limbs `Pk( ... )` recurse, with a depth limit,
-// so no input can overflow the stack. Values are range-checked here, where their source
+// The structure is parsed by iteration (an explicit stack of open limbs), so no input can
+// overflow the stack; nesting is still bounded by ScriptLimits::max_nesting. Values are range-checked here, where their source
 // location is known; names, faces and body-part uses are checked by expand().
 #include <ostream>
 
@@ -181,7 +181,7 @@ class Parser {
     rule("structure");
     advance();
     if (part.comments.empty()) part.comments = take_comments();
-    parse_structure(part, -1, kDefaultAtFace, 0);
+    parse_structure(part);
     if (!(peek().kind == TokenKind::Ident && peek().text == "PARAMETERS"))
       fail(peek(), "expected PARAMETERS found " + detail::describe(peek()));
     part.params_comments = take_comments();
@@ -192,29 +192,33 @@ class Parser {
   }
 
   /// structure = [pos] [orient] node { pos "(" structure ")" | [pos] [orient] node }.
-  /// `parent` is the node a limb hangs from (-1 for the head), `at` the face it is on.
-  void parse_structure(BodyPartSpec& part, int parent, Face at, int depth) {
-    if (depth > m_options.limits.max_nesting)
-      fail(peek(), "limbs nested deeper than " + std::to_string(m_options.limits.max_nesting) + " levels");
-    int current = parse_node(part, parent, at, /*is_limb=*/parent >= 0, /*allow_attach=*/parent >= 0);
+  /// Iterative: `open` holds, for each limb whose ')' is still to come, the node the limb
+  /// hangs from, so no nesting can overflow the stack.
+  void parse_structure(BodyPartSpec& part) {
+    std::vector<int> open;
+    int current = parse_node(part, -1, kDefaultAtFace, /*is_limb=*/false, /*allow_attach=*/false);
     for (;;) {
       const Token& t = peek();
-      if (t.kind != TokenKind::Ident) break;
-      if (is_position(t.text) && peek(1).kind == TokenKind::LParen) {
+      if (t.kind == TokenKind::Ident && is_position(t.text) && peek(1).kind == TokenKind::LParen) {
         const Face face = t.text[1] - '0';
+        if (static_cast<int>(open.size()) >= m_options.limits.max_nesting)
+          fail(t, "limbs nested deeper than " + std::to_string(m_options.limits.max_nesting) + " levels");
         rule("limb P" + std::to_string(face));
         advance();
         advance();  // '('
-        parse_structure(part, current, face, depth + 1);
-        expect(TokenKind::RParen, "')'");
+        open.push_back(current);
+        current = parse_node(part, current, face, /*is_limb=*/true, /*allow_attach=*/true);
         continue;
       }
-      if (t.text == "PARAMETERS" || t.text == "STRUCTURE" || t.text == "ORIENTATION" || t.text == "true" ||
-          t.text == "false" || t.text == "H")
-        break;
-      current = parse_node(part, current, kDefaultAtFace, /*is_limb=*/false, /*allow_attach=*/true);
-      continue;
-      break;
+      if (t.kind == TokenKind::Ident && t.text != "PARAMETERS" && t.text != "STRUCTURE" && t.text != "ORIENTATION" &&
+          t.text != "true" && t.text != "false" && t.text != "H") {
+        current = parse_node(part, current, kDefaultAtFace, /*is_limb=*/false, /*allow_attach=*/true);
+        continue;
+      }
+      if (open.empty()) return;
+      expect(TokenKind::RParen, "')'");
+      current = open.back();
+      open.pop_back();
     }
   }
 

@@ -2,6 +2,7 @@
 // a new line for every limb, indented one level deeper than the module it hangs from;
 // the chain goes on at the module's own level; one parameter call per line. Both writers
 // walk the tree with an explicit stack, so deep robots never recurse.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -13,6 +14,9 @@ namespace adam {
 namespace {
 
 constexpr const char* kIndent = "  ";
+/// Limbs deeper than this are not indented further: indentation would make the text of a
+/// deeply nested robot quadratic in its depth (10 000 levels would need 100 MB).
+constexpr int kMaxIndentLevels = 64;
 const char kOrientationLetter[4] = {'N', 'E', 'S', 'W'};
 
 /// A tree to write: for each node its name, attachment, limbs (in order) and chain child.
@@ -47,7 +51,7 @@ void write_structure(std::string& out, const std::vector<WriteNode>& nodes, cons
   };
   auto indent = [&](int depth) {
     std::string s = base;
-    for (int i = 0; i < depth; ++i) s += kIndent;
+    for (int i = 0; i < std::min(depth, kMaxIndentLevels); ++i) s += kIndent;
     return s;
   };
   bool line_open = false;  // something has been written on the current line

@@ -37,15 +37,15 @@ TEST(Limits, DeepNestingIsRefusedWithItsLocation) {
   std::string text = "STRUCTURE H0";
   for (int i = 1; i <= 100000; ++i) text += " P5(H" + std::to_string(i);
   const std::string err = error_of(text);
-  EXPECT_NE(err.find("limbs nested deeper than 200 levels"), std::string::npos) << err;
+  EXPECT_NE(err.find("limbs nested deeper than 10000 levels"), std::string::npos) << err;
   EXPECT_EQ(err.rfind("1:", 0), 0u) << err;
 }
 
 TEST(Limits, NestingWithinTheLimitParsesOnASmallStack) {
-  // 200 levels on a thread with a 256 KiB stack: the parser's frames are small.
+  // 9000 levels on a thread with a 256 KiB stack: the parser keeps open limbs on the heap.
   std::string text = "STRUCTURE H0";
-  for (int i = 1; i <= 200; ++i) text += " P5(H" + std::to_string(i);
-  text += std::string(200, ')') + " PARAMETERS";
+  for (int i = 1; i <= 9000; ++i) text += " P5(H" + std::to_string(i);
+  text += std::string(9000, ')') + " PARAMETERS";
   std::size_t modules = 0;
   pthread_attr_t attr;
   pthread_attr_init(&attr);
@@ -66,7 +66,7 @@ TEST(Limits, NestingWithinTheLimitParsesOnASmallStack) {
             0);
   pthread_join(th, nullptr);
   pthread_attr_destroy(&attr);
-  EXPECT_EQ(modules, 201u);
+  EXPECT_EQ(modules, 9001u);
 }
 
 TEST(Limits, LongChainsAreFine) {

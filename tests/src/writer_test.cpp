@@ -114,10 +114,10 @@ TEST(Writer, ParseOfWriteIsTheIdentityOnRandomRobots) {
 }
 
 TEST(Writer, DeepRobotsAreWrittenWithoutRecursion) {
-  // A robot whose limbs nest 1000 deep: each module hangs at P5 of the previous one.
-  // (Indentation makes the text quadratic in the depth: 1000 levels is about 1 MB.)
-  std::vector<Module> ms(1000);
-  for (int i = 0; i < 1000; ++i) {
+  // A robot whose limbs nest 5000 deep: each module hangs at P5 of the previous one (what
+  // a body part nested in limbs, or a long evolution, can make).
+  std::vector<Module> ms(5000);
+  for (int i = 0; i < 5000; ++i) {
     ms[i].name = "H" + std::to_string(i);
     ms[i].parent = i - 1;
     ms[i].at = 5;
@@ -125,13 +125,14 @@ TEST(Writer, DeepRobotsAreWrittenWithoutRecursion) {
   const RobotSpec r = RobotSpec::from_modules(std::move(ms));
   const std::string text = write_robot(r);
   EXPECT_EQ(text.find("P5(H1"), text.find("P5("));
-  // Reading it back is refused by the nesting limit, with a clear message.
-  try {
-    parse_robot(text);
-    FAIL() << "expected a nesting error";
-  } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("limbs nested deeper than 200 levels"), std::string::npos) << e.what();
-  }
+  // Indentation stops growing after 64 levels, so the text stays linear in the depth.
+  EXPECT_LT(text.size(), 5000u * 150u);
+  // It reads back as the same robot, and fmt is a fixed point on it.
+  const RobotSpec back = parse_robot(text);
+  ASSERT_EQ(back.size(), r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) ASSERT_EQ(back[i], r[i]) << "module " << i;
+  EXPECT_EQ(back, r);
+  EXPECT_EQ(write_script(parse_script(text)), text);
 }
 
 }  // namespace

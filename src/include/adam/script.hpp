@@ -25,7 +25,7 @@ namespace adam {
 /// Limits that keep hostile input cheap to refuse.
 struct ScriptLimits {
   std::size_t max_file_bytes = 4u << 20;  ///< larger files are refused before lexing
-  int max_nesting = 200;                  ///< parentheses nested deeper are refused
+  int max_nesting = 10000;                ///< limbs nested deeper are refused (as many as modules)
   std::size_t max_modules = 10000;        ///< modules after expansion (counted before expanding)
 };
 
