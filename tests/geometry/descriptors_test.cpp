@@ -9,22 +9,14 @@
 #include "adam/placement.hpp"
 #include "adam/robot_spec.hpp"
 
+#include "test_robots.hpp"
+
 namespace adam {
 namespace {
 
 using V = Eigen::Vector3d;
 
-Module mod(const std::string& name, int parent = -1, Face at = kDefaultAtFace, Face with = kDefaultWithFace,
-           Orientation orient = Orientation::N, double init_deg = 0.0) {
-  Module m;
-  m.name = name;
-  m.parent = parent;
-  m.at = at;
-  m.with = with;
-  m.orient = orient;
-  m.params.init_angle_deg = init_deg;
-  return m;
-}
+using test::mod;
 
 Descriptors describe(const RobotSpec& r, double s = 1.0, DescriptorOptions o = {}) {
   return compute_descriptors(r, place(r, PlacementOptions{s, true}), o);

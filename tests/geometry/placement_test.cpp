@@ -10,23 +10,15 @@
 
 #include "adam/robot_spec.hpp"
 
+#include "test_robots.hpp"
+
 namespace adam {
 namespace {
 
 using V = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
-Module mod(const std::string& name, int parent = -1, Face at = kDefaultAtFace, Face with = kDefaultWithFace,
-           Orientation orient = Orientation::N, double init_deg = 0.0) {
-  Module m;
-  m.name = name;
-  m.parent = parent;
-  m.at = at;
-  m.with = with;
-  m.orient = orient;
-  m.params.init_angle_deg = init_deg;
-  return m;
-}
+using test::mod;
 
 PlacementOptions floating(double s = 1.0) {
   PlacementOptions o;

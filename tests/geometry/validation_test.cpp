@@ -13,23 +13,15 @@
 #include "adam/source_location.hpp"
 #include "detail/random_robot.hpp"
 
+#include "test_robots.hpp"
+
 namespace adam {
 namespace {
 
 using V = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
-Module mod(const std::string& name, int parent = -1, Face at = kDefaultAtFace, Face with = kDefaultWithFace,
-           Orientation orient = Orientation::N, double init_deg = 0.0) {
-  Module m;
-  m.name = name;
-  m.parent = parent;
-  m.at = at;
-  m.with = with;
-  m.orient = orient;
-  m.params.init_angle_deg = init_deg;
-  return m;
-}
+using test::mod;
 
 /// Two limbs standing on top of Ha, side by side: Hb on cube 0 (P1), Hc on cube 1 (P5).
 /// Their cubes touch along the plane x = 0. Turning Hc's hinge negative folds Hc's second
