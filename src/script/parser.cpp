@@ -118,8 +118,7 @@ class Parser {
     parse_bodypart(script.main, /*in_part=*/false);
     if (peek().kind != TokenKind::End)
       fail(peek(), "expected a parameter setting or end of file, found " + detail::describe(peek()));
-    script.main.end_comments = take_comments();
-    for (auto& c : peek().comments) script.main.end_comments.push_back(c);
+    script.main.end_comments = take_comments_through_current();
     trace_line();
     return script;
   }
@@ -140,6 +139,15 @@ class Parser {
   std::vector<std::string> take_comments() {
     std::vector<std::string> out;
     out.swap(m_pending);
+    return out;
+  }
+  /// The pending comments and those written just before the current token, which then no
+  /// longer travel with it: for what the writer puts before that token (PARAMETERS, '}').
+  std::vector<std::string> take_comments_through_current() {
+    std::vector<std::string> out = take_comments();
+    auto& before = m_tokens[std::min(m_pos, m_tokens.size() - 1)].comments;
+    for (auto& c : before) out.push_back(std::move(c));
+    before.clear();
     return out;
   }
   SourceLocation loc(const Token& t) const { return SourceLocation{m_file, t.line, t.column}; }
@@ -184,11 +192,11 @@ class Parser {
     parse_structure(part);
     if (!(peek().kind == TokenKind::Ident && peek().text == "PARAMETERS"))
       fail(peek(), "expected PARAMETERS found " + detail::describe(peek()));
-    part.params_comments = take_comments();
+    part.params_comments = take_comments_through_current();
     rule("parameters");
     advance();
     parse_parameters(part, in_part);
-    if (in_part) part.end_comments = take_comments();
+    if (in_part) part.end_comments = take_comments_through_current();
   }
 
   /// structure = [pos] [orient] node { pos "(" structure ")" | [pos] [orient] node }.

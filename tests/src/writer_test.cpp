@@ -54,6 +54,22 @@ PARAMETERS
   EXPECT_EQ(write_script(s), text);
 }
 
+// A comment between a structure's last ')' and PARAMETERS, or just before a part's '}', is
+// written before PARAMETERS (or '}') and must be read back into the same place, so that
+// `adam fmt` is a fixed point (a find of the roundtrip fuzzer).
+TEST(Writer, CommentsBeforeParametersAndBracesStayPut) {
+  const char* text =
+      "a {\n  STRUCTURE\n    Ha0 P5(Ha1 P5(Ha2 ) // c\n  )\n  // d\n  PARAMETERS\n"
+      "    Ha0.initAngle(10) // e\n  // f\n}\nSTRUCTURE\n  Hm0 a // g\n  // h\nPARAMETERS // i\n// j\n";
+  const ScriptSpec s = parse_script(text);
+  const std::string once = write_script(s);
+  EXPECT_EQ(write_script(parse_script(once)), once);
+  for (const char* c : {"// c", "// d", "// e", "// f", "// g", "// h", "// i", "// j"})
+    EXPECT_NE(once.find(c), std::string::npos) << c << " lost:\n" << once;
+  EXPECT_LT(once.find("// c"), once.find("  PARAMETERS"));
+  EXPECT_LT(once.find("// f"), once.find("}"));
+}
+
 TEST(Writer, NumbersReadBackExactly) {
   for (double v : {0.1, 1.0 / 3.0, -2.5e-7, 149.99999999999997, 1e-300, 123456789.125})
     EXPECT_EQ(std::stod(format_number(v)), v) << format_number(v);
