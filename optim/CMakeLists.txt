@@ -6,6 +6,7 @@ add_library(adam_optim
   genetic_operators.cpp
   population.cpp
   tree_ga.cpp
+  memetic.cpp
   evolution_run.cpp
 )
 target_include_directories(adam_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

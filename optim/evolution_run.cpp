@@ -27,6 +27,7 @@ constexpr const char* kSettingsFile = "settings.json";
 constexpr const char* kLogFile = "log.csv";
 constexpr const char* kCheckpointFile = "checkpoint.json";
 constexpr const char* kBestFile = "best.adam";
+constexpr const char* kRefineFile = "refine.csv";
 constexpr const char* kPopulationDir = "population";
 constexpr const char* kLogHeader =
     "generation,evaluations,best,mean,median,worst,invalid_intersection,invalid_too_large,invalid_simulation,"
@@ -124,7 +125,7 @@ std::string robot_file_text(const Individual& ind, std::int64_t generation, cons
 /// The files Adam writes in an output folder (what --force replaces).
 void remove_run_files(const fs::path& dir) {
   std::error_code ec;
-  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile}) fs::remove(dir / name, ec);
+  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile}) fs::remove(dir / name, ec);
   if (fs::is_directory(dir, ec)) {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string n = e.path().filename().string();
@@ -141,9 +142,9 @@ void append_text(const fs::path& p, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
-/// Keeps the header and the rows of generations <= last.
-void truncate_log(const fs::path& p, std::int64_t last) {
-  std::string out = std::string(kLogHeader) + "\n";
+/// Keeps the header and the rows of generations <= last (of log.csv or refine.csv).
+void truncate_log(const fs::path& p, std::int64_t last, const char* header_text = kLogHeader) {
+  std::string out = std::string(header_text) + "\n";
   std::ifstream in(p);
   std::string line;
   bool header = true;
@@ -200,7 +201,19 @@ class Driver {
     while (pop.generation < m_s.generations && !(m_c.stop && m_c.stop->load())) {
       const double best_before = pop.best.fitness;
       const std::int64_t best_gen_before = pop.best_generation;
-      pop = m_ga.evolve(std::move(pop), m_problem);
+      Population next = m_ga.evolve(pop, m_problem);
+      MemeticStep memetic;
+      if (m_s.refine.enabled() && next.generation % m_s.refine.every == 0) {
+        memetic = refine_population(next, m_s.refine, m_s.simulation, find_fitness(m_s.fitness), m_s.threads, m_c.stop);
+        // Interrupted inside a refinement: the generation is not recorded; a resume redoes it.
+        if (memetic.interrupted) break;
+      }
+      pop = std::move(next);
+      if (!m_dir.empty() && !memetic.rows.empty()) {
+        std::string rows;
+        for (const MemeticRow& row : memetic.rows) rows += memetic_csv_row(row);
+        append_text(m_dir / kRefineFile, rows);
+      }
       const bool improved = pop.best_generation != best_gen_before || pop.best.fitness != best_before;
       record(pop, result, t0, wall_before, evals_before, improved);
     }
@@ -291,12 +304,15 @@ void check_settings(const RunSettings& s) {
     throw std::invalid_argument("generations: expected >= 0, got " + std::to_string(s.generations));
   if (const std::string e = check_options(s.simulation); !e.empty()) throw std::invalid_argument("simulation: " + e);
   if (const std::string e = s.ga.check(); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = s.refine.check(); !e.empty()) throw std::invalid_argument(e);
 }
 
 void start_folder(const fs::path& dir, const RunSettings& s) {
   fs::create_directories(dir);
   write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   write_file_atomically((dir / kLogFile).string(), std::string(kLogHeader) + "\n");
+  if (s.refine.enabled())
+    write_file_atomically((dir / kRefineFile).string(), std::string(memetic_csv_header()) + "\n");
 }
 
 }  // namespace
@@ -381,6 +397,12 @@ std::string settings_to_json(const RunSettings& s) {
       {"from_file", s.from_file},
       {"from_robot", s.ga.seed_robot ? write_robot(*s.ga.seed_robot) : std::string()},
   };
+  if (s.refine.enabled())
+    j["refine"] = {{"algorithm", s.refine.algorithm},
+                   {"evals", s.refine.evals},
+                   {"every", s.refine.every},
+                   {"top", s.refine.top},
+                   {"params", s.refine.params}};
   return j.dump(2) + "\n";
 }
 
@@ -428,6 +450,14 @@ RunSettings settings_from_json(const std::string& text) {
     s.from_file = j.at("from_file").get<std::string>();
     const std::string from = j.at("from_robot").get<std::string>();
     if (!from.empty()) s.ga.seed_robot = parse_robot(from, "<settings.json from_robot>");
+    if (j.contains("refine")) {  // absent: a run without --refine (and every run before it existed)
+      const json& m = j.at("refine");
+      s.refine.algorithm = m.at("algorithm").get<std::string>();
+      s.refine.evals = m.at("evals").get<int>();
+      s.refine.every = m.at("every").get<int>();
+      s.refine.top = m.at("top").get<int>();
+      s.refine.params = m.at("params").get<std::string>();
+    }
     return s;
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("settings: malformed settings.json: ") + e.what());
@@ -481,6 +511,7 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
     throw std::invalid_argument("checkpoint: expected " + std::to_string(s.ga.population_size) + " individuals, got " +
                                 std::to_string(pop.individuals.size()));
   truncate_log(dir / kLogFile, pop.generation);
+  if (s.refine.enabled()) truncate_log(dir / kRefineFile, pop.generation, memetic_csv_header());
   return d.run(std::move(pop), cp.at("wall_s").get<double>());
 }
 

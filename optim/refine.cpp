@@ -158,8 +158,9 @@ const std::vector<std::string>& refine_algorithms() {
 }
 
 RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
-                              const RefineOptions& o) {
+                              const RefineOptions& o, std::optional<SimResult>* sim) {
   RefineEval e;
+  if (sim) sim->reset();
   const RobotSpec robot = map.decode(start, x);
   e.x = map.encode(robot);
   bool ok = true;
@@ -175,6 +176,7 @@ RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, c
   }
   if (ok) {
     const SimResult s = simulate(robot, o.simulation);
+    if (sim) *sim = s;
     if (!s.valid) {
       ok = false;
       e.reason = s.reason.empty() ? "simulation failed" : s.reason;
@@ -208,7 +210,8 @@ double score(Context& c, const std::vector<double>& x_in) {
     c.budget_hit = r.evaluations >= o.max_evals;
     throw nlopt::forced_stop();
   }
-  RefineEval e = evaluate_candidate(*c.start, *c.map, x_in, o);
+  std::optional<SimResult> sim;
+  RefineEval e = evaluate_candidate(*c.start, *c.map, x_in, o, &sim);
   e.index = ++r.evaluations;
   if (r.evaluations == 1) {
     r.start_fitness = e.fitness;
@@ -218,6 +221,7 @@ double score(Context& c, const std::vector<double>& x_in) {
     r.best_fitness = e.fitness;
     r.best_x = e.x;
     r.best_robot = c.map->decode(*c.start, e.x);
+    r.best_result = std::move(sim);
   }
   e.best = r.best_fitness;
   if (o.on_eval) o.on_eval(e);

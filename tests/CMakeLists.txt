@@ -56,8 +56,10 @@ add_executable(adam_optim_tests
   optim/genetic_operators_test.cpp
   optim/tree_ga_test.cpp
   optim/evolution_run_test.cpp
+  optim/memetic_test.cpp
 )
 target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTest::gtest_main)
+target_compile_definitions(adam_optim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_optim_tests DISCOVERY_TIMEOUT 60)
 
 # ---- Hardening (issue 9; docs/reliability.md): soak, crash safety, fault injection -------

@@ -2,7 +2,8 @@
 //
 //   adam evolve [--pop N] [--mut R] [--generations G] [--seed S] [--threads T] [--replace K]
 //               [--invalid random|retry] [--fitness NAME] [--time T] [--from FILE]
-//               [--evolve LIST] [--out DIR [--force]] [--quiet | --progress]
+//               [--evolve LIST] [--refine ALGO [--refine-evals N] [--refine-every G]
+//               [--refine-top K] [--refine-params LIST]] [--out DIR [--force]] [--quiet | --progress]
 //   adam evolve --resume DIR [--generations G] [--threads T]
 // The seed's -pop N and -mut R work as aliases of --pop and --mut.
 #include <unistd.h>
@@ -115,6 +116,18 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--evolve", evolve,
                  "freeze the structure (needs --from) and evolve only these parameters: comma-separated list of "
                  "init_angle, powered, stops, fmax, amplitude, frequency, phase, soft, spring, damping");
+  app.add_option("--refine", s.refine.algorithm,
+                 "memetic: refine the best robots' hinge parameters with this NLopt algorithm every --refine-every "
+                 "generations and write them back (see adam optimize --list-algorithms)");
+  app.add_option("--refine-evals", s.refine.evals, "simulations per refined robot")
+      ->check(CLI::Range(1, 100000000))->capture_default_str();
+  app.add_option("--refine-every", s.refine.every, "refine after every G-th generation")
+      ->check(CLI::Range(1, 100000000))->capture_default_str();
+  app.add_option("--refine-top", s.refine.top, "how many of the fittest robots are refined")
+      ->check(CLI::Range(1, 1000000))->capture_default_str();
+  app.add_option("--refine-params", s.refine.params,
+                 "parameters refined: comma-separated phase, amplitude, frequency, initAngle, loStop, hiStop, fmax")
+      ->capture_default_str();
   app.add_option("--out", out, "output folder (settings.json, log.csv, best.adam, checkpoint.json, population/)");
   app.add_flag("--force", force, "replace the run in an existing --out folder");
   app.add_option("--resume", resume, "continue the run in this folder (bit-identical to an uninterrupted run)");
@@ -187,6 +200,9 @@ int run_evolve(int argc, char** argv) {
       s.threads = threads;
       s.ga.invalid = parse_invalid_policy(invalid);
       find_fitness(s.fitness);
+      for (const CLI::Option* o : app.get_options())
+        if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())
+          throw std::invalid_argument(o->get_name() + " needs --refine ALGO");
       if (!evolve.empty()) {
         s.ga.operators.mask = GeneMask::parameters_only(evolve);
         if (from.empty()) throw std::invalid_argument("--evolve freezes the structure of a robot: give it with --from FILE");

@@ -87,5 +87,15 @@ for f in "$DATA"/*.adam; do
   check "fmt --check $(basename "$f")" 0 "$ADAM" fmt --check "$f"
 done
 
+# Memetic evolution: --refine-* without --refine is a usage error; a short memetic run
+# writes refine.csv and its best robot reproduces with the printed command.
+check "refine options need --refine" 2 "$ADAM" evolve --refine-evals 5 --generations 1 --quiet
+contains "refine options message" "$T/err" "--refine-evals needs --refine ALGO"
+check "unknown refine algorithm" 2 "$ADAM" evolve --refine FOO --generations 1 --quiet
+contains "unknown refine algorithm message" "$T/err" "got 'FOO'"
+check "memetic evolve" 0 "$ADAM" evolve --from "$DATA/quadruped.adam" --evolve phase --pop 4 --generations 2 \
+  --time 2 --refine LN_SBPLX --refine-evals 6 --refine-every 1 --out "$T/memetic" --quiet --no-report
+contains "refine.csv rows" "$T/memetic/refine.csv" "2,1,"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

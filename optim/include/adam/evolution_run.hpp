@@ -10,6 +10,7 @@
 //                           sim_wall_s (in the evaluator this generation), wall_s (since the
 //                           start of the run, resumes included)
 //   best.adam               the best robot so far; best_genNNNN.adam at each improvement
+//   refine.csv              with --refine: one row per refined individual (memetic.hpp)
 //   checkpoint.json         the population (with RNG state and counters) after the last
 //                           completed generation, written atomically (temp file + rename)
 //   population/             the final population, rank_NNN.adam fittest first, and
@@ -28,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "adam/memetic.hpp"
 #include "adam/population.hpp"
 #include "adam/simulation.hpp"
 #include "adam/tree_ga.hpp"
@@ -42,6 +44,7 @@ struct RunSettings {
   std::uint64_t seed = 1;             ///< the run's random seed
   std::int64_t generations = 100;     ///< generations after the initial population
   int threads = 0;                    ///< evaluation workers, <= 0: all cores (results do not depend on it)
+  MemeticSettings refine;             ///< --refine: NLopt refinement of the best every few generations
   std::string from_file;              ///< where the seed robot came from (informational)
 };
 

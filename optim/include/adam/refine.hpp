@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,13 +103,17 @@ struct RefineResult {
   int evaluations = 0;
   std::string status;          ///< NLopt's result, or "FORCED_STOP"/"ROUNDOFF_LIMITED"/"MAXEVAL_REACHED"
   std::vector<RefineEval> trace;
+  /// The simulation of best_robot (when it was simulated: not when the gate refused it or
+  /// nothing ran), so a caller can keep its distance, energy and state hash.
+  std::optional<SimResult> best_result;
 };
 
 /// Scores one candidate exactly as refine() does: decode (clamp, wrap), FCL gate when the
 /// map moves geometry, simulate, objective; the penalty when invalid. Thread safe.
-/// Fills index/best of the result with 0: the caller keeps the count.
+/// Fills index/best of the result with 0: the caller keeps the count. When `sim` is given it
+/// receives the simulation's result (reset when nothing was simulated).
 RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
-                              const RefineOptions& options);
+                              const RefineOptions& options, std::optional<SimResult>* sim = nullptr);
 
 /// Refines `start`'s parameters in `map`. The start point is evaluated first (it counts
 /// against the budget). Throws std::invalid_argument for an unknown algorithm or a budget < 1.
