@@ -1,6 +1,9 @@
 #include "adam/evolution_run.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <chrono>
 #include <cstdio>
@@ -133,6 +136,27 @@ void remove_run_files(const fs::path& dir) {
     }
   }
   fs::remove_all(dir / kPopulationDir, ec);
+}
+
+/// Removes NAME.tmpPID files that write_file_atomically left behind when a process was killed
+/// between writing and renaming them (in the folder and population/), unless that process
+/// still runs.
+void remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::path& d : {dir, dir / kPopulationDir}) {
+    if (!fs::is_directory(d, ec)) continue;
+    std::vector<fs::path> stale;
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string n = e.path().filename().string();
+      const std::size_t at = n.rfind(".tmp");
+      if (at == std::string::npos || at == 0 || at + 4 == n.size()) continue;
+      const std::string digits = n.substr(at + 4);
+      if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+      const pid_t pid = static_cast<pid_t>(std::stol(digits));
+      if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) stale.push_back(e.path());
+    }
+    for (const fs::path& p : stale) fs::remove(p, ec);
+  }
 }
 
 void append_text(const fs::path& p, const std::string& text) {
@@ -492,6 +516,7 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   if (generations) s.generations = *generations;
   if (threads) s.threads = *threads;
   check_settings(s);
+  remove_stale_temporaries(dir);
   if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   Driver d(s, control, dir);
   if (!fs::exists(dir / kCheckpointFile, ec)) {

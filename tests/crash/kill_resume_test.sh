@@ -54,6 +54,7 @@ compare_with_ref() {
   for f in "$REF"/best_gen*.adam; do
     cmp -s "$f" "$RUN/$(basename "$f")" || fail "$(basename "$f") differs"
   done
+  [ "$(tmp_files)" -eq 0 ] || fail "temporary files left behind: $(find "$RUN" -name '*.tmp[0-9]*')"
   diff -r "$REF/population" "$RUN/population" >/dev/null || fail "population/ differs"
   diff <(cut -d, -f1-12 "$REF/log.csv") <(cut -d, -f1-12 "$RUN/log.csv") >/dev/null ||
     fail "log.csv differs: $(diff <(cut -d, -f1-12 "$REF/log.csv") <(cut -d, -f1-12 "$RUN/log.csv") | head -5)"

@@ -1,6 +1,8 @@
 #include "adam/evolution_run.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -130,6 +132,30 @@ TEST(EvolutionRun, KilledRunsRestartOrContinueFromWhatIsOnDisk) {
   const RunResult d = resume_evolution(late.string(), 3, std::nullopt, c);
   EXPECT_EQ(d.population, a.population);
   EXPECT_EQ(log_without_wall_time(late), log_without_wall_time(whole));
+}
+
+TEST(EvolutionRun, ResumeRemovesTemporaryFilesOfKilledProcesses) {
+  const fs::path dir = fresh_dir("stale_tmp");
+  RunControl c;
+  c.out_dir = dir.string();
+  run_evolution(small_run(1), c);
+  // A process that has ended: its pid names the leftovers of a kill before a rename.
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ASSERT_GT(dead, 0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string tag = ".tmp" + std::to_string(dead);
+  std::ofstream(dir / ("checkpoint.json" + tag)) << "{half";
+  std::ofstream(dir / "population" / ("rank_001.adam" + tag)) << "STRUC";
+  // Not ours: a live process's temporary (this one's parent) and a user's file.
+  const std::string live = "log.csv.tmp" + std::to_string(::getppid());
+  std::ofstream(dir / live) << "x";
+  std::ofstream(dir / "notes.tmp") << "mine";
+  resume_evolution(dir.string(), 2, std::nullopt, c);
+  EXPECT_FALSE(fs::exists(dir / ("checkpoint.json" + tag)));
+  EXPECT_FALSE(fs::exists(dir / "population" / ("rank_001.adam" + tag)));
+  EXPECT_TRUE(fs::exists(dir / live));
+  EXPECT_TRUE(fs::exists(dir / "notes.tmp"));
 }
 
 TEST(EvolutionRun, BestFileReproducesTheLoggedBestExactly) {
