@@ -1,6 +1,8 @@
 #include "adam/genetic_operators.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_set>
@@ -528,6 +530,50 @@ bool same_structure(const RobotSpec& a, const RobotSpec& b) {
     if (x.parent != y.parent || x.at != y.at || x.with != y.with || x.orient != y.orient) return false;
   }
   return true;
+}
+
+const std::vector<GeneRangeInfo>& gene_range_table() {
+  static const std::vector<GeneRangeInfo> kTable = {
+      {"init_angle", &GeneRanges::init_angle_deg, -150, 150, "degrees"},
+      {"stop", &GeneRanges::stop_deg, 0, 150, "degrees"},
+      {"fmax", &GeneRanges::fmax, 0, 10000, "N·m"},
+      {"amplitude", &GeneRanges::amplitude_deg, 0, 180, "degrees"},
+      {"frequency", &GeneRanges::frequency_hz, 0, 100, "Hz"},
+      {"phase", &GeneRanges::phase_deg, -360, 360, "degrees"},
+      {"spring", &GeneRanges::spring, 0, 100000, "N·m/rad"},
+      {"damping", &GeneRanges::damping, 0, 100000, "N·m·s/rad"},
+  };
+  return kTable;
+}
+
+void set_gene_range(GeneRanges& ranges, const std::string& assignment) {
+  const std::size_t eq = assignment.find('='), colon = assignment.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos)
+    throw std::invalid_argument("--range " + assignment + ": expected NAME=LO:HI, e.g. fmax=0:200");
+  const std::string name = assignment.substr(0, eq);
+  const GeneRangeInfo* info = nullptr;
+  std::string names;
+  for (const GeneRangeInfo& g : gene_range_table()) {
+    if (name == g.name) info = &g;
+    names += (names.empty() ? "" : ", ") + std::string(g.name);
+  }
+  if (!info) throw std::invalid_argument("--range " + assignment + ": unknown gene '" + name + "' (expected one of " + names + ")");
+  auto number = [&](const std::string& text) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+      throw std::invalid_argument("--range " + assignment + ": expected a number, got '" + text + "'");
+    return v;
+  };
+  const Interval r{number(assignment.substr(eq + 1, colon - eq - 1)), number(assignment.substr(colon + 1))};
+  if (r.lo > r.hi) throw std::invalid_argument("--range " + assignment + ": expected LO <= HI");
+  if (r.lo < info->script_lo || r.hi > info->script_hi) {
+    std::ostringstream o;
+    o << "--range " << assignment << ": expected bounds inside the script's range [" << info->script_lo << ", "
+      << info->script_hi << "] " << info->unit;
+    throw std::invalid_argument(o.str());
+  }
+  ranges.*(info->field) = r;
 }
 
 }  // namespace adam

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "adam/evaluation.hpp"
+#include "adam/script.hpp"
 #include "adam/selection.hpp"
 #include "adam/validation.hpp"
 
@@ -197,6 +198,16 @@ std::string GaSettings::check() const {
   if (!(operators.mutation_rate >= 0.0 && operators.mutation_rate <= 1.0))
     return bad("mutation_rate", "a value in [0, 1]", std::to_string(operators.mutation_rate));
   if (operators.max_modules < 1) return bad("max_modules", ">= 1", std::to_string(operators.max_modules));
+  for (const GeneRangeInfo& g : gene_range_table()) {
+    const Interval& r = operators.ranges.*(g.field);
+    const std::string got = "[" + format_number(r.lo) + ", " + format_number(r.hi) + "]";
+    if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi))
+      return bad(std::string("range ") + g.name, "finite bounds with lo <= hi", got);
+    if (r.lo < g.script_lo || r.hi > g.script_hi)
+      return bad(std::string("range ") + g.name,
+                 "bounds inside the script's range [" + format_number(g.script_lo) + ", " + format_number(g.script_hi) + "]",
+                 got);
+  }
   if (!operators.mask.structure && !seed_robot)
     return bad("seed_robot", "a robot (--from) when only parameters evolve (--evolve)", "none");
   if (seed_robot && seed_robot->empty()) return bad("seed_robot", "a robot with modules", "an empty robot");

@@ -2,7 +2,7 @@
 //
 //   adam evolve [--pop N] [--mut R] [--generations G] [--seed S] [--threads T] [--replace K]
 //               [--invalid random|retry] [--fitness NAME] [--time T] [--from FILE]
-//               [--evolve LIST] [--refine ALGO [--refine-evals N] [--refine-every G]
+//               [--range NAME=LO:HI]... [--evolve LIST] [--refine ALGO [--refine-evals N] [--refine-every G]
 //               [--refine-top K] [--refine-params LIST]] [--out DIR [--force]] [--quiet | --progress]
 //   adam evolve --resume DIR [--generations G] [--threads T]
 // The seed's -pop N and -mut R work as aliases of --pop and --mut.
@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/mpi_cli.hpp"
 
 namespace adam::cli {
 namespace {
@@ -112,6 +114,14 @@ int run_evolve(int argc, char** argv) {
       ->check(CLI::Range(1, 10000))->capture_default_str();
   app.add_option("--frequency", s.ga.operators.init.frequency_hz, "the one oscillation frequency of initial powered hinges (Hz)")
       ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  std::vector<std::string> ranges;
+  std::string range_help = "range a gene is drawn from by initialisation and mutation, NAME=LO:HI (repeatable; initial "
+                           "frequencies are --frequency and initial phases multiples of 30 degrees); defaults:";
+  for (const GeneRangeInfo& g : gene_range_table()) {
+    const Interval& r = s.ga.operators.ranges.*(g.field);
+    range_help += std::string("\n  ") + g.name + "=" + format_number(r.lo) + ":" + format_number(r.hi) + " " + g.unit;
+  }
+  app.add_option("--range", ranges, range_help);
   app.add_option("--from", from, "seed the population with this script's robot and its mutants");
   app.add_option("--evolve", evolve,
                  "freeze the structure (needs --from) and evolve only these parameters: comma-separated list of "
@@ -134,6 +144,11 @@ int run_evolve(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--no-report", no_report, "do not write OUT/report.html");
   app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal");
+  bool use_mpi = false;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
+  double mpi_timeout = kDefaultMpiTimeoutS;
+  app.add_flag("--mpi", use_mpi, "rank 0 runs the GA, the other MPI ranks evaluate (start with mpirun; docs/mpi.md)");
+  app.add_option("--mpi-timeout", mpi_timeout, "with --mpi: a rank silent this long (s, at least) is lost, its work moves")
+      ->check(CLI::PositiveNumber)->capture_default_str();
 
   std::vector<std::string> args = translate_aliases(argc, argv);
   std::vector<char*> cargv;
@@ -144,7 +159,7 @@ int run_evolve(int argc, char** argv) {
     for (const CLI::Option* o : app.get_options()) {
       const std::string name = o->get_name();
       if (o->count() == 0 || o == gen_opt || o == threads_opt || name == "--resume" || name == "--quiet" ||
-          name == "--progress" || name == "--no-report")
+          name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout")
         continue;
       std::cerr << "adam evolve: " << name << " cannot be combined with --resume (a run keeps its settings; "
                 << "--resume takes --generations and --threads)\n";
@@ -152,13 +167,23 @@ int run_evolve(int argc, char** argv) {
     }
   }
 
-  return guarded("evolve", [&] {
+  if (const std::string m = use_mpi ? std::string() : mpirun_without_mpi_flag("evolve"); !m.empty()) {
+    if (m != " ") std::cerr << m << "\n";
+    return kExitUsage;
+  }
+  std::unique_ptr<MpiCommand> mpi;
+  if (use_mpi) {
+    mpi = std::make_unique<MpiCommand>("evolve", mpi_timeout, threads);
+    if (mpi->worker()) return mpi->serve();
+  }
+  const int rc = guarded("evolve", [&] {
     const bool tty = ::isatty(2) != 0;
     const bool show = progress || (!quiet && tty);
     RunControl control;
     control.out_dir = out;
     control.force = force;
     control.stop = &g_stop;
+    if (mpi) control.evaluator = mpi->farm().evaluator(resume.empty() ? s.simulation : recorded_simulation(resume));
     // The progress line, and OUT/report.html refreshed at most every 10 s of wall time (and
     // at the last generation): the report simulates the best robot and describes every
     // individual, which would cost too much at every generation of a small population.
@@ -189,6 +214,10 @@ int run_evolve(int argc, char** argv) {
       }
     };
     StopSignals signals;
+    if (mpi && !(resume.empty() ? out : resume).empty())
+      mpi->note_on_sigterm("adam evolve --mpi: rank 0 got SIGTERM (mpirun ends the whole job when a rank dies, and on "
+                           "Ctrl-C). The checkpoint of the last completed generation is intact; continue with: adam "
+                           "evolve --resume " + (resume.empty() ? out : resume) + " (with --mpi under mpirun, or alone)");
     RunResult r;
     std::string dir = out;
     if (!resume.empty()) {
@@ -199,6 +228,7 @@ int run_evolve(int argc, char** argv) {
       s.generations = generations;
       s.threads = threads;
       s.ga.invalid = parse_invalid_policy(invalid);
+      for (const std::string& r : ranges) set_gene_range(s.ga.operators.ranges, r);
       find_fitness(s.fitness);
       for (const CLI::Option* o : app.get_options())
         if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())
@@ -234,6 +264,7 @@ int run_evolve(int argc, char** argv) {
                 << (dir.empty() ? std::string() : "; continue with: adam evolve --resume " + dir) << "\n";
     return kExitOk;
   });
+  return mpi ? mpi->finish(rc) : rc;
 }
 
 }  // namespace adam::cli

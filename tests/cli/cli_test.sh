@@ -97,5 +97,12 @@ check "memetic evolve" 0 "$ADAM" evolve --from "$DATA/quadruped.adam" --evolve p
   --time 2 --refine LN_SBPLX --refine-evals 6 --refine-every 1 --out "$T/memetic" --quiet --no-report
 contains "refine.csv rows" "$T/memetic/refine.csv" "2,1,"
 
+# Gene ranges from the command line: recorded in settings.json; out-of-range refused.
+check "evolve --range" 0 "$ADAM" evolve --range fmax=0:50 --range amplitude=10:20 --pop 4 --generations 1 --time 1 \
+  --out "$T/ranges" --quiet --no-report
+contains "range recorded" "$T/ranges/settings.json" '"fmax": ['
+check "evolve --range outside the script" 2 "$ADAM" evolve --range fmax=0:20000 --generations 1 --quiet
+contains "range message" "$T/err" "inside the script's range [0, 10000]"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "adam/script.hpp"
+#include "adam/tree_ga.hpp"
 
 namespace adam {
 namespace {
@@ -252,6 +253,45 @@ TEST(GeneMask, ParsesListsAndRefusesUnknownNames) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'colour'"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace adam
+
+namespace adam {
+namespace {
+
+TEST(GeneRanges, SetFromTheCommandLineWithinTheScriptsLimits) {
+  GeneRanges r;
+  set_gene_range(r, "fmax=0:200");
+  EXPECT_EQ(r.fmax.lo, 0.0);
+  EXPECT_EQ(r.fmax.hi, 200.0);
+  set_gene_range(r, "phase=-90:90.5");
+  EXPECT_EQ(r.phase_deg.lo, -90.0);
+  EXPECT_EQ(r.phase_deg.hi, 90.5);
+  for (const char* bad : {"fmax", "fmax=1", "fmax=2:1", "fmax=0:10001", "wobble=0:1", "stop=-1:10", "fmax=a:2",
+                          "fmax=0:nan", "frequency=0:1e400"})
+    EXPECT_THROW(set_gene_range(r, bad), std::invalid_argument) << bad;
+  // Robots drawn with a narrowed range stay in it.
+  OperatorOptions o;
+  set_gene_range(o.ranges, "fmax=10:20");
+  set_gene_range(o.ranges, "frequency=2:2");
+  Rng rng(3);
+  for (int i = 0; i < 200; ++i) {
+    const HingeParams p = random_hinge(rng, o);
+    if (!p.powered) continue;
+    EXPECT_GE(p.fmax, 10.0);
+    EXPECT_LE(p.fmax, 20.0);
+  }
+}
+
+TEST(GeneRanges, TheGaRefusesRangesOutsideTheScript) {
+  GaSettings s;
+  EXPECT_EQ(s.check(), "");
+  s.operators.ranges.fmax = {0, 20000};
+  EXPECT_NE(s.check().find("range fmax"), std::string::npos) << s.check();
+  s.operators.ranges.fmax = {5, 1};
+  EXPECT_NE(s.check().find("lo <= hi"), std::string::npos) << s.check();
 }
 
 }  // namespace

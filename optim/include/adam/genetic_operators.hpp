@@ -25,6 +25,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "adam/rng.hpp"
 #include "adam/robot_spec.hpp"
@@ -50,6 +51,19 @@ struct GeneRanges {
   Interval spring{0.0, 1000.0};         ///< N·m/rad (script range [0, 100000])
   Interval damping{0.0, 100.0};         ///< N·m·s/rad (script range [0, 100000])
 };
+
+/// One row of the table of gene ranges: its name (for --range NAME=LO:HI and messages), the
+/// field, and the script's own limits that a range must stay inside (docs/script.md).
+struct GeneRangeInfo {
+  const char* name;
+  Interval GeneRanges::*field;
+  double script_lo, script_hi;
+  const char* unit;
+};
+/// init_angle, stop, fmax, amplitude, frequency, phase, spring, damping.
+const std::vector<GeneRangeInfo>& gene_range_table();
+/// Applies "NAME=LO:HI" to `ranges`. Throws std::invalid_argument naming what is wrong.
+void set_gene_range(GeneRanges& ranges, const std::string& assignment);
 
 /// What evolves. Default: everything (co-evolution of body and control).
 struct GeneMask {
