@@ -107,3 +107,17 @@ set_tests_properties(browser_pages PROPERTIES LABELS browser TIMEOUT 300)
 add_executable(adam_viewer_tests viewer/viewer_test.cpp)
 target_link_libraries(adam_viewer_tests PRIVATE adam_viewer adam_core nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(adam_viewer_tests DISCOVERY_TIMEOUT 60)
+
+# ---- Evaluation over MPI (issue 8; docs/mpi.md), label `mpi`, in the default run ----------
+# The wire format without MPI; then `mpirun -np 3 --oversubscribe` on localhost: equality
+# with the local farm, a worker rank killed or hung mid-run, Ctrl-C and resume, root.
+add_executable(adam_mpi_tests mpi/wire_format_test.cpp)
+target_link_libraries(adam_mpi_tests PRIVATE adam_mpi adam_optim adam_sim adam_core GTest::gtest_main)
+target_compile_definitions(adam_mpi_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(adam_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+foreach(case equals_local worker_killed worker_killed_recovery worker_hung worker_hung_recovery interrupt_resume root_message)
+  add_test(NAME mpi_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh ${case} $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_${case})
+  set_tests_properties(mpi_${case} PROPERTIES LABELS mpi TIMEOUT 180 SKIP_RETURN_CODE 77)
+endforeach()

@@ -10,8 +10,9 @@ add_executable(adam
   cmd_evolve.cpp
   cmd_view.cpp
   cmd_render.cpp
+  mpi_cli.cpp
 )
-target_link_libraries(adam PRIVATE adam_core adam_geometry adam_sim adam_optim adam_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(adam PRIVATE adam_core adam_geometry adam_sim adam_optim adam_mpi adam_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `adam bench sim` runs benchmarks/sim_measure (which links MuJoCo) when benchmarks are built.
 target_link_libraries(adam PRIVATE $<TARGET_NAME_IF_EXISTS:adam_sim_measure>)
 target_compile_definitions(adam PRIVATE ADAM_HAVE_SIM_MEASURE=$<BOOL:$<TARGET_EXISTS:adam_sim_measure>>)

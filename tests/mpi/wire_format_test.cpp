@@ -1,0 +1,178 @@
+// The bytes between MPI ranks (optim/mpi/wire_format.hpp): every value arrives bit for bit,
+// robots come back equal and simulate identically, and damaged messages are refused.
+#include "adam/wire_format.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "adam/evaluation.hpp"
+#include "adam/genetic_operators.hpp"
+#include "adam/rng.hpp"
+#include "adam/script.hpp"
+
+namespace adam {
+namespace {
+
+std::uint64_t bits(double v) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+TEST(WireFormat, ScalarsRoundTripBitForBit) {
+  const double values[] = {0.0, -0.0, 1.0 / 3.0, -1e-310, std::numeric_limits<double>::max(),
+                           std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN(), 0.1};
+  wire::Writer w;
+  for (double v : values) w.f64(v);
+  w.u32(0xdeadbeefu);
+  w.i64(-42);
+  w.str("H_body0");
+  w.str("");
+  const wire::Bytes b = w.take();
+  wire::Reader r(b);
+  for (double v : values) EXPECT_EQ(bits(r.f64()), bits(v));
+  EXPECT_EQ(r.u32(), 0xdeadbeefu);
+  EXPECT_EQ(r.i64(), -42);
+  EXPECT_EQ(r.str(), "H_body0");
+  EXPECT_EQ(r.str(), "");
+  EXPECT_TRUE(r.at_end());
+}
+
+TEST(WireFormat, LittleEndianOnTheWire) {
+  wire::Writer w;
+  w.u32(0x01020304u);
+  EXPECT_EQ(w.data(), (wire::Bytes{4, 3, 2, 1}));
+}
+
+TEST(WireFormat, SimulationOptionsRoundTrip) {
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 3.25;
+  o.dt_s = 0.005;
+  o.stepper = Stepper::Exact;
+  o.quick_iterations = 17;
+  o.rng_seed = 0xffffffffffffffffull;
+  o.friction = 0.7;
+  o.max_contacts = 9;
+  o.record_rate_hz = 30;
+  wire::Writer w;
+  wire::put(w, o);
+  const wire::Bytes b = w.take();
+  wire::Reader r(b);
+  const SimulationOptions back = wire::get_simulation_options(r);
+  r.expect_end();
+  wire::Writer w1, w2;
+  wire::put(w1, o);
+  wire::put(w2, back);
+  EXPECT_EQ(w1.data(), w2.data());
+  EXPECT_EQ(back.stepper, Stepper::Exact);
+  EXPECT_EQ(back.rng_seed, o.rng_seed);
+}
+
+TEST(WireFormat, ResultsRoundTripBitForBit) {
+  SimResult a;
+  a.valid = true;
+  a.fitness = 1.0 / 7.0;
+  a.head_start = {0.0, -0.0, 0.5};
+  a.head_end = {1e-300, 2.5, -3.75};
+  a.time_s = 10;
+  a.steps = 1000;
+  a.energy_j = 123.456;
+  a.wall_time_s = 0.01;
+  a.state_hash = 0x0123456789abcdefull;
+  a.bodies = 3;
+  a.joints = 2;
+  a.ode_messages = 1;
+  SimResult b;
+  b.valid = false;
+  b.reason = "speed 1.2e3 m/s > 100";
+  b.fitness = std::numeric_limits<double>::quiet_NaN();
+  const auto back = wire::decode_results(wire::encode_results({a, b}));
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_TRUE(wire::identical(back[0], a));
+  EXPECT_TRUE(wire::identical(back[1], b));
+  EXPECT_EQ(back[1].reason, b.reason);
+  EXPECT_EQ(bits(back[0].head_start[1]), bits(-0.0));
+}
+
+/// Random robots as the GA makes them, plus every example robot.
+std::vector<RobotSpec> sample_robots() {
+  std::vector<RobotSpec> robots;
+  for (const auto& e : std::filesystem::directory_iterator(ADAM_DATA_DIR))
+    if (e.path().extension() == ".adam") robots.push_back(load_robot(e.path().string()));
+  Rng rng(2024);
+  OperatorOptions op;
+  std::uint64_t counter = 0;
+  for (int i = 0; i < 200; ++i) {
+    RobotSpec r = random_robot(rng, op, counter);
+    for (int m = 0; m < 3; ++m) mutate(r, rng, op, counter);
+    robots.push_back(std::move(r));
+  }
+  return robots;
+}
+
+TEST(WireFormat, RobotsComeBackEqual) {
+  const std::vector<RobotSpec> robots = sample_robots();
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 0.7;
+  SimulationOptions o_back;
+  std::vector<RobotSpec> back;
+  wire::decode_evaluation(wire::encode_evaluation(o, robots), o_back, back);
+  ASSERT_EQ(back.size(), robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) EXPECT_TRUE(back[i] == robots[i]) << write_robot(robots[i]);
+  EXPECT_EQ(o_back.time_s, 0.7);
+}
+
+TEST(WireFormat, TransmittedRobotsSimulateIdentically) {
+  std::vector<RobotSpec> robots = sample_robots();
+  robots.resize(40);
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 1.0;
+  SimulationOptions o_back;
+  std::vector<RobotSpec> back;
+  wire::decode_evaluation(wire::encode_evaluation(o, robots), o_back, back);
+  const auto here = evaluate_many(robots, o, 1);
+  const auto there = wire::decode_results(wire::encode_results(evaluate_many(back, o_back, 2)));
+  ASSERT_EQ(here.size(), there.size());
+  for (std::size_t i = 0; i < here.size(); ++i) {
+    EXPECT_EQ(here[i].state_hash, there[i].state_hash) << i;
+    EXPECT_EQ(bits(here[i].fitness), bits(there[i].fitness)) << i;
+    EXPECT_EQ(here[i].valid, there[i].valid) << i;
+  }
+}
+
+TEST(WireFormat, DamagedMessagesAreRefused) {
+  SimResult a;
+  a.valid = true;
+  a.reason = "x";
+  const wire::Bytes good = wire::encode_results({a, a});
+  for (std::size_t cut : {std::size_t{0}, std::size_t{3}, good.size() / 2, good.size() - 1}) {
+    const wire::Bytes bad(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(cut));
+    EXPECT_THROW(wire::decode_results(bad), wire::FormatError) << cut;
+  }
+  wire::Bytes longer = good;
+  longer.push_back(0);
+  EXPECT_THROW(wire::decode_results(longer), wire::FormatError);
+  wire::Bytes huge_count = good;
+  huge_count[7] = 0x7f;  // the count's top byte: more results than bytes
+  EXPECT_THROW(wire::decode_results(huge_count), wire::FormatError);
+  wire::Bytes bad_valid = good;
+  bad_valid[8] = 7;  // the first result's valid flag
+  EXPECT_THROW(wire::decode_results(bad_valid), wire::FormatError);
+}
+
+TEST(WireFormat, NotARobotIsAParseError) {
+  wire::Writer w;
+  wire::put(w, default_simulation_options());
+  w.u64(1);
+  w.str("STRUCTURE H_a PARAMETERS H_a.initAngle(");
+  SimulationOptions o;
+  std::vector<RobotSpec> robots;
+  EXPECT_THROW(wire::decode_evaluation(w.take(), o, robots), ParseError);
+}
+
+}  // namespace
+}  // namespace adam
