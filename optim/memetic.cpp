@@ -77,9 +77,16 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
 
   const std::vector<int> order = rank_order(pop);
   std::vector<Job> jobs;
+  auto refined_before = [&pop](const RobotSpec& robot) {
+    return std::find(pop.refined.begin(), pop.refined.end(), robot_key(robot)) != pop.refined.end();
+  };
   for (int r = 0; r < static_cast<int>(order.size()) && static_cast<int>(jobs.size()) < s.top; ++r) {
     const Individual& ind = pop.individuals[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])];
     if (!ind.evaluated || !ind.valid) break;  // fittest first: the rest are invalid too
+    if (refined_before(ind.robot)) continue;
+    bool twin = false;  // the same robot twice in the population: refine it once
+    for (const Job& j : jobs) twin = twin || pop.individuals[static_cast<std::size_t>(j.index)].robot == ind.robot;
+    if (twin) continue;
     Job job;
     job.index = order[static_cast<std::size_t>(r)];
     job.row.generation = pop.generation;
@@ -121,6 +128,7 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
   for (Job& job : jobs) {
     if (job.ran && job.result.status == "FORCED_STOP") step.interrupted = true;
     Individual& ind = pop.individuals[static_cast<std::size_t>(job.index)];
+    if (job.ran) pop.refined.push_back(robot_key(ind.robot));
     pop.evaluations += job.row.evaluations;
     pop.evaluated_last += job.row.evaluations;
     const std::optional<SimResult>& best = job.result.best_result;
@@ -134,6 +142,7 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
       ind.born = pop.generation;
       job.row.after = ind.fitness;
       job.row.improved = true;
+      pop.refined.push_back(robot_key(ind.robot));
       if (pop.best_generation < 0 || ind.fitness > pop.best.fitness) {
         pop.best = ind;
         pop.best_generation = pop.generation;
@@ -142,6 +151,15 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
     step.rows.push_back(job.row);
   }
   return step;
+}
+
+std::uint64_t robot_key(const RobotSpec& robot) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : write_robot(robot)) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
 }
 
 const char* memetic_csv_header() { return "generation,rank,before,after,evaluations,improved,status"; }

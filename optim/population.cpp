@@ -113,6 +113,7 @@ std::string population_to_json(const Population& pop) {
             {"best", individual_json(pop.best)},
             {"best_generation", pop.best_generation},
             {"individuals", inds}};
+  if (!pop.refined.empty()) j["refined"] = pop.refined;
   return j.dump(1);
 }
 
@@ -131,6 +132,7 @@ Population population_from_json(const std::string& text) {
     pop.best = individual_from(j.at("best"));
     pop.best_generation = j.at("best_generation").get<std::int64_t>();
     for (const json& e : j.at("individuals")) pop.individuals.push_back(individual_from(e));
+    if (j.contains("refined")) pop.refined = j.at("refined").get<std::vector<std::uint64_t>>();
     return pop;
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("population: malformed checkpoint: ") + e.what());

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -78,28 +79,38 @@ TEST(Memetic, SettingsAreChecked) {
 }
 
 TEST(Memetic, RefinedRobotsAreWrittenBackWithTheirTrueFitness) {
-  // A population of the equal-phase quadruped (push-ups): refinement must find better phases,
-  // and what is written back must be what a fresh simulation of that robot scores.
+  // Three quadrupeds near the equal-phase start (push-ups): refinement must find better
+  // phases, and what is written back must be what a fresh simulation of that robot scores.
   Population pop;
   pop.seed = 11;
   pop.generation = 4;
-  const RobotSpec robot = quadruped();
   const SimulationOptions sim = [] {
     SimulationOptions o = default_simulation_options();
     o.time_s = 3.0;
     return o;
   }();
   const FitnessFunction& f = find_fitness("distance");
-  const SimResult start = evaluate_many({robot}, sim, 1).front();
-  ASSERT_TRUE(start.valid);
+  std::vector<RobotSpec> robots;
   for (int i = 0; i < 3; ++i) {
+    RobotSpec r = quadruped();
+    for (std::size_t m = r.size(); m-- > 0;)
+      if (r[m].params.powered) {
+        r.params(m).phase_deg += 5.0 * i;  // three different, equally poor robots
+        break;
+      }
+    robots.push_back(r);
+  }
+  const std::vector<SimResult> start = evaluate_many(robots, sim, 2);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(start[i].valid);
     Individual ind;
-    ind.robot = robot;
+    ind.robot = robots[i];
     ind.evaluated = ind.valid = true;
-    ind.fitness = f.score(start);
+    ind.fitness = f.score(start[i]);
     pop.individuals.push_back(ind);
   }
-  pop.best = pop.individuals[0];
+  const int third = rank_order(pop).back();
+  pop.best = pop.individuals[static_cast<std::size_t>(rank_order(pop).front())];
   pop.best_generation = 0;
   MemeticSettings m;
   m.algorithm = "GN_DIRECT_L";
@@ -116,20 +127,30 @@ TEST(Memetic, RefinedRobotsAreWrittenBackWithTheirTrueFitness) {
   }
   EXPECT_EQ(pop.evaluations, 60);
   EXPECT_EQ(pop.best_generation, 4);
-  int refined = 0;
-  for (const Individual& ind : pop.individuals) {
-    if (ind.robot == robot) continue;
-    ++refined;
+  for (int i = 0; i < 3; ++i) {
+    const Individual& ind = pop.individuals[static_cast<std::size_t>(i)];
+    if (i == third) {  // rank 3 is left as it was
+      EXPECT_EQ(ind.robot, robots[static_cast<std::size_t>(i)]);
+      continue;
+    }
+    EXPECT_NE(ind.robot, robots[static_cast<std::size_t>(i)]);
     EXPECT_EQ(ind.born, 4);
     const SimResult again = evaluate_many({ind.robot}, sim, 1).front();
     EXPECT_EQ(f.score(again), ind.fitness);
     EXPECT_EQ(again.state_hash, ind.state_hash);
     EXPECT_EQ(again.energy_j, ind.energy_j);
-    EXPECT_GT(ind.fitness, pop.individuals[2].fitness);
   }
-  EXPECT_EQ(refined, 2);  // the third (rank 3) is left as it was
-  EXPECT_EQ(pop.individuals[2].robot, robot);
-  EXPECT_EQ(pop.best.fitness, std::max(pop.individuals[0].fitness, pop.individuals[1].fitness));
+  EXPECT_EQ(pop.best.fitness, pop.individuals[static_cast<std::size_t>(rank_order(pop).front())].fitness);
+
+  // Again: the two refined robots are passed over; the third is the one refined now.
+  const MemeticStep again = refine_population(pop, m, sim, f, 2);
+  ASSERT_EQ(again.rows.size(), 1u);
+  EXPECT_EQ(again.rows[0].rank, 3);
+  EXPECT_EQ(pop.evaluations, 90);
+  // And a third time there is nothing left to refine.
+  EXPECT_TRUE(refine_population(pop, m, sim, f, 2).rows.empty());
+  // The record of refined robots survives a checkpoint.
+  EXPECT_EQ(population_from_json(population_to_json(pop)).refined, pop.refined);
 }
 
 TEST(Memetic, RobotsWithNothingToTuneAreSkipped) {
@@ -157,11 +178,12 @@ TEST(Memetic, RunIsReproducibleAndResumesBitIdentically) {
   c.out_dir = whole.string();
   const RunResult a = run_evolution(memetic_run(4), c);
   ASSERT_FALSE(a.interrupted);
-  // refine.csv: top 2 after generations 2 and 4; every refinement counted as evaluations.
+  // refine.csv: after generations 2 and 4; every refinement counted as evaluations.
   const std::string rows = read(whole / "refine.csv");
   EXPECT_EQ(rows.rfind(std::string(memetic_csv_header()) + "\n2,1,", 0), 0u) << rows;
-  EXPECT_NE(rows.find("\n4,2,"), std::string::npos) << rows;
-  EXPECT_GE(a.population.evaluations, 6 + 4 * 2 + 4 * 12);
+  EXPECT_NE(rows.find("\n4,"), std::string::npos) << rows;
+  const auto refinements = std::count(rows.begin(), rows.end(), '\n') - 1;
+  EXPECT_GE(a.population.evaluations, 6 + 4 * 2 + 12 * refinements);
 
   c.out_dir = split.string();
   RunSettings first = memetic_run(3);

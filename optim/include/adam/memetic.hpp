@@ -3,7 +3,9 @@
 // Every `every` generations the `top` fittest individuals have the continuous parameters in
 // `params` of their powered hinges refined by NLopt (refine.hpp) with a budget of `evals`
 // simulations each; a refined robot that scores strictly better replaces its individual
-// (Lamarckian write-back: the GA breeds from the refined genotype). Refinements of one
+// (Lamarckian write-back: the GA breeds from the refined genotype). A robot that was refined
+// before and has not changed since is passed over for the next fittest one (NLopt's
+// deterministic methods would only repeat themselves). Refinements of one
 // generation run in parallel threads; each is seeded from the run's seed, the generation and
 // the rank, so a run stays bit-identical for any number of threads and across resumes.
 // Every simulation a refinement runs is counted in the run's evaluations.
@@ -50,13 +52,16 @@ struct MemeticStep {
   bool interrupted = false;      ///< `stop` was set during a refinement: discard `pop`
 };
 
-/// Refines the `settings.top` fittest valid individuals of `pop` in place (see the file
-/// comment) and updates its counters and best individual. Robots without anything to tune
+/// Refines the `settings.top` fittest valid individuals of `pop` that were not refined before
+/// in place (see the file comment) and updates its counters and best individual. Robots without anything to tune
 /// (no powered hinge, or only the reference phase) are skipped with a status saying so.
 /// `threads` <= 0: one per hardware thread. When `stop` is set during a refinement the
 /// result says interrupted and `pop` is partly refined: the caller must not record it.
 MemeticStep refine_population(Population& pop, const MemeticSettings& settings, const SimulationOptions& simulation,
                               const FitnessFunction& fitness, int threads, const std::atomic<bool>* stop = nullptr);
+
+/// FNV-1a of the robot's canonical script text (write_robot): Population::refined's key.
+std::uint64_t robot_key(const RobotSpec& robot);
 
 /// The CSV header of refine.csv and one row of it.
 const char* memetic_csv_header();

@@ -62,6 +62,9 @@ struct Population {
   std::int64_t evaluated_last = 0;    ///< simulations in the last generation
   Individual best;                    ///< best individual ever seen (valid, evaluated)
   std::int64_t best_generation = -1;  ///< generation that found it; -1 before any
+  /// Robots memetic refinement has refined (memetic.hpp), by robot_key(): a robot that has
+  /// not changed since is not refined again.
+  std::vector<std::uint64_t> refined;
 
   friend bool operator==(const Population&, const Population&) = default;
 };
