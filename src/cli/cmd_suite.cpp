@@ -21,6 +21,7 @@ namespace {
 std::atomic<bool> g_suite_stop{false};
 extern "C" void on_suite_signal(int) { g_suite_stop.store(true); }
 
+#if ADAM_HAVE_SUITE
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -28,6 +29,7 @@ std::vector<std::string> split(const std::string& s) {
     if (!x.empty()) out.push_back(x);
   return out;
 }
+#endif
 
 }  // namespace
 
