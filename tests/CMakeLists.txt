@@ -60,6 +60,7 @@ add_executable(adam_optim_tests
 )
 target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTest::gtest_main)
 target_compile_definitions(adam_optim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_include_directories(adam_optim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(adam_optim_tests DISCOVERY_TIMEOUT 60)
 
 # ---- Hardening (issue 9; docs/reliability.md): soak, crash safety, fault injection -------
@@ -77,6 +78,7 @@ add_executable(adam_crash_tests crash/fault_injection_test.cpp)
 target_link_libraries(adam_crash_tests PRIVATE adam_optim adam_sim adam_core PkgConfig::ODE GTest::gtest_main
                                                ${CMAKE_DL_LIBS})
 target_compile_definitions(adam_crash_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_include_directories(adam_crash_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(adam_crash_tests DISCOVERY_TIMEOUT 60)
 # Crash safety: SIGKILL `adam evolve` at random moments and resume. 12 kills in the default
 # run; crash_kill_resume (label crash) does 200.

@@ -27,6 +27,7 @@
 #include "adam/evaluation.hpp"
 #include "adam/evolution_run.hpp"
 #include "adam/script.hpp"
+#include "optim/run_files.hpp"
 #include "adam/simulation.hpp"
 
 // ---------------------------------------------------------------------------------------
@@ -212,30 +213,6 @@ TEST_F(FaultInjection, NanInOneEvaluationOfABatchLeavesTheOthersUntouched) {
   }
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("adam_fault_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// log.csv without the two wall-clock columns.
-std::string log_without_wall_time(const fs::path& dir) {
-  std::istringstream in(read(dir / "log.csv"));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
-
 RunSettings small_run() {
   RunSettings s;
   s.ga.population_size = 12;
@@ -252,7 +229,7 @@ RunSettings small_run() {
 TEST_F(FaultInjection, EvolutionRunCountsInjectedNansAndGoesOn) {
   const RunSettings s = small_run();
   RunControl c;
-  c.out_dir = fresh_dir("nan_run").string();
+  c.out_dir = test::fresh_dir("fault_nan_run").string();
   injector().arm(/*step=*/3, /*bodies=*/0, /*every=*/4);
   RunResult r;
   ASSERT_NO_THROW(r = run_evolution(s, c));
@@ -272,7 +249,7 @@ TEST_F(FaultInjection, EvolutionRunCountsInjectedNansAndGoesOn) {
               static_cast<long long>(invalid_simulation), r.rows.size());
   for (const Individual& ind : r.population.individuals) EXPECT_TRUE(std::isfinite(ind.fitness));
   // Everything is on disk: the log has every row, no NaN anywhere, the run can be resumed.
-  const std::string log = read(fs::path(c.out_dir) / "log.csv");
+  const std::string log = test::read_text(fs::path(c.out_dir) / "log.csv");
   EXPECT_EQ(log.find("nan"), std::string::npos);
   EXPECT_TRUE(fs::exists(fs::path(c.out_dir) / "best.adam"));
   EXPECT_NO_THROW(load_robot((fs::path(c.out_dir) / "best.adam").string()));
@@ -283,12 +260,12 @@ TEST_F(FaultInjection, EvaluatorDyingMidRunLosesNothingAndResumeMatches) {
   const RunSettings s = small_run();
   // Uninterrupted reference.
   RunControl ref;
-  ref.out_dir = fresh_dir("farm_ref").string();
+  ref.out_dir = test::fresh_dir("fault_farm_ref").string();
   const RunResult reference = run_evolution(s, ref);
 
   // The same run whose evaluation farm dies at its 6th batch (generation 5).
   RunControl c;
-  c.out_dir = fresh_dir("farm_dies").string();
+  c.out_dir = test::fresh_dir("fault_farm_dies").string();
   SimulationOptions o = s.simulation;
   int batches = 0;
   c.evaluator = [&](const std::vector<RobotSpec>& robots) {
@@ -298,15 +275,15 @@ TEST_F(FaultInjection, EvaluatorDyingMidRunLosesNothingAndResumeMatches) {
   EXPECT_THROW(run_evolution(s, c), std::runtime_error);
   const fs::path dir = c.out_dir;
   ASSERT_TRUE(fs::exists(dir / "checkpoint.json")) << "the generations before the failure are on disk";
-  const std::string partial = log_without_wall_time(dir);
-  EXPECT_EQ(partial, log_without_wall_time(ref.out_dir).substr(0, partial.size()))
+  const std::string partial = test::log_without_wall_time(dir);
+  EXPECT_EQ(partial, test::log_without_wall_time(ref.out_dir).substr(0, partial.size()))
       << "the rows written before the failure are the reference's";
 
   // Resumed with a working farm: the same result as never failing.
   const RunResult resumed = resume_evolution(dir.string(), std::nullopt, std::nullopt, RunControl{});
   EXPECT_EQ(resumed.population.individuals, reference.population.individuals);
-  EXPECT_EQ(log_without_wall_time(dir), log_without_wall_time(ref.out_dir));
-  EXPECT_EQ(read(dir / "best.adam"), read(fs::path(ref.out_dir) / "best.adam"));
+  EXPECT_EQ(test::log_without_wall_time(dir), test::log_without_wall_time(ref.out_dir));
+  EXPECT_EQ(test::read_text(dir / "best.adam"), test::read_text(fs::path(ref.out_dir) / "best.adam"));
 }
 
 }  // namespace

@@ -9,35 +9,12 @@
 #include <sstream>
 
 #include "adam/script.hpp"
+#include "optim/run_files.hpp"
 
 namespace adam {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("adam_optim_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// log.csv without the two wall-clock columns (the only ones that may differ).
-std::string log_without_wall_time(const fs::path& dir) {
-  std::istringstream in(read(dir / "log.csv"));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
 
 RunSettings small_run(int generations) {
   RunSettings s;
@@ -67,7 +44,7 @@ TEST(EvolutionRun, SettingsRoundTripThroughJson) {
 }
 
 TEST(EvolutionRun, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
-  const fs::path whole = fresh_dir("whole"), split = fresh_dir("split");
+  const fs::path whole = test::fresh_dir("optim_whole"), split = test::fresh_dir("optim_split");
   RunControl c;
   c.out_dir = whole.string();
   const RunResult a = run_evolution(small_run(4), c);
@@ -79,13 +56,13 @@ TEST(EvolutionRun, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   const RunResult b = resume_evolution(split.string(), 4, 1, c);  // and with one worker instead of two
   EXPECT_EQ(b.population.generation, 4);
   EXPECT_EQ(b.population, a.population);
-  EXPECT_EQ(log_without_wall_time(split), log_without_wall_time(whole));
-  EXPECT_EQ(read(split / "best.adam"), read(whole / "best.adam"));
-  EXPECT_EQ(read(split / "population" / "population.csv"), read(whole / "population" / "population.csv"));
+  EXPECT_EQ(test::log_without_wall_time(split), test::log_without_wall_time(whole));
+  EXPECT_EQ(test::read_text(split / "best.adam"), test::read_text(whole / "best.adam"));
+  EXPECT_EQ(test::read_text(split / "population" / "population.csv"), test::read_text(whole / "population" / "population.csv"));
 }
 
 TEST(EvolutionRun, StopFlagCheckpointsAndTheRunContinuesIdentically) {
-  const fs::path whole = fresh_dir("stop_whole"), cut = fresh_dir("stop_cut");
+  const fs::path whole = test::fresh_dir("optim_stop_whole"), cut = test::fresh_dir("optim_stop_cut");
   RunControl c;
   c.out_dir = whole.string();
   const RunResult a = run_evolution(small_run(4), c);
@@ -104,11 +81,11 @@ TEST(EvolutionRun, StopFlagCheckpointsAndTheRunContinuesIdentically) {
   const RunResult rest = resume_evolution(cut.string(), std::nullopt, std::nullopt, c);
   EXPECT_FALSE(rest.interrupted);
   EXPECT_EQ(rest.population, a.population);
-  EXPECT_EQ(log_without_wall_time(cut), log_without_wall_time(whole));
+  EXPECT_EQ(test::log_without_wall_time(cut), test::log_without_wall_time(whole));
 }
 
 TEST(EvolutionRun, KilledRunsRestartOrContinueFromWhatIsOnDisk) {
-  const fs::path whole = fresh_dir("kill_whole"), killed = fresh_dir("kill_early"), late = fresh_dir("kill_late");
+  const fs::path whole = test::fresh_dir("optim_kill_whole"), killed = test::fresh_dir("optim_kill_early"), late = test::fresh_dir("optim_kill_late");
   RunControl c;
   c.out_dir = whole.string();
   const RunResult a = run_evolution(small_run(3), c);
@@ -121,21 +98,21 @@ TEST(EvolutionRun, KilledRunsRestartOrContinueFromWhatIsOnDisk) {
   std::ofstream(killed / "log.csv") << "generation,garbage\n";
   const RunResult b = resume_evolution(killed.string(), std::nullopt, std::nullopt, c);
   EXPECT_EQ(b.population, a.population);
-  EXPECT_EQ(log_without_wall_time(killed), log_without_wall_time(whole));
+  EXPECT_EQ(test::log_without_wall_time(killed), test::log_without_wall_time(whole));
 
   // Killed after writing the log row of generation 3 but before its checkpoint.
   c.out_dir = late.string();
   run_evolution(small_run(2), c);
-  const std::string checkpoint = read(late / "checkpoint.json");
+  const std::string checkpoint = test::read_text(late / "checkpoint.json");
   resume_evolution(late.string(), 3, std::nullopt, c);
   std::ofstream(late / "checkpoint.json") << checkpoint;  // back to generation 2; the log has row 3
   const RunResult d = resume_evolution(late.string(), 3, std::nullopt, c);
   EXPECT_EQ(d.population, a.population);
-  EXPECT_EQ(log_without_wall_time(late), log_without_wall_time(whole));
+  EXPECT_EQ(test::log_without_wall_time(late), test::log_without_wall_time(whole));
 }
 
 TEST(EvolutionRun, ResumeRemovesTemporaryFilesOfKilledProcesses) {
-  const fs::path dir = fresh_dir("stale_tmp");
+  const fs::path dir = test::fresh_dir("optim_stale_tmp");
   RunControl c;
   c.out_dir = dir.string();
   run_evolution(small_run(1), c);
@@ -159,25 +136,25 @@ TEST(EvolutionRun, ResumeRemovesTemporaryFilesOfKilledProcesses) {
 }
 
 TEST(EvolutionRun, BestFileReproducesTheLoggedBestExactly) {
-  const fs::path dir = fresh_dir("best");
+  const fs::path dir = test::fresh_dir("optim_best");
   RunControl c;
   c.out_dir = dir.string();
   const RunSettings s = small_run(3);
   const RunResult r = run_evolution(s, c);
   const RobotSpec best = load_robot((dir / "best.adam").string());
   EXPECT_EQ(best, r.population.best.robot);
-  const SimResult again = simulate(best, settings_from_json(read(dir / "settings.json")).simulation);
+  const SimResult again = simulate(best, settings_from_json(test::read_text(dir / "settings.json")).simulation);
   ASSERT_TRUE(again.valid);
   EXPECT_EQ(find_fitness(s.fitness).score(again), r.population.best.fitness);
   EXPECT_EQ(r.rows.back().best, r.population.best.fitness);
   EXPECT_TRUE(fs::exists(dir / ("best_gen000" + std::to_string(r.population.best_generation) + ".adam")));
   // The log's best column is the last row's "best" field, written as the shortest exact text.
-  const std::string log = read(dir / "log.csv");
+  const std::string log = test::read_text(dir / "log.csv");
   EXPECT_NE(log.find("," + format_number(r.population.best.fitness) + ","), std::string::npos);
 }
 
 TEST(EvolutionRun, AnExistingFolderIsRefusedUnlessForced) {
-  const fs::path dir = fresh_dir("exists");
+  const fs::path dir = test::fresh_dir("optim_exists");
   fs::create_directories(dir);
   std::ofstream(dir / "notes.txt") << "mine\n";
   RunControl c;

@@ -15,25 +15,13 @@
 #include "adam/evolution_run.hpp"
 #include "adam/fitness.hpp"
 #include "adam/script.hpp"
+#include "optim/run_files.hpp"
 #include "adam/selection.hpp"
 
 namespace adam {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("adam_memetic_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 RobotSpec quadruped() {
   std::ifstream in(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
@@ -173,13 +161,13 @@ TEST(Memetic, RobotsWithNothingToTuneAreSkipped) {
 }
 
 TEST(Memetic, RunIsReproducibleAndResumesBitIdentically) {
-  const fs::path whole = fresh_dir("whole"), split = fresh_dir("split");
+  const fs::path whole = test::fresh_dir("memetic_whole"), split = test::fresh_dir("memetic_split");
   RunControl c;
   c.out_dir = whole.string();
   const RunResult a = run_evolution(memetic_run(4), c);
   ASSERT_FALSE(a.interrupted);
   // refine.csv: after generations 2 and 4; every refinement counted as evaluations.
-  const std::string rows = read(whole / "refine.csv");
+  const std::string rows = test::read_text(whole / "refine.csv");
   EXPECT_EQ(rows.rfind(std::string(memetic_csv_header()) + "\n2,1,", 0), 0u) << rows;
   EXPECT_NE(rows.find("\n4,"), std::string::npos) << rows;
   const auto refinements = std::count(rows.begin(), rows.end(), '\n') - 1;
@@ -190,15 +178,15 @@ TEST(Memetic, RunIsReproducibleAndResumesBitIdentically) {
   run_evolution(first, c);
   const RunResult b = resume_evolution(split.string(), 4, 1, c);  // one worker instead of two
   EXPECT_EQ(b.population, a.population);
-  EXPECT_EQ(read(split / "refine.csv"), rows);
-  EXPECT_EQ(read(split / "best.adam"), read(whole / "best.adam"));
-  const RunSettings back = settings_from_json(read(split / "settings.json"));
+  EXPECT_EQ(test::read_text(split / "refine.csv"), rows);
+  EXPECT_EQ(test::read_text(split / "best.adam"), test::read_text(whole / "best.adam"));
+  const RunSettings back = settings_from_json(test::read_text(split / "settings.json"));
   EXPECT_EQ(back.refine.algorithm, "GN_DIRECT_L");
   EXPECT_EQ(back.refine.top, 2);
 }
 
 TEST(Memetic, AStopDuringRefinementDiscardsTheGenerationInProgress) {
-  const fs::path dir = fresh_dir("stop");
+  const fs::path dir = test::fresh_dir("memetic_stop");
   std::atomic<bool> stop{false};
   RunControl c;
   c.out_dir = dir.string();
@@ -222,7 +210,7 @@ TEST(Memetic, AStopDuringRefinementDiscardsTheGenerationInProgress) {
   timer.join();
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.population.generation, 1);
-  EXPECT_EQ(read(dir / "refine.csv"), std::string(memetic_csv_header()) + "\n");
+  EXPECT_EQ(test::read_text(dir / "refine.csv"), std::string(memetic_csv_header()) + "\n");
   EXPECT_LT(r.wall_s, 60.0);  // it did stop (the budget alone would take many minutes)
   // The checkpoint holds generation 1, which a resume continues from (here: up to 1).
   const RunResult resumed = resume_evolution(dir.string(), 1, std::nullopt, RunControl{});
