@@ -33,18 +33,19 @@ constexpr std::uint32_t kVersion = 1;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Sleeps a little longer each idle poll, from 50 us up to 1 ms: a waiting rank costs
-/// almost no CPU (important when ranks share cores) and answers within a millisecond.
+/// Sleeps a little longer each idle poll, from 20 us up to 250 us: a waiting rank costs
+/// almost no CPU (an MPI_Iprobe every 250 us; important when ranks share cores) and still
+/// answers within a fraction of a millisecond (adam bench mpi measures the latency).
 class Backoff {
  public:
   void idle() {
     std::this_thread::sleep_for(std::chrono::microseconds(m_us));
-    m_us = std::min(m_us * 2, 1000);
+    m_us = std::min(m_us * 2, 250);
   }
-  void reset() { m_us = 50; }
+  void reset() { m_us = 20; }
 
  private:
-  int m_us = 50;
+  int m_us = 20;
 };
 
 /// Receives the message that MPI_Iprobe found.
@@ -101,6 +102,11 @@ bool Session::launched_by_mpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
     if (std::getenv(v)) return true;
   return false;
+}
+
+bool Session::recovery_enabled() {
+  const char* v = std::getenv("OMPI_MCA_orte_enable_recovery");
+  return v && (std::string(v) == "1" || std::string(v) == "true");
 }
 
 // ---- Farm ------------------------------------------------------------------------------
@@ -184,9 +190,11 @@ void Farm::event(const std::string& text) const {
   else std::fprintf(stderr, "adam mpi: %s\n", text.c_str());
 }
 
+bool Farm::usable(const Worker& w) const { return w.alive && (m_max_workers < 0 || w.rank <= m_max_workers); }
+
 int Farm::live_workers() const {
   int n = 0;
-  for (const auto& w : m_workers) n += w->alive ? 1 : 0;
+  for (const auto& w : m_workers) n += usable(*w) ? 1 : 0;
   return n;
 }
 
@@ -245,6 +253,7 @@ bool Farm::poll_one(std::vector<Bytes>& results, std::vector<char>& done, std::s
   if (f.to_idle) {
     m_stats.idle_round_trip_s += rtt;
     m_stats.idle_handler_s += handler_s;
+    m_stats.idle_units += f.units;
     ++m_stats.idle_jobs;
   }
   // Mean seconds per unit of this kind: the deadline's estimate.
@@ -288,7 +297,7 @@ std::vector<Bytes> Farm::run(std::uint32_t kind, const std::vector<Bytes>& jobs,
     // Hand out work.
     for (auto& wp : m_workers) {
       Worker& w = *wp;
-      while (w.alive && !stopping() && !pending.empty() && static_cast<int>(w.inflight.size()) < m_options.depth) {
+      while (usable(w) && !stopping() && !pending.empty() && static_cast<int>(w.inflight.size()) < m_options.depth) {
         const std::size_t job = pending.front();
         pending.pop_front();
         if (done[job]) continue;
@@ -410,7 +419,7 @@ bool Farm::shutdown() {
   // Goodbyes: a few seconds for the live ones; a lost rank that is merely slow may still
   // answer (it reads the stop after its job), a dead or hung one never does.
   const auto t0 = Clock::now();
-  const double wait_s = live_workers() == static_cast<int>(m_workers.size()) ? 30.0 : 3.0;
+  const double wait_s = m_lost_text.empty() ? 30.0 : 3.0;
   Backoff backoff;
   for (;;) {
     bool all = true;

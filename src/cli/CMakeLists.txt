@@ -11,6 +11,7 @@ add_executable(adam
   cmd_view.cpp
   cmd_render.cpp
   mpi_cli.cpp
+  cmd_bench_mpi.cpp
 )
 target_link_libraries(adam PRIVATE adam_core adam_geometry adam_sim adam_optim adam_mpi adam_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `adam bench sim` runs benchmarks/sim_measure (which links MuJoCo) when benchmarks are built.

@@ -23,7 +23,7 @@ const Command kCommands[] = {
     {"view", adam::cli::run_view, "simulate a robot and write its 3-D replay page (HTML)"},
     {"render", adam::cli::run_render, "simulate a robot and save a picture of it (PNG, headless Chromium)"},
     {"optimize", adam::cli::run_optimize, "refine oscillator parameters of a fixed morphology with NLopt"},
-    {"bench", adam::cli::run_bench, "benchmarks: adam bench sim (throughput), adam bench suite (refinement)"},
+    {"bench", adam::cli::run_bench, "benchmarks: adam bench sim (throughput), adam bench suite (refinement), adam bench mpi"},
 };
 
 void usage(std::ostream& out) {
@@ -94,6 +94,13 @@ int main(int argc, char** argv) {
   if (args.empty()) {
     usage(std::cerr);
     return 2;
+  }
+  if (args[0] == "bench" && args.size() > 1 && args[1] == "mpi") {
+    args.erase(args.begin());  // argv[0] of the MPI benchmark is "mpi"
+    std::vector<char*> cargv;
+    for (auto& a : args) cargv.push_back(a.data());
+    cargv.push_back(nullptr);
+    return adam::cli::run_bench_mpi(static_cast<int>(args.size()), cargv.data());
   }
   if (args[0] == "bench" && args.size() > 1 && args[1] == "suite") {
     args.erase(args.begin());  // argv[0] of the suite is "suite"

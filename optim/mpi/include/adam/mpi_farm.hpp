@@ -61,6 +61,8 @@ class Session {
 
   /// True when this process was started by mpirun/mpiexec/srun (not a singleton).
   static bool launched_by_mpi();
+  /// True under `mpirun --enable-recovery` (Open MPI's OMPI_MCA_orte_enable_recovery).
+  static bool recovery_enabled();
 
  private:
   int m_rank = 0, m_size = 1;
@@ -89,6 +91,7 @@ struct FarmStats {
   double idle_round_trip_s = 0.0;   ///< same, for jobs sent to an idle worker (no queueing)
   double idle_handler_s = 0.0;      ///< handler time of those jobs
   std::int64_t idle_jobs = 0;
+  double idle_units = 0.0;          ///< their units (robots)
 };
 
 /// Rank 0's side. Not thread safe; use it from one thread.
@@ -115,8 +118,10 @@ class Farm {
   /// size / (3 x live workers) robots; results in input order.
   BatchEvaluator evaluator(const SimulationOptions& options);
 
-  /// Workers still answering.
+  /// Workers still answering (among the first max_workers).
   int live_workers() const;
+  /// Uses only ranks 1..k from now on (k < 0: all). For the benchmark's 1, 2, 3 ranks.
+  void set_max_workers(int k) { m_max_workers = k; }
   /// Ranks lost so far, with the reason ("rank 2 (host vm, pid 123): no answer in 3.0 s").
   const std::vector<std::string>& lost() const { return m_lost_text; }
   const FarmStats& stats() const { return m_stats; }
@@ -124,9 +129,10 @@ class Farm {
   /// Sends stop to every worker and waits (a few seconds at most) for their goodbyes.
   /// Returns true when every worker said goodbye (MPI_Finalize is then safe).
   bool shutdown();
-  /// After shutdown(): SIGKILLs the lost ranks on rank 0's own host that did not say
-  /// goodbye (a hung process there would keep mpirun --enable-recovery waiting even after
-  /// MPI_Abort). Returns how many. Ranks on other hosts are left to mpirun.
+  /// After shutdown(), under --enable-recovery only: SIGKILLs the lost ranks on rank 0's own
+  /// host that did not say goodbye (a hung process there would keep mpirun waiting even
+  /// after MPI_Abort). Returns how many. Ranks on other hosts are left to mpirun. (Without
+  /// recovery MPI_Abort ends them; a kill would race with it and crash mpirun 4.1.4.)
   int kill_silent_local_ranks();
 
  private:
@@ -147,6 +153,8 @@ class Farm {
   FarmStats m_stats;
   std::uint64_t m_next_id = 1;
   bool m_shut_down = false;
+  int m_max_workers = -1;
+  bool usable(const Worker& w) const;
 };
 
 /// The worker loop of ranks >= 1: answers jobs with `handlers` until rank 0 says stop (or
