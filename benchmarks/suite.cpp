@@ -274,9 +274,22 @@ int run_suite(const SuiteOptions& opt) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
+  if (opt.runner) {
+    // Elsewhere (MPI ranks): the same jobs, the same records, appended as they arrive.
+    std::vector<SuiteJob> remote;
+    for (const Job& j : jobs) remote.push_back({*j.task, j.method, j.seed, opt.budget});
+    opt.runner(remote, [&](std::size_t, const RunRecord& r) {
+      out << record_line(r) << "\n" << std::flush;
+      const int n = ++finished;
+      if (opt.progress)
+        std::fprintf(stderr, "\rsuite: %d/%zu runs  last %s/%s/%llu best %.3f    ", n, jobs.size(), r.task.c_str(),
+                     r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back());
+    });
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
   if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
   out.close();
   if (!first_error.empty()) throw std::runtime_error(first_error);

@@ -42,6 +42,18 @@ struct RunRecord {
 /// Runs one (task, method, seed) with `budget` evaluations. Thread safe.
 RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget);
 
+/// One (task, method, seed) to run with `budget` evaluations.
+struct SuiteJob {
+  Task task;
+  std::string method;
+  std::uint64_t seed = 0;
+  int budget = 0;
+};
+/// Runs jobs elsewhere (adam bench suite --mpi): must call done(i, record) on the calling
+/// thread for each finished job i, and return when all are done or `stop` is set.
+using SuiteRunner = std::function<void(const std::vector<SuiteJob>& jobs,
+                                       const std::function<void(std::size_t, const RunRecord&)>& done)>;
+
 /// Options of the whole suite.
 struct SuiteOptions {
   std::vector<Task> tasks;
@@ -53,6 +65,7 @@ struct SuiteOptions {
   std::string out_dir;          ///< runs.csv (appended, resumable), table.md, plots
   bool progress = false;        ///< a progress line on stderr
   const std::atomic<bool>* stop = nullptr;
+  SuiteRunner runner;           ///< empty: `workers` threads of this process run the jobs
 };
 
 /// Runs every (task, method, seed) not already in out_dir/runs.csv, appending each finished

@@ -6,6 +6,14 @@
 
 namespace adam::wire {
 
+// A field added to SimResult or SimulationOptions must travel too, or MPI runs would stop
+// being bit-identical to local ones: these fire so that put()/get() below get updated.
+#if defined(__x86_64__) && defined(__linux__)
+static_assert(sizeof(SimResult) == 152, "SimResult changed: update put/get_sim_result in wire_format.cpp");
+static_assert(sizeof(SimulationOptions) == 152,
+              "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
+#endif
+
 void Writer::u32(std::uint32_t v) {
   for (int i = 0; i < 4; ++i) m_out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }

@@ -6,10 +6,12 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/mpi_cli.hpp"
 
 #if ADAM_HAVE_SUITE
 #include "suite.hpp"
@@ -22,6 +24,61 @@ std::atomic<bool> g_suite_stop{false};
 extern "C" void on_suite_signal(int) { g_suite_stop.store(true); }
 
 #if ADAM_HAVE_SUITE
+#if ADAM_HAVE_SUITE
+// --mpi: a job is one whole (task, method, seed) run; rank 0 appends the records.
+wire::Bytes encode_job(const suite::SuiteJob& j) {
+  wire::Writer w;
+  w.str(j.task.name);
+  w.str(j.task.script);
+  w.str(j.task.params);
+  w.f64(j.task.time_s);
+  w.str(j.method);
+  w.u64(j.seed);
+  w.i32(j.budget);
+  return w.take();
+}
+
+wire::Bytes run_job(const wire::Bytes& in) {
+  wire::Reader r(in);
+  suite::Task t;
+  t.name = r.str();
+  t.script = r.str();
+  t.params = r.str();
+  t.time_s = r.f64();
+  const std::string method = r.str();
+  const std::uint64_t seed = r.u64();
+  const int budget = r.i32();
+  r.expect_end();
+  const suite::RunRecord rec = suite::run_one(t, method, seed, budget);
+  wire::Writer w;
+  w.str(rec.task);
+  w.str(rec.method);
+  w.u64(rec.seed);
+  w.u64(rec.best.size());
+  for (double b : rec.best) w.f64(b);
+  w.f64(rec.start_fitness);
+  w.f64(rec.wall_s);
+  w.str(rec.status);
+  return w.take();
+}
+
+suite::RunRecord decode_record(const wire::Bytes& in) {
+  wire::Reader r(in);
+  suite::RunRecord rec;
+  rec.task = r.str();
+  rec.method = r.str();
+  rec.seed = r.u64();
+  const std::uint64_t n = r.u64();
+  if (n > in.size()) throw wire::FormatError("suite record: " + std::to_string(n) + " scores in a short message");
+  for (std::uint64_t i = 0; i < n; ++i) rec.best.push_back(r.f64());
+  rec.start_fitness = r.f64();
+  rec.wall_s = r.f64();
+  rec.status = r.str();
+  r.expect_end();
+  return rec;
+}
+#endif
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -56,8 +113,24 @@ int run_bench_suite(int argc, char** argv) {
   app.add_flag("--report-only", report_only, "only rewrite table.md and the plots from runs.csv");
   app.add_flag("--list", list, "list tasks and methods and exit");
   app.add_flag("--quiet", quiet, "no progress line");
+  bool use_mpi = false;
+  double mpi_timeout = 600;
+  app.add_flag("--mpi", use_mpi, "run the (task, method, seed) runs on the other MPI ranks (start with mpirun; docs/mpi.md)");
+  app.add_option("--mpi-timeout", mpi_timeout, "with --mpi: a rank silent this long (s, at least) is lost, its runs move")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  return guarded("bench suite", [&] {
+  if (const std::string m = use_mpi ? std::string() : mpirun_without_mpi_flag("bench suite"); !m.empty()) {
+    if (m != " ") std::cerr << m << "\n";
+    return kExitUsage;
+  }
+  std::unique_ptr<MpiCommand> mpi;
+  mpi::Handlers handlers;
+  handlers[mpi::kSuiteRunKind] = run_job;
+  if (use_mpi && !list && !report_only) {
+    mpi = std::make_unique<MpiCommand>("bench suite", mpi_timeout, 1);
+    if (mpi->worker()) return mpi->serve(handlers);
+  }
+  const int rc = guarded("bench suite", [&] {
     suite::SuiteOptions o;
     o.out_dir = out;
     o.seeds = seeds;
@@ -93,6 +166,20 @@ int run_bench_suite(int argc, char** argv) {
     }
     g_suite_stop.store(false);
     o.stop = &g_suite_stop;
+    if (mpi) {
+      mpi::Farm& farm = mpi->farm(handlers);
+      o.runner = [&farm](const std::vector<suite::SuiteJob>& jobs,
+                         const std::function<void(std::size_t, const suite::RunRecord&)>& done) {
+        std::vector<wire::Bytes> payloads;
+        std::vector<double> units;
+        for (const suite::SuiteJob& j : jobs) {
+          payloads.push_back(encode_job(j));
+          units.push_back(j.budget);
+        }
+        farm.run(mpi::kSuiteRunKind, payloads, units,
+                 [&](std::size_t i, const wire::Bytes& b) { done(i, decode_record(b)); }, &g_suite_stop);
+      };
+    }
     auto old_int = std::signal(SIGINT, on_suite_signal);
     auto old_term = std::signal(SIGTERM, on_suite_signal);
     const int n = suite::run_suite(o);
@@ -105,6 +192,7 @@ int run_bench_suite(int argc, char** argv) {
     }
     return kExitOk;
   });
+  return mpi ? mpi->finish(rc) : rc;
 #endif
 }
 
