@@ -3,6 +3,7 @@
 add_library(adam_mpi
   wire_format.cpp
   mpi_farm.cpp
+  refine_restarts.cpp
 )
 target_include_directories(adam_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adam_mpi PUBLIC adam_optim adam_sim adam_core PRIVATE MPI::MPI_CXX)

@@ -8,11 +8,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "adam/refine.hpp"
+#include "adam/refine_restarts.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/mpi_cli.hpp"
 
 namespace adam::cli {
 namespace {
@@ -95,7 +98,27 @@ int run_optimize(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--progress", progress, "progress line even when standard error is not a terminal");
   app.add_flag("--debug", debug, "print the parser's progress");
+  int restarts = 1;
+  bool use_mpi = false;
+  double mpi_timeout = 600;
+  app.add_option("--restarts", restarts,
+                 "independent refinements: the first from the robot, the others from random points (seeds S+k); "
+                 "the best wins")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_flag("--mpi", use_mpi, "run the restarts on the other MPI ranks (start with mpirun; docs/mpi.md)");
+  app.add_option("--mpi-timeout", mpi_timeout, "with --mpi: a rank silent this long (s, at least) is lost, its restart moves")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  if (const std::string m = use_mpi ? std::string() : mpirun_without_mpi_flag("optimize"); !m.empty()) {
+    if (m != " ") std::cerr << m << "\n";
+    return kExitUsage;
+  }
+  std::unique_ptr<MpiCommand> mpi;
+  mpi::Handlers handlers;
+  handlers[mpi::kRefineKind] = refine_handler();
+  if (use_mpi && !list && !file.empty()) {
+    mpi = std::make_unique<MpiCommand>("optimize", mpi_timeout, 1);
+    if (mpi->worker()) return mpi->serve(handlers);
+  }
   if (list) {
     for (const auto& a : refine_algorithms()) std::cout << a << "\n";
     return kExitOk;
@@ -104,7 +127,7 @@ int run_optimize(int argc, char** argv) {
     std::cerr << "adam optimize: FILE is required (run with --help for usage)\n";
     return kExitUsage;
   }
-  return guarded("optimize", [&] {
+  const int rc = guarded("optimize", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
     std::vector<std::string> names;
@@ -132,7 +155,56 @@ int run_optimize(int argc, char** argv) {
     ro.stop = &g_stop;
     auto old_int = std::signal(SIGINT, on_signal);
     auto old_term = std::signal(SIGTERM, on_signal);
-    RefineResult r = refine(robot, map, ro);
+    RefineResult r;
+    std::vector<int> restart_of;  // with --restarts: the trace row's restart
+    if (restarts == 1 && !mpi) {
+      r = refine(robot, map, ro);
+    } else {
+      std::vector<RestartJob> jobs(static_cast<std::size_t>(restarts));
+      for (int k = 0; k < restarts; ++k) {
+        RestartJob& j = jobs[static_cast<std::size_t>(k)];
+        j.robot = robot;
+        j.params = params;
+        j.modules = names;
+        j.options = ro;
+        j.options.on_eval = nullptr;
+        j.options.stop = nullptr;
+        j.restart = k;
+      }
+      std::vector<RefineResult> results(jobs.size());
+      if (mpi) {
+        std::vector<wire::Bytes> payloads;
+        for (const RestartJob& j : jobs) payloads.push_back(encode_restart(j));
+        int finished = 0;
+        const auto out = mpi->farm(handlers).run(
+            mpi::kRefineKind, payloads, std::vector<double>(jobs.size(), ro.max_evals),
+            [&](std::size_t, const wire::Bytes&) {
+              if (show) std::fprintf(stderr, "\r%s: %d/%d restarts done   ", ro.algorithm.c_str(), ++finished, restarts);
+            },
+            &g_stop);
+        for (std::size_t k = 0; k < out.size(); ++k)
+          if (!out[k].empty()) results[k] = decode_refine_result(out[k]);
+      } else {
+        for (std::size_t k = 0; k < jobs.size() && !g_stop.load(); ++k) results[k] = run_restart(jobs[k], ro.on_eval, &g_stop);
+      }
+      std::vector<RefineResult> done;
+      std::vector<int> index;
+      for (std::size_t k = 0; k < results.size(); ++k)
+        if (!results[k].trace.empty()) done.push_back(results[k]), index.push_back(static_cast<int>(k));
+      if (done.empty()) throw std::runtime_error("interrupted before a restart finished");
+      r = done[best_restart(done)];
+      int total = 0;
+      std::vector<RefineEval> trace;
+      for (std::size_t i = 0; i < done.size(); ++i) {
+        total += done[i].evaluations;
+        for (const RefineEval& e : done[i].trace) trace.push_back(e), restart_of.push_back(index[i]);
+      }
+      r.start_fitness = done[0].start_fitness;  // restart 0 starts from the robot
+      r.trace = std::move(trace);
+      r.evaluations = total;
+      std::fprintf(stderr, "%sadam optimize: %zu restarts, the best is restart %d\n", show ? "\n" : "", done.size(),
+                   index[best_restart(done)]);
+    }
     std::signal(SIGINT, old_int);
     std::signal(SIGTERM, old_term);
     if (show) std::fprintf(stderr, "\n");
@@ -141,11 +213,13 @@ int run_optimize(int argc, char** argv) {
     if (!trace_path.empty()) {
       std::ofstream t(trace_path);
       if (!t) throw std::runtime_error("cannot write " + trace_path);
-      t << "evaluation,fitness,valid,best";
+      t << (restart_of.empty() ? "" : "restart,") << "evaluation,fitness,valid,best";
       for (const auto& s : map.slots()) t << "," << slot_name(robot, s);
       t << ",reason\n";
       t << std::setprecision(17);
-      for (const auto& e : r.trace) {
+      for (std::size_t i = 0; i < r.trace.size(); ++i) {
+        const RefineEval& e = r.trace[i];
+        if (!restart_of.empty()) t << restart_of[i] << ",";
         t << e.index << "," << e.fitness << "," << (e.valid ? 1 : 0) << "," << e.best;
         for (double v : e.x) t << "," << v;
         t << "," << e.reason << "\n";
@@ -174,6 +248,7 @@ int run_optimize(int argc, char** argv) {
     std::cerr << "\n";
     return g_stop.load() ? kExitFailure : kExitOk;
   });
+  return mpi ? mpi->finish(rc) : rc;
 }
 
 }  // namespace adam::cli
