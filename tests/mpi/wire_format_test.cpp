@@ -176,3 +176,57 @@ TEST(WireFormat, NotARobotIsAParseError) {
 
 }  // namespace
 }  // namespace adam
+
+// Restarts of adam optimize travel the same way (optim/mpi/refine_restarts.hpp).
+#include "adam/refine_restarts.hpp"
+
+namespace adam {
+namespace {
+
+TEST(RefineRestarts, JobAndResultRoundTrip) {
+  RestartJob j;
+  j.robot = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  j.params = "phase,amplitude";
+  j.modules = {"H_leg__leg1", "H_leg__leg2"};
+  j.options.algorithm = "LN_BOBYQA";
+  j.options.max_evals = 7;
+  j.options.seed = 11;
+  j.options.simulation.time_s = 1.5;
+  j.restart = 3;
+  const RestartJob back = decode_restart(encode_restart(j));
+  EXPECT_TRUE(back.robot == j.robot);
+  EXPECT_EQ(back.params, j.params);
+  EXPECT_EQ(back.modules, j.modules);
+  EXPECT_EQ(back.options.algorithm, "LN_BOBYQA");
+  EXPECT_EQ(back.options.max_evals, 7);
+  EXPECT_EQ(back.options.seed, 11u);
+  EXPECT_EQ(back.options.simulation.time_s, 1.5);
+  EXPECT_EQ(back.restart, 3);
+
+  const RefineResult here = run_restart(j);
+  const RefineResult there = decode_refine_result(encode_refine_result(run_restart(back)));
+  EXPECT_EQ(bits(here.best_fitness), bits(there.best_fitness));
+  EXPECT_EQ(here.best_x, there.best_x);
+  EXPECT_TRUE(here.best_robot == there.best_robot);
+  ASSERT_EQ(here.trace.size(), there.trace.size());
+  for (std::size_t i = 0; i < here.trace.size(); ++i) EXPECT_EQ(bits(here.trace[i].fitness), bits(there.trace[i].fitness));
+  EXPECT_EQ(here.best_result.has_value(), there.best_result.has_value());
+}
+
+TEST(RefineRestarts, StartsDifferAndTheFirstIsTheRobot) {
+  const RobotSpec robot = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const ParameterMap map(robot, parse_tuned_params("phase"));
+  EXPECT_TRUE(restart_start(robot, map, 5, 0) == robot);
+  EXPECT_FALSE(restart_start(robot, map, 5, 1) == robot);
+  EXPECT_FALSE(restart_start(robot, map, 5, 1) == restart_start(robot, map, 5, 2));
+  EXPECT_TRUE(restart_start(robot, map, 5, 2) == restart_start(robot, map, 5, 2));
+  std::vector<RefineResult> rs(3);
+  rs[0].best_fitness = 1;
+  rs[1].best_fitness = 2;
+  rs[2].best_fitness = 2;
+  EXPECT_EQ(best_restart(rs), 1u);
+  EXPECT_THROW(best_restart({}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adam
