@@ -106,6 +106,7 @@ int run_bench_mpi(int argc, char** argv) {
                 load_average().c_str());
     std::vector<SimResult> reference;
     std::vector<double> best(static_cast<std::size_t>(ranks) + 1, 1e300);
+    std::vector<double> busy(best.size(), 0.0);  // of the best: evaluation seconds in handlers per robot
     double transport_per_eval = 0, latency_per_job = 0;
     bool identical = true;
     for (int rep = 0; rep < repeats; ++rep) {
@@ -115,18 +116,24 @@ int run_bench_mpi(int argc, char** argv) {
         const auto t0 = Clock::now();
         const std::vector<SimResult> res = eval(robots);
         const double wall = since(t0);
-        best[static_cast<std::size_t>(k)] = std::min(best[static_cast<std::size_t>(k)], wall);
+        if (wall < best[static_cast<std::size_t>(k)]) {
+          best[static_cast<std::size_t>(k)] = wall;
+          busy[static_cast<std::size_t>(k)] = farm.stats().handler_s / pop;
+        }
         if (reference.empty()) reference = res;
         identical = identical && same(res, reference);
       }
     }
     farm.set_max_workers(-1);
     const double t_eval = best[1] / pop;  // rank 0 alone on `threads` threads
-    std::printf("\n ranks  evaluations/s  speed-up  wall (s)\n");
-    for (int k = 1; k <= ranks; ++k)
-      std::printf(" %5d  %13.1f  %7.2fx  %8.3f%s\n", k, pop / best[static_cast<std::size_t>(k)],
-                  best[1] / best[static_cast<std::size_t>(k)], best[static_cast<std::size_t>(k)],
+    std::printf("\n ranks  evaluations/s  speed-up  wall (s)  evaluating ms/robot  workers busy\n");
+    for (int k = 1; k <= ranks; ++k) {
+      const double b = busy[static_cast<std::size_t>(k)], w = best[static_cast<std::size_t>(k)];
+      std::printf(" %5d  %13.1f  %7.2fx  %8.3f  %19.2f  %12.2f%s\n", k, pop / w, best[1] / w, w, 1e3 * b, b * pop / w,
                   k == 1 ? "   (rank 0 alone: the local farm)" : "");
+    }
+    std::printf(" (evaluating ms/robot: time inside evaluate_many per robot; it grows when the ranks share busy "
+                "cores.\n  workers busy: evaluating time / wall = how many ranks were evaluating at once)\n");
     std::printf(" results identical at every rank count: %s\n", identical ? "yes" : "NO");
 
     // Serialisation, per evaluation (both directions, both sides).
