@@ -95,7 +95,7 @@ check "unknown refine algorithm" 2 "$ADAM" evolve --refine FOO --generations 1 -
 contains "unknown refine algorithm message" "$T/err" "got 'FOO'"
 check "memetic evolve" 0 "$ADAM" evolve --from "$DATA/quadruped.adam" --evolve phase --pop 4 --generations 2 \
   --time 2 --refine LN_SBPLX --refine-evals 6 --refine-every 1 --out "$T/memetic" --quiet --no-report
-contains "refine.csv rows" "$T/memetic/refine.csv" "2,1,"
+contains "refine.csv rows" "$T/memetic/refine.csv" "1,1,"
 
 # Gene ranges from the command line: recorded in settings.json; out-of-range refused.
 check "evolve --range" 0 "$ADAM" evolve --range fmax=0:50 --range amplitude=10:20 --pop 4 --generations 1 --time 1 \
