@@ -9,6 +9,10 @@ target_link_libraries(adam_sim_measure PUBLIC adam_sim adam_core PRIVATE PkgConf
 add_executable(adam_sim_bench sim_bench.cpp)
 target_link_libraries(adam_sim_bench PRIVATE adam_sim_measure adam_sim benchmark::benchmark)
 
+# Fixed-work driver for callgrind instruction counts (docs/simulation.md, Throughput).
+add_executable(adam_sim_profile sim_profile.cpp)
+target_link_libraries(adam_sim_profile PRIVATE adam_sim_measure adam_sim)
+
 # Placement + FCL validation (broadphase vs all-pairs) and CGAL descriptors.
 add_executable(adam_geometry_bench geometry_bench.cpp)
 target_link_libraries(adam_geometry_bench PRIVATE adam_geometry benchmark::benchmark)

@@ -7,13 +7,27 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 
+#include "detail/energy_sampling.hpp"
 #include "detail/ode_runtime.hpp"
 
 namespace adam {
+namespace detail {
+namespace {
+thread_local int t_energy_sample_steps = 1;
+}  // namespace
+int energy_sample_steps() { return t_energy_sample_steps; }
+EnergySampling::EnergySampling(int k) : m_previous(t_energy_sample_steps) {
+  if (k < 1) throw std::invalid_argument("EnergySampling: expected k >= 1, got " + std::to_string(k));
+  t_energy_sample_steps = k;
+}
+EnergySampling::~EnergySampling() { t_energy_sample_steps = m_previous; }
+}  // namespace detail
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -113,6 +127,7 @@ struct Hinge {
   double angle_rad = 0;                  // unwrapped, relative to the initial angle
   double raw_angle_rad = 0;              // last dJointGetHingeAngle
   int body2 = -1;                        // body of cube 1 (for the feedback lever arm)
+  bool sampled = true;                   // feedback requested for the coming step
 };
 
 }  // namespace
@@ -162,11 +177,17 @@ struct Simulation::Impl {
   std::vector<int> jointed;          // modules with any hinge joint
   std::vector<int> elastic;          // modules with an explicitly applied spring torque
   std::vector<Eigen::Vector3d> prev_velocity;  // [bodies]
+  // Self-collision prefilter (see self_contact_possible): each body's cubes bounded by one box
+  // in the body frame, and the body pairs that ODE would test (not joined by a hinge).
+  std::vector<std::array<double, 6>> body_box;  // [bodies] centre, half extents (with a margin) in the body frame (m)
+  std::vector<std::pair<int, int>> unjointed_pairs;
+  std::vector<std::array<double, 6>> body_aabb;  // [bodies] scratch: world box of this step, lo xyz, hi xyz (m)
   Eigen::Vector3d head_local = Eigen::Vector3d::Zero();  // head origin in its body's frame
   std::array<double, 3> head_start{};
   double cube_size = 1.0;
   int joint_count = 0;
   int contact_count = 0;  // contact joints of the last step
+  int energy_every = 1;   // steps between torque samples (detail/energy_sampling.hpp); 1 = exact
 
   std::uint32_t rng_state = 0;
   std::int64_t steps = 0;
@@ -208,6 +229,8 @@ struct Simulation::Impl {
   }
 
   void build(const RobotSpec& robot, const Placement& pl);
+  bool self_contact_possible();
+  bool step_once();
   double inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const;
   void control();
   void after_step();
@@ -316,6 +339,23 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   }
   prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
 
+  // The bounding box of each body's cubes in its own frame. The margin covers round-off
+  // between this box and ODE's own geom boxes (1e-6 s, far above 1e-16 relative error), so
+  // the prefilter only ever skips pairs whose geom boxes are disjoint.
+  body_box.resize(bodies.size());
+  for (std::size_t b = 0; b < members.size(); ++b) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int c : members[b]) {
+      const Pose& local = cube_in_body[c];
+      const Eigen::Vector3d half = 0.5 * s * local.rotation.cwiseAbs().rowwise().sum();
+      lo = lo.cwiseMin(local.position - half);
+      hi = hi.cwiseMax(local.position + half);
+    }
+    const Eigen::Vector3d c = 0.5 * (lo + hi), h = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(1e-6 * s);
+    body_box[b] = {c.x(), c.y(), c.z(), h.x(), h.y(), h.z()};
+  }
+  body_aabb.resize(bodies.size());
+
   // Hinge joints. ODE 0.16's hinge angle is the rotation of body 1 relative to body 2 about
   // the joint axis (measured: tests/sim/simulation_test.cpp, HingeAngleSignAgreesWithPlacement).
   // With body 1 = cube 0, body 2 = cube 1 and axis +y of the module it is the rotation of
@@ -348,7 +388,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       dJointSetHingeParam(h.joint, dParamHiStop, h.hi_rad);
       dJointSetHingeParam(h.joint, dParamFMax, h.fmax);
       dJointSetHingeParam(h.joint, dParamVel, 0);
-      dJointSetFeedback(h.joint, &h.feedback);
+      h.sampled = energy_every == 1;
+      if (h.sampled) dJointSetFeedback(h.joint, &h.feedback);
       powered.push_back(static_cast<int>(i));
     } else {
       h.kind = HingeKind::Elastic;
@@ -372,6 +413,19 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       }
       if (h.explicit_spring && denom > 0) elastic.push_back(static_cast<int>(i));
     }
+  }
+
+  // Body pairs ODE's self-collision pass would hand to dCollide: every pair not joined by a
+  // hinge (geoms of one body are never paired).
+  {
+    std::vector<char> joined(bodies.size() * bodies.size(), 0);
+    for (int i : jointed) {
+      const int a = cube_body[2 * i], b = cube_body[2 * i + 1];
+      joined[a * bodies.size() + b] = joined[b * bodies.size() + a] = 1;
+    }
+    for (int a = 0; a < static_cast<int>(bodies.size()); ++a)
+      for (int b = a + 1; b < static_cast<int>(bodies.size()); ++b)
+        if (!joined[a * bodies.size() + b]) unjointed_pairs.emplace_back(a, b);
   }
 
   // The head's frame is fixed to the body of its cube 0.
@@ -417,7 +471,7 @@ void Simulation::Impl::after_step() {
     else if (d < -kPi) d += 2 * kPi;
     h.raw_angle_rad = raw;
     h.angle_rad += d;
-    if (h.kind != HingeKind::Powered) continue;
+    if (h.kind != HingeKind::Powered || !h.sampled) continue;
     // Axial torque of the joint on body 2 about the anchor: only the motor and stop rows
     // contribute (the point rows act at the anchor, the two angular rows are normal to the axis).
     dVector3 anchor, axis;
@@ -426,14 +480,28 @@ void Simulation::Impl::after_step() {
     const Eigen::Vector3d c2 = vec(dBodyGetPosition(bodies[h.body2]));
     const Eigen::Vector3d r = vec(anchor) - c2;
     const Eigen::Vector3d tau = vec(h.feedback.t2) - r.cross(vec(h.feedback.f2));
-    energy += std::fabs(tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint)) * dt;
+    energy += std::fabs(tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint)) * (energy_every == 1 ? dt : energy_every * dt);
   }
-  // Sanity guard.
+  // Sanity guard. The common case (every body finite and well inside the bounds) is decided
+  // on a sum and on squared norms; anything near a bound takes the exact tests below, so
+  // the decisions and their messages are those of the plain tests.
+  const double max_v2 = opt.max_speed_mps * opt.max_speed_mps * (1 - 1e-9);
+  const double max_w2 = opt.max_angular_speed_rps * opt.max_angular_speed_rps * (1 - 1e-9);
+  const double max_dv2 = (opt.max_accel_mps2 * dt) * (opt.max_accel_mps2 * dt) * (1 - 1e-9);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const Eigen::Vector3d p = vec(dBodyGetPosition(bodies[b]));
-    const Eigen::Vector3d v = vec(dBodyGetLinearVel(bodies[b]));
-    const Eigen::Vector3d w = vec(dBodyGetAngularVel(bodies[b]));
+    const dReal* pp = dBodyGetPosition(bodies[b]);
+    const dReal* pv = dBodyGetLinearVel(bodies[b]);
+    const dReal* pw = dBodyGetAngularVel(bodies[b]);
     const dReal* q = dBodyGetQuaternion(bodies[b]);
+    const Eigen::Vector3d v = vec(pv);
+    const double sum = pp[0] + pp[1] + pp[2] + pv[0] + pv[1] + pv[2] + pw[0] + pw[1] + pw[2] + q[0] + q[1] + q[2] + q[3];
+    if (std::isfinite(sum) && v.squaredNorm() < max_v2 && vec(pw).squaredNorm() < max_w2 &&
+        (v - prev_velocity[b]).squaredNorm() < max_dv2) {
+      prev_velocity[b] = v;
+      continue;
+    }
+    const Eigen::Vector3d p = vec(pp);
+    const Eigen::Vector3d w = vec(pw);
     if (!p.allFinite() || !v.allFinite() || !w.allFinite() || !std::isfinite(q[0] + q[1] + q[2] + q[3])) {
       reason = "non-finite (NaN or infinite) state of body " + std::to_string(b) + " at t = " + num(time()) + " s";
       valid = false;
@@ -463,6 +531,36 @@ void Simulation::Impl::after_step() {
   if (opt.record_rate_hz > 0 && time() + 0.5 * dt >= next_record_s) record();
 }
 
+bool Simulation::Impl::self_contact_possible() {
+  // World box of each body's frame box: centre p + R c, half extents |R| h. It holds the
+  // world boxes ODE computes for the body's geoms, so if no two unjointed bodies' boxes
+  // overlap, no geom pair passes ODE's box test and dSpaceCollide would call back for
+  // nothing but jointed pairs, which near_callback drops. Skipping it then changes nothing.
+  if (unjointed_pairs.empty()) return false;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const dReal* r = dBodyGetRotation(bodies[b]);
+    const dReal* p = dBodyGetPosition(bodies[b]);
+    const double* box = body_box[b].data();
+    double* out = body_aabb[b].data();
+    const double slack = 1e-12 * (std::fabs(p[0]) + std::fabs(p[1]) + std::fabs(p[2]));
+    for (int i = 0; i < 3; ++i) {
+      const dReal* row = r + 4 * i;
+      const double center = p[i] + row[0] * box[0] + row[1] * box[1] + row[2] * box[2];
+      const double half = std::fabs(row[0]) * box[3] + std::fabs(row[1]) * box[4] + std::fabs(row[2]) * box[5] + slack;
+      out[i] = center - half;
+      out[i + 3] = center + half;
+    }
+  }
+  for (const auto& [a, b] : unjointed_pairs) {
+    const double* u = body_aabb[a].data();
+    const double* v = body_aabb[b].data();
+    // Disjoint on some axis: the same test as ODE's box test (collideAABBs).
+    if (u[0] > v[3] || u[3] < v[0] || u[1] > v[4] || u[4] < v[1] || u[2] > v[5] || u[5] < v[2]) continue;
+    return true;  // if any pair may touch, ODE runs its full pass (same pairs, same order)
+  }
+  return false;
+}
+
 void Simulation::Impl::record() {
   traj.times_s.push_back(time());
   auto& frame = traj.frames.emplace_back();
@@ -475,6 +573,7 @@ Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = options;
+  m->energy_every = detail::energy_sample_steps();
   m->build(robot, placement);
   m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -483,32 +582,43 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
-bool Simulation::step() {
-  Impl& s = *m;
-  if (!s.valid) return false;
-  const auto t0 = std::chrono::steady_clock::now();
+bool Simulation::Impl::step_once() {
   detail::ensure_ode_thread();
-  s.control();
-  s.contact_count = 0;
-  dSpaceCollide2(reinterpret_cast<dGeomID>(s.space), s.plane, &s, &Impl::near_callback);
-  dSpaceCollide(s.space, &s, &Impl::near_callback);
-  const bool stepped = s.opt.stepper == Stepper::Quick ? detail::quick_step(s.world, s.opt.dt_s, &s.rng_state)
-                                                       : dWorldStep(s.world, s.opt.dt_s) != 0;
-  dJointGroupEmpty(s.contacts);
-  ++s.steps;
+  control();
+  if (energy_every > 1) {
+    for (std::size_t j = 0; j < powered.size(); ++j) {
+      Hinge& h = hinges[powered[j]];
+      const bool sample = (steps + static_cast<std::int64_t>(j)) % energy_every == 0;
+      if (sample != h.sampled) dJointSetFeedback(h.joint, sample ? &h.feedback : nullptr);
+      h.sampled = sample;
+    }
+  }
+  contact_count = 0;
+  dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
+  if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
+  const bool stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)
+                                                     : dWorldStep(world, opt.dt_s) != 0;
+  dJointGroupEmpty(contacts);
+  ++steps;
   if (stepped)
-    s.after_step();
-  else
-    invalidate("ODE could not allocate its step memory at t = " + num(s.time()) + " s");
-  s.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s.valid;
+    after_step();
+  else if (valid) {
+    valid = false;
+    reason = "ODE could not allocate its step memory at t = " + num(time()) + " s";
+  }
+  return valid;
 }
 
+bool Simulation::step() { return m->valid && m->step_once(); }
+
 SimResult Simulation::run(double time_s) {
-  // Step count from the time, so that the end time is steps * dt exactly.
+  // Step count from the time, so that the end time is steps * dt exactly. The wall clock is
+  // read around the whole loop: two reads per step cost 1-2 % of a small robot's step.
+  const auto t0 = std::chrono::steady_clock::now();
   const auto target = static_cast<std::int64_t>(std::llround(time_s / m->opt.dt_s));
   while (m->steps < target && step()) {
   }
+  m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result();
 }
 

@@ -86,7 +86,7 @@ struct SimResult {
   double time_s = 0.0;                   ///< simulated time reached
   std::int64_t steps = 0;                ///< steps taken
   double energy_j = 0.0;                 ///< motor energy: integral of |tau * omega| dt (J)
-  double wall_time_s = 0.0;              ///< wall-clock time of building and stepping
+  double wall_time_s = 0.0;              ///< wall-clock time of building and of run() (steps taken with step() are not timed)
   std::uint64_t state_hash = 0;          ///< FNV-1a over the bits of every body's final state
   int bodies = 0;                        ///< ODE bodies
   int joints = 0;                        ///< ODE hinge joints
@@ -123,6 +123,7 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   /// Advances one step of dt_s. Returns false (and does nothing) once the run is invalid.
+  /// Not timed (wall_time_s counts building and run()), so that a step reads no clock.
   bool step();
   /// Steps until `time_s` of simulated time has passed (or the run turns invalid); returns result().
   SimResult run(double time_s);
