@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <exception>
 #include <iomanip>
 #include <list>
 #include <sstream>
@@ -28,6 +29,7 @@ constexpr int kTagResult = 12;
 constexpr int kTagStop = 13;
 constexpr int kTagHello = 14;
 constexpr int kTagBye = 15;
+constexpr int kTagBeat = 16;  // a worker is alive and computing
 constexpr std::uint32_t kMagic = 0x4d414441;  // "ADAM"
 constexpr std::uint32_t kVersion = 1;
 
@@ -125,7 +127,8 @@ struct Farm::Worker {
   long pid = 0;
   bool alive = true;
   bool bye = false;
-  Clock::time_point last_heard = Clock::now();
+  Clock::time_point last_heard = Clock::now();   // any message (results, heartbeats)
+  Clock::time_point last_result = Clock::now();  // the last result
   std::deque<InFlight> inflight;
 };
 
@@ -231,6 +234,10 @@ bool Farm::poll_one(std::vector<Bytes>& results, std::vector<char>& done, std::s
     w.bye = true;
     return true;
   }
+  if (st.MPI_TAG == kTagBeat) {
+    w.last_heard = Clock::now();
+    return true;
+  }
   if (st.MPI_TAG != kTagResult) return true;
   wire::Reader r(msg);
   if (r.u32() != kMagic) throw std::runtime_error("rank " + std::to_string(src) + " sent a message of another program");
@@ -238,7 +245,7 @@ bool Farm::poll_one(std::vector<Bytes>& results, std::vector<char>& done, std::s
   const bool ok = r.u8() == 1;
   const double handler_s = r.f64();
   const Bytes payload = r.bytes();
-  w.last_heard = Clock::now();
+  w.last_heard = w.last_result = Clock::now();
   auto it = std::find_if(w.inflight.begin(), w.inflight.end(), [id](const InFlight& f) { return f.id == id; });
   if (it == w.inflight.end()) return true;  // a result of an earlier call, or of a job moved away
   const InFlight f = *it;
@@ -311,7 +318,7 @@ std::vector<Bytes> Farm::run(std::uint32_t kind, const std::vector<Bytes>& jobs,
         Bytes buf = msg.take();
         m_stats.bytes_sent += static_cast<std::int64_t>(buf.size());
         const bool idle = w.inflight.empty();
-        if (idle) w.last_heard = Clock::now();
+        if (idle) w.last_heard = w.last_result = Clock::now();
         w.inflight.push_back({job, id, Clock::now(), units(job), idle});
         if (!start_send(w.rank, kTagWork, std::move(buf))) {
           for (auto it = w.inflight.rbegin(); it != w.inflight.rend(); ++it) pending.push_front(it->job);
@@ -351,17 +358,26 @@ std::vector<Bytes> Farm::run(std::uint32_t kind, const std::vector<Bytes>& jobs,
       Worker& w = *wp;
       if (!w.alive || w.inflight.empty()) continue;
       const InFlight& oldest = w.inflight.front();
-      const auto start = std::max(w.last_heard, oldest.sent);
+      // Silence: no result and no heartbeat (a dead, frozen or unreachable rank).
+      const double silent = std::chrono::duration<double>(now - std::max(w.last_heard, oldest.sent)).count();
+      // Duration: alive, but its job takes far longer than jobs of its size do (a livelock);
+      // only once the kind's time per unit has been measured.
       const auto it = m_seconds_per_unit.find(kind);
       const double expected = it == m_seconds_per_unit.end() ? 0.0 : it->second * oldest.units;
       const double limit = std::max(m_options.timeout_s, m_options.timeout_factor * expected);
-      if (std::chrono::duration<double>(now - start).count() > limit) {
+      const double running = std::chrono::duration<double>(now - std::max(w.last_result, oldest.sent)).count();
+      std::string why;
+      if (silent > m_options.timeout_s) why = "sent nothing (no result, no heartbeat) for " + seconds_text(silent);
+      else if (expected > 0 && running > limit)
+        why = "has run its job for " + seconds_text(running) + ", over " + seconds_text(limit) + " (" +
+              seconds_text(expected) + " expected)";
+      if (!why.empty()) {
         for (auto f = w.inflight.rbegin(); f != w.inflight.rend(); ++f)
           if (!done[f->job]) {
             pending.push_front(f->job);
             ++m_stats.jobs_resent;
           }
-        lose(w.rank, "did not answer within " + seconds_text(limit));
+        lose(w.rank, why);
         w.inflight.clear();
       }
     }
@@ -455,7 +471,7 @@ int Farm::kill_silent_local_ranks() {
 
 // ---- Workers ---------------------------------------------------------------------------
 
-int serve(Session& session, const Handlers& handlers, double idle_timeout_s) {
+int serve(Session& session, const Handlers& handlers, double idle_timeout_s, double heartbeat_s) {
   {
     wire::Writer hello;
     hello.u64(static_cast<std::uint64_t>(::getpid()));
@@ -506,7 +522,29 @@ int serve(Session& session, const Handlers& handlers, double idle_timeout_s) {
       const Bytes payload = r.bytes();
       const auto h = handlers.find(kind);
       if (h == handlers.end()) throw std::runtime_error("no handler for job kind " + std::to_string(kind));
-      result = h->second(payload);
+      // The job runs in its own thread; this one (the only one that calls MPI) tells rank 0
+      // every heartbeat_s that the rank is alive, so a long job is never taken for a dead rank.
+      std::atomic<bool> finished{false};
+      std::exception_ptr error;
+      std::thread job([&] {
+        try {
+          result = h->second(payload);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        finished.store(true);
+      });
+      auto beat = Clock::now();
+      while (!finished.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        if (seconds_since(beat) >= heartbeat_s) {
+          char b = 0;
+          MPI_Send(&b, 1, MPI_BYTE, 0, kTagBeat, MPI_COMM_WORLD);
+          beat = Clock::now();
+        }
+      }
+      job.join();
+      if (error) std::rethrow_exception(error);
     } catch (const std::exception& e) {
       ok = false;
       const std::string m = e.what();

@@ -65,7 +65,7 @@ int MpiCommand::serve(mpi::Handlers extra) {
   // A worker waits for rank 0 between jobs; if rank 0 is silent for much longer than any
   // deadline it gave, rank 0 is gone (e.g. killed with --enable-recovery): stop.
   const double idle = std::max(600.0, 10.0 * m_timeout_s);
-  const int rc = mpi::serve(*m_session, extra, idle);
+  const int rc = mpi::serve(*m_session, extra, idle, std::min(1.0, m_timeout_s / 4));
   m_finished = true;
   return m_session->finish(rc);
 }

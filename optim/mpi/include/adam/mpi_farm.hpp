@@ -4,10 +4,11 @@
 // table serves on the worker ranks (serve()) and on rank 0 when no worker is left. Rank 0's
 // Farm sends jobs to live workers (at most `depth` in flight each), polls for results with
 // MPI_Iprobe (never a blocking call, so a rank that dies or hangs cannot hang rank 0), and
-// gives every worker a deadline: max(timeout_s, timeout_factor x the expected time of its
-// oldest job, from the measured seconds per unit of work), counted from when the worker
-// last answered or got the job. A worker that misses it, or whose send fails, is lost: its
-// jobs go back to the queue, to a live worker, or to rank 0 itself when none is left.
+// watches every worker: a worker silent (no result, no heartbeat: workers send one every
+// second while they compute) for timeout_s, or alive but running its oldest job longer than
+// max(timeout_s, timeout_factor x its expected time, from the measured seconds per unit of
+// work), or whose send fails, is lost: its jobs go back to the queue, to a live worker, or
+// to rank 0 itself when none is left.
 // Results are returned in job order and a job's result depends only on the job, so which
 // rank did what never shows in the results (bit-identical to the local farm).
 //
@@ -158,8 +159,9 @@ class Farm {
 };
 
 /// The worker loop of ranks >= 1: answers jobs with `handlers` until rank 0 says stop (or
-/// rank 0 has been silent for idle_timeout_s). Returns the process exit code.
-int serve(Session& session, const Handlers& handlers, double idle_timeout_s);
+/// rank 0 has been silent for idle_timeout_s). A job runs in a thread of its own while the
+/// main thread sends rank 0 a heartbeat every heartbeat_s. Returns the process exit code.
+int serve(Session& session, const Handlers& handlers, double idle_timeout_s, double heartbeat_s = 1.0);
 
 /// The evaluation handler: decodes options and robots, evaluate_many on `threads` threads
 /// (<= 0: all cores), encodes the results.
