@@ -6,8 +6,8 @@
 //       build/benchmarks/adam_sim_profile adam worm5 1000
 //
 // Instructions per step = the collected Ir / steps. Prints the final head-cube position so
-// that runs can be compared. Add K as a fourth argument to run Adam with the sampled energy
-// estimator (src/sim/detail/energy_sampling.hpp).
+// that runs can be compared. A fourth argument K runs Adam with the sampled energy estimator
+// (src/sim/detail/energy_sampling.hpp), a fifth sets QuickStep's iterations (Adam, raw ODE).
 //
 //   adam_sim_profile energy K FILE...
 //
@@ -82,14 +82,16 @@ int energy_errors(int k, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc >= 3 && std::string(argv[1]) == "energy") return energy_errors(std::atoi(argv[2]), argc - 3, argv + 3);
-  if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: %s adam|raw|mujoco ROBOT STEPS [K]   (ROBOT: worm2..worm50, quadruped)\n", argv[0]);
+  if (argc < 4 || argc > 6) {
+    std::fprintf(stderr, "usage: %s adam|raw|mujoco ROBOT STEPS [K [ITERATIONS]]   (ROBOT: worm2..worm50, quadruped)\n",
+                 argv[0]);
     return 2;
   }
   const std::string sim = argv[1], name = argv[2];
   const int steps = std::atoi(argv[3]);
-  adam::detail::EnergySampling sampling(argc == 5 ? std::atoi(argv[4]) : 1);
-  const adam::SimulationOptions opt = adam::default_simulation_options();
+  adam::detail::EnergySampling sampling(argc >= 5 ? std::atoi(argv[4]) : 1);
+  adam::SimulationOptions opt = adam::default_simulation_options();
+  if (argc == 6) opt.quick_iterations = std::atoi(argv[5]);  // Adam and raw ODE only
   for (const auto& [n, robot] : adam::bench::benchmark_robots()) {
     if (n != name) continue;
     Eigen::Vector3d head;
