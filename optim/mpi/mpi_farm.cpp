@@ -8,10 +8,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <condition_variable>
 #include <deque>
 #include <exception>
 #include <iomanip>
 #include <list>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -74,8 +76,10 @@ Session::Session(int* argc, char*** argv) {
   MPI_Initialized(&initialised);
   if (!initialised) {
     int provided = 0;
-    if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+    if (MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS)
       throw std::runtime_error("MPI_Init_thread failed");
+    if (provided < MPI_THREAD_SERIALIZED)
+      throw std::runtime_error("this MPI library does not provide MPI_THREAD_SERIALIZED (the workers' heartbeats need it)");
   }
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &m_rank);
@@ -471,6 +475,68 @@ int Farm::kill_silent_local_ranks() {
 
 // ---- Workers ---------------------------------------------------------------------------
 
+namespace {
+
+/// While a job runs (inline, on the main thread), a thread of its own tells rank 0 about
+/// every period that this rank is alive, so a long job is never taken for a dead rank. MPI
+/// is initialised MPI_THREAD_SERIALIZED: the heartbeat thread calls MPI only while the main
+/// thread is inside a job (which makes no MPI call), under a mutex that the main thread
+/// takes to leave the job. The thread wakes once a period and is never woken by a job, so
+/// a short job costs two uncontended mutex operations and no context switch.
+class Heartbeat {
+ public:
+  explicit Heartbeat(double period_s) : m_period(period_s), m_thread([this] { loop(); }) {}
+  ~Heartbeat() {
+    {
+      std::lock_guard<std::mutex> lock(m_mu);
+      m_quit = true;
+    }
+    m_cv.notify_one();
+    m_thread.join();
+  }
+  Heartbeat(const Heartbeat&) = delete;
+  Heartbeat& operator=(const Heartbeat&) = delete;
+
+  /// Marks the main thread as inside a job for its lifetime.
+  class Computing {
+   public:
+    explicit Computing(Heartbeat& h) : m_h(h) { m_h.set(true); }
+    ~Computing() { m_h.set(false); }
+    Computing(const Computing&) = delete;
+    Computing& operator=(const Computing&) = delete;
+
+   private:
+    Heartbeat& m_h;
+  };
+
+ private:
+  void set(bool computing) {
+    std::lock_guard<std::mutex> lock(m_mu);  // waits for a heartbeat being sent
+    m_computing = computing;
+    if (computing) m_since = Clock::now();
+  }
+  void loop() {
+    std::unique_lock<std::mutex> lock(m_mu);
+    while (!m_quit) {
+      m_cv.wait_for(lock, m_period / 2, [this] { return m_quit; });
+      if (m_quit || !m_computing || Clock::now() - m_since < m_period) continue;
+      char b = 0;
+      MPI_Send(&b, 1, MPI_BYTE, 0, kTagBeat, MPI_COMM_WORLD);  // under the mutex: serialised
+      m_since = Clock::now();
+    }
+  }
+
+  std::chrono::duration<double> m_period;
+  std::mutex m_mu;
+  std::condition_variable m_cv;
+  bool m_computing = false;
+  bool m_quit = false;
+  Clock::time_point m_since = Clock::now();
+  std::thread m_thread;  // last: starts after the members it uses
+};
+
+}  // namespace
+
 int serve(Session& session, const Handlers& handlers, double idle_timeout_s, double heartbeat_s) {
   {
     wire::Writer hello;
@@ -479,6 +545,7 @@ int serve(Session& session, const Handlers& handlers, double idle_timeout_s, dou
     Bytes b = hello.take();
     MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, 0, kTagHello, MPI_COMM_WORLD);
   }
+  Heartbeat beat(heartbeat_s);
   Backoff backoff;
   auto idle_since = Clock::now();
   for (;;) {
@@ -522,29 +589,8 @@ int serve(Session& session, const Handlers& handlers, double idle_timeout_s, dou
       const Bytes payload = r.bytes();
       const auto h = handlers.find(kind);
       if (h == handlers.end()) throw std::runtime_error("no handler for job kind " + std::to_string(kind));
-      // The job runs in its own thread; this one (the only one that calls MPI) tells rank 0
-      // every heartbeat_s that the rank is alive, so a long job is never taken for a dead rank.
-      std::atomic<bool> finished{false};
-      std::exception_ptr error;
-      std::thread job([&] {
-        try {
-          result = h->second(payload);
-        } catch (...) {
-          error = std::current_exception();
-        }
-        finished.store(true);
-      });
-      auto beat = Clock::now();
-      while (!finished.load()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        if (seconds_since(beat) >= heartbeat_s) {
-          char b = 0;
-          MPI_Send(&b, 1, MPI_BYTE, 0, kTagBeat, MPI_COMM_WORLD);
-          beat = Clock::now();
-        }
-      }
-      job.join();
-      if (error) std::rethrow_exception(error);
+      const Heartbeat::Computing computing(beat);
+      result = h->second(payload);
     } catch (const std::exception& e) {
       ok = false;
       const std::string m = e.what();

@@ -130,8 +130,10 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
     fi
   else
     [ "$rc" -eq 0 ] || fail "the run did not finish on the live ranks (mpirun exit $rc)"
-    grep -q "marked lost" run.out || fail "rank 0 did not report the lost rank"
-    grep -q "went on without 1 rank" run.out || fail "no end-of-run summary of the lost rank"
+    grep -q "rank 2 (host .*marked lost" run.out || fail "rank 0 did not report the lost rank 2"
+    # On a loaded machine the healthy rank may be lost too (its work then goes to rank 0):
+    # the result must not change either way.
+    grep -q "went on without [12] rank" run.out || fail "no end-of-run summary of the lost rank"
   fi
   same_run ref run
   ;;

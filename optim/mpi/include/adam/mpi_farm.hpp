@@ -12,8 +12,9 @@
 // Results are returned in job order and a job's result depends only on the job, so which
 // rank did what never shows in the results (bit-identical to the local farm).
 //
-// Session is the MPI lifetime: MPI_Init_thread (FUNNELED: evaluate_many's threads never
-// call MPI), MPI_ERRORS_RETURN on MPI_COMM_WORLD, and at the end MPI_Finalize, or
+// Session is the MPI lifetime: MPI_Init_thread (SERIALIZED: a worker's heartbeat thread
+// sends while its main thread computes; evaluate_many's threads never call MPI),
+// MPI_ERRORS_RETURN on MPI_COMM_WORLD, and at the end MPI_Finalize, or
 // MPI_Abort when a rank was lost and did not say goodbye (a hung rank would keep
 // MPI_Finalize waiting forever).
 #pragma once
@@ -159,8 +160,8 @@ class Farm {
 };
 
 /// The worker loop of ranks >= 1: answers jobs with `handlers` until rank 0 says stop (or
-/// rank 0 has been silent for idle_timeout_s). A job runs in a thread of its own while the
-/// main thread sends rank 0 a heartbeat every heartbeat_s. Returns the process exit code.
+/// rank 0 has been silent for idle_timeout_s). While a job runs, a heartbeat thread sends
+/// rank 0 a message every heartbeat_s. Returns the process exit code.
 int serve(Session& session, const Handlers& handlers, double idle_timeout_s, double heartbeat_s = 1.0);
 
 /// The evaluation handler: decodes options and robots, evaluate_many on `threads` threads
