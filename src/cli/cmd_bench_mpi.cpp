@@ -15,6 +15,7 @@
 //   - rank 0's serial cost per evaluation in a real evolution through the farm (GA,
 //     bookkeeping, its share of serialisation and messaging: wall minus evaluator time,
 //     plus rank 0's serialisation, which happens inside the evaluator).
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -48,6 +49,14 @@ std::string load_average() {
   std::string a, b, c;
   in >> a >> b >> c;
   return a + " " + b + " " + c;
+}
+
+/// CPU seconds of this process (all threads).
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 bool same(const std::vector<SimResult>& a, const std::vector<SimResult>& b) {
@@ -107,6 +116,7 @@ int run_bench_mpi(int argc, char** argv) {
     std::vector<SimResult> reference;
     std::vector<double> best(static_cast<std::size_t>(ranks) + 1, 1e300);
     std::vector<double> busy(best.size(), 0.0);  // of the best: evaluation seconds in handlers per robot
+    std::vector<double> cpu0(best.size(), 0.0);  // of the best: rank 0's CPU seconds per wall second
     double transport_per_eval = 0, latency_per_job = 0;
     bool identical = true;
     for (int rep = 0; rep < repeats; ++rep) {
@@ -114,11 +124,14 @@ int run_bench_mpi(int argc, char** argv) {
         farm.set_max_workers(k - 1);
         farm.reset_stats();
         const auto t0 = Clock::now();
+        const double c0 = cpu_seconds();
         const std::vector<SimResult> res = eval(robots);
         const double wall = since(t0);
+        const double cpu = cpu_seconds() - c0;
         if (wall < best[static_cast<std::size_t>(k)]) {
           best[static_cast<std::size_t>(k)] = wall;
           busy[static_cast<std::size_t>(k)] = farm.stats().handler_s / pop;
+          cpu0[static_cast<std::size_t>(k)] = cpu / wall;
         }
         if (reference.empty()) reference = res;
         identical = identical && same(res, reference);
@@ -126,14 +139,15 @@ int run_bench_mpi(int argc, char** argv) {
     }
     farm.set_max_workers(-1);
     const double t_eval = best[1] / pop;  // rank 0 alone on `threads` threads
-    std::printf("\n ranks  evaluations/s  speed-up  wall (s)  evaluating ms/robot  workers busy\n");
+    std::printf("\n ranks  evaluations/s  speed-up  wall (s)  evaluating ms/robot  ranks evaluating  rank 0 CPU\n");
     for (int k = 1; k <= ranks; ++k) {
       const double b = busy[static_cast<std::size_t>(k)], w = best[static_cast<std::size_t>(k)];
-      std::printf(" %5d  %13.1f  %7.2fx  %8.3f  %19.2f  %12.2f%s\n", k, pop / w, best[1] / w, w, 1e3 * b, b * pop / w,
-                  k == 1 ? "   (rank 0 alone: the local farm)" : "");
+      std::printf(" %5d  %13.1f  %7.2fx  %8.3f  %19.2f  %16.2f  %10.2f%s\n", k, pop / w, best[1] / w, w, 1e3 * b,
+                  b * pop / w, cpu0[static_cast<std::size_t>(k)], k == 1 ? "   (rank 0 alone: the local farm)" : "");
     }
     std::printf(" (evaluating ms/robot: time inside evaluate_many per robot; it grows when the ranks share busy "
-                "cores.\n  workers busy: evaluating time / wall = how many ranks were evaluating at once)\n");
+                "cores.\n  ranks evaluating: evaluating time / wall = how many ranks were evaluating at once;\n"
+                "  rank 0 CPU: its CPU seconds per wall second, while it only waits for the workers: polling cost)\n");
     std::printf(" results identical at every rank count: %s\n", identical ? "yes" : "NO");
 
     // Serialisation, per evaluation (both directions, both sides).
