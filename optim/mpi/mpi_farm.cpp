@@ -464,11 +464,11 @@ bool Farm::shutdown() {
   return all;
 }
 
-int Farm::kill_silent_local_ranks() {
+int Farm::signal_silent_local_ranks(int signal) {
   int n = 0;
   for (const auto& w : m_workers) {
     if (w->alive || w->bye || w->pid <= 0 || w->host != m_session.host()) continue;
-    if (::kill(static_cast<pid_t>(w->pid), SIGKILL) == 0) ++n;
+    if (::kill(static_cast<pid_t>(w->pid), signal) == 0) ++n;
   }
   return n;
 }

@@ -110,7 +110,8 @@ int MpiCommand::finish(int exit_code) {
       std::cerr << "adam " << m_command << " --mpi: every output is written; ending the job with MPI_Abort because a "
                 << "lost rank did not answer the stop (MPI_Finalize would wait for it forever)\n";
       std::signal(SIGTERM, SIG_IGN);  // mpirun's reaction to what follows is expected now
-      if (const int k = mpi::Session::recovery_enabled() ? m_farm->kill_silent_local_ranks() : 0; k > 0)
+      m_farm->signal_silent_local_ranks(SIGCONT);
+      if (const int k = mpi::Session::recovery_enabled() ? m_farm->signal_silent_local_ranks(SIGKILL) : 0; k > 0)
         std::cerr << "adam " << m_command << " --mpi: killed " << k << " silent rank" << (k == 1 ? "" : "s")
                   << " on this host\n";
     }

@@ -59,6 +59,11 @@ same_run() {
     fail "checkpoint.json of $b differs"
 }
 
+# A stopped or stray rank of a failed case must not outlive the test.
+victim=
+cleanup() { [ -n "$victim" ] && kill -CONT "$victim" 2>/dev/null && kill -KILL "$victim" 2>/dev/null; return 0; }
+trap cleanup EXIT
+
 rows() { if [ -f "$1/log.csv" ]; then wc -l <"$1/log.csv"; else echo 0; fi; }
 
 # PID of MPI rank $2 among the descendants of process $1 (timeout -> mpirun -> ranks).
@@ -89,16 +94,16 @@ reference() { "$ADAM" evolve "${ARGS[@]}" --threads 2 --out ref >ref.out 2>&1 ||
 case "$CASE" in
 equals_local)
   reference
-  timeout 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out np3 >np3.out 2>&1 ||
+  timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out np3 >np3.out 2>&1 ||
     fail "mpirun -np 3 failed (exit $?)"
   same_run ref np3
-  timeout 120 "${MPIRUN[@]}" -np 1 "$ADAM" evolve "${ARGS[@]}" --mpi --out np1 >np1.out 2>&1 || fail "mpirun -np 1 failed"
+  timeout -k 10 120 "${MPIRUN[@]}" -np 1 "$ADAM" evolve "${ARGS[@]}" --mpi --out np1 >np1.out 2>&1 || fail "mpirun -np 1 failed"
   same_run ref np1
   timeout 120 "$ADAM" evolve "${ARGS[@]}" --mpi --out single >single.out 2>&1 || fail "the singleton --mpi run failed"
   same_run ref single
   grep -q "not started by mpirun" single.out || fail "the singleton did not say it is one rank"
   # Started by mpirun without --mpi: refused (every rank would run the whole evolution).
-  timeout 60 "${MPIRUN[@]}" -np 2 "$ADAM" evolve "${ARGS[@]}" --out nompi >nompi.out 2>&1 && fail "mpirun without --mpi was accepted"
+  timeout -k 10 60 "${MPIRUN[@]}" -np 2 "$ADAM" evolve "${ARGS[@]}" --out nompi >nompi.out 2>&1 && fail "mpirun without --mpi was accepted"
   grep -q "without --mpi" nompi.out || fail "no message for mpirun without --mpi"
   ;;
 worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
@@ -107,7 +112,7 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
   signal=KILL
   case "$CASE" in *_recovery) extra=(--enable-recovery) ;; esac
   case "$CASE" in worker_hung*) signal=STOP ;; esac
-  timeout 150 "${MPIRUN[@]}" "${extra[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --mpi-timeout 2 \
+  timeout -k 10 150 "${MPIRUN[@]}" "${extra[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --mpi-timeout 2 \
     --out run >run.out 2>&1 &
   mpirun_pid=$!
   wait_rows run 8
@@ -117,7 +122,7 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
   wait "$mpirun_pid"
   rc=$?
   took=$(($(date +%s) - start))
-  [ "$rc" -eq 124 ] && fail "mpirun hung (killed by timeout)"
+  [ "$rc" -eq 124 ] || [ "$rc" -eq 137 -a "$took" -gt 100 ] && fail "mpirun hung (killed by timeout)"
   echo "mpirun exit $rc, $took s after SIGKILL/SIGSTOP of rank 2 (pid $victim)"
   if [ "$CASE" = worker_killed ]; then
     # Plain mpirun ends the job when a rank dies: rank 0 gets SIGTERM and says what to do.
@@ -139,7 +144,7 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
   ;;
 interrupt_resume)
   reference
-  timeout 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out run >run.out 2>&1 &
+  timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out run >run.out 2>&1 &
   mpirun_pid=$!
   wait_rows run 10
   kill -INT "$(pgrep -P "$mpirun_pid" -x mpirun || echo "$mpirun_pid")"
@@ -149,14 +154,14 @@ interrupt_resume)
   [ "$(rows run)" -lt 42 ] || fail "the run finished before the interrupt; make it longer"
   [ -f run/checkpoint.json ] || fail "no checkpoint after Ctrl-C"
   grep -q "evolve --resume run" run.out || fail "rank 0 did not say how to resume"
-  timeout 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve --resume run --threads 1 --mpi --quiet --no-report >resume.out 2>&1 ||
+  timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve --resume run --threads 1 --mpi --quiet --no-report >resume.out 2>&1 ||
     fail "--resume under mpirun failed"
   same_run ref run
   ;;
 suite)
   SARGS=(--data "$SRC/data" --tasks quad_phase --methods LN_BOBYQA,GN_CRS2_LM,random --seeds 2 --budget 12 --time 2 --quiet)
   "$ADAM" bench suite "${SARGS[@]}" --workers 1 --out local >local.out 2>&1 || fail "the local suite failed"
-  timeout 150 "${MPIRUN[@]}" -np 3 "$ADAM" bench suite "${SARGS[@]}" --workers 1 --mpi --out mpi >mpi.out 2>&1 ||
+  timeout -k 10 150 "${MPIRUN[@]}" -np 3 "$ADAM" bench suite "${SARGS[@]}" --workers 1 --mpi --out mpi >mpi.out 2>&1 ||
     fail "the MPI suite failed"
   strip() { tail -n +2 "$1/runs.csv" | cut -d, -f1-4,6- | sort; }
   [ "$(strip local | wc -l)" -ge 5 ] || fail "the local suite recorded too few runs"
@@ -166,7 +171,7 @@ suite)
 optimize)
   OARGS=("$SRC/data/quadruped.adam" --params phase --algorithm LN_BOBYQA --evals 15 --time 2 --restarts 4 --seed 9 --quiet)
   "$ADAM" optimize "${OARGS[@]}" --out local.adam --trace local.csv >local.out 2>&1 || fail "local restarts failed"
-  timeout 150 "${MPIRUN[@]}" -np 3 "$ADAM" optimize "${OARGS[@]}" --mpi --out mpi.adam --trace mpi.csv >mpi.out 2>&1 ||
+  timeout -k 10 150 "${MPIRUN[@]}" -np 3 "$ADAM" optimize "${OARGS[@]}" --mpi --out mpi.adam --trace mpi.csv >mpi.out 2>&1 ||
     fail "restarts over MPI failed"
   cmp -s local.adam mpi.adam || fail "the refined robot differs"
   cmp -s local.csv mpi.csv || fail "the trace differs"

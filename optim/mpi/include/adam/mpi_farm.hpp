@@ -131,11 +131,13 @@ class Farm {
   /// Sends stop to every worker and waits (a few seconds at most) for their goodbyes.
   /// Returns true when every worker said goodbye (MPI_Finalize is then safe).
   bool shutdown();
-  /// After shutdown(), under --enable-recovery only: SIGKILLs the lost ranks on rank 0's own
-  /// host that did not say goodbye (a hung process there would keep mpirun waiting even
-  /// after MPI_Abort). Returns how many. Ranks on other hosts are left to mpirun. (Without
-  /// recovery MPI_Abort ends them; a kill would race with it and crash mpirun 4.1.4.)
-  int kill_silent_local_ranks();
+  /// After shutdown(): sends `signal` to the lost ranks on rank 0's own host that did not
+  /// say goodbye; returns how many. Ranks on other hosts are left to mpirun. Used before
+  /// MPI_Abort: SIGCONT always (a stopped rank ignores the SIGTERM that MPI_Abort sends;
+  /// seen to keep mpirun waiting), SIGKILL under --enable-recovery only (there MPI_Abort
+  /// does not end a job with a stopped process; without recovery a kill races with
+  /// MPI_Abort and crashed mpirun 4.1.4 once).
+  int signal_silent_local_ranks(int signal);
 
  private:
   struct Worker;
