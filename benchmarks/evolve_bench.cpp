@@ -59,17 +59,9 @@ int main(int argc, char** argv) {
   using namespace adam;
 
   // Part 1: a fixed population.
-  OperatorOptions ops;
-  Rng rng(seed);
-  std::uint64_t counter = 0;
-  std::vector<RobotSpec> robots;
+  const std::vector<RobotSpec> robots = valid_random_robots(pop, seed);
   std::size_t modules = 0;
-  while (static_cast<int>(robots.size()) < pop) {
-    RobotSpec r = random_robot(rng, ops, counter);
-    if (!validate(r).valid) continue;
-    modules += r.size();
-    robots.push_back(std::move(r));
-  }
+  for (const RobotSpec& r : robots) modules += r.size();
   SimulationOptions sim = default_simulation_options();
   sim.time_s = time_s;
   std::vector<SimResult> reference;

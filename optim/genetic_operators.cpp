@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "adam/validation.hpp"
+
 namespace adam {
 namespace {
 
@@ -574,6 +576,17 @@ void set_gene_range(GeneRanges& ranges, const std::string& assignment) {
     throw std::invalid_argument(o.str());
   }
   ranges.*(info->field) = r;
+}
+
+std::vector<RobotSpec> valid_random_robots(int count, std::uint64_t seed, const OperatorOptions& options) {
+  Rng rng(seed);
+  std::uint64_t counter = 0;
+  std::vector<RobotSpec> robots;
+  while (static_cast<int>(robots.size()) < count) {
+    RobotSpec r = random_robot(rng, options, counter);
+    if (validate(r).valid) robots.push_back(std::move(r));
+  }
+  return robots;
 }
 
 }  // namespace adam

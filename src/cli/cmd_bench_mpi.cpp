@@ -93,17 +93,9 @@ int run_bench_mpi(int argc, char** argv) {
   MpiCommand mpi("bench mpi", kDefaultMpiTimeoutS, threads);
   if (mpi.worker()) return mpi.serve(handlers);
   const int rc = guarded("bench mpi", [&] {
-    OperatorOptions ops;
-    Rng rng(1);
-    std::uint64_t counter = 0;
-    std::vector<RobotSpec> robots;
+    const std::vector<RobotSpec> robots = valid_random_robots(pop, 1);
     std::size_t modules = 0;
-    while (static_cast<int>(robots.size()) < pop) {
-      RobotSpec r = random_robot(rng, ops, counter);
-      if (!validate(r).valid) continue;
-      modules += r.size();
-      robots.push_back(std::move(r));
-    }
+    for (const RobotSpec& r : robots) modules += r.size();
     SimulationOptions sim = default_simulation_options();
     sim.time_s = time_s;
     mpi::Farm& farm = mpi.farm(handlers);

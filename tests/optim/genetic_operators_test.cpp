@@ -8,6 +8,7 @@
 
 #include "adam/script.hpp"
 #include "adam/tree_ga.hpp"
+#include "adam/validation.hpp"
 
 namespace adam {
 namespace {
@@ -292,6 +293,20 @@ TEST(GeneRanges, TheGaRefusesRangesOutsideTheScript) {
   EXPECT_NE(s.check().find("range fmax"), std::string::npos) << s.check();
   s.operators.ranges.fmax = {5, 1};
   EXPECT_NE(s.check().find("lo <= hi"), std::string::npos) << s.check();
+}
+
+}  // namespace
+}  // namespace adam
+
+namespace adam {
+namespace {
+
+TEST(ValidRandomRobots, AreValidDeterministicAndAsMany) {
+  const std::vector<RobotSpec> a = valid_random_robots(12, 4), b = valid_random_robots(12, 4);
+  ASSERT_EQ(a.size(), 12u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(valid_random_robots(12, 5), a);
+  for (const RobotSpec& r : a) EXPECT_TRUE(validate(r).valid);
 }
 
 }  // namespace

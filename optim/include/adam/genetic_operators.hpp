@@ -123,6 +123,10 @@ HingeParams random_hinge(Rng& rng, const OperatorOptions& options);
 /// come from `counter`.
 RobotSpec random_robot(Rng& rng, const OperatorOptions& options, std::uint64_t& counter);
 
+/// `count` random robots that pass the FCL gate (1 m cubes), drawn from Rng(seed) as the GA's
+/// initialisation draws them: the fixed workload of the evaluation benchmarks.
+std::vector<RobotSpec> valid_random_robots(int count, std::uint64_t seed, const OperatorOptions& options = {});
+
 /// `base` with every parameter the mask evolves drawn as at initialisation and the
 /// structure unchanged: the random individual of a frozen-structure run.
 RobotSpec randomize_parameters(const RobotSpec& base, Rng& rng, const OperatorOptions& options);
