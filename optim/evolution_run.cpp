@@ -225,9 +225,12 @@ class Driver {
     while (pop.generation < m_s.generations && !(m_c.stop && m_c.stop->load())) {
       const double best_before = pop.best.fitness;
       const std::int64_t best_gen_before = pop.best_generation;
-      Population next = m_ga.evolve(pop, m_problem);
+      // A generation that is refined may be interrupted inside the refinement: only then is
+      // the recorded population kept (copied) until the new one is complete.
+      const bool refine_now = m_s.refine.enabled() && (pop.generation + 1) % m_s.refine.every == 0;
+      Population next = refine_now ? m_ga.evolve(pop, m_problem) : m_ga.evolve(std::move(pop), m_problem);
       MemeticStep memetic;
-      if (m_s.refine.enabled() && next.generation % m_s.refine.every == 0) {
+      if (refine_now) {
         memetic = refine_population(next, m_s.refine, m_s.simulation, find_fitness(m_s.fitness), m_s.threads, m_c.stop);
         // Interrupted inside a refinement: the generation is not recorded; a resume redoes it.
         if (memetic.interrupted) break;
