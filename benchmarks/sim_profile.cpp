@@ -6,13 +6,7 @@
 //       build/benchmarks/adam_sim_profile adam worm5 1000
 //
 // Instructions per step = the collected Ir / steps. Prints the final head-cube position so
-// that runs can be compared. A fourth argument K runs Adam with the sampled energy estimator
-// (src/sim/detail/energy_sampling.hpp), a fifth sets QuickStep's iterations (Adam, raw ODE).
-//
-//   adam_sim_profile energy K FILE...
-//
-// simulates each robot file for 10 s exactly and with torque samples every K steps and prints
-// both energies, the relative error and whether the state hashes agree.
+// that runs can be compared. A fourth argument sets QuickStep's iterations (Adam, raw ODE).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +14,6 @@
 
 #include "adam/script.hpp"
 #include "sim_measure.hpp"
-#include "../src/sim/detail/energy_sampling.hpp"
 
 namespace {
 
@@ -57,41 +50,16 @@ extern "C" __attribute__((noinline)) void adam_profile_steps_mujoco(adam::bench:
   *out = run(*w, n);
 }
 
-int energy_errors(int k, int argc, char** argv) {
-  const adam::SimulationOptions opt = adam::default_simulation_options();
-  for (int i = 0; i < argc; ++i) {
-    adam::RobotSpec robot;
-    try {
-      robot = adam::load_robot(argv[i]);
-    } catch (const std::exception&) {
-      continue;
-    }
-    const adam::SimResult exact = adam::simulate(robot, opt);
-    adam::SimResult est;
-    {
-      adam::detail::EnergySampling scope(k);
-      est = adam::simulate(robot, opt);
-    }
-    if (!exact.valid) continue;
-    std::printf("%s %.17g %.17g %.3e %s\n", argv[i], exact.energy_j, est.energy_j,
-                exact.energy_j > 0 ? (est.energy_j - exact.energy_j) / exact.energy_j : 0.0,
-                exact.state_hash == est.state_hash && exact.fitness == est.fitness ? "same-dynamics" : "DIFFERENT");
-  }
-  return 0;
-}
-
 int main(int argc, char** argv) {
-  if (argc >= 3 && std::string(argv[1]) == "energy") return energy_errors(std::atoi(argv[2]), argc - 3, argv + 3);
-  if (argc < 4 || argc > 6) {
-    std::fprintf(stderr, "usage: %s adam|raw|mujoco ROBOT STEPS [K [ITERATIONS]]   (ROBOT: worm2..worm50, quadruped)\n",
+  if (argc < 4 || argc > 5) {
+    std::fprintf(stderr, "usage: %s adam|raw|mujoco ROBOT STEPS [ITERATIONS]   (ROBOT: worm2..worm50, quadruped)\n",
                  argv[0]);
     return 2;
   }
   const std::string sim = argv[1], name = argv[2];
   const int steps = std::atoi(argv[3]);
-  adam::detail::EnergySampling sampling(argc >= 5 ? std::atoi(argv[4]) : 1);
   adam::SimulationOptions opt = adam::default_simulation_options();
-  if (argc == 6) opt.quick_iterations = std::atoi(argv[5]);  // Adam and raw ODE only
+  if (argc == 5) opt.quick_iterations = std::atoi(argv[4]);  // Adam and raw ODE only
   for (const auto& [n, robot] : adam::bench::benchmark_robots()) {
     if (n != name) continue;
     Eigen::Vector3d head;

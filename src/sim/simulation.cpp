@@ -12,22 +12,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "detail/energy_sampling.hpp"
 #include "detail/ode_runtime.hpp"
 
 namespace adam {
-namespace detail {
-namespace {
-thread_local int t_energy_sample_steps = 1;
-}  // namespace
-int energy_sample_steps() { return t_energy_sample_steps; }
-EnergySampling::EnergySampling(int k) : m_previous(t_energy_sample_steps) {
-  if (k < 1) throw std::invalid_argument("EnergySampling: expected k >= 1, got " + std::to_string(k));
-  t_energy_sample_steps = k;
-}
-EnergySampling::~EnergySampling() { t_energy_sample_steps = m_previous; }
-}  // namespace detail
-
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -127,7 +114,6 @@ struct Hinge {
   double angle_rad = 0;                  // unwrapped, relative to the initial angle
   double raw_angle_rad = 0;              // last dJointGetHingeAngle
   int body2 = -1;                        // body of cube 1 (for the feedback lever arm)
-  bool sampled = true;                   // feedback requested for the coming step
 };
 
 }  // namespace
@@ -187,7 +173,6 @@ struct Simulation::Impl {
   double cube_size = 1.0;
   int joint_count = 0;
   int contact_count = 0;  // contact joints of the last step
-  int energy_every = 1;   // steps between torque samples (detail/energy_sampling.hpp); 1 = exact
 
   std::uint32_t rng_state = 0;
   std::int64_t steps = 0;
@@ -388,8 +373,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       dJointSetHingeParam(h.joint, dParamHiStop, h.hi_rad);
       dJointSetHingeParam(h.joint, dParamFMax, h.fmax);
       dJointSetHingeParam(h.joint, dParamVel, 0);
-      h.sampled = energy_every == 1;
-      if (h.sampled) dJointSetFeedback(h.joint, &h.feedback);
+      dJointSetFeedback(h.joint, &h.feedback);
       powered.push_back(static_cast<int>(i));
     } else {
       h.kind = HingeKind::Elastic;
@@ -471,7 +455,7 @@ void Simulation::Impl::after_step() {
     else if (d < -kPi) d += 2 * kPi;
     h.raw_angle_rad = raw;
     h.angle_rad += d;
-    if (h.kind != HingeKind::Powered || !h.sampled) continue;
+    if (h.kind != HingeKind::Powered) continue;
     // Axial torque of the joint on body 2 about the anchor: only the motor and stop rows
     // contribute (the point rows act at the anchor, the two angular rows are normal to the axis).
     dVector3 anchor, axis;
@@ -480,7 +464,7 @@ void Simulation::Impl::after_step() {
     const Eigen::Vector3d c2 = vec(dBodyGetPosition(bodies[h.body2]));
     const Eigen::Vector3d r = vec(anchor) - c2;
     const Eigen::Vector3d tau = vec(h.feedback.t2) - r.cross(vec(h.feedback.f2));
-    energy += std::fabs(tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint)) * (energy_every == 1 ? dt : energy_every * dt);
+    energy += std::fabs(tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint)) * dt;
   }
   // Sanity guard. The common case (every body finite and well inside the bounds) is decided
   // on a sum and on squared norms; anything near a bound takes the exact tests below, so
@@ -573,7 +557,6 @@ Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = options;
-  m->energy_every = detail::energy_sample_steps();
   m->build(robot, placement);
   m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -585,14 +568,6 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 bool Simulation::Impl::step_once() {
   detail::ensure_ode_thread();
   control();
-  if (energy_every > 1) {
-    for (std::size_t j = 0; j < powered.size(); ++j) {
-      Hinge& h = hinges[powered[j]];
-      const bool sample = (steps + static_cast<std::int64_t>(j)) % energy_every == 0;
-      if (sample != h.sampled) dJointSetFeedback(h.joint, sample ? &h.feedback : nullptr);
-      h.sampled = sample;
-    }
-  }
   contact_count = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
   if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);

@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "adam/script.hpp"
-#include "../../src/sim/detail/energy_sampling.hpp"
 
 namespace adam {
 namespace {
@@ -193,26 +192,6 @@ TEST(Simulation, MotorEnergyCoversTheLiftAndIsBoundedByFmaxTimesTravel) {
   ASSERT_GT(q, 40 * kDeg);
   EXPECT_GT(sim.energy_j(), 1.0 * 9.81 * 0.5 * std::sin(q));
   EXPECT_LE(sim.energy_j(), 20 * travel * 1.05);
-}
-
-TEST(Simulation, SampledEnergyEstimatorLeavesTheDynamicsAndStaysCloseOnASmoothGait) {
-  // The experimental estimator (detail/energy_sampling.hpp) reads the hinge torques every k-th
-  // step only. Feedback is computed after ODE's solve, so the motion must be bit-identical; on
-  // the smooth 1 Hz gait of the worm the estimate stays within 5 % (measured 0.1-1 %; for
-  // jumping robots the error is far larger, docs/simulation.md).
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
-  const SimResult exact = simulate(worm);
-  ASSERT_TRUE(exact.valid) << exact.reason;
-  ASSERT_GT(exact.energy_j, 0);
-  for (int k : {2, 4}) {
-    detail::EnergySampling scope(k);
-    const SimResult est = simulate(worm);
-    EXPECT_EQ(est.state_hash, exact.state_hash) << k;
-    EXPECT_EQ(est.fitness, exact.fitness) << k;
-    EXPECT_NEAR(est.energy_j, exact.energy_j, 0.05 * exact.energy_j) << k;
-  }
-  EXPECT_EQ(simulate(worm).energy_j, exact.energy_j);  // the scope ended: exact again
-  EXPECT_THROW(detail::EnergySampling(0), std::invalid_argument);
 }
 
 TEST(Simulation, ElasticHingeDroppedFromAHeightOscillatesAndDamps) {
