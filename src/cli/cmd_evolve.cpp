@@ -144,11 +144,8 @@ int run_evolve(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--no-report", no_report, "do not write OUT/report.html");
   app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal");
-  bool use_mpi = false;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
-  double mpi_timeout = kDefaultMpiTimeoutS;
-  app.add_flag("--mpi", use_mpi, "rank 0 runs the GA, the other MPI ranks evaluate (start with mpirun; docs/mpi.md)");
-  app.add_option("--mpi-timeout", mpi_timeout, "with --mpi: a rank silent this long (s, at least) is lost, its work moves")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  MpiOptions mpi_options;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
+  mpi_options.add_to(app, "rank 0 runs the GA, the other MPI ranks evaluate", "its work moves");
 
   std::vector<std::string> args = translate_aliases(argc, argv);
   std::vector<char*> cargv;
@@ -167,13 +164,10 @@ int run_evolve(int argc, char** argv) {
     }
   }
 
-  if (const std::string m = use_mpi ? std::string() : mpirun_without_mpi_flag("evolve"); !m.empty()) {
-    if (m != " ") std::cerr << m << "\n";
-    return kExitUsage;
-  }
+  if (mpi_options.refuse_without_flag("evolve")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
-  if (use_mpi) {
-    mpi = std::make_unique<MpiCommand>("evolve", mpi_timeout, threads);
+  if (mpi_options.enabled) {
+    mpi = std::make_unique<MpiCommand>("evolve", mpi_options.timeout_s, threads);
     if (mpi->worker()) return mpi->serve();
   }
   const int rc = guarded("evolve", [&] {

@@ -99,24 +99,19 @@ int run_optimize(int argc, char** argv) {
   app.add_flag("--progress", progress, "progress line even when standard error is not a terminal");
   app.add_flag("--debug", debug, "print the parser's progress");
   int restarts = 1;
-  bool use_mpi = false;
-  double mpi_timeout = 600;
+  MpiOptions mpi_options;
+  mpi_options.timeout_s = 600;
   app.add_option("--restarts", restarts,
                  "independent refinements: the first from the robot, the others from random points (seeds S+k); "
                  "the best wins")->check(CLI::Range(1, 100000))->capture_default_str();
-  app.add_flag("--mpi", use_mpi, "run the restarts on the other MPI ranks (start with mpirun; docs/mpi.md)");
-  app.add_option("--mpi-timeout", mpi_timeout, "with --mpi: a rank silent this long (s, at least) is lost, its restart moves")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  mpi_options.add_to(app, "run the restarts on the other MPI ranks", "its restart moves");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  if (const std::string m = use_mpi ? std::string() : mpirun_without_mpi_flag("optimize"); !m.empty()) {
-    if (m != " ") std::cerr << m << "\n";
-    return kExitUsage;
-  }
+  if (mpi_options.refuse_without_flag("optimize")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   mpi::Handlers handlers;
   handlers[mpi::kRefineKind] = refine_handler();
-  if (use_mpi && !list && !file.empty()) {
-    mpi = std::make_unique<MpiCommand>("optimize", mpi_timeout, 1);
+  if (mpi_options.enabled && !list && !file.empty()) {
+    mpi = std::make_unique<MpiCommand>("optimize", mpi_options.timeout_s, 1);
     if (mpi->worker()) return mpi->serve(handlers);
   }
   if (list) {

@@ -113,21 +113,16 @@ int run_bench_suite(int argc, char** argv) {
   app.add_flag("--report-only", report_only, "only rewrite table.md and the plots from runs.csv");
   app.add_flag("--list", list, "list tasks and methods and exit");
   app.add_flag("--quiet", quiet, "no progress line");
-  bool use_mpi = false;
-  double mpi_timeout = 600;
-  app.add_flag("--mpi", use_mpi, "run the (task, method, seed) runs on the other MPI ranks (start with mpirun; docs/mpi.md)");
-  app.add_option("--mpi-timeout", mpi_timeout, "with --mpi: a rank silent this long (s, at least) is lost, its runs move")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  MpiOptions mpi_options;
+  mpi_options.timeout_s = 600;
+  mpi_options.add_to(app, "run the (task, method, seed) runs on the other MPI ranks", "its runs move");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  if (const std::string m = use_mpi ? std::string() : mpirun_without_mpi_flag("bench suite"); !m.empty()) {
-    if (m != " ") std::cerr << m << "\n";
-    return kExitUsage;
-  }
+  if (mpi_options.refuse_without_flag("bench suite")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   mpi::Handlers handlers;
   handlers[mpi::kSuiteRunKind] = run_job;
-  if (use_mpi && !list && !report_only) {
-    mpi = std::make_unique<MpiCommand>("bench suite", mpi_timeout, 1);
+  if (mpi_options.enabled && !list && !report_only) {
+    mpi = std::make_unique<MpiCommand>("bench suite", mpi_options.timeout_s, 1);
     if (mpi->worker()) return mpi->serve(handlers);
   }
   const int rc = guarded("bench suite", [&] {

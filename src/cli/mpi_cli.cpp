@@ -120,12 +120,20 @@ int MpiCommand::finish(int exit_code) {
   return m_session->finish(exit_code, !clean);
 }
 
-std::string mpirun_without_mpi_flag(const std::string& command) {
+void MpiOptions::add_to(CLI::App& app, const std::string& mpi_help, const std::string& lost_moves) {
+  app.add_flag("--mpi", enabled, mpi_help + " (start with mpirun; docs/mpi.md)");
+  app.add_option("--mpi-timeout", timeout_s, "with --mpi: a rank silent this long (s, at least) is lost, " + lost_moves)
+      ->check(CLI::PositiveNumber)->capture_default_str();
+}
+
+bool MpiOptions::refuse_without_flag(const std::string& command) const {
+  if (enabled) return false;
   const int size = env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1));
-  if (size <= 1) return {};
-  if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return " ";  // only rank 0 explains
-  return "adam " + command + ": started by mpirun with " + std::to_string(size) +
-         " ranks but without --mpi: every rank would run the whole command. Add --mpi (docs/mpi.md).";
+  if (size <= 1) return false;
+  if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) == 0)  // only rank 0 explains
+    std::cerr << "adam " << command << ": started by mpirun with " << size
+              << " ranks but without --mpi: every rank would run the whole command. Add --mpi (docs/mpi.md).\n";
+  return true;
 }
 
 SimulationOptions recorded_simulation(const std::string& dir) {

@@ -7,6 +7,7 @@
 // keep MPI_Finalize waiting forever; by then every output file is complete).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
 
@@ -49,9 +50,19 @@ class MpiCommand {
   bool m_finished = false;
 };
 
-/// When the process was started by mpirun with more than one rank but without --mpi, every
-/// rank would run the whole command: returns a message saying so (empty otherwise).
-std::string mpirun_without_mpi_flag(const std::string& command);
+/// --mpi and --mpi-timeout of a subcommand.
+struct MpiOptions {
+  bool enabled = false;
+  double timeout_s = kDefaultMpiTimeoutS;
+
+  /// Adds both options to `app`: `mpi_help` says what the other ranks do, `lost_moves` what
+  /// a lost rank's share is ("its work moves").
+  void add_to(CLI::App& app, const std::string& mpi_help, const std::string& lost_moves);
+  /// True when the process was started by mpirun with more than one rank but without --mpi:
+  /// every rank would run the whole command. Rank 0 then says so on stderr; the command
+  /// must exit with kExitUsage.
+  bool refuse_without_flag(const std::string& command) const;
+};
 
 /// The SimulationOptions recorded in DIR/settings.json (defaults when it cannot be read:
 /// resume_evolution then says what is wrong).
