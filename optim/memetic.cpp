@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -24,15 +25,14 @@ std::uint64_t refine_seed(std::uint64_t run_seed, std::int64_t generation, int r
 
 struct Job {
   int index = 0;  ///< into pop.individuals
+  std::optional<ParameterMap> map;  ///< empty: nothing to tune
   MemeticRow row;
   RefineResult result;
   bool ran = false;
 };
 
-void run_job(Job& job, const Individual& ind, const std::vector<TunedParam>& params, const MemeticSettings& s,
-             const SimulationOptions& simulation, const FitnessFunction& fitness, std::uint64_t seed,
-             const std::atomic<bool>* stop) {
-  const ParameterMap map(ind.robot, params);
+void run_job(Job& job, const Individual& ind, const MemeticSettings& s, const SimulationOptions& simulation,
+             const FitnessFunction& fitness, std::uint64_t seed, const std::atomic<bool>* stop) {
   RefineOptions o;
   o.algorithm = s.algorithm;
   o.max_evals = s.evals;
@@ -41,7 +41,7 @@ void run_job(Job& job, const Individual& ind, const std::vector<TunedParam>& par
   o.stop = stop;
   const FitnessFunction* f = &fitness;
   o.objective = [f](const SimResult& r) { return f->score(r); };
-  job.result = refine(ind.robot, map, o);
+  job.result = refine(ind.robot, *job.map, o);
   job.ran = true;
   job.row.evaluations = job.result.evaluations;
   job.row.status = job.result.status;
@@ -100,7 +100,7 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
     const Individual& ind = pop.individuals[static_cast<std::size_t>(job.index)];
     job.row.before = job.row.after = ind.fitness;
     try {
-      ParameterMap probe(ind.robot, params);
+      job.map.emplace(ind.robot, params);
       runnable.push_back(&job);
     } catch (const std::invalid_argument& e) {
       job.row.status = std::string("skipped: ") + e.what();
@@ -113,7 +113,7 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
   auto work = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < runnable.size();) {
       Job& job = *runnable[i];
-      run_job(job, pop.individuals[static_cast<std::size_t>(job.index)], params, s, simulation, fitness,
+      run_job(job, pop.individuals[static_cast<std::size_t>(job.index)], s, simulation, fitness,
               refine_seed(pop.seed, pop.generation, job.row.rank), stop);
     }
   };
