@@ -6,7 +6,10 @@
 // copied, so an exponential "body-part bomb" is refused at once. The expansion itself
 // walks an explicit stack: no recursion, whatever the nesting.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -270,9 +273,35 @@ RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
   return RobotSpec::from_modules(std::move(modules), orientation);
 }
 
+std::string ScriptWarning::str() const {
+  const std::string where = loc.str();
+  return (where.empty() ? std::string() : where + ": ") + "warning: " + message;
+}
+
+std::vector<ScriptWarning> robot_warnings(const RobotSpec& robot) {
+  std::vector<ScriptWarning> out;
+  for (const Module& m : robot.modules())
+    if (m.params.powered && m.params.soft)
+      out.push_back({m.loc, m.name,
+                     "module '" + m.name +
+                         "' is both powered and soft: powered wins (the motor drives it; its spring and damping are "
+                         "ignored)"});
+  return out;
+}
+
 std::string read_script_file(const std::string& path, std::size_t max_bytes) {
+  const SourceLocation where{path, 0, 0};
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw ParseError(where, "cannot open the file: " +
+                                (ec ? ec.message() : std::string(std::strerror(ENOENT))));
+  if (std::filesystem::is_directory(status))
+    throw ParseError(where, "cannot read the file: it is a directory, not an Adam script");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(SourceLocation{path, 0, 0}, "cannot open the file");
+  if (!in)
+    throw ParseError(where, "cannot open the file" + (errno ? ": " + std::string(std::strerror(errno)) : std::string()));
   std::string text;
   char buf[65536];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
@@ -281,7 +310,8 @@ std::string read_script_file(const std::string& path, std::size_t max_bytes) {
       throw ParseError(SourceLocation{path, 0, 0},
                        "the file is larger than the limit of " + std::to_string(max_bytes) + " bytes");
   }
-  if (in.bad()) throw ParseError(SourceLocation{path, 0, 0}, "cannot read the file");
+  if (in.bad())
+    throw ParseError(where, "cannot read the file" + (errno ? ": " + std::string(std::strerror(errno)) : std::string()));
   return text;
 }
 

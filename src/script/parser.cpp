@@ -3,6 +3,7 @@
 // The structure is parsed by iteration (an explicit stack of open limbs), so no input can
 // overflow the stack; nesting is still bounded by ScriptLimits::max_nesting. Values are range-checked here, where their source
 // location is known; names, faces and body-part uses are checked by expand().
+#include <optional>
 #include <ostream>
 
 #include "adam/script.hpp"
@@ -80,6 +81,7 @@ class Parser {
   ScriptSpec run() {
     ScriptSpec script;
     script.file = m_file;
+    m_script = &script;
     // Body part declarations: an identifier followed by '{'.
     while (peek().kind == TokenKind::Ident && peek(1).kind == TokenKind::LBrace) {
       BodyPartSpec part;
@@ -157,6 +159,33 @@ class Parser {
     if (m_options.trace) *m_options.trace << " --> " << error.what() << '\n';
     throw error;
   }
+  [[noreturn]] void fail_with(const ParseError& error) const {
+    if (m_options.trace) *m_options.trace << " --> " << error.what() << '\n';
+    throw error;
+  }
+  /// The error expand() finds in what has been parsed so far (the body parts before this
+  /// one and `part`'s structure, without parameters), if it has a place in the text.
+  std::optional<ParseError> error_before_parameters(const BodyPartSpec& part, bool in_part) const {
+    ScriptSpec partial;
+    partial.file = m_file;
+    partial.parts = m_script->parts;
+    if (in_part) {
+      partial.parts.push_back(part);
+      partial.parts.back().params.clear();
+      NodeSpec use;  // a main structure that only uses this part
+      use.name = part.name;
+      use.is_part = true;
+      partial.main.nodes.push_back(use);
+    } else {
+      partial.main.nodes = part.nodes;
+    }
+    try {
+      expand(partial, m_options.limits);
+    } catch (const ParseError& e) {
+      if (e.location().known()) return e;
+    }
+    return std::nullopt;
+  }
   void expect(TokenKind kind, const char* what) {
     if (peek().kind != kind) fail(peek(), std::string("expected ") + what + " found " + detail::describe(peek()));
     advance();
@@ -190,8 +219,12 @@ class Parser {
     advance();
     if (part.comments.empty()) part.comments = take_comments();
     parse_structure(part);
-    if (!(peek().kind == TokenKind::Ident && peek().text == "PARAMETERS"))
+    if (!(peek().kind == TokenKind::Ident && peek().text == "PARAMETERS")) {
+      // A structure that names an unknown part or uses a face twice is the real mistake more
+      // often than the missing keyword: report the first such error of what was read.
+      if (auto earlier = error_before_parameters(part, in_part)) fail_with(*earlier);
       fail(peek(), "expected PARAMETERS found " + detail::describe(peek()));
+    }
     part.params_comments = take_comments_through_current();
     rule("parameters");
     advance();
@@ -326,6 +359,7 @@ class Parser {
 
   std::vector<Token> m_tokens;
   std::size_t m_pos = 0;
+  const ScriptSpec* m_script = nullptr;  ///< the script being built (body parts read so far)
   const std::string& m_file;
   const ParseOptions& m_options;
   std::vector<std::string> m_pending;

@@ -125,7 +125,44 @@ std::string call_text(const std::string& target, ParamCall::Function f, const st
   return s + ")";
 }
 
-void write_section(std::string& out, const BodyPartSpec& sec, const std::string& base) {
+/// Puts the children of every node of a section in canonical order, so that one robot has
+/// one text: limbs by increasing face, and a limb AT P9 written as the chain's next module
+/// (`Ha P9(Hb)` is `Ha Hb`). Two exceptions keep the text's meaning:
+/// - the order of body part uses decides their expanded names (`H_leg__leg1`), so a node's
+///   children keep their written order when sorting would swap two subtrees that use parts;
+/// - in a body part, a P9 limb on the part's head chain stays a limb: the chain's last
+///   module is where whatever follows a use of the part hangs (its tail).
+void canonical_children(const BodyPartSpec& sec, bool is_part, std::vector<WriteNode>& nodes) {
+  const std::size_t n = sec.nodes.size();
+  std::vector<char> uses_part(n, 0), on_head_chain(n, 0);
+  for (std::size_t i = n; i-- > 0;) {
+    if (sec.nodes[i].is_part) uses_part[i] = 1;
+    if (sec.nodes[i].parent >= 0 && uses_part[i]) uses_part[sec.nodes[i].parent] = 1;
+  }
+  if (n > 0) on_head_chain[0] = 1;
+  for (std::size_t i = 1; i < n; ++i)
+    if (!sec.nodes[i].is_limb && on_head_chain[sec.nodes[i].parent]) on_head_chain[i] = 1;
+  for (std::size_t p = 0; p < n; ++p) {
+    WriteNode& w = nodes[p];
+    std::vector<int> order = w.limbs;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return nodes[a].at < nodes[b].at; });
+    std::vector<int> before, after;  // subtrees with part uses, in written and in sorted order
+    for (int c : w.limbs)
+      if (uses_part[c]) before.push_back(c);
+    for (int c : order)
+      if (uses_part[c]) after.push_back(c);
+    if (before != after) order = w.limbs;
+    const bool may_chain = w.chain < 0 && !order.empty() && nodes[order.back()].at == kDefaultAtFace &&
+                           !(is_part && on_head_chain[p]);
+    if (may_chain) {
+      w.chain = order.back();
+      order.pop_back();
+    }
+    w.limbs = std::move(order);
+  }
+}
+
+void write_section(std::string& out, const BodyPartSpec& sec, const std::string& base, bool is_part) {
   std::vector<WriteNode> nodes(sec.nodes.size());
   for (std::size_t i = 0; i < sec.nodes.size(); ++i) {
     const NodeSpec& n = sec.nodes[i];
@@ -141,6 +178,7 @@ void write_section(std::string& out, const BodyPartSpec& sec, const std::string&
         nodes[n.parent].chain = static_cast<int>(i);
     }
   }
+  canonical_children(sec, is_part, nodes);
   out += base + "STRUCTURE\n";
   if (!nodes.empty()) write_structure(out, nodes, base + kIndent);
   write_comments(out, &sec.params_comments, base);
@@ -170,7 +208,7 @@ std::string write_script(const ScriptSpec& script) {
   for (const BodyPartSpec& part : script.parts) {
     write_comments(out, &part.comments, "");
     out += part.name + " {\n";
-    write_section(out, part, kIndent);
+    write_section(out, part, kIndent, /*is_part=*/true);
     out += "}\n\n";
   }
   write_comments(out, &script.orientation_comments, "");
@@ -179,7 +217,7 @@ std::string write_script(const ScriptSpec& script) {
     out += "ORIENTATION(" + format_number(r[0]) + ", " + format_number(r[1]) + ", " + format_number(r[2]) + ")\n";
   }
   write_comments(out, &script.main.comments, "");
-  write_section(out, script.main, "");
+  write_section(out, script.main, "", /*is_part=*/false);
   return out;
 }
 

@@ -125,6 +125,19 @@ std::string write_script(const ScriptSpec& script);
 /// the built-in defaults. parse_robot(write_robot(r)) == r.
 std::string write_robot(const RobotSpec& robot);
 
+/// A remark about a robot that parses and expands but may not say what was meant.
+struct ScriptWarning {
+  SourceLocation loc;   ///< where the module concerned was written
+  std::string module;   ///< its (expanded) name
+  std::string message;  ///< without the location
+  /// "file:line:column: warning: message".
+  std::string str() const;
+};
+
+/// Warnings about an expanded robot, in module order: a module both powered and soft
+/// (powered wins: the simulation drives it and ignores the spring and damper).
+std::vector<ScriptWarning> robot_warnings(const RobotSpec& robot);
+
 /// Checks the ranges of one hinge's parameters; returns an empty string when valid,
 /// otherwise a message naming the field and the range.
 std::string check_params(const HingeParams& p);
