@@ -54,20 +54,46 @@ int run_check(int argc, char** argv) {
   bool json = false, debug = false, sweep = false, list = false;
   double cube_size = 1.0, cube_mass = 1.0, tolerance = 1e-6;
   int sweep_samples = 13;
-  app.add_option("FILE", file, "Adam script")->required();
+  app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
   app.add_flag("--json", json, "print one JSON object (valid, modules, cubes, intersections, descriptors)");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   app.add_flag("--modules", list, "list every module with its attachment and kind");
   app.add_flag("--sweep", sweep, "also sweep every powered or elastic hinge across its stop range");
-  app.add_option("--sweep-samples", sweep_samples, "angles tested per hinge by --sweep")->check(CLI::Range(2, 1000));
-  app.add_option("--cube-size", cube_size, "edge of a cube (m)")->check(CLI::PositiveNumber);
-  app.add_option("--cube-mass", cube_mass, "mass of a cube (kg)")->check(CLI::PositiveNumber);
-  app.add_option("--tolerance", tolerance, "overlap depth, in cube edges, that counts as an intersection")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--sweep-samples", sweep_samples, "angles tested per hinge by --sweep, evenly spaced over its stop range (2 to 1000)")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  app.add_option("--cube-size", cube_size, "edge of a cube, in metres")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--cube-mass", cube_mass, "mass of a cube, in kilograms")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--tolerance", tolerance,
+                 "overlap depth that counts as an intersection, as a fraction of the cube edge (1e-6: 1 um for 1 m cubes)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  const std::string name = input_name(file);
+  auto error_json = [&](const LocatedError& e) {
+    nlohmann::json err = {{"file", e.location().file.empty() ? name : e.location().file}, {"message", e.message()}};
+    if (e.location().known()) err["line"] = e.location().line, err["column"] = e.location().column;
+    return err;
+  };
+  ScriptSpec script;
+  RobotSpec robot;
+  if (json) {
+    // One JSON object whatever happens: a script that does not parse is {"valid": false, "error": ...}.
+    try {
+      script = load_script(file, debug);
+      robot = expand(script);
+    } catch (const ParseError& e) {
+      std::cerr << e.what() << "\n";
+      std::cout << nlohmann::json{{"file", name}, {"valid", false}, {"error", error_json(e)}}.dump(2) << "\n";
+      return kExitUsage;
+    }
+  }
   return guarded("check", [&] {
-    const ScriptSpec script = load_script(file, debug);
-    const RobotSpec robot = expand(script);
+    if (!json) {
+      script = load_script(file, debug);
+      robot = expand(script);
+    }
+    print_warnings(robot, std::cerr);
     GeometryOptions gopt;
     gopt.placement.cube_size_m = cube_size;
     gopt.validation.tolerance_rel = tolerance;
@@ -83,7 +109,21 @@ int run_check(int argc, char** argv) {
     const int rc = geo.validation.valid ? kExitOk : kExitFailure;
     if (json) {
       nlohmann::json out = geometry_json(robot, geo);
-      out["file"] = file;
+      out["file"] = name;
+      if (!geo.validation.valid) {
+        try {
+          throw_if_invalid(robot, geo.validation);
+        } catch (const ValidationError& e) {
+          out["error"] = error_json(e);
+        }
+      }
+      nlohmann::json warnings = nlohmann::json::array();
+      for (const ScriptWarning& w : robot_warnings(robot)) {
+        nlohmann::json j = {{"module", w.module}, {"message", w.message}};
+        if (w.loc.known()) j["line"] = w.loc.line, j["column"] = w.loc.column;
+        warnings.push_back(j);
+      }
+      if (!warnings.empty()) out["warnings"] = warnings;
       out["body_parts"] = script.parts.size();
       nlohmann::json mods = nlohmann::json::array();
       for (std::size_t i = 0; i < robot.size(); ++i) mods.push_back(module_json(robot, i));
@@ -100,7 +140,7 @@ int run_check(int argc, char** argv) {
         ++elastic;
     }
     const Descriptors& d = geo.descriptors;
-    std::cout << file << ": " << (geo.validation.valid ? "valid" : "INVALID") << ", " << robot.size()
+    std::cout << name << ": " << (geo.validation.valid ? "valid" : "INVALID") << ", " << robot.size()
               << " modules (" << powered << " powered, " << elastic << " elastic, "
               << robot.size() - powered - elastic << " rigid), " << script.parts.size() << " body parts\n";
     if (!geo.validation.valid) std::cout << "  " << validation_message(robot, geo.validation) << "\n";

@@ -43,20 +43,28 @@ int run_fmt(int argc, char** argv) {
   CLI::App app{"Print the canonical form of an Adam script (the seed's formatting rules, chapter 3.6).", "adam fmt"};
   std::string file;
   bool in_place = false, check = false, expand_parts = false, debug = false;
-  app.add_option("FILE", file, "Adam script")->required();
+  app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
   app.add_flag("-i,--in-place", in_place, "rewrite FILE in place (atomically) instead of printing");
   app.add_flag("--check", check, "print nothing; exit 1 when FILE is not in canonical form");
   app.add_flag("--expand", expand_parts, "print the expanded robot: body parts copied, defaults folded in");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  if (in_place && file == "-") {
+    std::cerr << "adam fmt: -i rewrites a file; standard input cannot be rewritten (drop -i to print)\n";
+    return kExitUsage;
+  }
   return guarded("fmt", [&] {
-    const std::string original = read_script_file(file, ScriptLimits{}.max_file_bytes);
-    ScriptSpec script = load_script(file, debug);
+    const std::string original = read_input(file);
+    ScriptSpec script = load_script(file, debug);  // the same text (standard input is read once)
     RobotSpec robot = expand(script);  // semantic errors are reported by fmt too
+    print_warnings(robot, std::cerr);
     const std::string text = expand_parts ? write_robot(robot) : write_script(script);
     if (check) {
       if (text == original) return kExitOk;
-      std::cerr << file << ": not in canonical form (run adam fmt -i " << file << ")\n";
+      if (file == "-")
+        std::cerr << input_name(file) << ": not in canonical form (adam fmt - prints it)\n";
+      else
+        std::cerr << file << ": not in canonical form (run adam fmt -i " << file << ")\n";
       return kExitFailure;
     }
     if (in_place) {

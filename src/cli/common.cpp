@@ -1,9 +1,119 @@
 #include "cli/common.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
+#include <iterator>
 #include <new>
+#include <regex>
+#include <sstream>
 
 namespace adam::cli {
+namespace {
+
+/// Edit distance (insertions, deletions, substitutions, swaps of neighbours) of two words.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+/// Every option of `app` and of the subcommands given on the command line.
+std::vector<const CLI::Option*> options_in_use(const CLI::App& app) {
+  std::vector<const CLI::Option*> out = app.get_options();
+  for (const CLI::App* sub : app.get_subcommands()) {
+    auto more = options_in_use(*sub);
+    out.insert(out.end(), more.begin(), more.end());
+  }
+  return out;
+}
+
+const CLI::Option* find_option(const CLI::App& app, const std::string& name) {
+  for (const CLI::Option* o : options_in_use(app))
+    if (o->check_name(name)) return o;
+  return nullptr;
+}
+
+bool is_number(const std::string& s) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+/// "0.000000" and 309 digits of std::to_string(double) as people write them.
+std::string short_number(const std::string& s) {
+  if (!is_number(s)) return s;
+  std::ostringstream o;
+  o << std::strtod(s.c_str(), nullptr);
+  return o.str();
+}
+
+}  // namespace
+
+std::string suggest_option(const CLI::App& app, const std::string& word) {
+  if (word.size() < 2 || word[0] != '-') return {};
+  const std::string given = word.substr(0, word.find('='));
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, given.size() / 3) + 1;
+  for (const CLI::Option* o : options_in_use(app)) {
+    std::vector<std::string> names;
+    for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+    for (const auto& s : o->get_snames()) names.push_back("-" + s);
+    for (const auto& n : names) {
+      std::size_t d = edit_distance(given, n);
+      // A prefix of a long name (--gen for --generations) is as good as one typo.
+      if (given.size() >= 4 && n.compare(0, given.size(), given) == 0) d = std::min<std::size_t>(d, 1);
+      if (d < best_d) best_d = d, best = n;
+    }
+  }
+  return best;
+}
+
+std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {
+  const std::string what = e.what();
+  std::smatch m;
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    const std::vector<std::string> extras = app.remaining(true);
+    for (const std::string& x : extras) {
+      if (x.size() < 2 || x[0] != '-' || is_number(x)) continue;
+      const std::string hint = suggest_option(app, x);
+      return "unknown option '" + x.substr(0, x.find('=')) + "'" + (hint.empty() ? "" : " (did you mean " + hint + "?)");
+    }
+    return what;
+  }
+  // CLI::Range: "--time: Value abc not in range 0.000000 to 1797...(309 digits).000000".
+  static const std::regex kRange(R"(^(\S+): Value (.*) not in range (\S+) to (\S+)$)");
+  if (std::regex_match(what, m, kRange)) {
+    const std::string name = m[1], value = m[2], lo = m[3], hi = m[4];
+    if (!is_number(value)) return name + ": '" + value + "' is not a number";
+    const CLI::Option* o = find_option(app, name);
+    const std::string type = o ? o->get_type_name() : std::string();
+    if (type.find("POSITIVE") != std::string::npos) return name + ": " + value + " is out of range: expected a number > 0";
+    if (type.find("NONNEGATIVE") != std::string::npos)
+      return name + ": " + value + " is out of range: expected a number >= 0";
+    return name + ": " + value + " is out of range [" + short_number(lo) + ", " + short_number(hi) + "]";
+  }
+  // A value that does not convert to the option's type: "Could not convert: --seed = abc".
+  static const std::regex kConvert(R"(^Could not convert: (\S+) = (.*)$)");
+  if (std::regex_match(what, m, kConvert)) {
+    const std::string name = m[1], value = m[2];
+    const CLI::Option* o = find_option(app, name);
+    const std::string type = o ? o->get_type_name() : std::string();
+    const bool whole = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
+    if (whole && is_number(value)) return name + ": '" + value + "' is not a whole number";
+    if (whole || type.rfind("FLOAT", 0) == 0 || !is_number(value)) return name + ": '" + value + "' is not a number";
+  }
+  return what;
+}
 
 int parse_args(CLI::App& app, int argc, char** argv) {
   try {
@@ -13,7 +123,7 @@ int parse_args(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n(run with --help for usage)\n";
+    std::cerr << app.get_name() << ": " << usage_message(app, e) << "\n(run with --help for usage)\n";
     return kExitUsage;
   }
   return -1;
@@ -40,11 +150,39 @@ int guarded(const std::string& command, const std::function<int()>& body) {
   }
 }
 
+std::string input_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+std::string read_input(const std::string& path, std::size_t max_bytes) {
+  if (path != "-") return read_script_file(path, max_bytes);
+  // Standard input can be read once: keep it for a second reader in the same command.
+  static std::string text;
+  static bool read = false;
+  if (!read) {
+    read = true;
+    char buf[65536];
+    while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+      text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
+      if (text.size() > max_bytes)
+        throw ParseError(SourceLocation{input_name(path), 0, 0},
+                         "the input is larger than the limit of " + std::to_string(max_bytes) + " bytes");
+    }
+    if (std::cin.bad()) throw ParseError(SourceLocation{input_name(path), 0, 0}, "cannot read standard input");
+  }
+  return text;
+}
+
 ScriptSpec load_script(const std::string& path, bool debug) {
   ParseOptions options;
   if (debug) options.trace = &std::cerr;
-  const std::string text = read_script_file(path, options.limits.max_file_bytes);
-  return parse_script(text, path, options);
+  const std::string text = read_input(path, options.limits.max_file_bytes);
+  return parse_script(text, input_name(path), options);
+}
+
+void print_warnings(const RobotSpec& robot, std::ostream& out, std::size_t max_lines) {
+  const std::vector<ScriptWarning> warnings = robot_warnings(robot);
+  for (std::size_t i = 0; i < warnings.size() && i < max_lines; ++i) out << warnings[i].str() << "\n";
+  if (warnings.size() > max_lines)
+    out << "warning: and " << warnings.size() - max_lines << " more modules both powered and soft\n";
 }
 
 }  // namespace adam::cli

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <functional>
+#include <iosfwd>
 #include <string>
 
 #include "adam/script.hpp"
@@ -21,7 +23,25 @@ int parse_args(CLI::App& app, int argc, char** argv);
 /// failures to 1, each printed on stderr as "adam <command>: message".
 int guarded(const std::string& command, const std::function<int()>& body);
 
-/// Reads and parses a script; `debug` writes the parser's trace to stderr.
+/// Reads and parses a script; `debug` writes the parser's trace to stderr. `-` reads
+/// standard input (named "<stdin>" in messages).
 ScriptSpec load_script(const std::string& path, bool debug);
+
+/// The text of a script file, or of standard input for `-` (read once and kept, so two
+/// readers in one command see the same text). Throws ParseError naming the file and why.
+std::string read_input(const std::string& path, std::size_t max_bytes = ScriptLimits{}.max_file_bytes);
+/// The name of an input in messages: `path`, or "<stdin>" for `-`.
+std::string input_name(const std::string& path);
+
+/// Prints robot_warnings() of `robot` on `out`, one per line, at most `max_lines` of them
+/// (then how many more).
+void print_warnings(const RobotSpec& robot, std::ostream& out, std::size_t max_lines = 10);
+
+/// The message for a command-line error: CLI11's, made precise where it is vague (an
+/// unknown option with the nearest known one, "not a number", ranges without 309 digits).
+std::string usage_message(const CLI::App& app, const CLI::ParseError& e);
+/// The option of `app` (or of its subcommands in use) nearest to `word`, e.g. "--time" for
+/// "--tim"; empty when none is close.
+std::string suggest_option(const CLI::App& app, const std::string& word);
 
 }  // namespace adam::cli
