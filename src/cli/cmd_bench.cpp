@@ -2,6 +2,7 @@
 // raw ODE and MuJoCo on the benchmark robots (the measuring code is benchmarks/sim_measure).
 #include <cstdio>
 #include <iostream>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -23,6 +24,19 @@ int run_bench(int argc, char** argv) {
   sim->add_option("--repeats", repeats, "runs per robot and simulator; the best counts")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  // main.cpp hands `bench suite` and `bench mpi` to their own commands before this one.
+  app.footer(
+      "Also:\n"
+      "  suite                       refinement suite: NLopt, GA, random search, CMA-ES on the task robots "
+      "(adam bench suite --help)\n"
+      "  mpi                         evaluations/s over MPI ranks, run under mpirun (adam bench mpi --help)");
+  if (argc < 2 || (argv[1][0] != '-' && std::string(argv[1]) != "sim")) {
+    std::cerr << "adam bench: "
+              << (argc < 2 ? std::string("expected a bench subcommand")
+                           : "unknown bench subcommand '" + std::string(argv[1]) + "'")
+              << "; the subcommands are sim, suite and mpi (adam bench --help)\n";
+    return kExitUsage;
+  }
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
 #if !ADAM_HAVE_SIM_MEASURE
   std::cerr << "adam bench sim: this adam was built without benchmarks (configure with ADAM_BUILD_BENCHMARKS=ON)\n";

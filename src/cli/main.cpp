@@ -87,6 +87,12 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> args;
   if (first.size() > 1 && first[0] == '-' && first[1] != '-') {
+    const std::string last = argv[argc - 1];
+    if (last == "-open" || last == "-pop" || last == "-mut") {
+      std::cerr << "adam: " << last << (last == "-open" ? " needs a FILE" : " needs a value")
+                << " (the seed's spelling: adam -open FILE [-debug] [-pop N] [-mut R])\n";
+      return 2;
+    }
     args = translate_seed_options(argc, argv);
   } else {
     for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
