@@ -1,4 +1,4 @@
-// adam view FILE [--out page.html] [--time T]: simulate a robot and write its 3-D replay
+// adam view FILE [--out page.html] [--time T] [--force]: simulate a robot and write its 3-D replay
 // page (docs/viewer.md), one self-contained HTML file; prints the page's path.
 // adam view RUN_DIR: (re)writes the evolution report RUN_DIR/report.html of an `adam evolve`
 // output folder.
@@ -16,37 +16,54 @@ int run_view(int argc, char** argv) {
   SimulationOptions opt = default_simulation_options();
   std::string file, out, camera = "follow";
   double rate = 30, start = 0;
-  bool debug = false;
-  app.add_option("FILE", file, "Adam script, or the output folder of adam evolve (writes its report.html)")->required();
-  app.add_option("--out,-o", out, "page to write (default: FILE's name with .html, in the current folder)");
+  bool debug = false, force = false;
+  app.add_option("FILE", file,
+                 "Adam script (- reads standard input), or the output folder of adam evolve (writes its report.html)")
+      ->required();
+  app.add_option("--out,-o", out,
+                 "page to write (default: FILE's name with .html, in the current folder; for a run folder, its "
+                 "report.html)");
   app.add_option("--time", opt.time_s, "simulated time in seconds")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--dt", opt.dt_s, "step size in seconds")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
   app.add_option("--seed", opt.rng_seed, "seed of QuickStep's constraint reordering")->capture_default_str();
   app.add_option("--rate", rate, "recorded frames per simulated second")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   app.add_option("--cube-size", opt.cube_size_m, "edge of a cube in metres")->check(CLI::PositiveNumber);
   app.add_option("--camera", camera, "camera at the start: follow or orbit")->check(CLI::IsMember({"follow", "orbit"}))->capture_default_str();
-  app.add_option("--at", start, "time shown when the page opens (s)")->check(CLI::NonNegativeNumber);
+  app.add_option("--at", start, "time shown when the page opens, in seconds, at most --time")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--force", force, "overwrite the page when it exists");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   opt.record_rate_hz = rate;
+  const bool run_dir = file != "-" && std::filesystem::is_directory(file);
+  if (!run_dir && start > opt.time_s) {
+    std::cerr << "adam view: --at " << start << " is after the end of the run (--time " << opt.time_s
+              << " s); give a larger --time or an earlier --at\n";
+    return kExitUsage;
+  }
+  if (!run_dir && out.empty())
+    out = (file == "-" ? std::string("stdin") : std::filesystem::path(file).stem().string()) + ".html";
+  // RUN_DIR/report.html belongs to the run and is rewritten; any other page needs --force.
+  if (!out.empty() && !force && std::filesystem::exists(out)) {
+    std::cerr << "adam view: " << out << " exists; give --force to overwrite it, or another --out\n";
+    return kExitUsage;
+  }
   return guarded("view", [&] {
-    if (std::filesystem::is_directory(file)) {
+    if (run_dir) {
       EvolutionReportOptions ro;
       ro.running = false;
       ro.simulation = opt;
-      std::string page = write_evolution_report(file, ro);
-      if (!out.empty()) {
-        std::filesystem::copy_file(page, out, std::filesystem::copy_options::overwrite_existing);
-        page = out;
-      }
+      ro.path = out;  // empty: RUN_DIR/report.html; otherwise only the page asked for
+      const std::string page = write_evolution_report(file, ro);
       std::cout << std::filesystem::absolute(page).lexically_normal().string() << "\n";
       return kExitOk;
     }
     const RobotSpec robot = expand(load_script(file, debug));
-    if (out.empty()) out = std::filesystem::path(file).stem().string() + ".html";
-    const Replay r = simulate_replay(robot, opt, {std::filesystem::path(file).filename().string(), start, camera});
+    print_warnings(robot, std::cerr);
+    const Replay r = simulate_replay(robot, opt, {std::filesystem::path(input_name(file)).filename().string(), start, camera});
     write_replay_html(out, r.robot, r.trajectory, r.result, r.options);
-    if (!r.result.valid) std::cerr << "adam view: " << file << ": INVALID: " << r.result.reason << "\n";
+    if (!r.result.valid) std::cerr << "adam view: " << input_name(file) << ": INVALID: " << r.result.reason << "\n";
     std::cout << std::filesystem::absolute(out).lexically_normal().string() << "\n";
     return r.result.valid ? kExitOk : kExitFailure;
   });

@@ -293,7 +293,7 @@ std::string write_evolution_report(const std::string& dir, const EvolutionReport
     }
   }
   page.population = population.empty() ? read_population_morphology(dir, sim.cube_size_m) : population;
-  const std::string path = (d / "report.html").string();
+  const std::string path = options.path.empty() ? (d / "report.html").string() : options.path;
   write_report_html(path, page);
   return path;
 }

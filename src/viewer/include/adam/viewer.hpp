@@ -132,6 +132,7 @@ struct EvolutionReportOptions {
   bool running = true;   ///< the run goes on: the page reloads itself every refresh_s
   int refresh_s = 10;
   bool replay = true;    ///< simulate best.adam and show its replay
+  std::string path;      ///< page to write; empty: `dir`/report.html
 };
 
 /// Reads the run in `dir`: log.csv (the columns are found by their header names, see
@@ -145,7 +146,7 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
 /// each with "robot" script text, "fitness" and "valid"); empty when there is none.
 std::vector<MorphologyPoint> read_population_morphology(const std::string& dir, double cube_size_m = 1.0);
 
-/// Writes `dir`/report.html from `dir`/log.csv, `dir`/best.adam (simulated for the replay)
+/// Writes `dir`/report.html (or options.path) from `dir`/log.csv, `dir`/best.adam (simulated for the replay)
 /// and `population` (empty: read_population_morphology(dir)). Meant to be called after each
 /// generation. Returns the page's path. Throws std::runtime_error when log.csv cannot be read
 /// or the page cannot be written; a best.adam that does not parse is left out of the page.
