@@ -30,6 +30,9 @@ gtest_discover_tests(adam_geometry_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line tests run the built executable.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}/data)
+# The convention of docs/cli.md: messages, --json on errors, stdin, refusals of view/render.
+add_test(NAME cli_convention COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convention_test.sh $<TARGET_FILE:adam>
+                                     ${PROJECT_SOURCE_DIR}/data)
 
 # adam_sim: physics behaviour and determinism (a few simulated seconds per test).
 add_executable(adam_sim_tests

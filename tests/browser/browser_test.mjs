@@ -92,7 +92,7 @@ function differingShare(a, b) {
 const adamRun = args => execFileSync(adam, args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] }).trim();
 const replayPage = path.join(outDir, 'quadruped.html');
 check('adam view writes the replay page and prints its path',
-      adamRun(['view', path.join(dataDir, 'quadruped.adam'), '--out', replayPage, '--time', '6']) === path.resolve(replayPage));
+      adamRun(['view', path.join(dataDir, 'quadruped.adam'), '--out', replayPage, '--time', '6', '--force']) === path.resolve(replayPage));
 const runDir = path.join(outDir, 'run');
 adamRun(['evolve', '--pop', '8', '--generations', '3', '--time', '2', '--seed', '3', '--threads', '2', '--quiet', '--force', '--out', runDir]);
 const reportPage = adamRun(['view', runDir]);
@@ -105,7 +105,8 @@ for (const p of [replayPage, reportPage]) {
 
 // adam render: a still picture made by the same page in headless Chromium.
 const still = path.join(outDir, 'render.png');
-adamRun(['render', path.join(dataDir, 'quadruped.adam'), still, '--at', '3', '--size', '640x400', '--chromium', executablePath]);
+adamRun(['render', path.join(dataDir, 'quadruped.adam'), still, '--at', '3', '--size', '640x400', '--chromium', executablePath,
+         '--force']);
 {
   const img = decodePng(fs.readFileSync(still));
   const st = imageStats(img);

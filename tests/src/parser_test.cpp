@@ -125,6 +125,14 @@ TEST(ParserErrors, ExactLocations) {
             "3:3: expected a parameter setting (module.function(...)) or end of file found 'STRUCTURE'");
 }
 
+TEST(ParserErrors, MissingParametersDoesNotHideTheStructuresError) {
+  EXPECT_EQ(error_of("STRUCTURE H1 P6(leg)"), "1:17: unknown body part 'leg'");
+  EXPECT_EQ(error_of("STRUCTURE Ha P3(Hb) P3(Hc)"), "1:24: face P3 of 'Ha' is already used");
+  EXPECT_EQ(error_of("leg { STRUCTURE Hl P2(foot) }\nSTRUCTURE Ha leg PARAMETERS"), "1:23: unknown body part 'foot'");
+  EXPECT_EQ(error_of("leg { STRUCTURE Hl }\nSTRUCTURE Ha leg PARAMETERS"), "1:20: expected PARAMETERS found '}'");
+  EXPECT_EQ(error_of("leg { STRUCTURE Hl PARAMETERS }\nSTRUCTURE Ha P6(leg)"), "2:21: expected PARAMETERS found end of file");
+}
+
 TEST(ParserErrors, ValuesOutOfTheSeedsRanges) {
   EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha.initAngle(150.5)"), "1:38: initial angle 150.5 is out of range [-150, 150]");
   EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha.initAngle(-151)"), "1:38: initial angle -151 is out of range [-150, 150]");

@@ -151,5 +151,62 @@ TEST(Writer, DeepRobotsAreWrittenWithoutRecursion) {
   EXPECT_EQ(write_script(parse_script(text)), text);
 }
 
+// One robot, one text (issue 14): `Ha P9(Hb)` is `Ha Hb`, and limbs are written by face,
+// except where that would change the robot (part names, a part's chain tail).
+std::string fmt(const std::string& text) { return write_script(parse_script(text)); }
+
+TEST(Writer, OneTextPerRobot) {
+  EXPECT_EQ(fmt("STRUCTURE Ha P9(Hb) PARAMETERS"), fmt("STRUCTURE Ha Hb PARAMETERS"));
+  EXPECT_EQ(fmt("STRUCTURE Ha P9(P0 N Hb) PARAMETERS"), fmt("STRUCTURE Ha Hb PARAMETERS"));
+  EXPECT_EQ(fmt("STRUCTURE Ha P9(Hb P9(Hc)) PARAMETERS"), fmt("STRUCTURE Ha Hb Hc PARAMETERS"));
+  EXPECT_EQ(fmt("STRUCTURE Ha P7(Hc) P3(Hb) PARAMETERS"), fmt("STRUCTURE Ha P3(Hb) P7(Hc) PARAMETERS"));
+  EXPECT_EQ(fmt("STRUCTURE Ha P9(Hd) P3(Hb) PARAMETERS"), fmt("STRUCTURE Ha P3(Hb) Hd PARAMETERS"));
+  EXPECT_EQ(fmt("STRUCTURE Ha P5(Hx P9(Hy)) PARAMETERS"), fmt("STRUCTURE Ha P5(Hx Hy) PARAMETERS"));
+  // A limb with one part use may move among limbs without part uses.
+  const std::string leg = "leg { STRUCTURE Hl PARAMETERS } ";
+  EXPECT_EQ(fmt(leg + "STRUCTURE Ha P7(leg) P3(Hb) PARAMETERS"), fmt(leg + "STRUCTURE Ha P3(Hb) P7(leg) PARAMETERS"));
+}
+
+TEST(Writer, CanonicalTextKeepsTheRobot) {
+  const std::string leg = "leg { STRUCTURE Hl Hm PARAMETERS Hl.initAngle(10) } ";
+  const std::string tail = "tail { STRUCTURE Ht P9(Hu) PARAMETERS } ";
+  for (const std::string& text : {
+           std::string("STRUCTURE Ha P9(Hb) P3(Hc) PARAMETERS Hb.initAngle(20)"),
+           std::string("STRUCTURE Ha P7(Hc) P9(Hb P5(Hd)) P3(He) PARAMETERS"),
+           // Two part uses keep their order, so H_l__leg1 stays the same leg.
+           leg + "STRUCTURE Ha P7(leg) P3(leg) PARAMETERS Hl__leg1.initAngle(30)",
+           leg + "STRUCTURE Ha P9(leg) P3(leg) PARAMETERS Hl__leg1.initAngle(30)",
+           // A P9 limb on a part's head chain stays a limb: what follows a use hangs from the tail.
+           tail + "STRUCTURE Ha tail P3(Hb) PARAMETERS",
+           tail + "STRUCTURE Ha P6(tail P5(Hb)) PARAMETERS Hu__tail1.initAngle(-40)",
+       }) {
+    const ScriptSpec s = parse_script(text);
+    const std::string once = write_script(s);
+    EXPECT_EQ(parse_robot(once), expand(s)) << text << "\nwritten as\n" << once;
+    EXPECT_EQ(write_script(parse_script(once)), once) << text;
+  }
+  EXPECT_NE(fmt(tail + "STRUCTURE Ha tail P3(Hb) PARAMETERS").find("P9(Hu)"), std::string::npos);
+}
+
+TEST(ScriptWarnings, PoweredAndSoftSaysPoweredWins) {
+  const RobotSpec r = parse_robot(
+      "STRUCTURE Ha Hb Hc PARAMETERS Hb.powered(true, 60, 60, 100, 30, 1, 0) Hb.soft(true, 10, 1) Hc.soft(true, 1, 1)",
+      "w.adam");
+  const auto w = robot_warnings(r);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].module, "Hb");
+  EXPECT_EQ(w[0].str(),
+            "w.adam:1:14: warning: module 'Hb' is both powered and soft: powered wins (the motor drives it; its "
+            "spring and damping are ignored)");
+  // From the defaults too: every module of the section.
+  EXPECT_EQ(robot_warnings(parse_robot("STRUCTURE Ha Hb PARAMETERS H.powered(true, 60, 60, 100, 30, 1, 0) "
+                                       "H.soft(true, 10, 1)"))
+                .size(),
+            2u);
+  EXPECT_TRUE(robot_warnings(parse_robot("STRUCTURE Ha PARAMETERS Ha.powered(true, 60, 60, 100, 30, 1, 0) "
+                                         "Ha.soft(false, 10, 1)"))
+                  .empty());
+}
+
 }  // namespace
 }  // namespace adam
