@@ -32,7 +32,7 @@ nlohmann::json module_json(const RobotSpec& robot, std::size_t i) {
                       {"kind", kind_of(p)},
                       {"init_angle_deg", p.init_angle_deg}};
   if (p.powered)
-    j["powered"] = {{"lo_stop_deg", p.lo_stop_deg}, {"hi_stop_deg", p.hi_stop_deg}, {"fmax", p.fmax},
+    j["powered"] = {{"lo_stop_deg", p.lo_stop_deg}, {"hi_stop_deg", p.hi_stop_deg}, {"fmax_nm", p.fmax},
                     {"amplitude_deg", p.amplitude_deg}, {"frequency_hz", p.frequency_hz}, {"phase_deg", p.phase_deg}};
   if (p.soft) j["soft"] = {{"spring", p.spring}, {"damping", p.damping}};
   if (m.loc.known()) j["line"] = m.loc.line, j["column"] = m.loc.column;

@@ -1,4 +1,4 @@
-// adam render FILE out.png [--at T] [--size WxH]: a still picture of a robot, made by its
+// adam render FILE out.png|-o out.png [--at T] [--size WxH] [--force]: a still picture of a robot, made by its
 // replay page (docs/viewer.md) in headless Chromium (Debian's chromium, installed by
 // scripts/setup_web.sh). The page is written to a temporary folder and opened with
 // #still=1&t=T, which hides the controls and draws the robot at time T.
@@ -134,7 +134,9 @@ int run_render(int argc, char** argv) {
   double at = -1;
   bool keep = false, force = false;
   app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
-  app.add_option("OUT", png, "picture to write, a .png file")->required();
+  auto* out_pos = app.add_option("OUT", png, "picture to write, a .png file (or give it with -o/--out)");
+  app.add_option("-o,--out", png, "picture to write, a .png file (the convention of every command, docs/cli.md)")
+      ->excludes(out_pos);
   app.add_option("--time", opt.time_s, "simulated time in seconds")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--at", at, "time of the picture, in seconds, at most --time (default: the end of the run)")
       ->check(CLI::NonNegativeNumber);
@@ -145,6 +147,10 @@ int run_render(int argc, char** argv) {
   app.add_flag("--keep", keep, "keep the temporary page and Chromium's log (their folder is printed)");
   app.add_flag("--force", force, "overwrite OUT when it exists");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  if (png.empty()) {
+    std::cerr << "adam render: give the picture to write: adam render FILE OUT.png (or -o OUT.png)\n";
+    return kExitUsage;
+  }
   if (!ends_with_png(png)) {
     std::cerr << "adam render: " << png << ": the picture is written as PNG; give a file name ending in .png\n";
     return kExitUsage;

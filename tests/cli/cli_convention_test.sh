@@ -185,10 +185,16 @@ contains "view existing page message" "$T/err" "exists; give --force"
 check "view --force overwrites" 0 "$ADAM" view "$DATA/worm.adam" --time 0.5 -o "$T/in.html" --force
 check "render existing picture refused" 2 "$ADAM" render "$DATA/worm.adam" "$T/ok.png" --time 0.5 --chromium "$T/chromium-ok"
 contains "render existing picture message" "$T/err" "exists; give --force"
+check "render -o" 0 "$ADAM" render "$DATA/worm.adam" -o "$T/dash-o.png" --time 0.5 --chromium "$T/chromium-ok"
+[ -s "$T/dash-o.png" ] && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL render -o wrote no picture"; }
+check "render without an output" 2 "$ADAM" render "$DATA/worm.adam" --chromium "$T/chromium-ok"
+contains "render without an output message" "$T/err" "give the picture to write"
 check "render --force overwrites" 0 "$ADAM" render "$DATA/worm.adam" "$T/ok.png" --time 0.5 --chromium "$T/chromium-ok" --force
 # view RUN -o PAGE writes PAGE only.
-check "a short run" 0 "$ADAM" evolve --pop 4 --generations 1 --time 0.5 --out "$T/run" --quiet
-rm -f "$T/run/report.html"
+# A run folder as adam evolve leaves it (written here, so this test does not depend on evolve).
+mkdir -p "$T/run"
+printf 'generation,evaluations,best,mean,median,worst\n0,4,0.68,0.21,0.08,0.001\n1,6,0.72,0.40,0.45,0.001\n' >"$T/run/log.csv"
+cp "$DATA/worm.adam" "$T/run/best.adam"
 check "view RUN -o other" 0 "$ADAM" view "$T/run" -o "$T/other.html"
 contains "view RUN -o prints the page" "$T/out" "other.html"
 [ -s "$T/other.html" ] && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL view RUN -o wrote no page"; }
