@@ -32,3 +32,7 @@ target_link_libraries(adam_suite PUBLIC adam_optim adam_sim adam_core PRIVATE ad
 add_executable(adam_gate_bench gate_bench.cpp)
 target_link_libraries(adam_gate_bench PRIVATE adam_sim adam_geometry)
 target_include_directories(adam_gate_bench PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
+
+# The convergence study of the simulation defaults (docs/simulation.md, "Convergence study").
+add_executable(adam_fidelity_study fidelity_study.cpp)
+target_link_libraries(adam_fidelity_study PRIVATE adam_optim adam_sim adam_core)

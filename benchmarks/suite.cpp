@@ -69,6 +69,7 @@ RefineOptions base_options(const Task& task, std::uint64_t seed) {
   RefineOptions o;
   o.seed = seed;
   o.simulation.time_s = task.time_s;
+  o.simulation.trial_seed = seed;  // every seed of the suite draws its own trials (deterministic methods too)
   return o;
 }
 
@@ -329,7 +330,7 @@ void write_report(const SuiteOptions& opt) {
     md << "\n|---|---|";
     for (std::size_t i = 0; i < opt.report_budgets.size(); ++i) md << "---|";
     md << "\n";
-    double start = 0;
+    std::map<std::uint64_t, double> starts;
     std::map<std::string, double> median_at_200;
     for (const std::string& m : opt.methods) {
       auto mt = it->second.find(m);
@@ -349,9 +350,14 @@ void write_report(const SuiteOptions& opt) {
         if (b == 200) median_at_200[m] = quantile(v, 0.5);
       }
       md << "\n";
-      start = mt->second.front()->start_fitness;
+      for (const RunRecord* r : mt->second) starts[r->seed] = r->start_fitness;
     }
-    md << "\nUnrefined robot: " << fmt(start) << " m.";
+    // Each seed draws its own trials, so the unrefined robot scores per seed (in seed order,
+    // whatever order the runs finished in).
+    std::vector<double> start_values;
+    for (const auto& [seed, f] : starts) start_values.push_back(f);
+    md << "\nUnrefined robot: " << fmt(quantile(start_values, 0.5)) << " m (median over " << start_values.size()
+       << " seed" << (start_values.size() == 1 ? "" : "s") << ").";
     if (!median_at_200.empty() && median_at_200.count("pagmo_cmaes")) {
       std::string best_m;
       double best_v = -1e300;

@@ -36,7 +36,7 @@ std::string run_restricted_ga(const RobotSpec& robot, const std::string& params,
         out.reserve(robots.size());
         for (const RobotSpec& r : robots) {
           out.push_back(simulate(r, simulation));
-          record(out.back().valid ? fitness.score(out.back()) : -1.0);
+          record(out.back().valid ? score(fitness, out.back()) : -1.0);
         }
         return out;
       },

@@ -6,6 +6,8 @@
 #include <cerrno>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,7 @@
 #include <sstream>
 
 #include "adam/evaluation.hpp"
+#include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/script.hpp"
 #include "adam/selection.hpp"
@@ -32,14 +35,19 @@ constexpr const char* kCheckpointFile = "checkpoint.json";
 constexpr const char* kBestFile = "best.adam";
 constexpr const char* kRefineFile = "refine.csv";
 constexpr const char* kPopulationDir = "population";
+constexpr int kHeldOutTrials = 8;
 constexpr const char* kLogHeader =
     "generation,evaluations,best,mean,median,worst,invalid_intersection,invalid_too_large,invalid_simulation,"
-    "diversity,mean_modules,evaluated,sim_wall_s,wall_s";
+    "diversity,mean_modules,evaluated,best_held_out,sim_wall_s,wall_s";
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 json interval_json(const Interval& i) { return json::array({i.lo, i.hi}); }
 Interval interval_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
+
+// JSON has no infinity: an actuator limit that is off is written as null.
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double number_or_inf(const json& j) { return j.is_null() ? std::numeric_limits<double>::infinity() : j.get<double>(); }
 
 json sim_json(const SimulationOptions& o) {
   return {{"time_s", o.time_s},
@@ -60,7 +68,17 @@ json sim_json(const SimulationOptions& o) {
           {"max_contacts", o.max_contacts},
           {"max_speed_mps", o.max_speed_mps},
           {"max_angular_speed_rps", o.max_angular_speed_rps},
-          {"max_accel_mps2", o.max_accel_mps2}};
+          {"max_accel_mps2", o.max_accel_mps2},
+          {"contact_max_correcting_vel", o.contact_max_correcting_vel},
+          {"contact_surface_layer", o.contact_surface_layer},
+          {"max_motor_torque_nm", finite_or_null(o.max_motor_torque_nm)},
+          {"max_motor_speed_rps", finite_or_null(o.max_motor_speed_rps)},
+          {"settle_s", o.settle_s},
+          {"trials", o.trials},
+          {"trial_seed", o.trial_seed},
+          {"statistic", to_string(o.statistic)},
+          {"trial_yaw_deg", o.trial_yaw_deg},
+          {"trial_drop_m", o.trial_drop_m}};
 }
 
 SimulationOptions sim_from(const json& j) {
@@ -86,16 +104,30 @@ SimulationOptions sim_from(const json& j) {
   o.max_speed_mps = j.at("max_speed_mps").get<double>();
   o.max_angular_speed_rps = j.at("max_angular_speed_rps").get<double>();
   o.max_accel_mps2 = j.at("max_accel_mps2").get<double>();
+  // Runs made before the fidelity protocol have none of the keys below: they resume with the
+  // physics they were made with (no actuator limits, no settling, one unperturbed trial).
+  const double inf = std::numeric_limits<double>::infinity();
+  o.contact_max_correcting_vel = j.value("contact_max_correcting_vel", 1e30);
+  o.contact_surface_layer = j.value("contact_surface_layer", 0.0);
+  o.max_motor_torque_nm = j.contains("max_motor_torque_nm") ? number_or_inf(j.at("max_motor_torque_nm")) : inf;
+  o.max_motor_speed_rps = j.contains("max_motor_speed_rps") ? number_or_inf(j.at("max_motor_speed_rps")) : inf;
+  o.settle_s = j.value("settle_s", 0.0);
+  o.trials = j.value("trials", 1);
+  o.trial_seed = j.value("trial_seed", std::uint64_t{1});
+  o.statistic = parse_trial_statistic(j.value("statistic", std::string("mean")));
+  o.trial_yaw_deg = j.value("trial_yaw_deg", 0.0);
+  o.trial_drop_m = j.value("trial_drop_m", 0.0);
   return o;
 }
 
-std::string csv_row(const GenerationStats& s, double sim_wall_s, double wall_s, std::int64_t evaluated) {
+std::string csv_row(const GenerationStats& s, double sim_wall_s, double wall_s, std::int64_t evaluated,
+                    double best_held_out) {
   std::ostringstream o;
   o << s.generation << ',' << s.evaluations << ',' << format_number(s.best) << ',' << format_number(s.mean) << ','
     << format_number(s.median) << ',' << format_number(s.worst) << ',' << s.invalid.intersection << ','
     << s.invalid.too_large << ',' << s.invalid.simulation << ',' << format_number(s.diversity) << ','
-    << format_number(s.mean_modules) << ',' << evaluated << ',' << std::fixed << std::setprecision(3) << sim_wall_s
-    << ',' << wall_s << '\n';
+    << format_number(s.mean_modules) << ',' << evaluated << ',' << format_number(best_held_out) << ',' << std::fixed
+    << std::setprecision(3) << sim_wall_s << ',' << wall_s << '\n';
   return o.str();
 }
 
@@ -113,22 +145,31 @@ std::string gen_tag(std::int64_t g) {
   return o.str();
 }
 
-std::string robot_file_text(const Individual& ind, std::int64_t generation, const RunSettings& s) {
+std::string rounded(double v) {
+  std::ostringstream o;
+  o << std::setprecision(4) << v;
+  return o.str();
+}
+
+std::string robot_file_text(const Individual& ind, std::int64_t generation, const RunSettings& s, double held_out_median,
+                            const std::string& fidelity_line = {}) {
   const FitnessFunction& f = find_fitness(s.fitness);
   std::ostringstream o;
   o << "// evolved by adam evolve --seed " << s.seed << ", generation " << generation << "\n"
-    << "// fitness (" << f.name << ") " << format_number(ind.fitness) << " " << f.unit << "; distance "
-    << format_number(ind.distance_m) << " m, motor energy " << format_number(ind.energy_j) << " J after "
-    << format_number(s.simulation.time_s) << " s\n"
-    << "// reproduce: " << simulate_command(s, "FILE") << "\n"
-    << write_robot(ind.robot);
+    << "// fitness (" << f.name << ") " << format_number(ind.fitness) << " " << f.unit << " (" << to_string(s.simulation.statistic)
+    << " of " << s.simulation.trials << " training trials); ";
+  if (!std::isnan(held_out_median)) o << "held-out median " << rounded(held_out_median) << " " << f.unit << " over 8 trials; ";
+  o << "distance " << rounded(ind.distance_m) << " m, motor energy " << rounded(ind.energy_j)
+    << " J in " << format_number(s.simulation.time_s) << " s\n";
+  if (!fidelity_line.empty()) o << "// fidelity: " << fidelity_line << "\n";
+  o << "// reproduce: " << simulate_command(s, "FILE") << "\n" << write_robot(ind.robot);
   return o.str();
 }
 
 /// The files Adam writes in an output folder (what --force replaces).
 void remove_run_files(const fs::path& dir) {
   std::error_code ec;
-  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile}) fs::remove(dir / name, ec);
+  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile, "fidelity.json"}) fs::remove(dir / name, ec);
   if (fs::is_directory(dir, ec)) {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string n = e.path().filename().string();
@@ -196,7 +237,7 @@ void write_final_population(const fs::path& dir, const Population& pop, const Ru
     const Individual& ind = pop.individuals[static_cast<std::size_t>(order[r])];
     std::ostringstream name;
     name << "rank_" << std::setw(3) << std::setfill('0') << r + 1 << ".adam";
-    write_file_atomically((pd / name.str()).string(), robot_file_text(ind, pop.generation, s));
+    write_file_atomically((pd / name.str()).string(), robot_file_text(ind, pop.generation, s, std::numeric_limits<double>::quiet_NaN()));
     csv << r + 1 << ',' << format_number(ind.fitness) << ',' << (ind.valid ? 1 : 0) << ',' << ind.robot.size() << ','
         << name.str() << '\n';
   }
@@ -246,6 +287,7 @@ class Driver {
     }
     result.interrupted = pop.generation < m_s.generations;
     if (!m_dir.empty()) write_final_population(m_dir, pop, m_s);
+    if (!result.interrupted && !(m_c.stop && m_c.stop->load())) write_fidelity(pop);
     result.wall_s = seconds_since(t0);
     result.sim_wall_s = m_sim_wall_total;
     result.total_wall_s = wall_before + result.wall_s;
@@ -287,9 +329,10 @@ class Driver {
     const double session = seconds_since(t0);
     const double wall = wall_before + session;
     if (!m_dir.empty()) {
-      append_text(m_dir / kLogFile, csv_row(st, m_sim_wall_gen, wall, pop.evaluated_last));
+      if (improved || !m_held_known) update_held_out(pop.best);
+      append_text(m_dir / kLogFile, csv_row(st, m_sim_wall_gen, wall, pop.evaluated_last, m_best_held_out));
       if (improved && pop.best_generation == pop.generation) {
-        const std::string text = robot_file_text(pop.best, pop.best_generation, m_s);
+        const std::string text = robot_file_text(pop.best, pop.best_generation, m_s, m_best_held_out);
         write_file_atomically((m_dir / kBestFile).string(), text);
         write_file_atomically((m_dir / ("best_gen" + gen_tag(pop.generation) + ".adam")).string(), text);
       }
@@ -320,6 +363,45 @@ class Driver {
   fs::path m_dir;
   TreeGA m_ga;
   double m_sim_wall_gen = 0.0;
+  bool m_held_known = false;
+  double m_best_held_out = 0.0;  // the best robot's score on 8 held-out trials (median)
+
+  /// Re-checks the best robot on held-out trials (their median), so that log.csv shows its
+  /// training score next to what it does on trials it was never selected on.
+  void update_held_out(const Individual& best) {
+    SimulationOptions o = held_out(m_s.simulation, kHeldOutTrials);
+    o.statistic = TrialStatistic::Median;
+    m_best_held_out = best.valid ? score(find_fitness(m_s.fitness), simulate(best.robot, o)) : 0.0;
+    m_held_known = true;
+  }
+
+ public:
+  /// The fidelity check of the final best robot: fidelity.json, and a line in best.adam.
+  void write_fidelity(const Population& pop) {
+    if (m_dir.empty() || !pop.best.valid) return;
+    const FidelityReport rep = check_fidelity(pop.best.robot, m_s.simulation, kHeldOutTrials, m_s.threads);
+    json variants = json::array();
+    std::ostringstream line;
+    line << "held-out median / score:";
+    for (const FidelityVariant& v : rep.variants) {
+      variants.push_back({{"name", v.name}, {"median_m", v.median}, {"q1_m", v.q1}, {"q3_m", v.q3}, {"min_m", v.min},
+                          {"retention", v.retention}, {"valid", v.result.valid}});
+      line << " " << v.name << " " << rounded(v.retention) << ",";
+    }
+    line << " ground work " << rounded(100 * rep.worst_ground_share) << " % of the motors'; "
+         << (rep.trustworthy ? "trustworthy" : "NOT trustworthy (adam fidelity FILE says why)");
+    const json out = {{"score_m", rep.score},        {"variants", variants},
+                      {"motor_work_j", rep.motor_work_j}, {"ground_work_j", rep.ground_work_j},
+                      {"worst_ground_share", rep.worst_ground_share}, {"max_penetration_m", rep.max_penetration_m},
+                      {"airborne_fraction", rep.airborne_fraction}, {"trustworthy", rep.trustworthy},
+                      {"reasons", rep.reasons}};
+    write_file_atomically((m_dir / "fidelity.json").string(), out.dump(1) + "\n");
+    if (!m_held_known) update_held_out(pop.best);
+    write_file_atomically((m_dir / kBestFile).string(),
+                          robot_file_text(pop.best, pop.best_generation, m_s, m_best_held_out, line.str()));
+  }
+
+ private:
   double m_sim_wall_total = 0.0;
   std::int64_t m_generations_done = 0;
   RobotProblem m_problem;

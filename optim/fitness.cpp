@@ -12,7 +12,11 @@ double planar_distance(const SimResult& r) {
 
 double distance(const SimResult& r) { return planar_distance(r); }
 double forward_x(const SimResult& r) { return r.head_end[0] - r.head_start[0]; }
-double efficiency(const SimResult& r) { return planar_distance(r) / (r.energy_j + kEfficiencyEnergyFloorJ); }
+// Distance per joule of positive motor work. A robot whose motors do less than the floor of
+// work did not walk (it fell, or rolled off its settling pose): it scores 0, never infinity.
+double efficiency(const SimResult& r) {
+  return r.motor_work_j < kEfficiencyMinWorkJ ? 0.0 : planar_distance(r) / r.motor_work_j;
+}
 
 }  // namespace
 
@@ -20,9 +24,18 @@ const std::vector<FitnessFunction>& fitness_functions() {
   static const std::vector<FitnessFunction> kTable = {
       {"distance", "m", "distance of the head from its start in the plane, sqrt(x^2+y^2) (seed chapter 6)", distance},
       {"forward", "m", "displacement of the head along +x (may be negative)", forward_x},
-      {"efficiency", "m/J", "planar distance per unit motor energy, d / (E + 1 J)", efficiency},
+      {"efficiency", "m/J", "planar distance per joule of positive motor work; 0 below 1 J of work", efficiency},
   };
   return kTable;
+}
+
+double score(const FitnessFunction& f, const SimResult& r) {
+  if (!r.valid) return 0.0;
+  if (r.trials.empty()) return f.score(r);
+  std::vector<double> v;
+  v.reserve(r.trials.size());
+  for (const SimResult& t : r.trials) v.push_back(t.valid ? f.score(t) : 0.0);
+  return apply_statistic(r.statistic, std::move(v));
 }
 
 const FitnessFunction& find_fitness(const std::string& name) {

@@ -40,7 +40,7 @@ void run_job(Job& job, const Individual& ind, const MemeticSettings& s, const Si
   o.simulation = simulation;
   o.stop = stop;
   const FitnessFunction* f = &fitness;
-  o.objective = [f](const SimResult& r) { return f->score(r); };
+  o.objective = [f](const SimResult& r) { return score(*f, r); };
   job.result = refine(ind.robot, *job.map, o);
   job.ran = true;
   job.row.evaluations = job.result.evaluations;
@@ -135,7 +135,7 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
     if (job.ran && best && best->valid && job.result.best_fitness > ind.fitness) {
       ind.robot = job.result.best_robot;
       ind.fitness = job.result.best_fitness;
-      ind.distance_m = std::hypot(best->head_end[0] - best->head_start[0], best->head_end[1] - best->head_start[1]);
+      ind.distance_m = best->valid ? best->fitness : 0.0;
       ind.energy_j = best->energy_j;
       ind.head_end = best->head_end;
       ind.state_hash = best->state_hash;

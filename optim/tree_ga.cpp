@@ -112,12 +112,12 @@ class Breeder {
       ind.valid = r.valid;
       ind.fitness = 0.0;
       if (r.valid) {
-        const double f = m_problem.fitness().score(r);
+        const double f = score(m_problem.fitness(), r);
         if (std::isfinite(f)) ind.fitness = f;
         else ind.valid = false;
       }
       if (!ind.valid) ++m_counts.simulation;
-      ind.distance_m = std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
+      ind.distance_m = r.valid ? r.fitness : 0.0;  // the trials' distance statistic
       ind.energy_j = r.energy_j;
       ind.head_end = r.head_end;
       ind.state_hash = r.state_hash;

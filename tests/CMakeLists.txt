@@ -38,6 +38,7 @@ add_test(NAME cli_convention COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convent
 add_executable(adam_sim_tests
   sim/simulation_test.cpp
   sim/evaluation_test.cpp
+  sim/fidelity_test.cpp
 )
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -9,8 +9,8 @@ namespace adam::wire {
 // A field added to SimResult or SimulationOptions must travel too, or MPI runs would stop
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
-static_assert(sizeof(SimResult) == 152, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 152,
+static_assert(sizeof(SimResult) == 224, "SimResult changed: update put/get_sim_result in wire_format.cpp");
+static_assert(sizeof(SimulationOptions) == 240,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
@@ -104,11 +104,31 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.contact_erp);
   w.f64(o.contact_cfm);
   w.i32(o.max_contacts);
+  w.f64(o.contact_max_correcting_vel);
+  w.f64(o.contact_surface_layer);
   w.f64(o.max_speed_mps);
   w.f64(o.max_angular_speed_rps);
   w.f64(o.max_accel_mps2);
   w.f64(o.record_rate_hz);
+  w.f64(o.max_motor_torque_nm);
+  w.f64(o.max_motor_speed_rps);
+  w.f64(o.settle_s);
+  w.i32(o.trials);
+  w.u64(o.trial_seed);
+  w.u8(static_cast<std::uint8_t>(o.statistic));
+  w.f64(o.trial_yaw_deg);
+  w.f64(o.trial_drop_m);
+  w.u8(o.audit ? 1 : 0);
 }
+
+namespace {
+TrialStatistic get_statistic(Reader& r) {
+  const std::uint8_t st = r.u8();
+  if (st > static_cast<std::uint8_t>(TrialStatistic::Min))
+    throw FormatError("trial statistic: expected 0..2, got " + std::to_string(st));
+  return static_cast<TrialStatistic>(st);
+}
+}  // namespace
 
 SimulationOptions get_simulation_options(Reader& r) {
   SimulationOptions o;
@@ -130,10 +150,23 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.contact_erp = r.f64();
   o.contact_cfm = r.f64();
   o.max_contacts = r.i32();
+  o.contact_max_correcting_vel = r.f64();
+  o.contact_surface_layer = r.f64();
   o.max_speed_mps = r.f64();
   o.max_angular_speed_rps = r.f64();
   o.max_accel_mps2 = r.f64();
   o.record_rate_hz = r.f64();
+  o.max_motor_torque_nm = r.f64();
+  o.max_motor_speed_rps = r.f64();
+  o.settle_s = r.f64();
+  o.trials = r.i32();
+  o.trial_seed = r.u64();
+  o.statistic = get_statistic(r);
+  o.trial_yaw_deg = r.f64();
+  o.trial_drop_m = r.f64();
+  const std::uint8_t audit = r.u8();
+  if (audit > 1) throw FormatError("audit: expected 0 or 1, got " + std::to_string(audit));
+  o.audit = audit == 1;
   return o;
 }
 
@@ -151,6 +184,14 @@ void put(Writer& w, const SimResult& s) {
   w.i32(s.bodies);
   w.i32(s.joints);
   w.i32(s.ode_messages);
+  w.f64(s.motor_work_j);
+  w.f64(s.ground_work_j);
+  w.f64(s.max_penetration_m);
+  w.f64(s.airborne_fraction);
+  w.f64(s.max_body_speed_mps);
+  w.u8(static_cast<std::uint8_t>(s.statistic));
+  w.u64(s.trials.size());
+  for (const SimResult& t : s.trials) put(w, t);
 }
 
 SimResult get_sim_result(Reader& r) {
@@ -170,6 +211,16 @@ SimResult get_sim_result(Reader& r) {
   s.bodies = r.i32();
   s.joints = r.i32();
   s.ode_messages = r.i32();
+  s.motor_work_j = r.f64();
+  s.ground_work_j = r.f64();
+  s.max_penetration_m = r.f64();
+  s.airborne_fraction = r.f64();
+  s.max_body_speed_mps = r.f64();
+  s.statistic = get_statistic(r);
+  const std::uint64_t n = r.u64();
+  if (n > 1000) throw FormatError("trials: expected at most 1000, got " + std::to_string(n));
+  s.trials.reserve(n);
+  for (std::uint64_t i = 0; i < n; ++i) s.trials.push_back(get_sim_result(r));
   return s;
 }
 

@@ -4,6 +4,8 @@ add_executable(adam
   cmd_check.cpp
   cmd_fmt.cpp
   cmd_simulate.cpp
+  sim_options.cpp
+  cmd_fidelity.cpp
   cmd_bench.cpp
   cmd_optimize.cpp
   cmd_suite.cpp

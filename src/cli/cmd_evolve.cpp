@@ -25,6 +25,7 @@
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/sim_options.hpp"
 #include "cli/mpi_cli.hpp"
 
 namespace adam::cli {
@@ -108,8 +109,9 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--invalid", invalid, "an invalid new robot is replaced by a random one (random, the seed's) or made again (retry)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
   app.add_option("--fitness", s.fitness, fitness_help)->capture_default_str();
-  app.add_option("--time", s.simulation.time_s, "simulated seconds per evaluation")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--dt", s.simulation.dt_s, "simulation step (s)")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+  SimulationFlags sim_flags;
+  add_simulation_options(app, s.simulation, sim_flags);
+  sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--max-modules", s.ga.operators.max_modules, "largest robot mutation and crossover may make")
       ->check(CLI::Range(1, 10000))->capture_default_str();
   app.add_option("--frequency", s.ga.operators.init.frequency_hz, "the one oscillation frequency of initial powered hinges (Hz)")
@@ -164,6 +166,14 @@ int run_evolve(int argc, char** argv) {
     }
   }
 
+  if (resume.empty()) {
+    try {
+      finish_simulation_options(s.simulation, sim_flags, app);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "adam evolve: " << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
   if (mpi_options.refuse_without_flag("evolve")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   if (mpi_options.enabled) {

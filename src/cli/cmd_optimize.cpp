@@ -15,6 +15,9 @@
 #include "adam/refine_restarts.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/sim_options.hpp"
+#include "adam/placement.hpp"
+#include "adam/validation.hpp"
 #include "cli/mpi_cli.hpp"
 
 namespace adam::cli {
@@ -76,8 +79,7 @@ int run_optimize(int argc, char** argv) {
   CLI::App app{"Refine the continuous oscillator parameters of a fixed morphology with NLopt.", "adam optimize"};
   std::string file, params = "phase", modules, out_path, trace_path;
   RefineOptions ro;
-  double time_s = ro.simulation.time_s;
-  double dt_s = ro.simulation.dt_s;
+  SimulationFlags sim_flags;
   bool list = false, quiet = false, progress = false, force = false, debug = false;
   app.add_option("FILE", file, "Adam script of the robot to refine");
   app.add_option("--params", params, "parameters to tune: phase,amplitude,frequency,initAngle,loStop,hiStop,fmax")
@@ -89,8 +91,8 @@ int run_optimize(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--seed", ro.seed, "seed of NLopt's random generator")->capture_default_str();
-  app.add_option("--time", time_s, "simulated time per evaluation (s)")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--dt", dt_s, "simulation step (s)")->check(CLI::PositiveNumber)->capture_default_str();
+  add_simulation_options(app, ro.simulation, sim_flags);
+  sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--out", out_path, "write the refined robot here (default: standard output)");
   app.add_option("--trace", trace_path, "write every evaluation as CSV here");
   app.add_flag("--force", force, "overwrite existing --out/--trace files");
@@ -132,9 +134,19 @@ int run_optimize(int argc, char** argv) {
     const ParameterMap map(robot, parse_tuned_params(params), names);
     if (!out_path.empty()) refuse_existing(out_path, force);
     if (!trace_path.empty()) refuse_existing(trace_path, force);
-    ro.simulation.time_s = time_s;
-    ro.simulation.dt_s = dt_s;
-    if (const std::string bad = check_options(ro.simulation); !bad.empty()) throw std::invalid_argument(bad);
+    finish_simulation_options(ro.simulation, sim_flags, app);
+    {
+      // Every command that scores a robot validates it first (an intersecting robot is no robot).
+      PlacementOptions po;
+      po.cube_size_m = ro.simulation.cube_size_m;
+      const ValidationReport check = validate(place(robot, po));
+      if (!check.valid) {
+        std::cerr << "adam optimize: " << input_name(file) << ": self-intersecting robot: "
+                  << robot[check.intersections[0].first].name << " and " << robot[check.intersections[0].second].name
+                  << " overlap\n";
+        return kExitFailure;
+      }
+    }
 
     const bool show = !quiet && (progress || isatty(STDERR_FILENO));
     const auto t0 = std::chrono::steady_clock::now();
@@ -235,10 +247,16 @@ int run_optimize(int argc, char** argv) {
       }
       std::filesystem::rename(tmp, out_path);
     }
+    // The training score is the best of many chaotic evaluations: report what the tuned robot
+    // does on trials it was never selected on next to it.
+    SimulationOptions held = held_out(ro.simulation, 8);
+    held.statistic = TrialStatistic::Median;
+    const double held_median = simulate(r.best_robot, held).fitness;
     std::cerr << "adam optimize: " << ro.algorithm << " tuned " << map.dimension() << " values (" << params
-              << ") in " << r.evaluations << " evaluations, " << std::fixed << std::setprecision(1) << wall
-              << " s: fitness " << std::setprecision(4) << r.start_fitness << " -> " << r.best_fitness << " m ("
-              << r.status << ")";
+              << ") in " << r.evaluations << " evaluation" << (r.evaluations == 1 ? "" : "s") << " ("
+              << static_cast<long long>(r.evaluations) * ro.simulation.trials << " simulations), " << std::fixed
+              << std::setprecision(1) << wall << " s: fitness " << std::setprecision(4) << r.start_fitness << " -> "
+              << r.best_fitness << " m (" << r.status << "); held-out median " << held_median << " m over 8 trials";
     if (map.reference_module() >= 0) std::cerr << "; reference phase: " << robot[map.reference_module()].name;
     std::cerr << "\n";
     return g_stop.load() ? kExitFailure : kExitOk;

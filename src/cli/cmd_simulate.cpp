@@ -1,6 +1,6 @@
-// adam simulate FILE [--time T] [--dt DT] [--json] [--record traj.json]: simulate a robot
-// and report its fitness (seed chapter 6), head positions, motor energy and validity.
-#include <chrono>
+// adam simulate FILE [--time T] [--trials K] [--trial-seed S] [--json] [--record out.html]:
+// evaluate a robot exactly as evolve scores it (settle, K perturbed trials, the statistic)
+// and report its fitness, each trial, the motors' energy and the energy audit.
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -11,81 +11,114 @@
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/sim_options.hpp"
 
 namespace adam::cli {
 
 int run_simulate(int argc, char** argv) {
-  CLI::App app{"Simulate an Adam robot in ODE and report its fitness.", "adam simulate"};
+  CLI::App app{"Evaluate an Adam robot in ODE as evolve scores it and report its fitness.", "adam simulate"};
   SimulationOptions opt = default_simulation_options();
+  SimulationFlags flags;
   std::string file, record;
-  bool json = false, debug = false, exact = false;
+  bool json = false, debug = false;
   double rate = 30;
-  app.add_option("FILE", file, "Adam script")->required();
-  app.add_option("--time", opt.time_s, "simulated time in seconds")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--dt", opt.dt_s, "step size in seconds")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
-  app.add_option("--seed", opt.rng_seed, "seed of QuickStep's constraint reordering")->capture_default_str();
-  app.add_flag("--exact", exact, "use ODE's dWorldStep (Dantzig LCP) instead of QuickStep");
-  auto* record_opt = app.add_option("--record", record, "write body poses to this file: .json (raw trajectory) or .html "
-                                    "(3-D replay page); no name: FILE's name with .html")->expected(0, 1);
+  app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
+  add_simulation_options(app, opt, flags, /*seed_alias=*/true);
+  auto* record_opt = app.add_option("--record", record, "write trial 0's body poses to this file: .json (raw trajectory) "
+                                    "or .html (3-D replay page); no name: FILE's name with .html")->expected(0, 1);
   app.add_option("--rate", rate, "recording rate in frames per simulated second")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--cube-size", opt.cube_size_m, "edge of a cube in metres")->check(CLI::PositiveNumber);
+  app.add_option("--cube-size", opt.cube_size_m, "edge of a cube (m)")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--json", json, "print one JSON object");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  if (exact) opt.stepper = Stepper::Exact;
   if (record_opt->count() > 0 && record.empty()) record = std::filesystem::path(file).stem().string() + ".html";
-  if (!record.empty()) opt.record_rate_hz = rate;
   return guarded("simulate", [&] {
+    try {
+      finish_simulation_options(opt, flags, app);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "adam simulate: " << e.what() << "\n";
+      return kExitUsage;
+    }
+    opt.audit = true;
     const RobotSpec robot = expand(load_script(file, debug));
     PlacementOptions po;
     po.cube_size_m = opt.cube_size_m;
-    const Placement placement = place(robot, po);
-    const ValidationReport check = validate(placement);
+    const ValidationReport check = validate(place(robot, po));
     SimResult r;
     if (!check.valid) {
       r.reason = "self-intersecting robot: " + robot[check.intersections[0].first].name + " and " +
                  robot[check.intersections[0].second].name + " overlap";
     } else {
-      Simulation sim(robot, placement, opt);
-      r = sim.run();
-      if (record.ends_with(".html"))  // the replay page (adam_viewer, docs/viewer.md)
-        write_replay_html(record, robot, sim.trajectory(), r, {std::filesystem::path(file).filename().string()});
-      else if (!record.empty())
-        write_trajectory_json(sim.trajectory(), record);
+      r = simulate(robot, opt);
+      if (!record.empty()) {
+        SimulationOptions ro = opt;
+        ro.record_rate_hz = rate;
+        Trajectory traj;
+        const SimResult t0 = simulate_trial(robot, ro, trial_setup(ro, 0), &traj);
+        if (record.ends_with(".html"))  // the replay page (adam_viewer, docs/viewer.md)
+          write_replay_html(record, robot, traj, t0, {std::filesystem::path(file).filename().string()});
+        else
+          write_trajectory_json(traj, record);
+      }
     }
+    std::vector<double> trial_fitness;
+    for (const SimResult& t : r.trials) trial_fitness.push_back(t.fitness);
     if (json) {
       nlohmann::json out = {{"file", file},
                             {"valid", r.valid},
-                            {"reason", r.reason},
-                            {"fitness", r.fitness},
-                            {"head_start", r.head_start},
-                            {"head_end", r.head_end},
-                            {"time", r.time_s},
-                            {"dt", opt.dt_s},
+                            {"fitness_m", r.fitness},
+                            {"statistic", to_string(opt.statistic)},
+                            {"trials_m", trial_fitness},
+                            {"trial_seed", opt.trial_seed},
+                            {"head_start_m", r.head_start},
+                            {"head_end_m", r.head_end},
+                            {"time_s", r.time_s},
+                            {"settle_s", opt.settle_s},
+                            {"dt_s", opt.dt_s},
+                            {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
                             {"steps", r.steps},
-                            {"wall_time", r.wall_time_s},
-                            {"energy", r.energy_j},
+                            {"wall_time_s", r.wall_time_s},
+                            {"energy_j", r.energy_j},
+                            {"motor_work_j", r.motor_work_j},
+                            {"ground_work_j", r.ground_work_j},
+                            {"max_penetration_m", r.max_penetration_m},
+                            {"airborne_fraction", r.airborne_fraction},
+                            {"max_body_speed_mps", r.max_body_speed_mps},
                             {"modules", robot.size()},
                             {"bodies", r.bodies},
                             {"joints", r.joints},
                             {"ode_messages", r.ode_messages},
                             {"state_hash", r.state_hash}};
+      // Old key names, kept for scripts written against them (docs/cli.md).
+      out["fitness"] = r.fitness;
+      out["trials"] = trial_fitness;
+      out["energy"] = r.energy_j;
+      if (!r.valid) out["reason"] = r.reason;
       if (!record.empty()) out["record"] = record;
       std::cout << out.dump(2) << "\n";
     } else {
       auto v = [](const std::array<double, 3>& p) {
-        return "(" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")";
+        return "(" + sig(p[0], 4) + ", " + sig(p[1], 4) + ", " + sig(p[2], 4) + ")";
       };
-      std::cout << file << ": " << (r.valid ? "valid" : "INVALID: " + r.reason) << "\n"
-                << "  fitness     " << r.fitness << " m\n"
-                << "  head start  " << v(r.head_start) << " m\n"
-                << "  head end    " << v(r.head_end) << " m\n"
-                << "  time        " << r.time_s << " s in " << r.steps << " steps of " << opt.dt_s << " s\n"
-                << "  wall time   " << r.wall_time_s << " s\n"
-                << "  energy      " << r.energy_j << " J (motors)\n"
+      std::string trials;
+      for (double f : trial_fitness) trials += (trials.empty() ? "" : " ") + sig(f, 4);
+      std::cout << input_name(file) << ": " << (r.valid ? "valid" : "INVALID: " + r.reason) << "\n"
+                << "  fitness     " << sig(r.fitness, 4) << " m (" << to_string(opt.statistic) << " of "
+                << opt.trials << " trial" << (opt.trials == 1 ? "" : "s") << ", trial seed " << opt.trial_seed << ")\n"
+                << "  trials      " << trials << " m\n"
+                << "  head (trial 0) " << v(r.head_start) << " -> " << v(r.head_end) << " m\n"
+                << "  time        " << format_number(r.time_s) << " s after " << format_number(opt.settle_s)
+                << " s of settling, steps of " << format_number(opt.dt_s) << " s ("
+                << (opt.stepper == Stepper::Exact ? "exact" : "QuickStep") << "), " << r.steps << " steps in all\n"
+                << "  wall time   " << sig(r.wall_time_s, 3) << " s\n"
+                << "  motors      " << sig(r.energy_j, 4) << " J of |work|, " << sig(r.motor_work_j, 4)
+                << " J positive (mean per trial)\n"
+                << "  ground      " << sig(r.ground_work_j, 4) << " J net work on the robot, deepest contact "
+                << sig(r.max_penetration_m * 1000, 3) << " mm, airborne "
+                << sig(100 * r.airborne_fraction, 3) << " % of steps\n"
                 << "  bodies      " << r.bodies << ", hinge joints " << r.joints << "\n";
       if (r.ode_messages > 0) std::cout << "  ODE warnings " << r.ode_messages << "\n";
-      if (!record.empty()) std::cout << "  recorded    " << record << "\n";
+      if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";
     }
     return r.valid ? kExitOk : kExitFailure;
   });

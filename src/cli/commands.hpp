@@ -9,7 +9,9 @@ int run_check(int argc, char** argv);     ///< adam check FILE [--json] [--sweep
 int run_fmt(int argc, char** argv);       ///< adam fmt FILE [-i] [--check] [--expand]
 int run_bench_suite(int argc, char** argv);  ///< adam bench suite [--out DIR] [--seeds N] [--budget N] ...
 int run_optimize(int argc, char** argv);  ///< adam optimize FILE --params LIST [--algorithm NAME] [--evals N]
-int run_simulate(int argc, char** argv);  ///< adam simulate FILE [--time T] [--dt DT] [--json] [--record traj.json]
+int run_simulate(int argc, char** argv);
+int run_fidelity(int argc, char** argv);  ///< adam fidelity FILE [--time T] [--trials K] [--json]
+int run_simulate_unused_(int, char**);  ///< adam simulate FILE [--time T] [--dt DT] [--json] [--record traj.json]
 int run_evolve(int argc, char** argv);    ///< adam evolve [--pop N] [--mut R] [--generations G] [--out DIR] [--resume DIR] ...
 int run_view(int argc, char** argv);     ///< adam view FILE [--out page.html] [--time T]
 int run_render(int argc, char** argv);   ///< adam render FILE out.png [--at T] [--size WxH]

@@ -19,6 +19,7 @@ const Command kCommands[] = {
     {"check", adam::cli::run_check, "parse, expand, place and validate a robot; report modules and geometry"},
     {"fmt", adam::cli::run_fmt, "print (or rewrite with -i) the canonical form of a script"},
     {"simulate", adam::cli::run_simulate, "simulate a robot in ODE; report fitness, energy, validity"},
+    {"fidelity", adam::cli::run_fidelity, "is a robot's fitness physics? held-out trials, finer steps, energy audit"},
     {"evolve", adam::cli::run_evolve, "co-evolve bodies and controllers with the tree GA"},
     {"view", adam::cli::run_view, "simulate a robot and write its 3-D replay page (HTML)"},
     {"render", adam::cli::run_render, "simulate a robot and save a picture of it (PNG, headless Chromium)"},

@@ -1,6 +1,7 @@
 # adam_sim: ODE simulation of placed robots. Depends on adam_geometry.
 add_library(adam_sim
   simulation.cpp
+  fidelity.cpp
   ode_runtime.cpp
   evaluation.cpp
   trajectory.cpp

@@ -21,6 +21,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kMaxStopRad = kPi - 1e-6;  // ODE ignores stops outside (-pi, pi)
 constexpr int kMaxContactsCap = 16;
+constexpr int kMaxTrials = 1000;
+constexpr double kMaxSteps = 1e9;
 
 std::string num(double v) {
   std::ostringstream os;
@@ -107,7 +109,7 @@ struct Hinge {
   dJointID joint = nullptr;
   dJointFeedback feedback{};
   double lo_rad = 0, hi_rad = 0;         // allowed deviation: [-lo, hi]
-  double fmax = 0;
+  double fmax = 0;                       // min(script Fmax, the servo's stall torque)
   double amp_rad = 0, omega_rps = 0, phase_rad = 0;
   double spring = 0, damping = 0;        // elastic (N m/rad, N m s/rad)
   bool explicit_spring = false;          // elastic torque applied explicitly (else implicit stop)
@@ -119,6 +121,39 @@ struct Hinge {
 }  // namespace
 
 SimulationOptions default_simulation_options() { return SimulationOptions{}; }
+
+const char* to_string(TrialStatistic s) {
+  switch (s) {
+    case TrialStatistic::Mean: return "mean";
+    case TrialStatistic::Median: return "median";
+    case TrialStatistic::Min: return "min";
+  }
+  return "?";
+}
+
+TrialStatistic parse_trial_statistic(const std::string& name) {
+  for (TrialStatistic s : {TrialStatistic::Mean, TrialStatistic::Median, TrialStatistic::Min})
+    if (name == to_string(s)) return s;
+  throw std::invalid_argument("trial statistic: expected mean, median or min, got '" + name + "'");
+}
+
+double apply_statistic(TrialStatistic s, std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  switch (s) {
+    case TrialStatistic::Mean: {
+      double sum = 0;
+      for (double x : v) sum += x;
+      return sum / static_cast<double>(v.size());
+    }
+    case TrialStatistic::Median: {
+      std::sort(v.begin(), v.end());
+      const std::size_t n = v.size();
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    }
+    case TrialStatistic::Min: return *std::min_element(v.begin(), v.end());
+  }
+  return 0.0;
+}
 
 std::string check_options(const SimulationOptions& o) {
   auto bad = [](const char* field, const char* expected, double got) {
@@ -138,12 +173,26 @@ std::string check_options(const SimulationOptions& o) {
   if (!(o.friction >= 0)) return bad("friction", ">= 0 (infinity allowed)", o.friction);
   if (!(o.contact_erp >= 0 && o.contact_erp <= 1)) return bad("contact_erp", "a value in [0, 1]", o.contact_erp);
   if (!(o.contact_cfm >= 0 && std::isfinite(o.contact_cfm))) return bad("contact_cfm", ">= 0", o.contact_cfm);
+  if (!(o.contact_max_correcting_vel > 0)) return bad("contact_max_correcting_vel", "> 0", o.contact_max_correcting_vel);
+  if (!(o.contact_surface_layer >= 0 && std::isfinite(o.contact_surface_layer)))
+    return bad("contact_surface_layer", "a finite depth >= 0", o.contact_surface_layer);
   if (o.max_contacts < 1 || o.max_contacts > kMaxContactsCap) return bad("max_contacts", "1..16", o.max_contacts);
   if (!(o.max_speed_mps > 0)) return bad("max_speed_mps", "> 0", o.max_speed_mps);
   if (!(o.max_angular_speed_rps > 0)) return bad("max_angular_speed_rps", "> 0", o.max_angular_speed_rps);
   if (!(o.max_accel_mps2 > 0)) return bad("max_accel_mps2", "> 0", o.max_accel_mps2);
   if (!(o.record_rate_hz >= 0 && std::isfinite(o.record_rate_hz)))
     return bad("record_rate_hz", "a finite rate >= 0", o.record_rate_hz);
+  if (!(o.max_motor_torque_nm >= 0)) return bad("max_motor_torque_nm", ">= 0 (infinity: no limit)", o.max_motor_torque_nm);
+  if (!(o.max_motor_speed_rps > 0)) return bad("max_motor_speed_rps", "> 0 (infinity: no limit)", o.max_motor_speed_rps);
+  if (!(o.settle_s >= 0 && std::isfinite(o.settle_s))) return bad("settle_s", "a finite time >= 0", o.settle_s);
+  if (o.trials < 1 || o.trials > kMaxTrials) return bad("trials", "1..1000", o.trials);
+  if (static_cast<int>(o.statistic) > static_cast<int>(TrialStatistic::Min))
+    return bad("statistic", "mean, median or min", static_cast<int>(o.statistic));
+  if (!(o.trial_yaw_deg >= 0 && o.trial_yaw_deg <= 180)) return bad("trial_yaw_deg", "a range in [0, 180] degrees", o.trial_yaw_deg);
+  if (!(o.trial_drop_m >= 0 && std::isfinite(o.trial_drop_m))) return bad("trial_drop_m", "a finite height >= 0", o.trial_drop_m);
+  // A run is a count of steps: refuse what no machine could step (and what overflows the count).
+  if (o.time_s / o.dt_s > kMaxSteps || o.settle_s / o.dt_s > kMaxSteps)
+    return "time_s / dt_s: expected at most " + num(kMaxSteps) + " steps, got " + num(std::max(o.time_s, o.settle_s) / o.dt_s);
   return {};
 }
 
@@ -177,6 +226,18 @@ struct Simulation::Impl {
   std::uint32_t rng_state = 0;
   std::int64_t steps = 0;
   double energy = 0;
+  bool holding = false;        // settling: powered hinges hold their initial angles
+  // Audit of the measured time.
+  double motor_work = 0;
+  double ground_work = 0;
+  double max_penetration = 0;
+  std::int64_t airborne_steps = 0;
+  double max_speed2 = 0;
+  int plane_contacts = 0;      // ground contact points of the last step
+  std::vector<dJointFeedback> ground_feedback;  // [geoms * max_contacts] (audit only)
+  std::vector<dBodyID> ground_feedback_body;
+  std::vector<Eigen::Vector3d> audit_v0, audit_w0;  // [bodies] velocities before the step (audit only)
+  int body_index(dBodyID b) const { return static_cast<int>(reinterpret_cast<std::intptr_t>(dBodyGetData(b))); }
   bool valid = true;
   std::string reason;
   double wall_s = 0;
@@ -197,11 +258,13 @@ struct Simulation::Impl {
 
   static void near_callback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
+    if (a == self->plane) std::swap(a, b);  // ground contacts: the robot's geom first, so f1 is on the robot
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
     // Geoms of one body are never paired by ODE; bodies joined by a hinge are not tested.
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
     dContact* c = self->contact_buf;
     const int n = dCollide(a, b, self->opt.max_contacts, &c[0].geom, sizeof(dContact));
+    const bool ground = b == self->plane;
     for (int i = 0; i < n; ++i) {
       c[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       c[i].surface.mu = self->opt.friction;
@@ -209,6 +272,13 @@ struct Simulation::Impl {
       c[i].surface.soft_cfm = self->opt.contact_cfm;
       dJointID j = dJointCreateContact(self->world, self->contacts, &c[i]);
       dJointAttach(j, ba, bb);
+      if (!ground) continue;
+      self->max_penetration = std::max(self->max_penetration, static_cast<double>(c[i].geom.depth));
+      if (self->opt.audit && self->plane_contacts < static_cast<int>(self->ground_feedback.size())) {
+        dJointSetFeedback(j, &self->ground_feedback[self->plane_contacts]);
+        self->ground_feedback_body[self->plane_contacts] = ba;
+      }
+      ++self->plane_contacts;
     }
     self->contact_count += n;
   }
@@ -271,7 +341,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   dWorldSetQuickStepNumIterations(world, opt.quick_iterations);
   dWorldSetQuickStepW(world, opt.quick_sor_w);
   dWorldSetAutoDisableFlag(world, 0);
-  dWorldSetContactSurfaceLayer(world, 0.0);
+  dWorldSetContactSurfaceLayer(world, opt.contact_surface_layer);
+  if (opt.contact_max_correcting_vel < 1e30) dWorldSetContactMaxCorrectingVel(world, opt.contact_max_correcting_vel);
   // The robot's geoms in a simple space of their own, the plane in none: the plane is
   // collided with the robot's space (dSpaceCollide2), then the robot with itself
   // (dSpaceCollide). Measured against a hash space holding everything (docs/simulation.md):
@@ -320,6 +391,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     to_ode(frame.rotation, r);
     dBodySetPosition(body, com.x(), com.y(), com.z());
     dBodySetRotation(body, r);
+    dBodySetData(body, reinterpret_cast<void*>(static_cast<std::intptr_t>(b)));
     bodies[b] = body;
   }
   prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
@@ -365,7 +437,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       h.kind = HingeKind::Powered;
       h.lo_rad = p.lo_stop_deg * kDegToRad;
       h.hi_rad = p.hi_stop_deg * kDegToRad;
-      h.fmax = p.fmax;
+      h.fmax = std::min(p.fmax, opt.max_motor_torque_nm);
       h.amp_rad = p.amplitude_deg * kDegToRad;
       h.omega_rps = 2 * kPi * p.frequency_hz;
       h.phase_rad = p.phase_deg * kDegToRad;
@@ -412,6 +484,12 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
         if (!joined[a * bodies.size() + b]) unjointed_pairs.emplace_back(a, b);
   }
 
+  if (opt.audit) {
+    const std::size_t slots = 2 * n * static_cast<std::size_t>(opt.max_contacts);
+    ground_feedback.resize(slots);
+    ground_feedback_body.resize(slots, nullptr);
+  }
+
   // The head's frame is fixed to the body of its cube 0.
   const Pose head_body = body_pose(bodies[cube_body[0]]);
   head_local = head_body.inverse().apply(pl.hinge_anchor(0));
@@ -437,10 +515,12 @@ void Simulation::Impl::control() {
     dJointAddHingeTorque(h.joint, -h.spring * h.angle_rad - h.damping * dJointGetHingeAngleRate(h.joint));
   }
   const double t = time();
+  const double vmax = opt.max_motor_speed_rps;
   for (int i : powered) {
     Hinge& h = hinges[i];
-    const double target = std::clamp(h.amp_rad * std::sin(h.omega_rps * t + h.phase_rad), -h.lo_rad, h.hi_rad);
-    dJointSetHingeParam(h.joint, dParamVel, opt.motor_gain_per_s * (target - h.angle_rad));
+    const double target =
+        holding ? 0.0 : std::clamp(h.amp_rad * std::sin(h.omega_rps * t + h.phase_rad), -h.lo_rad, h.hi_rad);
+    dJointSetHingeParam(h.joint, dParamVel, std::clamp(opt.motor_gain_per_s * (target - h.angle_rad), -vmax, vmax));
   }
 }
 
@@ -464,7 +544,35 @@ void Simulation::Impl::after_step() {
     const Eigen::Vector3d c2 = vec(dBodyGetPosition(bodies[h.body2]));
     const Eigen::Vector3d r = vec(anchor) - c2;
     const Eigen::Vector3d tau = vec(h.feedback.t2) - r.cross(vec(h.feedback.f2));
-    energy += std::fabs(tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint)) * dt;
+    const double power = tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint);
+    energy += std::fabs(power) * dt;
+    motor_work += std::max(0.0, power) * dt;
+  }
+  // Ground: airborne steps, and (audit) the power of each contact's force and torque on its
+  // body at the velocities the step produced (the constraint forces act on those).
+  // Airborne: no ground contact and every geom's box clear of the ground by 1 % of a cube
+  // (a resting body leaves contact for a step now and then as contacts push it out).
+  if (plane_contacts == 0) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int g = 0, n = dSpaceGetNumGeoms(space); g < n; ++g) {
+      dReal aabb[6];
+      dGeomGetAABB(dSpaceGetGeom(space, g), aabb);
+      lowest = std::min(lowest, static_cast<double>(aabb[4]));
+    }
+    if (lowest > 0.01 * cube_size) ++airborne_steps;
+  }
+  if (opt.audit) {
+    const int k = std::min(plane_contacts, static_cast<int>(ground_feedback.size()));
+    for (int c = 0; c < k; ++c) {
+      const dJointFeedback& f = ground_feedback[c];
+      const dBodyID body = ground_feedback_body[c];
+      // At the step's mean velocity: the kinetic energy the force changes, F dt (v0 + v1) / 2, so
+      // that an impact (v1 ~ 0) counts as the loss it is.
+      const int b = body_index(body);
+      const Eigen::Vector3d v = 0.5 * (vec(dBodyGetLinearVel(body)) + audit_v0[b]);
+      const Eigen::Vector3d w = 0.5 * (vec(dBodyGetAngularVel(body)) + audit_w0[b]);
+      ground_work += (vec(f.f1).dot(v) + vec(f.t1).dot(w)) * dt;
+    }
   }
   // Sanity guard. The common case (every body finite and well inside the bounds) is decided
   // on a sum and on squared norms; anything near a bound takes the exact tests below, so
@@ -479,9 +587,11 @@ void Simulation::Impl::after_step() {
     const dReal* q = dBodyGetQuaternion(bodies[b]);
     const Eigen::Vector3d v = vec(pv);
     const double sum = pp[0] + pp[1] + pp[2] + pv[0] + pv[1] + pv[2] + pw[0] + pw[1] + pw[2] + q[0] + q[1] + q[2] + q[3];
-    if (std::isfinite(sum) && v.squaredNorm() < max_v2 && vec(pw).squaredNorm() < max_w2 &&
-        (v - prev_velocity[b]).squaredNorm() < max_dv2) {
+    const double v2 = v.squaredNorm();
+    if (std::isfinite(sum) && v2 < max_v2 && vec(pw).squaredNorm() < max_w2 &&
+        (v - prev_velocity[b]).squaredNorm() < max_dv2 && pp[2] > -cube_size) {
       prev_velocity[b] = v;
+      max_speed2 = std::max(max_speed2, v2);
       continue;
     }
     const Eigen::Vector3d p = vec(pp);
@@ -503,6 +613,13 @@ void Simulation::Impl::after_step() {
       valid = false;
       return;
     }
+    if (p.z() <= -cube_size) {
+      // A huge step lets bodies tunnel through the plane; whatever it scores is no physics.
+      reason = "body " + std::to_string(b) + " sank through the ground (centre at z = " + num(p.z()) + " m) at t = " +
+               num(time()) + " s";
+      valid = false;
+      return;
+    }
     const double accel = (v - prev_velocity[b]).norm() / dt;
     if (accel > opt.max_accel_mps2) {
       reason = "body " + std::to_string(b) + " acceleration " + num(accel) + " m/s^2 above the bound " +
@@ -511,6 +628,7 @@ void Simulation::Impl::after_step() {
       return;
     }
     prev_velocity[b] = v;
+    max_speed2 = std::max(max_speed2, v.squaredNorm());
   }
   if (opt.record_rate_hz > 0 && time() + 0.5 * dt >= next_record_s) record();
 }
@@ -569,6 +687,15 @@ bool Simulation::Impl::step_once() {
   detail::ensure_ode_thread();
   control();
   contact_count = 0;
+  plane_contacts = 0;
+  if (opt.audit) {
+    audit_v0.resize(bodies.size());
+    audit_w0.resize(bodies.size());
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      audit_v0[b] = vec(dBodyGetLinearVel(bodies[b]));
+      audit_w0[b] = vec(dBodyGetAngularVel(bodies[b]));
+    }
+  }
   dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
   if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
   const bool stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)
@@ -599,6 +726,30 @@ SimResult Simulation::run(double time_s) {
 
 SimResult Simulation::run() { return run(m->opt.time_s); }
 
+bool Simulation::settle(double seconds) {
+  Impl& s = *m;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto target = s.steps + static_cast<std::int64_t>(std::llround(seconds / s.opt.dt_s));
+  s.holding = true;
+  while (s.steps < target && step()) {
+  }
+  s.holding = false;
+  s.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!s.valid) return false;
+  // The measured time starts here, from the settled pose.
+  s.steps = 0;
+  s.energy = s.motor_work = s.ground_work = s.max_penetration = s.max_speed2 = 0;
+  s.airborne_steps = 0;
+  const Eigen::Vector3d h = head_position();
+  s.head_start = {h.x(), h.y(), h.z()};
+  if (s.opt.record_rate_hz > 0) {
+    s.traj.times_s.clear();
+    s.traj.frames.clear();
+    s.record();
+  }
+  return true;
+}
+
 SimResult Simulation::result() const {
   const Impl& s = *m;
   SimResult r;
@@ -616,6 +767,11 @@ SimResult Simulation::result() const {
   r.bodies = body_count();
   r.joints = joint_count();
   r.ode_messages = static_cast<int>(detail::ode_messages_on_thread() - s.messages_at_start);
+  r.motor_work_j = s.motor_work;
+  r.ground_work_j = s.ground_work;
+  r.max_penetration_m = s.max_penetration;
+  r.airborne_fraction = s.steps > 0 ? static_cast<double>(s.airborne_steps) / static_cast<double>(s.steps) : 0.0;
+  r.max_body_speed_mps = std::sqrt(s.max_speed2);
   return r;
 }
 
@@ -678,17 +834,112 @@ void Simulation::invalidate(const std::string& reason) {
   m->reason = reason;
 }
 
-SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double unit_interval(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+/// Turns a placement about the vertical through the world origin (the head's x, y) and lifts it.
+void move_placement(Placement& pl, double yaw_rad, double lift_m) {
+  const Pose t{Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0, lift_m)};
+  for (Pose& p : pl.module_frames) p = t * p;
+  for (Pose& p : pl.cubes) p = t * p;
+}
+
+std::array<double, 3> unturn(const std::array<double, 3>& p, double yaw_rad) {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  return {c * p[0] + s * p[1], -s * p[0] + c * p[1], p[2]};
+}
+
+}  // namespace
+
+TrialSetup trial_setup(const SimulationOptions& o, int k) {
+  const std::uint64_t base = splitmix64(splitmix64(o.trial_seed) ^ static_cast<std::uint64_t>(k));
+  TrialSetup t;
+  t.rng_seed = splitmix64(base ^ 1) ^ o.rng_seed;  // rng_seed (0) offsets every trial's QuickStep seed
+  t.yaw_deg = (2 * unit_interval(splitmix64(base ^ 2)) - 1) * o.trial_yaw_deg;
+  t.drop_m = unit_interval(splitmix64(base ^ 3)) * o.trial_drop_m * o.cube_size_m;
+  return t;
+}
+
+SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& options, const TrialSetup& setup,
+                         Trajectory* trajectory) {
   try {
     PlacementOptions po;
     po.cube_size_m = options.cube_size_m;
-    Simulation sim(robot, place(robot, po), options);
-    return sim.run();
+    Placement pl = place(robot, po);
+    const double yaw = setup.yaw_deg * kDegToRad;
+    move_placement(pl, yaw, setup.drop_m);
+    SimulationOptions o = options;
+    o.rng_seed = setup.rng_seed;
+    Simulation sim(robot, pl, o);
+    SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
+    if (trajectory) *trajectory = sim.trajectory();
+    // Positions in the trial's own frame (turned back by its yaw), so that directional
+    // fitness functions mean the same in every trial.
+    r.head_start = unturn(r.head_start, yaw);
+    r.head_end = unturn(r.head_end, yaw);
+    if (r.valid) r.fitness = std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
+    return r;
   } catch (const std::exception& e) {
     SimResult r;
     r.reason = e.what();
     return r;
   }
+}
+
+SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
+  SimResult out;
+  out.statistic = options.statistic;
+  if (std::string e = check_options(options); !e.empty()) {
+    out.reason = e;
+    return out;
+  }
+  const int k = options.trials;
+  out.trials.reserve(static_cast<std::size_t>(k));
+  for (int i = 0; i < k; ++i) out.trials.push_back(simulate_trial(robot, options, trial_setup(options, i)));
+  const SimResult& first = out.trials.front();
+  out.valid = true;
+  out.head_start = first.head_start;
+  out.head_end = first.head_end;
+  out.time_s = first.time_s;
+  out.bodies = first.bodies;
+  out.joints = first.joints;
+  out.state_hash = 14695981039346656037ull;
+  std::vector<double> fit;
+  for (int i = 0; i < k; ++i) {
+    const SimResult& t = out.trials[static_cast<std::size_t>(i)];
+    if (!t.valid && out.valid) {
+      out.valid = false;
+      out.reason = (k > 1 ? "trial " + std::to_string(i) + ": " : std::string()) + t.reason;
+    }
+    fit.push_back(t.fitness);
+    out.steps += t.steps;
+    out.wall_time_s += t.wall_time_s;
+    out.ode_messages += t.ode_messages;
+    out.energy_j += t.energy_j / k;
+    out.motor_work_j += t.motor_work_j / k;
+    out.ground_work_j += t.ground_work_j / k;
+    out.airborne_fraction += t.airborne_fraction / k;
+    out.max_penetration_m = std::max(out.max_penetration_m, t.max_penetration_m);
+    out.max_body_speed_mps = std::max(out.max_body_speed_mps, t.max_body_speed_mps);
+    hash_bytes(out.state_hash, &t.state_hash, sizeof t.state_hash);
+  }
+  out.fitness = out.valid ? apply_statistic(options.statistic, fit) : 0.0;
+  return out;
+}
+
+SimulationOptions held_out(SimulationOptions options, int trials) {
+  // A stream of trial seeds apart from the training ones: training uses trial_seed itself.
+  options.trial_seed = splitmix64(options.trial_seed ^ 0x68656c642d6f7574ull);  // "held-out"
+  options.trials = trials;
+  return options;
 }
 
 }  // namespace adam

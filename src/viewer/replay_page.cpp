@@ -136,9 +136,8 @@ Replay simulate_replay(const RobotSpec& robot, const SimulationOptions& options,
     return r;
   }
   try {
-    Simulation sim(robot, placement, opt);
-    r.result = sim.run();
-    r.trajectory = sim.trajectory();
+    // Trial 0 of the evaluation protocol: settled, perturbed as evolve scored it.
+    r.result = simulate_trial(robot, opt, trial_setup(opt, 0), &r.trajectory);
   } catch (const std::exception& e) {
     r.trajectory = still_trajectory(placement);
     r.result = SimResult{};

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -84,6 +85,19 @@ SimulationOptions simulation_from_settings(const fs::path& file, SimulationOptio
     get("max_speed_mps", base.max_speed_mps);
     get("max_angular_speed_rps", base.max_angular_speed_rps);
     get("max_accel_mps2", base.max_accel_mps2);
+    get("contact_max_correcting_vel", base.contact_max_correcting_vel);
+    get("settle_s", base.settle_s);
+    get("trial_seed", base.trial_seed);
+    get("trial_yaw_deg", base.trial_yaw_deg);
+    get("trial_drop_m", base.trial_drop_m);
+    get("max_motor_torque_nm", base.max_motor_torque_nm);
+    get("max_motor_speed_rps", base.max_motor_speed_rps);
+    // Runs made before the protocol: no limits, no settling (null: a limit that is off).
+    const double inf = std::numeric_limits<double>::infinity();
+    if (!s.contains("settle_s")) base.settle_s = 0, base.trial_yaw_deg = 0, base.trial_drop_m = 0;
+    if (!s.contains("max_motor_torque_nm") || s["max_motor_torque_nm"].is_null()) base.max_motor_torque_nm = inf;
+    if (!s.contains("max_motor_speed_rps") || s["max_motor_speed_rps"].is_null()) base.max_motor_speed_rps = inf;
+    if (!s.contains("contact_max_correcting_vel")) base.contact_max_correcting_vel = 1e30;
     if (s.contains("stepper") && s["stepper"].is_string())
       base.stepper = s["stepper"].get<std::string>() == "exact" ? Stepper::Exact : Stepper::Quick;
   } catch (const json::exception&) {
@@ -196,7 +210,7 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
       if (has(column.c_str())) c.series.push_back({name, col[column]});
     if (!c.series.empty()) charts.push_back(std::move(c));
   };
-  chart("fitness", "fitness", {{"best", "best"}, {"median", "median"}, {"mean", "mean"}}, false);
+  chart("fitness", "fitness", {{"best", "best"}, {"best_held_out", "best, held-out trials"}, {"median", "median"}, {"mean", "mean"}}, false);
   chart("invalid robots per generation", "robots",
         {{"invalid_intersection", "self-intersecting"}, {"invalid_too_large", "too large"},
          {"invalid_simulation", "simulation blew up"}},
@@ -290,6 +304,21 @@ std::string write_evolution_report(const std::string& dir, const EvolutionReport
       page.replay_title = "best robot so far (best.adam), simulated for " + number_text(sim.time_s) + " s";
     } catch (const std::exception&) {
       // A best.adam that does not parse (being replaced, or edited by hand) leaves no replay.
+    }
+  }
+  // The champion's fidelity check (written by evolve at the end of a run).
+  if (std::ifstream f(d / "fidelity.json"); f) {
+    try {
+      const json j = json::parse(f);
+      std::string ret;
+      for (const json& v : j.at("variants"))
+        ret += (ret.empty() ? "" : ", ") + v.at("name").get<std::string>() + " " + number_text(v.at("retention").get<double>(), 3);
+      page.facts.emplace_back("fidelity of the best robot", j.at("trustworthy").get<bool>() ? "trustworthy" : "NOT trustworthy");
+      page.facts.emplace_back("held-out median / score", ret);
+      page.facts.emplace_back("ground's work / motors' (worst trial)",
+                              number_text(100 * j.at("worst_ground_share").get<double>(), 3) + " %");
+    } catch (const std::exception&) {
+      // A fidelity.json being written or edited: no facts from it.
     }
   }
   page.population = population.empty() ? read_population_morphology(dir, sim.cube_size_m) : population;

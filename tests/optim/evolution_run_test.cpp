@@ -145,7 +145,7 @@ TEST(EvolutionRun, BestFileReproducesTheLoggedBestExactly) {
   EXPECT_EQ(best, r.population.best.robot);
   const SimResult again = simulate(best, settings_from_json(test::read_text(dir / "settings.json")).simulation);
   ASSERT_TRUE(again.valid);
-  EXPECT_EQ(find_fitness(s.fitness).score(again), r.population.best.fitness);
+  EXPECT_EQ(score(find_fitness(s.fitness), again), r.population.best.fitness);
   EXPECT_EQ(r.rows.back().best, r.population.best.fitness);
   EXPECT_TRUE(fs::exists(dir / ("best_gen000" + std::to_string(r.population.best_generation) + ".adam")));
   // The log's best column is the last row's "best" field, written as the shortest exact text.

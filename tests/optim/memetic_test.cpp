@@ -94,7 +94,7 @@ TEST(Memetic, RefinedRobotsAreWrittenBackWithTheirTrueFitness) {
     Individual ind;
     ind.robot = robots[i];
     ind.evaluated = ind.valid = true;
-    ind.fitness = f.score(start[i]);
+    ind.fitness = score(f, start[i]);
     pop.individuals.push_back(ind);
   }
   const int third = rank_order(pop).back();
@@ -124,7 +124,7 @@ TEST(Memetic, RefinedRobotsAreWrittenBackWithTheirTrueFitness) {
     EXPECT_NE(ind.robot, robots[static_cast<std::size_t>(i)]);
     EXPECT_EQ(ind.born, 4);
     const SimResult again = evaluate_many({ind.robot}, sim, 1).front();
-    EXPECT_EQ(f.score(again), ind.fitness);
+    EXPECT_EQ(score(f, again), ind.fitness);
     EXPECT_EQ(again.state_hash, ind.state_hash);
     EXPECT_EQ(again.energy_j, ind.energy_j);
   }

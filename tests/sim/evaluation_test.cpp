@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <thread>
 #include <vector>
@@ -51,7 +52,9 @@ TEST(Determinism, SameHashAtOneAndTwoWorkers) {
     EXPECT_EQ(one[i].state_hash, again[i].state_hash) << "robot " << i;
     EXPECT_EQ(one[i].fitness, two[i].fitness) << "robot " << i;  // bit-identical
     EXPECT_EQ(one[i].energy_j, two[i].energy_j) << "robot " << i;
-    EXPECT_EQ(one[i].steps, 300);
+    // Every trial settles, then runs the measured time.
+    const SimulationOptions o = short_run();
+    EXPECT_EQ(one[i].steps, o.trials * std::llround(o.time_s / o.dt_s));
   }
   // Results are in input order: each equals a lone simulation of its robot.
   for (std::size_t i = 0; i < robots.size(); ++i)
@@ -60,9 +63,15 @@ TEST(Determinism, SameHashAtOneAndTwoWorkers) {
 
 TEST(Determinism, InterleavedSimulationsInOneThreadDoNotDisturbEachOther) {
   const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
-  const std::uint64_t alone = simulate(quad, short_run()).state_hash;
-  Simulation a(quad, place(quad), short_run()), b(quad, place(quad), short_run());
-  for (int k = 0; k < 300; ++k) {
+  // One plain trial: no settling, no yaw or drop, the QuickStep seed of trial 0.
+  SimulationOptions o = short_run();
+  o.trials = 1;
+  o.settle_s = 0;
+  o.trial_yaw_deg = o.trial_drop_m = 0;
+  const std::uint64_t alone = simulate(quad, o).trials.at(0).state_hash;
+  o.rng_seed = trial_setup(o, 0).rng_seed;
+  Simulation a(quad, place(quad), o), b(quad, place(quad), o);
+  for (int k = 0; k < std::llround(o.time_s / o.dt_s); ++k) {
     a.step();
     b.step();
   }

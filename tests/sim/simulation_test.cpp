@@ -140,7 +140,11 @@ TEST(Simulation, PoweredHingeFollowsFirstOrderMotorLaw) {
   const RobotSpec robot = RobotSpec::from_modules(ms);
   SimulationOptions opt = default_simulation_options();
   opt.gravity_mps2 = 0;
-  Simulation sim(robot, place(robot), opt);
+  opt.max_motor_speed_rps = std::numeric_limits<double>::infinity();  // the law itself; the limit: fidelity_test
+  Placement in_the_air = place(robot);  // no ground contact (its correction would load the motor)
+  for (Pose& p : in_the_air.module_frames) p.position.z() += 2;
+  for (Pose& p : in_the_air.cubes) p.position.z() += 2;
+  Simulation sim(robot, in_the_air, opt);
   double q = 0, max_err = 0, max_track = 0;
   for (int k = 0; k < 300; ++k) {
     const double t = k * opt.dt_s;

@@ -184,7 +184,8 @@ void soak_one(const Settings& s, std::int64_t index, adam::Validator& validator,
       ++c.sim_invalid[normalise(r.reason)];
     if (s.recheck_every > 0 && index % s.recheck_every == 0) {
       ++c.rechecked;
-      const adam::SimResult again = adam::simulate(robot, sim_options);
+      adam::Simulation twin(robot, placement, sim_options);
+      const adam::SimResult again = twin.run();
       if (again.state_hash != r.state_hash || again.valid != r.valid || again.steps != r.steps) ++c.nondeterministic;
     }
     return;

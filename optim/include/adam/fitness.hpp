@@ -27,8 +27,12 @@ const std::vector<FitnessFunction>& fitness_functions();
 /// The function called `name`. Throws std::invalid_argument listing the known names.
 const FitnessFunction& find_fitness(const std::string& name);
 
-/// Energy (J) added to the motor energy before dividing in "efficiency", so that robots
-/// that use no motor energy do not score infinity.
-inline constexpr double kEfficiencyEnergyFloorJ = 1.0;
+/// Positive motor work (J) below which "efficiency" scores 0: a robot that does no work
+/// does not walk (before settling, such robots won by toppling for free).
+inline constexpr double kEfficiencyMinWorkJ = 1.0;
+
+/// The score of an evaluation: f of each trial, combined by the evaluation's statistic (or
+/// f of the result itself when it has no trials). 0 for an invalid result.
+double score(const FitnessFunction& f, const SimResult& r);
 
 }  // namespace adam

@@ -44,7 +44,7 @@ struct Interval {
 struct GeneRanges {
   Interval init_angle_deg{-150.0, 150.0};
   Interval stop_deg{0.0, 150.0};        ///< low and high stop
-  Interval fmax{0.0, 500.0};            ///< N·m (script range [0, 10000])
+  Interval fmax{0.0, 200.0};            ///< N·m, up to the servo's stall torque (was 500; script range [0, 10000])
   Interval amplitude_deg{0.0, 180.0};
   Interval frequency_hz{0.1, 3.0};      ///< (script range [0, 100])
   Interval phase_deg{0.0, 360.0};

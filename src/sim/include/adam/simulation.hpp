@@ -34,12 +34,23 @@ enum class Stepper : std::uint8_t {
   Exact,  ///< dWorldStep: Dantzig LCP, O(constraints^3); uses no random generator
 };
 
+/// How the trials of one evaluation are scored (docs/simulation.md, "Trials").
+enum class TrialStatistic : std::uint8_t {
+  Mean,    ///< mean over trials
+  Median,  ///< median over trials
+  Min,     ///< the worst trial (RoboGen's choice)
+};
+
+/// "mean", "median", "min"; parse_trial_statistic throws std::invalid_argument for others.
+const char* to_string(TrialStatistic s);
+TrialStatistic parse_trial_statistic(const std::string& name);
+
 /// Everything that sets up one evaluation. Get the documented defaults from
 /// default_simulation_options() (the same values as a value-initialised struct).
 struct SimulationOptions {
   // Run.
   double time_s = 10.0;             ///< simulated duration of run() (s)
-  double dt_s = 0.01;               ///< step size (s); docs/simulation.md explains the choice
+  double dt_s = 0.005;              ///< step size (s); docs/simulation.md, "Convergence study" (was 0.01)
   Stepper stepper = Stepper::Quick;
   int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
@@ -60,6 +71,8 @@ struct SimulationOptions {
   double contact_erp = 0.2;         ///< contact softness: error reduction per step
   double contact_cfm = 1e-5;        ///< contact softness: constraint force mixing
   int max_contacts = 4;             ///< contact points per colliding geom pair, 1..16
+  double contact_max_correcting_vel = 0.1;  ///< fastest velocity (m/s) at which contacts push penetration out (was none: ODE's default)
+  double contact_surface_layer = 0.0;        ///< penetration (m) contacts leave uncorrected
 
   // Sanity guard: exceeding a bound makes the run invalid.
   double max_speed_mps = 100.0;         ///< linear speed of any body's centre of mass
@@ -68,6 +81,23 @@ struct SimulationOptions {
 
   // Recording (0 = off): body poses this many times per simulated second.
   double record_rate_hz = 0.0;
+
+  // Actuator (docs/simulation.md, "Actuator"): the servo every powered hinge is. The torque
+  // a hinge applies is at most min(Fmax of its script, max_motor_torque_nm); its commanded
+  // speed at most max_motor_speed_rps. Infinity turns a limit off (the old behaviour).
+  double max_motor_torque_nm = 200.0;  ///< stall torque of the module's servo (N m)
+  double max_motor_speed_rps = 1.6;    ///< no-load speed of the module's servo (rad/s)
+
+  // Protocol of simulate() (not of a bare Simulation): settle, then K perturbed trials.
+  double settle_s = 1.0;            ///< motors hold the initial angles this long before the measured time
+  int trials = 4;                   ///< K: trials per evaluation
+  std::uint64_t trial_seed = 1;     ///< seed of the trials' perturbations (QuickStep seed, yaw, drop)
+  TrialStatistic statistic = TrialStatistic::Mean;  ///< how the K trial fitnesses become one
+  double trial_yaw_deg = 180.0;     ///< start yaw drawn uniformly in [-this, this] (degrees)
+  double trial_drop_m = 0.02;       ///< start height above resting drawn uniformly in [0, this] (m, times cube size)
+
+  // Energy audit (costs a contact feedback per ground contact): work of the ground on the robot.
+  bool audit = false;
 };
 
 /// The defaults above, in one place (Box2D's b2DefaultWorldDef pattern).
@@ -91,6 +121,19 @@ struct SimResult {
   int bodies = 0;                        ///< ODE bodies
   int joints = 0;                        ///< ODE hinge joints
   int ode_messages = 0;                  ///< ODE warnings (e.g. LCP trouble) during the run, counted not printed
+
+  // Energy audit of the measured time (after settling).
+  double motor_work_j = 0.0;             ///< positive work of the motors: integral of max(0, tau * omega) dt (J)
+  double ground_work_j = 0.0;            ///< net work of the ground's contact forces on the robot (J; only with options.audit)
+  double max_penetration_m = 0.0;        ///< deepest contact with the ground (m)
+  double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge)
+  double max_body_speed_mps = 0.0;       ///< fastest centre of mass seen (m/s)
+
+  // Trials (simulate() with options.trials >= 1): the fields above aggregate them (fitness
+  // by the statistic, energies and audit figures as means, maxima as maxima, steps and wall
+  // time summed, head_start/head_end of trial 0); each trial's own result is here.
+  TrialStatistic statistic = TrialStatistic::Mean;
+  std::vector<SimResult> trials;
 };
 
 /// Body poses sampled during a run (for a viewer). Body b holds cubes body_cubes[b].
@@ -129,6 +172,10 @@ class Simulation {
   SimResult run(double time_s);
   /// Steps until options.time_s.
   SimResult run();
+  /// Holds every powered hinge at its initial angle for `seconds`, then starts the measured
+  /// time from the settled pose: time, steps, energy, audit figures and the head's start are
+  /// reset, the oscillators start at phase t = 0. Returns false when the run turned invalid.
+  bool settle(double seconds);
   /// The outcome so far.
   SimResult result() const;
 
@@ -175,8 +222,31 @@ class Simulation {
   std::unique_ptr<Impl> m;
 };
 
-/// Places `robot` (cube size from the options) and simulates it for options.time_s. Never
-/// throws for a bad robot or options: the result is invalid with the reason.
+/// Perturbation of one trial, derived from (trial_seed, k) alone.
+struct TrialSetup {
+  std::uint64_t rng_seed = 0;  ///< QuickStep's reordering seed
+  double yaw_deg = 0.0;        ///< start rotation about the vertical through the head's origin
+  double drop_m = 0.0;         ///< start height above resting on the ground
+};
+TrialSetup trial_setup(const SimulationOptions& options, int k);
+
+/// One trial: places `robot`, applies the perturbation, settles for options.settle_s and
+/// simulates options.time_s. Never throws for a bad robot or options (invalid result).
+/// With `trajectory` and options.record_rate_hz > 0, the trial's recorded poses (from the
+/// settled pose on, in the world frame) are copied there.
+SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& options, const TrialSetup& setup,
+                         Trajectory* trajectory = nullptr);
+
+/// The evaluation protocol: options.trials trials (trial_setup(options, k), k = 0..K-1),
+/// aggregated as SimResult documents. fitness is the statistic of the trials' distances;
+/// the evaluation is invalid when any trial is. Never throws for a bad robot or options.
 SimResult simulate(const RobotSpec& robot, const SimulationOptions& options = default_simulation_options());
+
+/// `options` with the trial seed of held-out trials: seeds no training evaluation with the
+/// same trial_seed uses (docs/simulation.md, "Held-out trials").
+SimulationOptions held_out(SimulationOptions options, int trials = 8);
+
+/// The statistic of values (empty: 0).
+double apply_statistic(TrialStatistic s, std::vector<double> values);
 
 }  // namespace adam

@@ -1,0 +1,125 @@
+// adam fidelity FILE [--time T] [--trials K] [--json]: is the robot's fitness physics?
+// The protocol's score against held-out trials at dt, dt/2, dt/4, the exact solver and 4x
+// the iterations, an energy audit, and a verdict (exit 1 when not trustworthy).
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "adam/fidelity.hpp"
+#include "adam/placement.hpp"
+#include "adam/validation.hpp"
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "cli/sim_options.hpp"
+
+namespace adam::cli {
+
+int run_fidelity(int argc, char** argv) {
+  CLI::App app{"Check that a robot's fitness is physics: held-out trials at finer steps and the exact solver, "
+               "an energy audit, a verdict (exit 1 when not trustworthy).",
+               "adam fidelity"};
+  SimulationOptions opt = default_simulation_options();
+  SimulationFlags flags;
+  std::string file;
+  int held = 8, threads = 0;
+  bool json = false;
+  app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
+  add_simulation_options(app, opt, flags, /*seed_alias=*/true);
+  // --trials here is the held-out count; the protocol's own K is --protocol-trials.
+  app.remove_option(app.get_option("--trials"));
+  app.add_option("--trials", held, "held-out trials per variant")->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--protocol-trials", opt.trials, "trials of the protocol whose score is checked (K)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (0: one per core)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_flag("--json", json, "print one JSON object");
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  return guarded("fidelity", [&] {
+    try {
+      if (flags.legacy && !app.count("--protocol-trials")) opt.trials = 1;
+      finish_simulation_options(opt, flags, app);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "adam fidelity: " << e.what() << "\n";
+      return kExitUsage;
+    }
+    const RobotSpec robot = expand(load_script(file, false));
+    PlacementOptions po;
+    po.cube_size_m = opt.cube_size_m;
+    const ValidationReport check = validate(place(robot, po));
+    if (!check.valid) {
+      std::cerr << "adam fidelity: " << input_name(file) << ": self-intersecting robot: "
+                << robot[check.intersections[0].first].name << " and " << robot[check.intersections[0].second].name
+                << " overlap\n";
+      return kExitFailure;
+    }
+    const FidelityReport rep = check_fidelity(robot, opt, held, threads);
+    if (json) {
+      nlohmann::json variants = nlohmann::json::array();
+      for (const FidelityVariant& v : rep.variants) {
+        std::vector<double> f;
+        for (const SimResult& t : v.result.trials) f.push_back(t.fitness);
+        variants.push_back({{"name", v.name},
+                            {"dt_s", v.options.dt_s},
+                            {"stepper", v.options.stepper == Stepper::Exact ? "exact" : "quick"},
+                            {"iterations", v.options.quick_iterations},
+                            {"valid", v.result.valid},
+                            {"median_m", v.median},
+                            {"q1_m", v.q1},
+                            {"q3_m", v.q3},
+                            {"min_m", v.min},
+                            {"retention", v.retention},
+                            {"passes", v.passes},
+                            {"trials_m", f}});
+      }
+      std::vector<double> train;
+      for (const SimResult& t : rep.training.trials) train.push_back(t.fitness);
+      nlohmann::json out = {{"file", file},
+                            {"score_m", rep.score},
+                            {"protocol", {{"trials", opt.trials},
+                                          {"trial_seed", opt.trial_seed},
+                                          {"statistic", to_string(opt.statistic)},
+                                          {"time_s", opt.time_s},
+                                          {"settle_s", opt.settle_s},
+                                          {"dt_s", opt.dt_s},
+                                          {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
+                                          {"max_motor_torque_nm", opt.max_motor_torque_nm},
+                                          {"max_motor_speed_rps", opt.max_motor_speed_rps}}},
+                            {"training_trials_m", train},
+                            {"held_out_trials", held},
+                            {"variants", variants},
+                            {"audit", {{"motor_work_j", rep.motor_work_j},
+                                       {"ground_work_j", rep.ground_work_j},
+                                       {"worst_ground_share", rep.worst_ground_share},
+                                       {"max_penetration_m", rep.max_penetration_m},
+                                       {"airborne_fraction", rep.airborne_fraction},
+                                       {"max_body_speed_mps", rep.max_body_speed_mps}}},
+                            {"trustworthy", rep.trustworthy},
+                            {"reasons", rep.reasons}};
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << input_name(file) << ": score " << sig(rep.score) << " m (" << to_string(opt.statistic) << " of "
+                << opt.trials << " training trial" << (opt.trials == 1 ? "" : "s") << ", " << sig(opt.time_s)
+                << " s after " << sig(opt.settle_s) << " s of settling)\n"
+                << "held-out trials: " << held << " per variant\n"
+                << "  variant          median      [q1, q3]           min    retention\n";
+      for (const FidelityVariant& v : rep.variants) {
+        char line[200];
+        std::snprintf(line, sizeof line, "  %-14s %8s m  [%7s, %7s]  %7s m  %7s %s\n", v.name.c_str(),
+                      sig(v.median, 4).c_str(), sig(v.q1, 4).c_str(), sig(v.q3, 4).c_str(), sig(v.min, 4).c_str(),
+                      sig(v.retention, 3).c_str(), v.result.valid ? (v.passes ? "ok" : "LOW") : "INVALID");
+        std::cout << line;
+      }
+      std::cout << "energy audit (default step, held-out trials, mean per trial):\n"
+                << "  motors' positive work   " << sig(rep.motor_work_j) << " J\n"
+                << "  ground's net work       " << sig(rep.ground_work_j) << " J (worst trial "
+                << sig(100 * rep.worst_ground_share, 3) << " % of the motors')\n"
+                << "  deepest ground contact  " << sig(rep.max_penetration_m * 1000, 3) << " mm\n"
+                << "  airborne                " << sig(100 * rep.airborne_fraction, 3) << " % of steps\n"
+                << "  fastest body            " << sig(rep.max_body_speed_mps, 3) << " m/s\n"
+                << "verdict: " << (rep.trustworthy ? "trustworthy" : "NOT trustworthy") << "\n";
+      for (const std::string& r : rep.reasons) std::cout << "  - " << r << "\n";
+    }
+    return rep.trustworthy ? kExitOk : kExitFailure;
+  });
+}
+
+}  // namespace adam::cli

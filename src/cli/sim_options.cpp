@@ -1,0 +1,79 @@
+#include "cli/sim_options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+
+namespace adam::cli {
+
+std::string sig(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+void apply_legacy_physics(SimulationOptions& o) {
+  const double inf = std::numeric_limits<double>::infinity();
+  o.max_motor_torque_nm = inf;
+  o.max_motor_speed_rps = inf;
+  o.settle_s = 0;
+  o.trials = 1;
+  o.trial_yaw_deg = 0;
+  o.trial_drop_m = 0;
+}
+
+SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
+  f.time = app.add_option("--time", o.time_s, "measured simulated time per trial (s), after settling")
+               ->check(CLI::NonNegativeNumber)
+               ->capture_default_str();
+  app.add_option("--dt", o.dt_s, "step size (s); above 0.01 is outside the convergence study")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  app.add_flag("--exact", f.exact, "use ODE's dWorldStep (Dantzig LCP) instead of QuickStep");
+  app.add_option("--iterations", o.quick_iterations, "QuickStep iterations per step")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  app.add_option("--trials", o.trials, "trials per evaluation (K), each with its own perturbation")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option(seed_alias ? "--trial-seed,--seed" : "--trial-seed", o.trial_seed, "seed of the trials' perturbations")
+      ->capture_default_str();
+  app.add_option("--statistic", f.statistic, "how K trials score: mean, median or min (default " +
+                                                 std::string(to_string(o.statistic)) + ")")
+      ->check(CLI::IsMember({"mean", "median", "min"}));
+  app.add_option("--settle", o.settle_s, "seconds the motors hold the initial angles before the measured time")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-torque", o.max_motor_torque_nm, "servo stall torque, caps every Fmax (N m; inf: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-speed", o.max_motor_speed_rps, "servo no-load speed (rad/s; inf: none)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--legacy-physics", f.legacy,
+               "the physics before the fidelity protocol: no actuator limits, no settling, one unperturbed trial");
+  return f;
+}
+
+void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, const CLI::App& app) {
+  if (f.legacy) {
+    SimulationOptions given = o;
+    apply_legacy_physics(o);
+    // Options given explicitly win over the preset.
+    if (app.count("--trials")) o.trials = given.trials;
+    if (app.count("--settle")) o.settle_s = given.settle_s;
+    if (app.count("--max-torque")) o.max_motor_torque_nm = given.max_motor_torque_nm;
+    if (app.count("--max-speed")) o.max_motor_speed_rps = given.max_motor_speed_rps;
+  }
+  if (f.exact) o.stepper = Stepper::Exact;
+  if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
+  if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);
+  if (o.dt_s > kMaxStudiedDt * (1 + 1e-9))
+    std::cerr << "adam: warning: --dt " << o.dt_s << " is above " << kMaxStudiedDt
+              << " s, the largest step of the convergence study (docs/simulation.md); "
+                 "check the figures with `adam fidelity`\n";
+}
+
+}  // namespace adam::cli

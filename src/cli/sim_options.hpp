@@ -1,0 +1,41 @@
+// The options every command that simulates shares: step and solver, the actuator, and the
+// evaluation protocol (settling, trials, their seed and statistic). One definition, so that
+// `simulate`, `fidelity`, `evolve`, `optimize` and `bench suite` spell and check them alike
+// (docs/cli.md).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "adam/simulation.hpp"
+
+namespace adam::cli {
+
+/// What add_simulation_options() adds to a command.
+struct SimulationFlags {
+  bool exact = false;           ///< --exact
+  bool legacy = false;          ///< --legacy-physics
+  std::string statistic;        ///< --statistic (empty: keep)
+  CLI::Option* time = nullptr;  ///< --time, for commands that need to know whether it was given
+};
+
+/// Adds --time, --dt, --exact, --iterations, --trials, --trial-seed (--seed alias where
+/// `seed_alias`), --statistic, --settle, --max-torque, --max-speed, --legacy-physics.
+SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& options, SimulationFlags& flags,
+                                        bool seed_alias = false);
+
+/// Applies the flags after parsing (legacy physics first, so that explicit options given with
+/// it still win) and checks the result; throws std::invalid_argument with the option's name.
+void finish_simulation_options(SimulationOptions& options, const SimulationFlags& flags, const CLI::App& app);
+
+/// The old physics (before the fidelity protocol): no actuator limits, no settling, one
+/// unperturbed trial. Scripts and runs made before keep their meaning with it.
+void apply_legacy_physics(SimulationOptions& options);
+
+/// `v` rounded to `digits` significant digits, for figures people read (not for files read back).
+std::string sig(double v, int digits = 4);
+
+/// A dt above this is outside the convergence study (docs/simulation.md): a warning is printed.
+inline constexpr double kMaxStudiedDt = 0.01;
+
+}  // namespace adam::cli

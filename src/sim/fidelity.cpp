@@ -1,0 +1,143 @@
+#include "adam/fidelity.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+namespace adam {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials, int threads,
+                              const FidelityCriteria& c) {
+  FidelityReport rep;
+  SimulationOptions train = options;
+  train.audit = true;
+  const SimulationOptions held = held_out(train, held_out_trials);
+
+  auto variant = [&](const char* name, auto change) {
+    FidelityVariant v;
+    v.name = name;
+    v.options = held;
+    change(v.options);
+    rep.variants.push_back(std::move(v));
+  };
+  variant("default", [](SimulationOptions&) {});
+  variant("dt/2", [](SimulationOptions& o) { o.dt_s /= 2; });
+  variant("dt/4", [](SimulationOptions& o) { o.dt_s /= 4; });
+  variant("exact", [](SimulationOptions& o) { o.stepper = Stepper::Exact; });
+  variant("4x iterations", [](SimulationOptions& o) { o.quick_iterations *= 4; });
+  if (options.stepper == Stepper::Exact) rep.variants.pop_back();  // iterations do not apply
+
+  // Jobs: the training evaluation and every (variant, trial), spread over threads.
+  struct Job {
+    int variant;  // -1: training
+    int trial;
+  };
+  std::vector<Job> jobs{{-1, 0}};
+  for (int v = 0; v < static_cast<int>(rep.variants.size()); ++v)
+    for (int k = 0; k < held_out_trials; ++k) jobs.push_back({v, k});
+  std::vector<std::vector<SimResult>> trials(rep.variants.size(), std::vector<SimResult>(held_out_trials));
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      const Job& j = jobs[i];
+      if (j.variant < 0) {
+        rep.training = simulate(robot, train);
+        continue;
+      }
+      const SimulationOptions& o = rep.variants[j.variant].options;
+      trials[j.variant][j.trial] = simulate_trial(robot, o, trial_setup(o, j.trial));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(jobs.size())); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  rep.score = rep.training.fitness;
+  if (!rep.training.valid) rep.reasons.push_back("the protocol's own evaluation is invalid: " + rep.training.reason);
+  const double slack = c.retention_slack_cubes * options.cube_size_m;
+  for (std::size_t v = 0; v < rep.variants.size(); ++v) {
+    FidelityVariant& fv = rep.variants[v];
+    // Aggregate as simulate() would.
+    SimResult& agg = fv.result;
+    agg.valid = true;
+    agg.trials = trials[v];
+    std::vector<double> fit;
+    for (std::size_t k = 0; k < agg.trials.size(); ++k) {
+      const SimResult& t = agg.trials[k];
+      if (!t.valid && agg.valid) {
+        agg.valid = false;
+        agg.reason = "held-out trial " + std::to_string(k) + ": " + t.reason;
+      }
+      fit.push_back(t.valid ? t.fitness : 0.0);
+      agg.motor_work_j += t.motor_work_j / static_cast<double>(agg.trials.size());
+      agg.ground_work_j += t.ground_work_j / static_cast<double>(agg.trials.size());
+      agg.energy_j += t.energy_j / static_cast<double>(agg.trials.size());
+      agg.airborne_fraction += t.airborne_fraction / static_cast<double>(agg.trials.size());
+      agg.max_penetration_m = std::max(agg.max_penetration_m, t.max_penetration_m);
+      agg.max_body_speed_mps = std::max(agg.max_body_speed_mps, t.max_body_speed_mps);
+      agg.steps += t.steps;
+      agg.wall_time_s += t.wall_time_s;
+    }
+    fv.median = quantile(fit, 0.5);
+    fv.q1 = quantile(fit, 0.25);
+    fv.q3 = quantile(fit, 0.75);
+    fv.min = fit.empty() ? 0.0 : *std::min_element(fit.begin(), fit.end());
+    agg.fitness = fv.median;
+    fv.retention = rep.score > 0 ? fv.median / rep.score : (fv.median == 0 ? 1.0 : 0.0);
+    fv.passes = agg.valid && (fv.retention >= c.min_retention || std::fabs(fv.median - rep.score) <= slack);
+    if (!agg.valid) rep.reasons.push_back(fv.name + ": " + agg.reason);
+    else if (!fv.passes)
+      rep.reasons.push_back(fv.name + ": held-out median " + fmt(fv.median) + " m keeps " + fmt(fv.retention) +
+                            " of the score " + fmt(rep.score) + " m (at least " + fmt(c.min_retention) + " needed)");
+  }
+
+  // Audit on the default variant's held-out trials.
+  const FidelityVariant& d = rep.variants.front();
+  rep.motor_work_j = d.result.motor_work_j;
+  rep.ground_work_j = d.result.ground_work_j;
+  rep.max_penetration_m = d.result.max_penetration_m;
+  rep.airborne_fraction = d.result.airborne_fraction;
+  rep.max_body_speed_mps = d.result.max_body_speed_mps;
+  for (const SimResult& t : d.result.trials) {
+    if (t.ground_work_j <= c.ground_work_floor_j) continue;
+    rep.worst_ground_share = std::max(rep.worst_ground_share, t.ground_work_j / std::max(t.motor_work_j, c.ground_work_floor_j));
+  }
+  if (rep.worst_ground_share > c.max_ground_work_share)
+    rep.reasons.push_back("the ground does net positive work on the robot: up to " + fmt(100 * rep.worst_ground_share) +
+                          " % of the motors' positive work in a trial (at most " + fmt(100 * c.max_ground_work_share) +
+                          " % allowed): an energy leak of the contact model");
+  if (rep.max_penetration_m > c.max_penetration_cubes * options.cube_size_m)
+    rep.reasons.push_back("contacts penetrate the ground by up to " + fmt(rep.max_penetration_m / options.cube_size_m) +
+                          " cube edges (at most " + fmt(c.max_penetration_cubes) + ")");
+  if (options.dt_s > c.max_dt_s * (1 + 1e-9))
+    rep.reasons.push_back("dt " + fmt(options.dt_s) + " s is above " + fmt(c.max_dt_s) +
+                          " s, the largest step the convergence study found trustworthy");
+  rep.trustworthy = rep.reasons.empty();
+  return rep;
+}
+
+}  // namespace adam

@@ -1,0 +1,62 @@
+// Is a robot's fitness physics or integrator luck? (docs/simulation.md, "Fidelity".)
+//
+// The robot is scored by the evaluation protocol (the training score, as evolve would score
+// it), then re-simulated on held-out trials, trials whose seeds no training evaluation uses,
+// at the default step, at dt/2 and dt/4, with the exact solver and with 4x the QuickStep
+// iterations. Each variant's held-out median over the training score is its retention.
+// An energy audit (positive motor work, the ground's net work, penetration, time in the
+// air) tells whether the robot moves by its motors or by the simulator's leaks.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "adam/robot_spec.hpp"
+#include "adam/simulation.hpp"
+
+namespace adam {
+
+/// Thresholds of the verdict.
+struct FidelityCriteria {
+  double min_retention = 0.8;        ///< held-out median / training score, every variant
+  double retention_slack_cubes = 0.1;  ///< a median within this many cube edges of the score also passes
+  double max_ground_work_share = 0.05; ///< ground's net work over the motors' positive work (worst trial)
+  double ground_work_floor_j = 1.0;  ///< ground work below this (J, per trial) passes whatever the share
+  double max_penetration_cubes = 0.1;  ///< deepest ground contact, in cube edges (one impact step at ~10 m/s)
+  double max_dt_s = 0.01;            ///< the largest step the convergence study covers
+};
+
+/// One variant of the physics, on held-out trials.
+struct FidelityVariant {
+  std::string name;                  ///< "default", "dt/2", "dt/4", "exact", "4x iterations"
+  SimulationOptions options;
+  SimResult result;                  ///< aggregated over the held-out trials
+  double median = 0, q1 = 0, q3 = 0, min = 0;  ///< of the trials' fitness (m)
+  double retention = 0;              ///< median / training score (1 when both are 0)
+  bool passes = false;
+};
+
+struct FidelityReport {
+  SimResult training;                ///< the protocol's own evaluation (training trial seed)
+  double score = 0;                  ///< its fitness (m)
+  std::vector<FidelityVariant> variants;
+  // Audit, over the default variant's held-out trials.
+  double motor_work_j = 0;           ///< mean positive motor work per trial
+  double ground_work_j = 0;          ///< mean net ground work per trial
+  double worst_ground_share = 0;     ///< max over trials of ground work / motor work (0 when both tiny)
+  double max_penetration_m = 0;
+  double airborne_fraction = 0;
+  double max_body_speed_mps = 0;
+  bool trustworthy = false;
+  std::vector<std::string> reasons;  ///< why not (empty when trustworthy)
+};
+
+/// Runs the fidelity check: `options` is the protocol (its trial_seed the training one),
+/// `held_out_trials` the trials per variant, `threads` workers (<= 0: one per core).
+FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials = 8,
+                              int threads = 0, const FidelityCriteria& criteria = {});
+
+/// Quantile q in [0, 1] of values (linear interpolation; empty: 0).
+double quantile(std::vector<double> values, double q);
+
+}  // namespace adam

@@ -1,0 +1,171 @@
+// Physics with reasons (docs/simulation.md, "Fidelity"): the actuator's limits hold, the
+// ground never feeds energy into a dropped rigid robot, trials differ where the motion is
+// chaotic while a trial repeats bit for bit, settling starts the measure from rest, and
+// adam fidelity tells a converged robot from an exploiting setting.
+#include "adam/fidelity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "adam/script.hpp"
+#include "adam/simulation.hpp"
+
+namespace adam {
+namespace {
+
+RobotSpec data(const char* name) { return load_robot(std::string(ADAM_DATA_DIR) + "/" + name); }
+
+TEST(Actuator, PoweredHingeNeverExceedsItsSpeedLimit) {
+  // A fast, wide oscillation that would ask for 2 pi * 2 Hz * 1 rad = 12.6 rad/s, in the air
+  // (on the ground a contact can overpower the motor's torque and drive the hinge, as it
+  // would backdrive a real servo: the limit is on what the motor commands).
+  RobotSpec r = parse_robot("STRUCTURE H1 H2 PARAMETERS H.powered(true, 90, 90, 200, 60, 2, 0)", "<test>");
+  SimulationOptions o = default_simulation_options();
+  o.max_motor_speed_rps = 1.0;
+  o.gravity_mps2 = 0;
+  Placement pl = place(r);
+  for (Pose& p : pl.module_frames) p.position.z() += 3;
+  for (Pose& p : pl.cubes) p.position.z() += 3;
+  Simulation sim(r, pl, o);
+  double fastest = 0;
+  std::vector<double> prev(r.size(), 0.0);
+  for (int s = 0; s < 600; ++s) {
+    ASSERT_TRUE(sim.step()) << sim.invalid_reason();
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = sim.hinge_angle_rad(i);
+      fastest = std::max(fastest, std::fabs(a - prev[i]) / o.dt_s);
+      prev[i] = a;
+    }
+  }
+  // The motor constraint holds the commanded speed; loads below Fmax cannot push it past.
+  EXPECT_LE(fastest, 1.0 * 1.05);
+  EXPECT_GT(fastest, 0.9);  // and the limit, not a stall, is what bounds it
+}
+
+TEST(Actuator, TorqueIsCappedByTheServo) {
+  // H1 must lift 4 cubes whose weight acts 0.5 to 3.5 m from its axis (or the 3 on its other
+  // side): a script Fmax of 5000 N m does it; a 10 N m servo cannot, whatever the script says.
+  // H0 on the other side makes both sides heavy (3 cubes, over 40 N m either way).
+  RobotSpec r = parse_robot("STRUCTURE H0 H1 H2 H3 PARAMETERS H1.powered(true, 90, 90, 5000, 60, 0.2, 90)", "<test>");
+  auto highest = [&](double servo_nm) {
+    SimulationOptions o = default_simulation_options();
+    o.max_motor_torque_nm = servo_nm;
+    Simulation sim(r, place(r), o);
+    double top = 0;
+    for (int s = 0; s < 400; ++s) {
+      EXPECT_TRUE(sim.step()) << sim.invalid_reason();
+      top = std::max(top, std::fabs(sim.hinge_angle_rad(1)));
+    }
+    return top;
+  };
+  EXPECT_GT(highest(1e4), 0.5);   // lifted by most of the 60 degrees asked
+  EXPECT_LT(highest(10.0), 0.1);  // stalls near the ground
+}
+
+TEST(Audit, DroppedRigidRobotGetsNoEnergyFromTheGround) {
+  // No powered hinge: whatever the ground does, it may only take energy (friction, impacts).
+  for (const char* text : {"STRUCTURE H1 H2 P5(H3) PARAMETERS", "STRUCTURE H1 P6(H2 H3) H4 PARAMETERS"}) {
+    const RobotSpec r = parse_robot(text, "<test>");
+    Placement pl = place(r);
+    for (Pose& p : pl.module_frames) p.position.z() += 1.5;
+    for (Pose& p : pl.cubes) p.position.z() += 1.5;
+    SimulationOptions o = default_simulation_options();
+    o.audit = true;
+    Simulation sim(r, pl, o);
+    const SimResult res = sim.run(4.0);
+    ASSERT_TRUE(res.valid) << res.reason;
+    EXPECT_LE(res.ground_work_j, 1e-3) << text;
+    EXPECT_LT(res.ground_work_j, 0.0) << text << ": the impact dissipates";
+    EXPECT_NEAR(res.motor_work_j, 0.0, 1e-12);
+  }
+}
+
+TEST(Trials, ChaoticTrialsDifferWhileATrialRepeatsBitForBit) {
+  const RobotSpec r = data("snake.adam");
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 4;
+  o.trials = 4;
+  const SimResult a = simulate(r, o), b = simulate(r, o);
+  ASSERT_TRUE(a.valid) << a.reason;
+  ASSERT_EQ(a.trials.size(), 4u);
+  std::set<double> distinct;
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(a.trials[k].state_hash, b.trials[k].state_hash) << "trial " << k;
+    EXPECT_EQ(a.trials[k].fitness, b.trials[k].fitness) << "trial " << k;
+    distinct.insert(a.trials[k].fitness);
+  }
+  EXPECT_EQ(distinct.size(), 4u) << "the perturbations reach the motion";
+  EXPECT_EQ(a.fitness, apply_statistic(TrialStatistic::Mean, {a.trials[0].fitness, a.trials[1].fitness,
+                                                               a.trials[2].fitness, a.trials[3].fitness}));
+  // A different trial seed gives other trials; held-out trials use neither.
+  SimulationOptions other = o;
+  other.trial_seed = o.trial_seed + 1;
+  EXPECT_NE(simulate(r, other).trials[0].state_hash, a.trials[0].state_hash);
+  const SimulationOptions h = held_out(o, 8);
+  EXPECT_NE(h.trial_seed, o.trial_seed);
+  EXPECT_NE(trial_setup(h, 0).rng_seed, trial_setup(o, 0).rng_seed);
+  // One trial is simulate_trial with its setup.
+  EXPECT_EQ(simulate_trial(r, o, trial_setup(o, 2)).state_hash, a.trials[2].state_hash);
+}
+
+TEST(Trials, StatisticsAndInvalidTrials) {
+  EXPECT_DOUBLE_EQ(apply_statistic(TrialStatistic::Median, {3, 1, 2, 10}), 2.5);
+  EXPECT_DOUBLE_EQ(apply_statistic(TrialStatistic::Min, {3, 1, 2}), 1);
+  EXPECT_DOUBLE_EQ(apply_statistic(TrialStatistic::Mean, {3, 1, 2}), 2);
+  EXPECT_EQ(parse_trial_statistic("median"), TrialStatistic::Median);
+  EXPECT_THROW(parse_trial_statistic("max"), std::invalid_argument);
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 1e17;  // no machine steps that: refused, not silently run for 0 steps
+  const SimResult r = simulate(data("worm.adam"), o);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.reason.find("steps"), std::string::npos) << r.reason;
+}
+
+TEST(Settling, MeasureStartsFromTheSettledPose) {
+  // A tall rigid tower topples while settling: its fall is not counted as walking.
+  // (Measured: 1.02 m of "walking" without settling, 2e-6 m after 3 s of it.)
+  const RobotSpec tower = parse_robot("ORIENTATION(0, -60, 0) STRUCTURE H1 H2 H3 PARAMETERS", "<test>");
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 3;
+  o.settle_s = 3;
+  const SimResult settled = simulate(tower, o);
+  ASSERT_TRUE(settled.valid) << settled.reason;
+  EXPECT_LT(settled.fitness, 0.01);
+  o.settle_s = 0;
+  const SimResult unsettled = simulate(tower, o);
+  EXPECT_GT(unsettled.fitness, 0.5);
+}
+
+TEST(Fidelity, TheWormKeepsItsFitness) {
+  const RobotSpec worm = data("worm.adam");
+  SimulationOptions o = default_simulation_options();
+  const FidelityReport rep = check_fidelity(worm, o, 4, 2);
+  ASSERT_EQ(rep.variants.size(), 5u);
+  EXPECT_GT(rep.score, 2.0);
+  for (const FidelityVariant& v : rep.variants) {
+    EXPECT_TRUE(v.result.valid) << v.name;
+    EXPECT_GE(v.retention, 0.8) << v.name;
+  }
+  EXPECT_LE(rep.worst_ground_share, 0.05);
+  EXPECT_TRUE(rep.trustworthy) << (rep.reasons.empty() ? "" : rep.reasons.front());
+}
+
+TEST(Fidelity, AHugeStepIsFlagged) {
+  const RobotSpec worm = data("worm.adam");
+  SimulationOptions o = default_simulation_options();
+  o.dt_s = 0.05;
+  o.time_s = 5;
+  const FidelityReport rep = check_fidelity(worm, o, 4, 2);
+  EXPECT_FALSE(rep.trustworthy);
+  ASSERT_FALSE(rep.reasons.empty());
+  bool named_dt = false;
+  for (const std::string& r : rep.reasons) named_dt |= r.find("dt") != std::string::npos;
+  EXPECT_TRUE(named_dt);
+}
+
+}  // namespace
+}  // namespace adam
