@@ -168,7 +168,7 @@ std::string report_html(const ReportPage& page) {
                         {"hull_volume_m3", detail::rounded(p.hull_volume_m3, 4)},
                         {"footprint_area_m2", detail::rounded(p.footprint_area_m2, 4)},
                         {"height_m", detail::rounded(p.height_m, 4)}, {"length_m", detail::rounded(p.length_m, 4)}});
-    json keys = json::array({json::array({"modules", "modules"}), json::array({"fitness", "fitness"}),
+    json keys = json::array({json::array({"modules", "modules"}), json::array({"fitness", page.fitness_unit.empty() ? std::string("fitness") : "fitness (" + page.fitness_unit + ")"}),
                              json::array({"limbs", "limbs"}), json::array({"tree_depth", "tree depth"}),
                              json::array({"powered", "powered hinges"}), json::array({"elastic", "elastic hinges"}),
                              json::array({"hull_volume_m3", "hull volume (m³)"}),
@@ -184,7 +184,9 @@ void write_report_html(const std::string& path, const ReportPage& page) {
   detail::write_text_atomically(path, report_html(page));
 }
 
-std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector<std::pair<std::string, std::string>>* facts) {
+std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector<std::pair<std::string, std::string>>* facts,
+                                    const std::string& fitness_unit) {
+  const std::string unit_suffix = fitness_unit.empty() ? std::string() : " " + fitness_unit;
   std::ifstream in(log_csv_path);
   if (!in) throw std::runtime_error("cannot read " + log_csv_path);
   std::string line;
@@ -210,7 +212,7 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
       if (has(column.c_str())) c.series.push_back({name, col[column]});
     if (!c.series.empty()) charts.push_back(std::move(c));
   };
-  chart("fitness", "fitness", {{"best", "best"}, {"best_held_out", "best, held-out trials"}, {"median", "median"}, {"mean", "mean"}}, false);
+  chart("fitness", fitness_unit.empty() ? "fitness" : "fitness (" + fitness_unit + ")", {{"best", "best"}, {"best_held_out", "best, held-out trials"}, {"median", "median"}, {"mean", "mean"}}, false);
   chart("invalid robots per generation", "robots",
         {{"invalid_intersection", "self-intersecting"}, {"invalid_too_large", "too large"},
          {"invalid_simulation", "simulation blew up"}},
@@ -226,13 +228,14 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
     }
     charts.push_back({"evaluations per second", "generation", "evaluations / s", gen, {{"evaluations / s", rate}}, true});
   }
-  chart("structure", "", {{"mean_modules", "mean modules"}}, true);
+  chart("structure", "modules per robot", {{"mean_modules", "mean modules"}}, true);
   chart("diversity", "distinct structures / N", {{"diversity", "diversity"}}, true);
 
   if (facts && n > 0) {
     const std::size_t last = n - 1;
-    auto add = [&](const char* label, const char* column, int precision) {
-      if (has(column) && std::isfinite(col[column][last])) facts->emplace_back(label, number_text(col[column][last], precision));
+    auto add = [&](const char* label, const char* column, int precision, const std::string& unit = "") {
+      if (has(column) && std::isfinite(col[column][last]))
+        facts->emplace_back(label, number_text(col[column][last], precision) + unit);
     };
     add("generation", "generation", 10);
     add("evaluations", "evaluations", 12);
@@ -240,9 +243,9 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
       const auto& b = col["best"];
       double best = -INFINITY;
       for (double v : b) if (std::isfinite(v)) best = std::max(best, v);
-      if (std::isfinite(best)) facts->emplace_back("best fitness", number_text(best));
+      if (std::isfinite(best)) facts->emplace_back("best fitness", number_text(best) + unit_suffix);
     }
-    add("median fitness", "median", 4);
+    add("median fitness", "median", 4, unit_suffix);
     if (has("wall_s") && has("evaluations") && col["wall_s"][last] > 0) {
       facts->emplace_back("wall time", number_text(col["wall_s"][last], 4) + " s");
       facts->emplace_back("evaluations / s", number_text(col["evaluations"][last] / col["wall_s"][last], 4));
@@ -293,7 +296,8 @@ std::string write_evolution_report(const std::string& dir, const EvolutionReport
       options.simulation_from_settings ? simulation_from_settings(d / "settings.json", options.simulation) : options.simulation;
   ReportPage page;
   page.title = options.title;
-  page.charts = evolution_charts((d / "log.csv").string(), &page.facts);
+  page.charts = evolution_charts((d / "log.csv").string(), &page.facts, options.fitness_unit);
+  page.fitness_unit = options.fitness_unit;
   page.subtitle = std::string("Run folder ") + fs::absolute(d).lexically_normal().string() +
                   (options.running ? " — the run is going on; this page reloads itself." : "");
   page.refresh_s = options.running ? options.refresh_s : 0;

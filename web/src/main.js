@@ -28,7 +28,7 @@ function h(tag, attrs = {}, ...children) {
 const num = (v, d = 3) => (Number.isFinite(v) ? (+v.toFixed(d)).toString() : '–');
 
 /// Builds a replay with its controls into `root`; returns the controller.
-function replayPanel(root, data, still) {
+function replayPanel(root, data, still, titled = true) {
   const stage = h('div', { class: 'stage' });
   const hud = h('div', { class: 'hud' });
   const r = data.result || {};
@@ -37,7 +37,9 @@ function replayPanel(root, data, still) {
   const fline = h('div', { class: 'hud-line', id: 'hud-fitness' },
                   r.valid === false ? `INVALID: ${r.reason}` : `fitness ${num(r.fitness)} m`);
   const dline = h('div', { class: 'hud-line', id: 'hud-distance' });
-  hud.append(title, fline, tline, dline);
+  // In a report's card the card's heading names the replay: the HUD does not repeat it.
+  if (titled) hud.append(title);
+  hud.append(fline, tline, dline);
   const legend = h('div', { class: 'legend' });
   const kinds = new Set(data.modules.map(m => m.kind));
   for (const [kind, color] of Object.entries(KIND_COLORS)) {
@@ -109,7 +111,7 @@ function reportPage(root, data) {
   if (data.replay) {
     const card = h('div', { class: 'card wide' }, h('h2', {}, data.replay.title || 'best robot'));
     root.append(card);
-    viewer = replayPanel(card, data.replay, params.still === '1');
+    viewer = replayPanel(card, data.replay, params.still === '1', false);
   }
   const pop = data.population;
   if (pop && pop.points && pop.points.length) {

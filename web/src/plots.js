@@ -26,7 +26,9 @@ function setup(canvas) {
 }
 
 function frame(g, w, h, xr, yr, labels) {
-  const m = { l: 58, r: 12, t: labels.legend ? 42 : 26, b: 38 };
+  // The legend takes `legend` rows (true: one) under the title.
+  const rows = labels.legend === true ? 1 : (labels.legend || 0);
+  const m = { l: 58, r: 12, t: rows ? 26 + 16 * rows : 26, b: 38 };
   const X = v => m.l + (v - xr[0]) / (xr[1] - xr[0] || 1) * (w - m.l - m.r);
   const Y = v => h - m.b - (v - yr[0]) / (yr[1] - yr[0] || 1) * (h - m.t - m.b);
   g.strokeStyle = '#e3e3e3';
@@ -77,8 +79,16 @@ export function lineChart(canvas, chart) {
   const yr = range(all, 0.06);
   if (chart.y_from_zero && yr[0] > 0) yr[0] = 0;
   const xr = range(chart.x, 0);
-  const { X, Y, m } = frame(g, w, h, xr, yr, { title: chart.title, x: chart.x_label, y: chart.y_label, legend: true });
-  let lx = m.l;
+  // Legend entries left to right, wrapped onto more rows when a name would be cut at the edge.
+  const place = [];
+  let lx = 58, row = 0;
+  for (const s of chart.series) {
+    const width = g.measureText(s.name).width + 18;
+    if (lx > 58 && lx + width > w - 12) { lx = 58; row += 1; }
+    place.push([lx, row]);
+    lx += width + 16;
+  }
+  const { X, Y } = frame(g, w, h, xr, yr, { title: chart.title, x: chart.x_label, y: chart.y_label, legend: row + 1 });
   chart.series.forEach((s, i) => {
     const color = PALETTE[i % PALETTE.length];
     g.strokeStyle = color;
@@ -92,12 +102,12 @@ export function lineChart(canvas, chart) {
     });
     if (chart.x.length === 1 && Number.isFinite(s.y[0])) g.arc(X(chart.x[0]), Y(s.y[0]), 2.5, 0, 7);
     g.stroke();
-    // Legend: one row under the title, in the order of the series.
+    // Legend: under the title, in the order of the series.
+    const [px, pr] = place[i];
     g.fillStyle = color;
-    g.fillRect(lx, 26, 14, 3);
+    g.fillRect(px, 26 + 16 * pr, 14, 3);
     g.fillStyle = '#333';
-    g.fillText(s.name, lx + 18, 21);
-    lx += g.measureText(s.name).width + 34;
+    g.fillText(s.name, px + 18, 21 + 16 * pr);
   });
 }
 

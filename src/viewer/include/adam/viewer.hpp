@@ -112,6 +112,7 @@ struct ReportPage {
   std::string replay_title = "best robot";
   std::vector<MorphologyPoint> population;
   std::string population_title = "population";
+  std::string fitness_unit = "m";  ///< the population's fitness axis label: "fitness (m)"
   int refresh_s = 0;            ///< > 0: the page reloads itself every refresh_s seconds
 };
 
@@ -133,6 +134,7 @@ struct EvolutionReportOptions {
   int refresh_s = 10;
   bool replay = true;    ///< simulate best.adam and show its replay
   std::string path;      ///< page to write; empty: `dir`/report.html
+  std::string fitness_unit = "m";  ///< unit of the run's fitness function, on the axes and facts
 };
 
 /// Reads the run in `dir`: log.csv (the columns are found by their header names, see
@@ -140,7 +142,9 @@ struct EvolutionReportOptions {
 /// Returns the charts of the report: fitness (best, mean, median), invalid robots per
 /// generation by cause, evaluations per second, diversity and mean modules.
 /// Throws std::runtime_error when log.csv cannot be read or has no generation column.
-std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector<std::pair<std::string, std::string>>* facts = nullptr);
+/// `fitness_unit` labels the fitness axis and facts ("fitness (m)").
+std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector<std::pair<std::string, std::string>>* facts = nullptr,
+                                    const std::string& fitness_unit = "m");
 
 /// The population's descriptors from the run's checkpoint.json ("population"/"individuals",
 /// each with "robot" script text, "fitness" and "valid"); empty when there is none.
