@@ -52,12 +52,17 @@ struct Curve {
 };
 
 /// pagmo user-defined problem: minimise minus the fitness; every evaluation is recorded.
+/// Thrown inside pagmo's loop to end an interrupted run.
+struct Stopped {};
+
 struct PagmoProblem {
+  const std::atomic<bool>* stop = nullptr;
   const RobotSpec* robot = nullptr;
   const ParameterMap* map = nullptr;
   const RefineOptions* options = nullptr;
   Curve* curve = nullptr;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    if (stop && stop->load()) throw Stopped{};
     const RefineEval e = evaluate_candidate(*robot, *map, x, *options);
     curve->add(e.fitness);
     return {-e.fitness};
@@ -93,7 +98,9 @@ std::vector<std::string> default_methods() {
   return m;
 }
 
-RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget) {
+RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget,
+                  const std::atomic<bool>* stop) {
+  auto stopped = [stop] { return stop && stop->load(); };
   if (budget < 1) throw std::invalid_argument("run_one: expected a budget >= 1, got " + std::to_string(budget));
   const auto t0 = std::chrono::steady_clock::now();
   const RobotSpec robot = load_robot(task.script);
@@ -110,14 +117,14 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
     SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 1};
     const auto lo = map.lower(), hi = map.upper();
     curve.add(rec.start_fitness);  // the start point is the first sample, as for every method
-    while (!curve.full()) {
+    while (!curve.full() && !stopped()) {
       std::vector<double> x(map.dimension());
       for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
       curve.add(evaluate_candidate(robot, map, x, o).fitness);
     }
     rec.status = "BUDGET";
   } else if (method == "pagmo_cmaes") {
-    PagmoProblem udp{&robot, &map, &o, &curve};
+    PagmoProblem udp{stop, &robot, &map, &o, &curve};
     pagmo::problem prob(udp);
     const auto n = static_cast<double>(map.dimension());
     const unsigned lambda = 4u + static_cast<unsigned>(std::floor(3.0 * std::log(n)));
@@ -134,18 +141,24 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
       pop.push_back(x);
     }
     pagmo::algorithm algo(pagmo::cmaes(gens, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true, static_cast<unsigned>(seed)));
-    algo.evolve(pop);
-    rec.status = curve.full() ? "BUDGET" : "CONVERGED";
+    try {
+      algo.evolve(pop);
+      rec.status = curve.full() ? "BUDGET" : "CONVERGED";
+    } catch (const Stopped&) {
+      rec.status = kInterrupted;
+    }
   } else if (method == "ga") {
-    rec.status = run_restricted_ga(robot, task.params, seed, budget, o.simulation, curve.best);
+    rec.status = run_restricted_ga(robot, task.params, seed, budget, o.simulation, curve.best, stop);
     if (curve.best.size() > static_cast<std::size_t>(budget)) curve.best.resize(budget);
   } else {
     o.algorithm = method;
     o.max_evals = budget;
+    o.stop = stop;
     const RefineResult r = refine(robot, map, o);
     for (const RefineEval& e : r.trace) curve.add(e.fitness);
     rec.status = r.status;
   }
+  if (stopped() && !curve.full()) rec.status = kInterrupted;  // cut short: not a result
   if (curve.best.empty()) curve.add(rec.start_fitness);
   while (!curve.full()) curve.best.push_back(curve.best.back());  // stopped early: keeps its best
   rec.best = std::move(curve.best);
@@ -221,10 +234,14 @@ int run_suite(const SuiteOptions& opt) {
   const int lock_fd = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
   if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
     throw std::runtime_error("another adam bench suite is running on " + opt.out_dir);
-  struct Unlock {
+  struct Unlock {  // the lock file goes with the lock (removed while still held)
     int fd;
-    ~Unlock() { ::close(fd); }
-  } unlock{lock_fd};
+    std::string path;
+    ~Unlock() {
+      ::unlink(path.c_str());
+      ::close(fd);
+    }
+  } unlock{lock_fd, lock_path};
   const std::string runs_path = opt.out_dir + "/runs.csv";
   std::set<std::string> done;
   for (const RunRecord& r : read_runs(runs_path))
@@ -258,7 +275,8 @@ int run_suite(const SuiteOptions& opt) {
       const std::size_t i = next.fetch_add(1);
       if (i >= jobs.size()) return;
       try {
-        const RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget);
+        const RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget, opt.stop);
+        if (r.status == kInterrupted) return;
         std::lock_guard<std::mutex> lock(mu);
         out << record_line(r) << "\n" << std::flush;
         const int n = ++finished;

@@ -20,7 +20,7 @@ struct Task {
   std::string name;    ///< "quad_phase"
   std::string script;  ///< path of the robot's script
   std::string params;  ///< "phase" or "phase,amplitude"
-  double time_s = 12;  ///< simulated time per evaluation
+  double time_s = 10;  ///< simulated time per evaluation (the papers/refinement results used 12)
 };
 
 /// The default tasks of issue 6 (paths relative to the data folder).
@@ -39,8 +39,12 @@ struct RunRecord {
   std::string status;
 };
 
-/// Runs one (task, method, seed) with `budget` evaluations. Thread safe.
-RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget);
+/// Runs one (task, method, seed) with `budget` evaluations. Thread safe. When `stop` is set
+/// the run ends within an evaluation with status "INTERRUPTED" (such a record is never saved).
+RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget,
+                  const std::atomic<bool>* stop = nullptr);
+/// The status of a run cut short by SuiteOptions::stop.
+inline constexpr const char* kInterrupted = "INTERRUPTED";
 
 /// One (task, method, seed) to run with `budget` evaluations.
 struct SuiteJob {
@@ -70,7 +74,8 @@ struct SuiteOptions {
 
 /// Runs every (task, method, seed) not already in out_dir/runs.csv, appending each finished
 /// run, then writes out_dir/table.md (median and IQR per budget) and one SVG convergence
-/// plot per task. Returns the number of runs executed in this call.
+/// plot per task. Returns the number of runs executed in this call. When `stop` is set, the
+/// runs in progress end within an evaluation and are not recorded; out_dir/.lock is removed.
 int run_suite(const SuiteOptions& options);
 
 /// True for methods whose runs do not depend on the seed (NLopt's local methods start from

@@ -14,7 +14,8 @@ constexpr int kPopulation = 20;
 constexpr double kMutationRate = 0.1;
 
 std::string run_restricted_ga(const RobotSpec& robot, const std::string& params, std::uint64_t seed, int budget,
-                              const SimulationOptions& simulation, std::vector<double>& best) {
+                              const SimulationOptions& simulation, std::vector<double>& best,
+                              const std::atomic<bool>* stop) {
   GaSettings s;
   s.population_size = kPopulation;
   s.operators.mask = GeneMask::parameters_only(params);
@@ -35,6 +36,13 @@ std::string run_restricted_ga(const RobotSpec& robot, const std::string& params,
         std::vector<SimResult> out;
         out.reserve(robots.size());
         for (const RobotSpec& r : robots) {
+          if (stop && stop->load()) {  // interrupted: the rest of the batch is not simulated
+            SimResult none;
+            none.valid = false;
+            none.reason = "interrupted";
+            out.push_back(none);
+            continue;
+          }
           out.push_back(simulate(r, simulation));
           record(out.back().valid ? score(fitness, out.back()) : -1.0);
         }
@@ -43,6 +51,7 @@ std::string run_restricted_ga(const RobotSpec& robot, const std::string& params,
       fitness);
   Population pop = ga.initial_population(problem, seed);
   for (int g = 0; static_cast<int>(best.size()) < budget; ++g) {
+    if (stop && stop->load()) return "INTERRUPTED";
     if (g > 100 * budget) return "STALLED";
     pop = ga.evolve(std::move(pop), problem);
   }

@@ -602,13 +602,15 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   if (threads) s.threads = *threads;
   check_settings(s);
   remove_stale_temporaries(dir);
-  if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
-  Driver d(s, control, dir);
   if (!fs::exists(dir / kCheckpointFile, ec)) {
     // Killed before the first checkpoint: start again from the recorded settings.
+    if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
+    Driver d(s, control, dir);
     remove_run_files(dir);
     start_folder(dir, s);
-    return d.run(std::nullopt, 0.0);
+    RunResult r = d.run(std::nullopt, 0.0);
+    r.restarted = true;
+    return r;
   }
   json cp;
   try {
@@ -620,6 +622,18 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   if (static_cast<int>(pop.individuals.size()) != s.ga.population_size)
     throw std::invalid_argument("checkpoint: expected " + std::to_string(s.ga.population_size) + " individuals, got " +
                                 std::to_string(pop.individuals.size()));
+  if (pop.generation >= s.generations) {
+    // Nothing to run: the folder is left as it is (settings.json keeps the generations run,
+    // never a smaller target).
+    RunResult r;
+    r.complete_already = true;
+    r.settings = settings_from_json(read_text(dir / kSettingsFile));
+    r.total_wall_s = cp.at("wall_s").get<double>();
+    r.population = std::move(pop);
+    return r;
+  }
+  if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
+  Driver d(s, control, dir);
   truncate_log(dir / kLogFile, pop.generation);
   if (s.refine.enabled()) truncate_log(dir / kRefineFile, pop.generation, memetic_csv_header());
   return d.run(std::move(pop), cp.at("wall_s").get<double>());

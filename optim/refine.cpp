@@ -65,6 +65,10 @@ std::vector<TunedParam> parse_tuned_params(const std::string& list) {
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
+    // The convention's snake-case names (docs/cli.md); the script's camel case stays an alias.
+    if (item == "init_angle") item = "initAngle";
+    else if (item == "lo_stop") item = "loStop";
+    else if (item == "hi_stop") item = "hiStop";
     bool found = false;
     for (const auto& i : kParams)
       if (item == i.name) {
@@ -73,7 +77,7 @@ std::vector<TunedParam> parse_tuned_params(const std::string& list) {
       }
     if (!found)
       throw std::invalid_argument("unknown parameter '" + item +
-                                  "': expected phase, amplitude, frequency, initAngle, loStop, hiStop or fmax");
+                                  "': expected phase, amplitude, frequency, init_angle, lo_stop, hi_stop or fmax");
   }
   if (out.empty()) throw std::invalid_argument("expected at least one parameter to tune, got '" + list + "'");
   return out;

@@ -10,8 +10,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -27,44 +31,12 @@
 #include "cli/common.hpp"
 #include "cli/sim_options.hpp"
 #include "cli/mpi_cli.hpp"
+#include <nlohmann/json.hpp>
 
 namespace adam::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int sig) {
-  if (g_stop.exchange(true)) {  // a second signal: stop now
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-    return;
-  }
-  const char msg[] = "\nadam evolve: stopping after this generation (checkpoint follows); signal again to abort\n";
-  [[maybe_unused]] ssize_t w = ::write(2, msg, sizeof msg - 1);
-}
-
-/// Installs the stop handler for SIGINT and SIGTERM for the lifetime of the object.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop = false;
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &m_old_int);
-    sigaction(SIGTERM, &sa, &m_old_term);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &m_old_int, nullptr);
-    sigaction(SIGTERM, &m_old_term, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction m_old_int {};
-  struct sigaction m_old_term {};
-};
 
 std::string duration_text(double s) {
   std::ostringstream o;
@@ -85,6 +57,46 @@ std::vector<std::string> translate_aliases(int argc, char** argv) {
   return out;
 }
 
+/// A new folder for a run given no --out: runs/evolve-YYYYMMDD-HHMMSS (with -2, -3, ... when
+/// that exists).
+std::string default_run_folder() {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  const std::string base = std::string("runs/evolve-") + stamp;
+  std::string dir = base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
+  return dir;
+}
+
+/// The best robot's held-out median: the column best_held_out of the last row of DIR/log.csv
+/// (NaN when it cannot be read).
+double last_held_out(const std::string& dir) {
+  std::ifstream in(dir + "/log.csv");
+  std::string header, line, last;
+  if (!std::getline(in, header)) return std::nan("");
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  auto fields = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    return f;
+  };
+  const std::vector<std::string> h = fields(header), v = fields(last);
+  for (std::size_t i = 0; i < h.size() && i < v.size(); ++i)
+    if (h[i] == "best_held_out") {
+      try {
+        return std::stod(v[i]);
+      } catch (const std::exception&) {
+        return std::nan("");
+      }
+    }
+  return std::nan("");
+}
+
 }  // namespace
 
 int run_evolve(int argc, char** argv) {
@@ -92,7 +104,7 @@ int run_evolve(int argc, char** argv) {
                "adam evolve"};
   RunSettings s;
   std::string out, resume, from, evolve, invalid = "random";
-  bool force = false, quiet = false, progress = false, no_report = false;
+  bool force = false, quiet = false, progress = false, no_report = false, json = false;
   std::int64_t generations = s.generations;
   int threads = 0;
   std::string fitness_help = "fitness function:";
@@ -138,14 +150,18 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--refine-top", s.refine.top, "how many of the fittest robots are refined")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   app.add_option("--refine-params", s.refine.params,
-                 "parameters refined: comma-separated phase, amplitude, frequency, initAngle, loStop, hiStop, fmax")
+                 "parameters refined: comma-separated phase, amplitude, frequency, init_angle, lo_stop, hi_stop, fmax "
+                 "(initAngle, loStop, hiStop: aliases)")
       ->capture_default_str();
-  app.add_option("--out", out, "output folder (settings.json, log.csv, best.adam, checkpoint.json, population/)");
+  app.add_option("--out,-o", out,
+                 "output folder (settings.json, log.csv, best.adam, checkpoint.json, population/); default: a new "
+                 "folder runs/evolve-DATE-TIME");
   app.add_flag("--force", force, "replace the run in an existing --out folder");
   app.add_option("--resume", resume, "continue the run in this folder (bit-identical to an uninterrupted run)");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--no-report", no_report, "do not write OUT/report.html");
   app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal");
+  app.add_flag("--json", json, "print the final summary as one JSON object on standard output");
   MpiOptions mpi_options;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
   mpi_options.add_to(app, "rank 0 runs the GA, the other MPI ranks evaluate", "its work moves");
 
@@ -158,7 +174,7 @@ int run_evolve(int argc, char** argv) {
     for (const CLI::Option* o : app.get_options()) {
       const std::string name = o->get_name();
       if (o->count() == 0 || o == gen_opt || o == threads_opt || name == "--resume" || name == "--quiet" ||
-          name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout")
+          name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout" || name == "--json")
         continue;
       std::cerr << "adam evolve: " << name << " cannot be combined with --resume (a run keeps its settings; "
                 << "--resume takes --generations and --threads)\n";
@@ -170,7 +186,7 @@ int run_evolve(int argc, char** argv) {
     try {
       finish_simulation_options(s.simulation, sim_flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam evolve: " << e.what() << "\n";
+      std::cerr << "adam evolve: " << option_message(e.what()) << "\n";
       return kExitUsage;
     }
   }
@@ -180,6 +196,9 @@ int run_evolve(int argc, char** argv) {
     mpi = std::make_unique<MpiCommand>("evolve", mpi_options.timeout_s, threads);
     if (mpi->worker()) return mpi->serve();
   }
+  // A run is always saved: without --out it goes to a new folder under runs/ (rank 0 only).
+  const bool out_given = !out.empty();
+  if (resume.empty() && !out_given) out = default_run_folder();
   const int rc = guarded("evolve", [&] {
     const bool tty = ::isatty(2) != 0;
     const bool show = progress || (!quiet && tty);
@@ -211,13 +230,14 @@ int run_evolve(int argc, char** argv) {
       try {
         EvolutionReportOptions ro;
         ro.running = !last;
+        ro.fitness_unit = resume.empty() ? find_fitness(s.fitness).unit : recorded_fitness_unit(resume);
         write_evolution_report(report_dir, ro);
       } catch (const std::exception& e) {
         report_failed = true;  // the run goes on; the report is a view, not data
         std::cerr << "\nadam evolve: report.html not written (" << e.what() << "); the run goes on\n";
       }
     };
-    StopSignals signals;
+    StopOnSignals signals(g_stop, "adam evolve: stopping after this generation (checkpoint follows); signal again to abort");
     if (mpi && !(resume.empty() ? out : resume).empty())
       mpi->note_on_sigterm("adam evolve --mpi: rank 0 got SIGTERM (mpirun ends the whole job when a rank dies, and on "
                            "Ctrl-C). The checkpoint of the last completed generation is intact; continue with: adam "
@@ -226,6 +246,9 @@ int run_evolve(int argc, char** argv) {
     std::string dir = out;
     if (!resume.empty()) {
       dir = resume;
+      if (std::filesystem::exists(resume + "/settings.json") && !std::filesystem::exists(resume + "/checkpoint.json"))
+        std::cerr << "adam evolve: " << resume << " has no checkpoint (the run stopped before its initial population "
+                  << "was complete): starting it again from generation 0 with its recorded settings\n";
       r = resume_evolution(resume, gen_opt->count() ? std::optional<std::int64_t>(generations) : std::nullopt,
                            threads_opt->count() ? std::optional<int>(threads) : std::nullopt, control);
     } else {
@@ -245,27 +268,62 @@ int run_evolve(int argc, char** argv) {
         s.ga.seed_robot = expand(load_script(from, false));
         s.from_file = from;
       }
+      if (!out_given) std::cerr << "adam evolve: no --out given; the run goes to " << out << "\n";
       r = run_evolution(s, control);
     }
     if (show && tty) std::cerr << "\n";
     const Population& pop = r.population;
+    if (r.complete_already) {
+      std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"
+                << (pop.generation == 1 ? "" : "s")
+                << (gen_opt->count() ? " (--generations " + std::to_string(generations) + " is not above that)" : std::string())
+                << "; nothing to do. A larger --generations continues it, e.g. adam evolve --resume " << dir
+                << " --generations " << pop.generation + 100 << "\n";
+    }
     if (pop.best_generation < 0) {
       std::cerr << "adam evolve: no robot of the run was valid\n";
-      return kExitFailure;
+      return r.interrupted ? kExitInterrupted : kExitFailure;
     }
-    std::cout << "best fitness " << format_number(pop.best.fitness) << " (generation " << pop.best_generation
-              << ", " << pop.evaluations << " evaluations, " << std::fixed << std::setprecision(1)
-              << r.total_wall_s << " s)\n";
-    if (!dir.empty()) {
+    const std::string unit = find_fitness(r.settings.fitness).unit;
+    const double held = dir.empty() ? std::nan("") : last_held_out(dir);
+    // The command, then --record, then what it cannot reproduce (simulate_command's note).
+    std::string simulate_it = simulate_command(r.settings, dir + "/best.adam");
+    const std::size_t note = simulate_it.find("  (");
+    simulate_it.insert(note == std::string::npos ? simulate_it.size() : note, " --record best.html");
+    if (json) {
+      nlohmann::json j = {{"best_fitness", pop.best.fitness},
+                          {"unit", unit},
+                          {"best_generation", pop.best_generation},
+                          {"generations", pop.generation},
+                          {"target_generations", r.settings.generations},
+                          {"evaluations", pop.evaluations},
+                          {"wall_time_s", r.total_wall_s},
+                          {"interrupted", r.interrupted},
+                          {"out", dir},
+                          {"best_robot", dir + "/best.adam"},
+                          {"report", dir + "/report.html"},
+                          {"simulate", simulate_it}};
+      j["best_held_out_median"] = std::isnan(held) ? nlohmann::json(nullptr) : nlohmann::json(held);
+      if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << unit << " (generation " << pop.best_generation
+                << ", " << pop.evaluations << " evaluation" << (pop.evaluations == 1 ? "" : "s") << ", "
+                << std::fixed << std::setprecision(1) << r.total_wall_s << " s)\n";
+      std::cout.unsetf(std::ios::floatfield);
+      if (!std::isnan(held))
+        std::cout << "held-out median " << sig(held, 4) << " " << unit << " (the best robot on 8 trials it was not "
+                  << "selected on)\n";
       std::cout << "best robot: " << dir << "/best.adam\n"
                 << "report: " << dir << "/report.html\n"
-                << "simulate it: " << simulate_command(r.settings, dir + "/best.adam") << " [--record run.json]\n";
-    } else {
-      std::cout << write_robot(pop.best.robot);
+                << "simulate it: " << simulate_it << "\n";
     }
-    if (r.interrupted)
-      std::cerr << "adam evolve: interrupted after generation " << pop.generation
-                << (dir.empty() ? std::string() : "; continue with: adam evolve --resume " + dir) << "\n";
+    if (r.interrupted) {
+      std::cerr << "adam evolve: interrupted after generation " << pop.generation << " of "
+                << r.settings.generations << "; the checkpoint is saved; continue with: adam evolve --resume " << dir
+                << "\n";
+      return kExitInterrupted;
+    }
     return kExitOk;
   });
   return mpi ? mpi->finish(rc) : rc;

@@ -9,7 +9,9 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "adam/refine.hpp"
 #include "adam/refine_restarts.hpp"
@@ -24,7 +26,6 @@ namespace adam::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
 
 /// The script with the refined values appended as main-section settings, which override
 /// everything else: body parts stay as the user wrote them.
@@ -57,6 +58,15 @@ std::string slot_name(const RobotSpec& robot, const ParamSlot& s) {
   return robot[s.module].name + "." + tuned_param_name(s.param);
 }
 
+/// The unit of a tuned parameter, as a column suffix (phase_deg, frequency_hz, fmax_nm).
+const char* param_unit(TunedParam p) {
+  switch (p) {
+    case TunedParam::Frequency: return "hz";
+    case TunedParam::Fmax: return "nm";
+    default: return "deg";
+  }
+}
+
 std::string duration(double s) {
   std::ostringstream o;
   if (s >= 3600)
@@ -82,27 +92,30 @@ int run_optimize(int argc, char** argv) {
   SimulationFlags sim_flags;
   bool list = false, quiet = false, progress = false, force = false, debug = false;
   app.add_option("FILE", file, "Adam script of the robot to refine");
-  app.add_option("--params", params, "parameters to tune: phase,amplitude,frequency,initAngle,loStop,hiStop,fmax")
+  app.add_option("--params", params,
+                 "parameters to tune, comma-separated: phase, amplitude (deg), frequency (Hz), init_angle, lo_stop, "
+                 "hi_stop (deg), fmax (N m); initAngle, loStop, hiStop: aliases")
       ->capture_default_str();
   app.add_option("--modules", modules, "comma-separated powered hinges to tune (default: all powered hinges)");
   app.add_option("--algorithm", ro.algorithm, "NLopt algorithm (see --list-algorithms)")->capture_default_str();
   app.add_option("--local-algorithm", ro.local_algorithm, "local method of G_MLSL_LDS")->capture_default_str();
-  app.add_option("--evals", ro.max_evals, "evaluation budget (the start point counts)")
+  app.add_option("--evals,--budget", ro.max_evals, "evaluation budget (the start point counts; --budget: alias)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--seed", ro.seed, "seed of NLopt's random generator")->capture_default_str();
   add_simulation_options(app, ro.simulation, sim_flags);
   sim_flags.time->check(CLI::PositiveNumber);
-  app.add_option("--out", out_path, "write the refined robot here (default: standard output)");
+  app.add_option("--out,-o", out_path, "write the refined robot here (default: standard output)");
   app.add_option("--trace", trace_path, "write every evaluation as CSV here");
   app.add_flag("--force", force, "overwrite existing --out/--trace files");
   app.add_flag("--list-algorithms", list, "list the NLopt algorithms and exit");
   app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--progress", progress, "progress line even when standard error is not a terminal");
   app.add_flag("--debug", debug, "print the parser's progress");
+  bool json = false;
+  app.add_flag("--json", json, "print the summary as one JSON object on standard output (needs --out)");
   int restarts = 1;
   MpiOptions mpi_options;
-  mpi_options.timeout_s = 600;
   app.add_option("--restarts", restarts,
                  "independent refinements: the first from the robot, the others from random points (seeds S+k); "
                  "the best wins")->check(CLI::Range(1, 100000))->capture_default_str();
@@ -124,6 +137,10 @@ int run_optimize(int argc, char** argv) {
     std::cerr << "adam optimize: FILE is required (run with --help for usage)\n";
     return kExitUsage;
   }
+  if (json && out_path.empty()) {
+    std::cerr << "adam optimize: --json prints the summary on standard output: give the robot's file with --out\n";
+    return kExitUsage;
+  }
   const int rc = guarded("optimize", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
@@ -134,7 +151,11 @@ int run_optimize(int argc, char** argv) {
     const ParameterMap map(robot, parse_tuned_params(params), names);
     if (!out_path.empty()) refuse_existing(out_path, force);
     if (!trace_path.empty()) refuse_existing(trace_path, force);
-    finish_simulation_options(ro.simulation, sim_flags, app);
+    try {
+      finish_simulation_options(ro.simulation, sim_flags, app);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(option_message(e.what()));
+    }
     {
       // Every command that scores a robot validates it first (an intersecting robot is no robot).
       PlacementOptions po;
@@ -158,10 +179,9 @@ int run_optimize(int argc, char** argv) {
                    ro.max_evals, e.best, rate, duration((ro.max_evals - e.index) / std::max(rate, 1e-9)).c_str());
       std::fflush(stderr);
     };
-    g_stop.store(false);
     ro.stop = &g_stop;
-    auto old_int = std::signal(SIGINT, on_signal);
-    auto old_term = std::signal(SIGTERM, on_signal);
+    std::optional<StopOnSignals> signals;
+    signals.emplace(g_stop, "adam optimize: stopping after this evaluation (the best so far is kept); signal again to abort");
     RefineResult r;
     std::vector<int> restart_of;  // with --restarts: the trace row's restart
     if (restarts == 1 && !mpi) {
@@ -198,7 +218,11 @@ int run_optimize(int argc, char** argv) {
       std::vector<int> index;
       for (std::size_t k = 0; k < results.size(); ++k)
         if (!results[k].trace.empty()) done.push_back(results[k]), index.push_back(static_cast<int>(k));
-      if (done.empty()) throw std::runtime_error("interrupted before a restart finished");
+      if (done.empty()) {
+        if (!g_stop.load()) throw std::runtime_error("no restart finished");
+        std::cerr << (show ? "\n" : "") << "adam optimize: interrupted before a restart finished; nothing written\n";
+        return kExitInterrupted;
+      }
       r = done[best_restart(done)];
       int total = 0;
       std::vector<RefineEval> trace;
@@ -212,16 +236,15 @@ int run_optimize(int argc, char** argv) {
       std::fprintf(stderr, "%sadam optimize: %zu restarts, the best is restart %d\n", show ? "\n" : "", done.size(),
                    index[best_restart(done)]);
     }
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
+    signals.reset();
     if (show) std::fprintf(stderr, "\n");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     if (!trace_path.empty()) {
       std::ofstream t(trace_path);
       if (!t) throw std::runtime_error("cannot write " + trace_path);
-      t << (restart_of.empty() ? "" : "restart,") << "evaluation,fitness,valid,best";
-      for (const auto& s : map.slots()) t << "," << slot_name(robot, s);
+      t << (restart_of.empty() ? "" : "restart,") << "evaluation,fitness_m,valid,best_m";
+      for (const auto& s : map.slots()) t << "," << slot_name(robot, s) << "_" << param_unit(s.param);
       t << ",reason\n";
       t << std::setprecision(17);
       for (std::size_t i = 0; i < r.trace.size(); ++i) {
@@ -252,14 +275,44 @@ int run_optimize(int argc, char** argv) {
     SimulationOptions held = held_out(ro.simulation, 8);
     held.statistic = TrialStatistic::Median;
     const double held_median = simulate(r.best_robot, held).fitness;
-    std::cerr << "adam optimize: " << ro.algorithm << " tuned " << map.dimension() << " values (" << params
-              << ") in " << r.evaluations << " evaluation" << (r.evaluations == 1 ? "" : "s") << " ("
-              << static_cast<long long>(r.evaluations) * ro.simulation.trials << " simulations), " << std::fixed
-              << std::setprecision(1) << wall << " s: fitness " << std::setprecision(4) << r.start_fitness << " -> "
-              << r.best_fitness << " m (" << r.status << "); held-out median " << held_median << " m over 8 trials";
+    const bool interrupted = g_stop.load();
+    if (json) {
+      nlohmann::json j = {{"file", file},
+                          {"out", out_path},
+                          {"algorithm", ro.algorithm},
+                          {"params", params},
+                          {"values", map.dimension()},
+                          {"evaluations", r.evaluations},
+                          {"simulations", static_cast<long long>(r.evaluations) * ro.simulation.trials},
+                          {"wall_time_s", wall},
+                          {"start_fitness_m", r.start_fitness},
+                          {"best_fitness_m", r.best_fitness},
+                          {"held_out_median_m", held_median},
+                          {"held_out_trials", 8},
+                          {"status", r.status},
+                          {"interrupted", interrupted}};
+      if (!trace_path.empty()) j["trace"] = trace_path;
+      if (map.reference_module() >= 0) j["reference_phase_module"] = robot[map.reference_module()].name;
+      std::cout << j.dump(2) << "\n";
+    }
+    std::cerr << "adam optimize: " << ro.algorithm << " tuned " << map.dimension() << " value"
+              << (map.dimension() == 1 ? "" : "s") << " (" << params << ") in " << r.evaluations << " evaluation"
+              << (r.evaluations == 1 ? "" : "s") << " (" << static_cast<long long>(r.evaluations) * ro.simulation.trials
+              << " simulation" << (r.evaluations * ro.simulation.trials == 1 ? "" : "s") << "), " << sig(wall, 3)
+              << " s: fitness " << sig(r.start_fitness, 4) << " -> " << sig(r.best_fitness, 4) << " m (" << r.status
+              << "); held-out median " << sig(held_median, 4) << " m over 8 trials";
     if (map.reference_module() >= 0) std::cerr << "; reference phase: " << robot[map.reference_module()].name;
     std::cerr << "\n";
-    return g_stop.load() ? kExitFailure : kExitOk;
+    if (interrupted) {
+      std::cerr << "adam optimize: interrupted after " << r.evaluations << " of " << ro.max_evals * restarts
+                << " evaluations; the best robot so far is "
+                << (out_path.empty() ? std::string("on standard output") : "in " + out_path)
+                << (trace_path.empty() ? std::string() : ", the evaluations done in " + trace_path)
+                << "; to continue, refine it again: adam optimize " << (out_path.empty() ? std::string("OUT.adam") : out_path)
+                << " --params " << params << " --evals N --out OTHER.adam\n";
+      return kExitInterrupted;
+    }
+    return kExitOk;
   });
   return mpi ? mpi->finish(rc) : rc;
 }

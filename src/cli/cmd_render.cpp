@@ -19,6 +19,7 @@
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/sim_options.hpp"
 
 extern char** environ;
 
@@ -137,7 +138,8 @@ int run_render(int argc, char** argv) {
   auto* out_pos = app.add_option("OUT", png, "picture to write, a .png file (or give it with -o/--out)");
   app.add_option("-o,--out", png, "picture to write, a .png file (the convention of every command, docs/cli.md)")
       ->excludes(out_pos);
-  app.add_option("--time", opt.time_s, "simulated time in seconds")->check(CLI::NonNegativeNumber)->capture_default_str();
+  SimulationFlags flags;  // the shared simulation options: the picture is of the protocol's trial 0
+  add_simulation_options(app, opt, flags, /*seed_alias=*/true);
   app.add_option("--at", at, "time of the picture, in seconds, at most --time (default: the end of the run)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--size", size, "picture size WIDTHxHEIGHT in pixels")->capture_default_str();
@@ -147,6 +149,12 @@ int run_render(int argc, char** argv) {
   app.add_flag("--keep", keep, "keep the temporary page and Chromium's log (their folder is printed)");
   app.add_flag("--force", force, "overwrite OUT when it exists");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  try {
+    finish_simulation_options(opt, flags, app);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "adam render: " << option_message(e.what()) << "\n";
+    return kExitUsage;
+  }
   if (png.empty()) {
     std::cerr << "adam render: give the picture to write: adam render FILE OUT.png (or -o OUT.png)\n";
     return kExitUsage;

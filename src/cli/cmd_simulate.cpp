@@ -1,6 +1,7 @@
 // adam simulate FILE [--time T] [--trials K] [--trial-seed S] [--json] [--record out.html]:
 // evaluate a robot exactly as evolve scores it (settle, K perturbed trials, the statistic)
 // and report its fitness, each trial, the motors' energy and the energy audit.
+#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -20,23 +21,40 @@ int run_simulate(int argc, char** argv) {
   SimulationOptions opt = default_simulation_options();
   SimulationFlags flags;
   std::string file, record;
-  bool json = false, debug = false;
+  bool json = false, debug = false, force = false, record_json = false;
   double rate = 30;
   app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
   add_simulation_options(app, opt, flags, /*seed_alias=*/true);
   auto* record_opt = app.add_option("--record", record, "write trial 0's body poses to this file: .json (raw trajectory) "
                                     "or .html (3-D replay page); no name: FILE's name with .html")->expected(0, 1);
+  app.add_flag("--force", force, "overwrite the --record file when it exists");
   app.add_option("--rate", rate, "recording rate in frames per simulated second")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--cube-size", opt.cube_size_m, "edge of a cube (m)")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--json", json, "print one JSON object");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  if (record_opt->count() > 0 && record.empty()) record = std::filesystem::path(file).stem().string() + ".html";
+  if (record_opt->count() > 0 && record.empty())
+    record = (file == "-" ? std::string("stdin") : std::filesystem::path(file).stem().string()) + ".html";
+  if (!record.empty()) {
+    std::string ext = std::filesystem::path(record).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    record_json = ext == ".json";
+    if (ext != ".json" && ext != ".html") {
+      std::cerr << "adam simulate: --record " << record
+                << ": the recording is written as .json (the raw trajectory) or .html (the replay page); give a file "
+                   "name ending in one of them\n";
+      return kExitUsage;
+    }
+    if (!force && std::filesystem::exists(record)) {
+      std::cerr << "adam simulate: " << record << " exists; give --force to overwrite it, or another --record\n";
+      return kExitUsage;
+    }
+  }
   return guarded("simulate", [&] {
     try {
       finish_simulation_options(opt, flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam simulate: " << e.what() << "\n";
+      std::cerr << "adam simulate: " << option_message(e.what()) << "\n";
       return kExitUsage;
     }
     opt.audit = true;
@@ -55,7 +73,7 @@ int run_simulate(int argc, char** argv) {
         ro.record_rate_hz = rate;
         Trajectory traj;
         const SimResult t0 = simulate_trial(robot, ro, trial_setup(ro, 0), &traj);
-        if (record.ends_with(".html"))  // the replay page (adam_viewer, docs/viewer.md)
+        if (!record_json)  // the replay page (adam_viewer, docs/viewer.md)
           write_replay_html(record, robot, traj, t0, {std::filesystem::path(file).filename().string()});
         else
           write_trajectory_json(traj, record);

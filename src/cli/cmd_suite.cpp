@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -21,7 +23,19 @@ namespace adam::cli {
 namespace {
 
 std::atomic<bool> g_suite_stop{false};
-extern "C" void on_suite_signal(int) { g_suite_stop.store(true); }
+
+/// A new results folder for a suite given no --out: runs/suite-YYYYMMDD-HHMMSS.
+std::string default_suite_folder() {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  const std::string base = std::string("runs/suite-") + stamp;
+  std::string dir = base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
+  return dir;
+}
 
 #if ADAM_HAVE_SUITE
 #if ADAM_HAVE_SUITE
@@ -97,24 +111,32 @@ int run_bench_suite(int argc, char** argv) {
   std::cerr << "adam bench suite: this adam was built without benchmarks (ADAM_BUILD_BENCHMARKS=OFF)\n";
   return kExitFailure;
 #else
-  CLI::App app{"Refinement suite: tasks x methods x seeds at equal evaluation budgets (issue 6).", "adam bench suite"};
-  std::string out = "papers/refinement/results", data = "data", tasks, methods;
+  CLI::App app{"Refinement suite: tasks x methods x seeds at equal evaluation budgets (docs/refinement.md).",
+               "adam bench suite"};
+  std::string out, data = "data", tasks, methods;
   int seeds = 5, budget = 500, workers = 0;
-  double time_s = 12;
+  double time_s = 10;
   bool quiet = false, report_only = false, list = false;
-  app.add_option("--out", out, "results folder (runs.csv is appended: the suite resumes)")->capture_default_str();
+  app.add_option("--out,-o", out,
+                 "results folder; runs.csv is appended, so the same --out continues an interrupted suite (default: a "
+                 "new folder runs/suite-DATE-TIME)");
   app.add_option("--data", data, "folder of the task robots")->capture_default_str();
   app.add_option("--tasks", tasks, "comma-separated tasks (default: all; see --list)");
   app.add_option("--methods", methods, "comma-separated methods (default: all; see --list)");
   app.add_option("--seeds", seeds, "seeds per task and method")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--budget", budget, "evaluations per run")->check(CLI::Range(1, 100000))->capture_default_str();
-  app.add_option("--time", time_s, "simulated seconds per evaluation")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--workers", workers, "parallel runs (<= 0: all cores)")->capture_default_str();
+  app.add_option("--evals,--budget", budget, "evaluations per run (--budget: alias)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--time", time_s, "simulated seconds per evaluation (s; papers/refinement/results used 12)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--threads,--workers", workers, "parallel runs (0: all cores; --workers: alias)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--report-only", report_only, "only rewrite table.md and the plots from runs.csv");
   app.add_flag("--list", list, "list tasks and methods and exit");
   app.add_flag("--quiet", quiet, "no progress line");
   MpiOptions mpi_options;
-  mpi_options.timeout_s = 600;
   mpi_options.add_to(app, "run the (task, method, seed) runs on the other MPI ranks", "its runs move");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   if (mpi_options.refuse_without_flag("bench suite")) return kExitUsage;
@@ -126,6 +148,9 @@ int run_bench_suite(int argc, char** argv) {
     if (mpi->worker()) return mpi->serve(handlers);
   }
   const int rc = guarded("bench suite", [&] {
+    const bool out_given = !out.empty();
+    if (!out_given && report_only) throw std::invalid_argument("--report-only rewrites the tables of a results folder: give it with --out");
+    if (!out_given && !list) out = default_suite_folder();
     suite::SuiteOptions o;
     o.out_dir = out;
     o.seeds = seeds;
@@ -159,7 +184,7 @@ int run_bench_suite(int argc, char** argv) {
       std::cout << out << "/table.md\n";
       return kExitOk;
     }
-    g_suite_stop.store(false);
+    if (!out_given) std::cerr << "adam bench suite: no --out given; the results go to " << out << "\n";
     o.stop = &g_suite_stop;
     if (mpi) {
       mpi::Farm& farm = mpi->farm(handlers);
@@ -175,15 +200,26 @@ int run_bench_suite(int argc, char** argv) {
                  [&](std::size_t i, const wire::Bytes& b) { done(i, decode_record(b)); }, &g_suite_stop);
       };
     }
-    auto old_int = std::signal(SIGINT, on_suite_signal);
-    auto old_term = std::signal(SIGTERM, on_suite_signal);
-    const int n = suite::run_suite(o);
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-    std::cout << n << " runs done; results in " << out << "/runs.csv, table in " << out << "/table.md\n";
+    int n = 0;
+    {
+      StopOnSignals signals(g_suite_stop, "adam bench suite: stopping the runs in progress (finished runs are kept); "
+                                          "signal again to abort");
+      n = suite::run_suite(o);
+    }
+    std::cout << n << " run" << (n == 1 ? "" : "s") << " done; results in " << out << "/runs.csv, table in " << out
+              << "/table.md\n";
     if (g_suite_stop.load()) {
-      std::cerr << "adam bench suite: interrupted; run the same command again to continue\n";
-      return kExitFailure;
+      // The same command with this --out continues: finished runs are skipped.
+      std::string again = "adam bench suite";
+      for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--quiet") continue;
+        again += " " + a;
+      }
+      if (!out_given) again += " --out " + out;
+      std::cerr << "adam bench suite: interrupted; the runs in progress were dropped, the finished ones are in "
+                << out << "/runs.csv; continue with: " << again << "\n";
+      return kExitInterrupted;
     }
     return kExitOk;
   });

@@ -8,6 +8,8 @@
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/mpi_cli.hpp"
+#include "cli/sim_options.hpp"
 
 namespace adam::cli {
 
@@ -23,9 +25,10 @@ int run_view(int argc, char** argv) {
   app.add_option("--out,-o", out,
                  "page to write (default: FILE's name with .html, in the current folder; for a run folder, its "
                  "report.html)");
-  app.add_option("--time", opt.time_s, "simulated time in seconds")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--dt", opt.dt_s, "step size in seconds")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
-  app.add_option("--seed", opt.rng_seed, "seed of QuickStep's constraint reordering")->capture_default_str();
+  // The shared simulation options: the page replays the protocol's trial 0, as simulate
+  // --record does (--seed is an alias of --trial-seed).
+  SimulationFlags flags;
+  add_simulation_options(app, opt, flags, /*seed_alias=*/true);
   app.add_option("--rate", rate, "recorded frames per simulated second")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   app.add_option("--cube-size", opt.cube_size_m, "edge of a cube in metres")->check(CLI::PositiveNumber);
   app.add_option("--camera", camera, "camera at the start: follow or orbit")->check(CLI::IsMember({"follow", "orbit"}))->capture_default_str();
@@ -35,6 +38,12 @@ int run_view(int argc, char** argv) {
   app.add_flag("--force", force, "overwrite the page when it exists");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  try {
+    finish_simulation_options(opt, flags, app);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "adam view: " << option_message(e.what()) << "\n";
+    return kExitUsage;
+  }
   opt.record_rate_hz = rate;
   const bool run_dir = file != "-" && std::filesystem::is_directory(file);
   if (!run_dir && start > opt.time_s) {
@@ -55,6 +64,7 @@ int run_view(int argc, char** argv) {
       ro.running = false;
       ro.simulation = opt;
       ro.path = out;  // empty: RUN_DIR/report.html; otherwise only the page asked for
+      ro.fitness_unit = recorded_fitness_unit(file);
       const std::string page = write_evolution_report(file, ro);
       std::cout << std::filesystem::absolute(page).lexically_normal().string() << "\n";
       return kExitOk;

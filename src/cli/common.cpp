@@ -8,9 +8,26 @@
 #include <new>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <utility>
+
+#include <unistd.h>
 
 namespace adam::cli {
 namespace {
+
+std::atomic<bool>* g_stop_flag = nullptr;
+char g_stop_message[512];
+std::size_t g_stop_message_size = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_flag == nullptr || g_stop_flag->exchange(true)) {  // a second signal: stop now
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  [[maybe_unused]] ssize_t w = ::write(2, g_stop_message, g_stop_message_size);
+}
 
 /// Edit distance (insertions, deletions, substitutions, swaps of neighbours) of two words.
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -58,6 +75,51 @@ std::string short_number(const std::string& s) {
 }
 
 }  // namespace
+
+/// check_options() names the fields of SimulationOptions; a command line names its options
+/// ("time_s / dt_s: expected at most 1e+09 steps" becomes "--time / --dt: ...").
+std::string option_message(std::string e) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"time_s", "--time"},          {"dt_s", "--dt"},
+      {"quick_iterations", "--iterations"}, {"trials", "--trials"},
+      {"settle_s", "--settle"},      {"max_motor_torque_nm", "--max-torque"},
+      {"max_motor_speed_rps", "--max-speed"}, {"cube_size_m", "--cube-size"},
+      {"record_rate_hz", "--rate"},
+  };
+  // Only the field names before the first ':' (the message itself may hold numbers and units).
+  const std::size_t colon = e.find(':');
+  std::string head = e.substr(0, colon), tail = colon == std::string::npos ? std::string() : e.substr(colon);
+  for (const auto& [field, option] : kNames) {
+    for (std::size_t at = head.find(field); at != std::string::npos; at = head.find(field, at + 1)) {
+      const std::size_t end = at + std::string(field).size();
+      const bool whole = (at == 0 || head[at - 1] == ' ') && (end == head.size() || head[end] == ' ');
+      if (whole) head.replace(at, end - at, option);
+    }
+  }
+  if (head.find("--time") != std::string::npos && head.find("--dt") != std::string::npos)
+    tail += " (give a shorter --time or a larger --dt)";
+  return head + tail;
+}
+
+
+StopOnSignals::StopOnSignals(std::atomic<bool>& stop, const std::string& message) {
+  stop = false;
+  const std::string text = "\n" + message + "\n";
+  g_stop_message_size = std::min(text.size(), sizeof g_stop_message);
+  std::copy_n(text.data(), g_stop_message_size, g_stop_message);
+  g_stop_flag = &stop;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &m_old_int);
+  sigaction(SIGTERM, &sa, &m_old_term);
+}
+
+StopOnSignals::~StopOnSignals() {
+  sigaction(SIGINT, &m_old_int, nullptr);
+  sigaction(SIGTERM, &m_old_term, nullptr);
+  g_stop_flag = nullptr;
+}
 
 std::string suggest_option(const CLI::App& app, const std::string& word) {
   if (word.size() < 2 || word[0] != '-') return {};

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
@@ -14,6 +16,28 @@ namespace adam::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  ///< an invalid robot or a failed run
 inline constexpr int kExitUsage = 2;    ///< a usage or parse error
+/// Interrupted by SIGINT/SIGTERM: what is finished is kept and the command says how to
+/// continue (128 + SIGINT, what a shell reports for a program stopped by Ctrl-C).
+inline constexpr int kExitInterrupted = 130;
+
+/// While alive, SIGINT and SIGTERM set `stop` and print `message` on stderr (the command
+/// then finishes what it can keep and exits with kExitInterrupted); a second signal ends the
+/// process at once, as the signal does by default. Restores the previous handlers on exit.
+class StopOnSignals {
+ public:
+  StopOnSignals(std::atomic<bool>& stop, const std::string& message);
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction m_old_int {};
+  struct sigaction m_old_term {};
+};
+
+/// A message of check_options() with the options' names instead of SimulationOptions'
+/// fields ("time_s / dt_s: expected at most 1e+09 steps" becomes "--time / --dt: ...").
+std::string option_message(std::string message);
 
 /// Parses the command line of a subcommand; on --help prints it and returns 0, on a usage
 /// error prints the message and returns 2; otherwise returns -1 (go on).

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "adam/evolution_run.hpp"
+#include "adam/fitness.hpp"
 
 namespace adam::cli {
 namespace {
@@ -145,6 +146,18 @@ SimulationOptions recorded_simulation(const std::string& dir) {
     return settings_from_json(ss.str()).simulation;
   } catch (const std::exception&) {
     return default_simulation_options();
+  }
+}
+
+std::string recorded_fitness_unit(const std::string& dir) {
+  std::ifstream in(dir + "/settings.json");
+  if (!in) return "m";
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    return find_fitness(settings_from_json(ss.str()).fitness).unit;
+  } catch (const std::exception&) {
+    return "m";
   }
 }
 

@@ -89,6 +89,8 @@ struct RunResult {
   double sim_wall_s = 0.0;             ///< of this call, inside the evaluator
   double total_wall_s = 0.0;           ///< of the whole run, earlier sessions included
   RunSettings settings;                ///< the settings the run used (the recorded ones on resume)
+  bool complete_already = false;       ///< resume: the checkpoint had reached the target; nothing ran
+  bool restarted = false;              ///< resume: no checkpoint, the run started again from generation 0
 };
 
 /// Starts a run. Throws OutputFolderExists, std::invalid_argument for unusable settings,
@@ -97,8 +99,9 @@ RunResult run_evolution(const RunSettings& settings, const RunControl& control);
 
 /// Continues the run in `dir` (RunControl::out_dir is ignored) up to `generations` in all
 /// (default: the recorded number), with `threads` workers (default: the recorded number).
-/// Without a checkpoint the run restarts from settings.json. Throws std::invalid_argument
-/// when `dir` holds no run.
+/// Without a checkpoint the run restarts from settings.json (RunResult::restarted). When the
+/// checkpoint has reached the target, nothing runs and nothing is written
+/// (RunResult::complete_already). Throws std::invalid_argument when `dir` holds no run.
 RunResult resume_evolution(const std::string& dir, std::optional<std::int64_t> generations,
                            std::optional<int> threads, const RunControl& control);
 

@@ -23,8 +23,8 @@ namespace adam {
 /// A continuous hinge parameter that refinement can tune.
 enum class TunedParam { Phase, Amplitude, Frequency, InitAngle, LoStop, HiStop, Fmax };
 
-/// Parses "phase,amplitude,..." (names: phase, amplitude, frequency, initAngle, loStop,
-/// hiStop, fmax). Throws std::invalid_argument naming the unknown entry.
+/// Parses "phase,amplitude,..." (names: phase, amplitude, frequency, init_angle, lo_stop,
+/// hi_stop, fmax; initAngle, loStop, hiStop are aliases). Throws std::invalid_argument naming the unknown entry.
 std::vector<TunedParam> parse_tuned_params(const std::string& list);
 /// The script's name of a parameter ("phase", "initAngle", ...).
 const char* tuned_param_name(TunedParam p);
