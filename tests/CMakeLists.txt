@@ -33,6 +33,12 @@ add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TA
 # The convention of docs/cli.md: messages, --json on errors, stdin, refusals of view/render.
 add_test(NAME cli_convention COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convention_test.sh $<TARGET_FILE:adam>
                                      ${PROJECT_SOURCE_DIR}/data)
+# The long commands: SIGINT/SIGTERM exit 130 and say how to continue, default run folders,
+# --resume of finished runs, rounded summaries, simulate --record refusals, aliases (~10 s).
+add_test(NAME cli_long_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_long_commands_test.sh $<TARGET_FILE:adam>
+                                        ${PROJECT_SOURCE_DIR}/data)
+# Every subcommand's --help: the shared options spelled and defaulted alike.
+add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 
 # adam_sim: physics behaviour and determinism (a few simulated seconds per test).
 add_executable(adam_sim_tests

@@ -102,7 +102,9 @@ int run_optimize(int argc, char** argv) {
   app.add_option("--evals,--budget", ro.max_evals, "evaluation budget (the start point counts; --budget: alias)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--seed", ro.seed, "seed of NLopt's random generator")->capture_default_str();
+  ro.seed = 1;  // the convention's seed default (docs/cli.md), as evolve
+  app.add_option("--seed", ro.seed, "seed of NLopt's random generator; the same seed gives the same result")
+      ->capture_default_str();
   add_simulation_options(app, ro.simulation, sim_flags);
   sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--out,-o", out_path, "write the refined robot here (default: standard output)");

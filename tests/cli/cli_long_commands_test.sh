@@ -1,0 +1,174 @@
+#!/usr/bin/env bash
+# The long commands of docs/cli.md (issue 14): evolve, optimize and bench suite stop within
+# a second or two of SIGINT/SIGTERM, keep what is finished, exit 130 and say how to
+# continue; runs without --out go to a new folder under runs/ (never into the source tree);
+# --resume of a finished run or of a folder without a checkpoint says so; the summaries
+# round what people read and name units; simulate --record refuses overwrites and foreign
+# extensions; the convention's aliases (init_angle, --workers, --budget) are accepted.
+# Kept short: robots of 1 s, one trial, tiny populations.
+# usage: cli_long_commands_test.sh ADAM DATA_DIR
+set -u
+ADAM=$(realpath "$1")
+DATA=$(realpath "$2")
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T" || exit 1
+pass=0
+fail=0
+FAST=(--time 1 --trials 1)
+
+check() {  # check NAME EXPECTED_RC COMMAND...
+  local name=$1 want=$2
+  shift 2
+  "$@" >"$T/out" 2>"$T/err"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name: exit $rc, expected $want"
+    sed 's/^/  | /' "$T/out" "$T/err" | head -20
+  fi
+}
+contains() {  # contains NAME FILE TEXT
+  if grep -qF -- "$3" "$2"; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $1: '$3' not in $2:"
+    sed 's/^/  | /' "$2" | head -20
+  fi
+}
+lacks() {  # lacks NAME FILE TEXT
+  if ! grep -qF -- "$3" "$2"; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $1: '$3' in $2"
+  fi
+}
+ok() {  # ok NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name"
+  fi
+}
+# interrupt NAME SIGNAL WAIT_FOR_FILE COMMAND...: starts COMMAND (stdout $T/out, stderr
+# $T/err), waits until WAIT_FOR_FILE has 2 more lines (at most 20 s; "-": 1 s), sends SIGNAL,
+# and sets rc and took_ms (from the signal to the exit).
+interrupt() {
+  local name=$1 sig=$2 file=$3
+  shift 3
+  local want=2
+  [ -f "$file" ] && want=$(($(wc -l <"$file") + 2))
+  "$@" >"$T/out" 2>"$T/err" &
+  local pid=$! i=0
+  [ "$file" = "-" ] && sleep 1
+  while [ "$file" != "-" ] && [ "$i" -lt 400 ] && kill -0 "$pid" 2>/dev/null; do
+    [ -f "$file" ] && [ "$(wc -l <"$file")" -ge "$want" ] && break
+    sleep 0.05
+    i=$((i + 1))
+  done
+  local t0
+  t0=$(date +%s%N)
+  kill "-$sig" "$pid" 2>/dev/null
+  wait "$pid"
+  rc=$?
+  took_ms=$((($(date +%s%N) - t0) / 1000000))
+  if [ "$rc" -eq 130 ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name: exit $rc, expected 130"
+    sed 's/^/  | /' "$T/out" "$T/err" | head -20
+  fi
+  if [ "$took_ms" -le 3000 ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name: took $took_ms ms to stop after SIG$sig"
+  fi
+}
+
+# evolve without --out: a new folder under runs/, said on stderr; the summary rounds and
+# names the unit, gives the held-out median and the README's --record best.html.
+check "evolve without --out" 0 "$ADAM" evolve --pop 4 --generations 1 "${FAST[@]}" --quiet --no-report
+contains "evolve says where the run goes" "$T/err" "no --out given; the run goes to runs/evolve-"
+RUN=$(ls -d runs/evolve-* 2>/dev/null | head -1)
+ok "evolve made runs/evolve-*" test -n "$RUN" -a -f "$RUN/checkpoint.json"
+ok "best fitness rounded, with its unit" grep -qE '^best fitness [0-9.e+-]{1,10} m \(generation [0-9]+, [0-9]+ evaluations, ' "$T/out"
+contains "held-out median" "$T/out" "held-out median "
+contains "record hint" "$T/out" "--record best.html"
+lacks "no run.json hint" "$T/out" "run.json"
+
+# --resume of a finished run: nothing runs, settings.json keeps its generations, and the
+# message says that a larger --generations continues it.
+cp "$RUN/settings.json" "$T/settings.before"
+check "resume a finished run" 0 "$ADAM" evolve --resume "$RUN" --quiet --no-report
+contains "finished: larger --generations" "$T/err" "is complete: it ran 1 generation; nothing to do. A larger --generations continues it"
+check "resume with fewer generations" 0 "$ADAM" evolve --resume "$RUN" --generations 0 --quiet --no-report
+contains "fewer generations: said" "$T/err" "(--generations 0 is not above that)"
+ok "settings.json not lowered" cmp -s "$RUN/settings.json" "$T/settings.before"
+check "resume --json" 0 "$ADAM" evolve --resume "$RUN" --generations 2 --quiet --no-report --json
+if command -v python3 >/dev/null; then
+  ok "evolve --json is one JSON object" python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["generations"] == 2 and d["unit"] == "m"' "$T/out"
+fi
+# A folder without a checkpoint: said, then the run starts again from generation 0.
+rm "$RUN/checkpoint.json"
+check "resume without a checkpoint" 0 "$ADAM" evolve --resume "$RUN" --quiet --no-report
+contains "no checkpoint: said" "$T/err" "has no checkpoint"
+
+# SIGINT and SIGTERM of evolve: exit 130, the checkpoint kept, how to continue.
+interrupt "evolve SIGINT" INT "$T/ev/log.csv" "$ADAM" evolve --pop 20 --generations 100000 "${FAST[@]}" --quiet --no-report --out "$T/ev"
+contains "evolve SIGINT: how to continue" "$T/err" "continue with: adam evolve --resume $T/ev"
+ok "evolve SIGINT: checkpoint kept" test -f "$T/ev/checkpoint.json"
+interrupt "evolve --resume SIGTERM" TERM "$T/ev/log.csv" "$ADAM" evolve --resume "$T/ev" --quiet --no-report
+contains "evolve SIGTERM: how to continue" "$T/err" "continue with: adam evolve --resume $T/ev"
+
+# bench suite with a huge budget: stops at once, removes .lock, keeps runs.csv, says how to
+# continue; without --out it writes under runs/.
+interrupt "suite SIGINT" INT - "$ADAM" bench suite --data "$DATA" --budget 100000 --tasks quad_phase \
+  --methods random,pagmo_cmaes --seeds 1 --time 1 --quiet
+SUITE=$(ls -d runs/suite-* 2>/dev/null | head -1)
+ok "suite without --out: runs/suite-*" test -n "$SUITE" -a -f "$SUITE/runs.csv"
+ok "suite SIGINT: .lock removed" test ! -e "$SUITE/.lock"
+contains "suite SIGINT: how to continue" "$T/err" "continue with: adam bench suite"
+contains "suite SIGINT: the same --out" "$T/err" "--out $SUITE"
+interrupt "suite SIGTERM (--workers, ga)" TERM - "$ADAM" bench suite --data "$DATA" --evals 100000 \
+  --tasks quad_phase --methods ga,LN_BOBYQA --seeds 1 --time 1 --workers 2 --quiet --out "$T/s2"
+ok "suite SIGTERM: .lock removed" test ! -e "$T/s2/.lock"
+check "suite --report-only needs --out" 2 "$ADAM" bench suite --report-only
+
+# optimize: SIGINT keeps the best so far in --out and exits 130; --time that cannot be run
+# is refused with the options' names; init_angle is accepted; the trace's columns carry units.
+interrupt "optimize SIGINT" INT - "$ADAM" optimize "$DATA/quadruped.adam" --params phase --evals 100000 \
+  "${FAST[@]}" --quiet --out "$T/tuned.adam"
+ok "optimize SIGINT: the best so far written" test -s "$T/tuned.adam"
+contains "optimize SIGINT: what is kept" "$T/err" "interrupted after"
+check "optimize --time 1e300" 2 "$ADAM" optimize "$DATA/quadruped.adam" --time 1e300 --evals 2
+contains "optimize --time 1e300: options named" "$T/err" "--time / --dt: expected at most"
+check "optimize init_angle" 0 "$ADAM" optimize "$DATA/quadruped.adam" --params init_angle,phase --evals 2 "${FAST[@]}" \
+  --out "$T/ia.adam" --trace "$T/ia.csv" --quiet
+contains "trace header with units" "$T/ia.csv" "evaluation,fitness_m,valid,best_m,H_leg__leg1.initAngle_deg"
+contains "optimize rounds its summary" "$T/err" "in 2 evaluations (2 simulations)"
+lacks "optimize: no 17 digits on stderr" "$T/err" "0000000000"
+check "optimize initAngle alias" 0 "$ADAM" optimize "$DATA/quadruped.adam" --params initAngle --budget 1 "${FAST[@]}" --quiet
+contains "optimize: 1 evaluation" "$T/err" "in 1 evaluation ("
+check "optimize --json" 0 "$ADAM" optimize "$DATA/quadruped.adam" --params phase --evals 2 "${FAST[@]}" --quiet \
+  --out "$T/j.adam" --json
+if command -v python3 >/dev/null; then
+  ok "optimize --json is one JSON object" python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["evaluations"] == 2' "$T/out"
+fi
+check "evolve --refine-params init_angle" 0 "$ADAM" evolve --from "$DATA/quadruped.adam" --evolve phase --pop 4 \
+  --generations 1 "${FAST[@]}" --refine LN_SBPLX --refine-evals 2 --refine-every 1 --refine-params init_angle,phase \
+  --out "$T/mem" --quiet --no-report
+
+# simulate --record: an existing file needs --force; only .json and .html are written.
+check "simulate --record x.txt" 2 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}" --record "$T/x.txt"
+contains "--record extension message" "$T/err" "give a file name ending in one of them"
+ok "--record x.txt wrote nothing" test ! -e "$T/x.txt"
+: >"$T/old.html"
+check "simulate --record existing" 2 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}" --record "$T/old.html"
+contains "--record refuses" "$T/err" "exists; give --force to overwrite it"
+check "simulate --record --force" 0 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}" --record "$T/old.html" --force
+ok "--record --force wrote the page" test -s "$T/old.html"
+check "simulate --record .json" 0 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}" --record "$T/traj.json"
+
+# view takes the shared simulation options (trial 0 of the protocol; --seed is --trial-seed).
+check "view with the protocol's options" 0 "$ADAM" view "$DATA/worm.adam" "${FAST[@]}" --seed 3 --settle 0 -o "$T/v.html"
+check "view --time 1e17" 2 "$ADAM" view "$DATA/worm.adam" --time 1e17 -o "$T/v2.html"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

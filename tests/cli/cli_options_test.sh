@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Walks every subcommand's --help and checks that the options they share are spelled, and
+# default, as docs/cli.md says (issue 14): the simulation options on every command that
+# simulates, --threads where workers run, -o/--out and --force where files are written,
+# --json, --evals, --seed 1, --time 10, one --mpi-timeout default, no issue numbers.
+# usage: cli_options_test.sh ADAM
+set -u
+ADAM=$1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+help_of() {  # help_of SUBCOMMAND...: the help text in $T/help.txt
+  "$ADAM" "$@" --help >"$T/help.txt" 2>&1
+  local rc=$?
+  if [ "$rc" -ne 0 ]; then
+    fail=$((fail + 1))
+    echo "FAIL adam $* --help: exit $rc"
+  fi
+}
+has() {  # has COMMAND OPTION [DEFAULT]: OPTION (one of its names) is in the help, with =DEFAULT
+  local cmd=$1 opt=$2 def=${3-}
+  local line
+  line=$(grep -E "^ +(-[a-zA-Z],)?(--[a-z-]+,)*${opt}([ ,]|$)" "$T/help.txt" | head -1)
+  if [ -z "$line" ]; then
+    fail=$((fail + 1))
+    echo "FAIL adam $cmd: no $opt in --help"
+    return
+  fi
+  if [ -n "$def" ] && ! grep -qE "=${def}( |$)" <<<"$line"; then
+    fail=$((fail + 1))
+    echo "FAIL adam $cmd: $opt does not default to $def: $line"
+    return
+  fi
+  pass=$((pass + 1))
+}
+no_issue_numbers() {
+  if grep -qiE "issue [0-9]" "$T/help.txt"; then
+    fail=$((fail + 1))
+    echo "FAIL adam $1: --help names an issue: $(grep -iE 'issue [0-9]' "$T/help.txt" | head -1)"
+  else pass=$((pass + 1)); fi
+}
+
+# Every command that simulates a robot: the shared simulation options, spelled alike.
+for cmd in simulate evolve optimize view render fidelity; do
+  help_of "$cmd"
+  has "$cmd" --time 10
+  has "$cmd" --dt 0.01
+  has "$cmd" --trials
+  has "$cmd" --trial-seed 1
+  has "$cmd" --settle
+  has "$cmd" --statistic
+  has "$cmd" --max-torque
+  has "$cmd" --legacy-physics
+  no_issue_numbers "$cmd"
+done
+# --seed: the trials' seed on the commands without a random search of their own, the
+# search's seed (default 1) on evolve and optimize.
+for cmd in simulate view render; do help_of "$cmd"; has "$cmd" --seed 1; done
+for cmd in evolve optimize; do help_of "$cmd"; has "$cmd" --seed 1; done
+
+# Workers: --threads (0: all cores); the suite keeps --workers as an alias.
+for cmd in evolve fidelity; do help_of "$cmd"; has "$cmd" --threads 0; done
+help_of bench suite
+has "bench suite" --threads 0
+has "bench suite" --workers 0
+has "bench suite" --time 10
+has "bench suite" --evals 500
+has "bench suite" --budget 500
+has "bench suite" -o
+no_issue_numbers "bench suite"
+help_of optimize
+has optimize --evals
+has optimize --budget
+
+# Outputs: -o/--out where a command writes a file or folder; --force to overwrite.
+for cmd in view render evolve optimize; do help_of "$cmd"; has "$cmd" --out; has "$cmd" -o; has "$cmd" --force; done
+help_of simulate
+has simulate --record
+has simulate --force
+
+# --json where a command prints a result.
+for cmd in check simulate evolve optimize fidelity; do help_of "$cmd"; has "$cmd" --json; done
+help_of bench sim
+has "bench sim" --json
+
+# One --mpi-timeout default.
+for cmd in evolve optimize "bench suite"; do
+  # shellcheck disable=SC2086
+  help_of $cmd
+  has "$cmd" --mpi-timeout 60
+done
+
+# The rest of the subcommands answer --help without naming issues.
+for cmd in check fmt bench "bench sim" "bench mpi"; do
+  # shellcheck disable=SC2086
+  help_of $cmd
+  no_issue_numbers "$cmd"
+done
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
