@@ -124,24 +124,26 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
     }
     rec.status = "BUDGET";
   } else if (method == "pagmo_cmaes") {
-    PagmoProblem udp{stop, &robot, &map, &o, &curve};
-    pagmo::problem prob(udp);
-    const auto n = static_cast<double>(map.dimension());
-    const unsigned lambda = 4u + static_cast<unsigned>(std::floor(3.0 * std::log(n)));
-    const unsigned gens = static_cast<unsigned>(std::max(1, (budget - static_cast<int>(lambda)) / static_cast<int>(lambda) + 1));
-    // Defaults of pagmo's cmaes, with force_bounds so candidates stay in the box; the start
-    // point is the first individual (the others are uniform in the bounds).
-    pagmo::population pop(prob, 0u, static_cast<unsigned>(seed));
-    pop.push_back(map.encode(robot));
-    SplitMix rng{seed * 0x9E3779B97F4A7C15ull + 7};
-    const auto lo = map.lower(), hi = map.upper();
-    for (unsigned i = 1; i < lambda; ++i) {
-      pagmo::vector_double x(map.dimension());
-      for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
-      pop.push_back(x);
-    }
-    pagmo::algorithm algo(pagmo::cmaes(gens, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true, static_cast<unsigned>(seed)));
+    // The whole of pagmo's part is inside the try: pushing the first individuals evaluates them.
     try {
+      PagmoProblem udp{stop, &robot, &map, &o, &curve};
+      pagmo::problem prob(udp);
+      const auto n = static_cast<double>(map.dimension());
+      const unsigned lambda = 4u + static_cast<unsigned>(std::floor(3.0 * std::log(n)));
+      const unsigned gens =
+          static_cast<unsigned>(std::max(1, (budget - static_cast<int>(lambda)) / static_cast<int>(lambda) + 1));
+      // Defaults of pagmo's cmaes, with force_bounds so candidates stay in the box; the start
+      // point is the first individual (the others are uniform in the bounds).
+      pagmo::population pop(prob, 0u, static_cast<unsigned>(seed));
+      pop.push_back(map.encode(robot));
+      SplitMix rng{seed * 0x9E3779B97F4A7C15ull + 7};
+      const auto lo = map.lower(), hi = map.upper();
+      for (unsigned i = 1; i < lambda; ++i) {
+        pagmo::vector_double x(map.dimension());
+        for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
+        pop.push_back(x);
+      }
+      pagmo::algorithm algo(pagmo::cmaes(gens, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true, static_cast<unsigned>(seed)));
       algo.evolve(pop);
       rec.status = curve.full() ? "BUDGET" : "CONVERGED";
     } catch (const Stopped&) {

@@ -146,18 +146,6 @@ int run_optimize(int argc, char** argv) {
   const int rc = guarded("optimize", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
-    std::vector<std::string> names;
-    std::stringstream ss(modules);
-    for (std::string m; std::getline(ss, m, ',');)
-      if (!m.empty()) names.push_back(m);
-    const ParameterMap map(robot, parse_tuned_params(params), names);
-    if (!out_path.empty()) refuse_existing(out_path, force);
-    if (!trace_path.empty()) refuse_existing(trace_path, force);
-    try {
-      finish_simulation_options(ro.simulation, sim_flags, app);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(option_message(e.what()));
-    }
     {
       // Every command that scores a robot validates it first (an intersecting robot is no robot).
       PlacementOptions po;
@@ -169,6 +157,18 @@ int run_optimize(int argc, char** argv) {
                   << " overlap\n";
         return kExitFailure;
       }
+    }
+    std::vector<std::string> names;
+    std::stringstream ss(modules);
+    for (std::string m; std::getline(ss, m, ',');)
+      if (!m.empty()) names.push_back(m);
+    const ParameterMap map(robot, parse_tuned_params(params), names);
+    if (!out_path.empty()) refuse_existing(out_path, force);
+    if (!trace_path.empty()) refuse_existing(trace_path, force);
+    try {
+      finish_simulation_options(ro.simulation, sim_flags, app);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(option_message(e.what()));
     }
 
     const bool show = !quiet && (progress || isatty(STDERR_FILENO));

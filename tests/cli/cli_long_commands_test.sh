@@ -155,6 +155,11 @@ check "evolve --refine-params init_angle" 0 "$ADAM" evolve --from "$DATA/quadrup
   --generations 1 "${FAST[@]}" --refine LN_SBPLX --refine-evals 2 --refine-every 1 --refine-params init_angle,phase \
   --out "$T/mem" --quiet --no-report
 
+# optimize validates the robot first: an intersecting robot is refused like adam check does.
+printf 'STRUCTURE\n  Ha\n    P1(Hc)\n    P5(Hb)\nPARAMETERS\n  Hb.initAngle(-90)\n' >"$T/folded.adam"
+check "optimize an intersecting robot" 1 "$ADAM" optimize "$T/folded.adam" --evals 2 "${FAST[@]}" --quiet
+contains "optimize: intersecting named" "$T/err" "self-intersecting robot: "
+
 # simulate --record: an existing file needs --force; only .json and .html are written.
 check "simulate --record x.txt" 2 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}" --record "$T/x.txt"
 contains "--record extension message" "$T/err" "give a file name ending in one of them"

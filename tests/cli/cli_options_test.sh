@@ -11,13 +11,17 @@ trap 'rm -rf "$T"' EXIT
 pass=0
 fail=0
 
-help_of() {  # help_of SUBCOMMAND...: the help text in $T/help.txt
-  "$ADAM" "$@" --help >"$T/help.txt" 2>&1
-  local rc=$?
-  if [ "$rc" -ne 0 ]; then
-    fail=$((fail + 1))
-    echo "FAIL adam $* --help: exit $rc"
+help_of() {  # help_of SUBCOMMAND...: the help text in $T/help.txt (each command asked once)
+  local cache="$T/help-${*// /_}.txt"
+  if [ ! -f "$cache" ]; then
+    "$ADAM" "$@" --help >"$cache" 2>&1
+    local rc=$?
+    if [ "$rc" -ne 0 ]; then
+      fail=$((fail + 1))
+      echo "FAIL adam $* --help: exit $rc"
+    fi
   fi
+  cp "$cache" "$T/help.txt"
 }
 has() {  # has COMMAND OPTION [DEFAULT]: OPTION (one of its names) is in the help, with =DEFAULT
   local cmd=$1 opt=$2 def=${3-}
