@@ -25,8 +25,8 @@ int run_simulate(int argc, char** argv) {
   double rate = 30;
   app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
   add_simulation_options(app, opt, flags, /*seed_alias=*/true);
-  auto* record_opt = app.add_option("--record", record, "write trial 0's body poses to this file: .json (raw trajectory) "
-                                    "or .html (3-D replay page); no name: FILE's name with .html")->expected(0, 1);
+  auto* record_opt = app.add_option("--record,-o,--out", record, "write trial 0's body poses to this file: .json (raw trajectory) "
+                                    "or .html (3-D replay page); no name: FILE's name with .html (-o/--out: aliases)")->expected(0, 1);
   app.add_flag("--force", force, "overwrite the --record file when it exists");
   app.add_option("--rate", rate, "recording rate in frames per simulated second")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--cube-size", opt.cube_size_m, "edge of a cube (m)")->check(CLI::PositiveNumber)->capture_default_str();
