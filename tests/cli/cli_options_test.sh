@@ -82,6 +82,8 @@ has optimize --budget
 for cmd in view render evolve optimize; do help_of "$cmd"; has "$cmd" --out; has "$cmd" -o; has "$cmd" --force; done
 help_of simulate
 has simulate --record
+has simulate -o
+has simulate --out
 has simulate --force
 
 # --json where a command prints a result.
