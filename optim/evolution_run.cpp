@@ -380,22 +380,12 @@ class Driver {
   void write_fidelity(const Population& pop) {
     if (m_dir.empty() || !pop.best.valid) return;
     const FidelityReport rep = check_fidelity(pop.best.robot, m_s.simulation, kHeldOutTrials, m_s.threads);
-    json variants = json::array();
     std::ostringstream line;
     line << "held-out median / score:";
-    for (const FidelityVariant& v : rep.variants) {
-      variants.push_back({{"name", v.name}, {"median_m", v.median}, {"q1_m", v.q1}, {"q3_m", v.q3}, {"min_m", v.min},
-                          {"retention", v.retention}, {"valid", v.result.valid}});
-      line << " " << v.name << " " << rounded(v.retention) << ",";
-    }
+    for (const FidelityVariant& v : rep.variants) line << " " << v.name << " " << rounded(v.retention) << ",";
     line << " ground work " << rounded(100 * rep.worst_ground_share) << " % of the motors'; "
          << (rep.trustworthy ? "trustworthy" : "NOT trustworthy (adam fidelity FILE says why)");
-    const json out = {{"score_m", rep.score},        {"variants", variants},
-                      {"motor_work_j", rep.motor_work_j}, {"ground_work_j", rep.ground_work_j},
-                      {"worst_ground_share", rep.worst_ground_share}, {"max_penetration_m", rep.max_penetration_m},
-                      {"airborne_fraction", rep.airborne_fraction}, {"trustworthy", rep.trustworthy},
-                      {"reasons", rep.reasons}};
-    write_file_atomically((m_dir / "fidelity.json").string(), out.dump(1) + "\n");
+    write_file_atomically((m_dir / "fidelity.json").string(), fidelity_json(rep, 1) + "\n");
     if (!m_held_known) update_held_out(pop.best);
     write_file_atomically((m_dir / kBestFile).string(),
                           robot_file_text(pop.best, pop.best_generation, m_s, m_best_held_out, line.str()));
@@ -622,21 +612,22 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   if (static_cast<int>(pop.individuals.size()) != s.ga.population_size)
     throw std::invalid_argument("checkpoint: expected " + std::to_string(s.ga.population_size) + " individuals, got " +
                                 std::to_string(pop.individuals.size()));
-  if (pop.generation >= s.generations) {
-    // Nothing to run: the folder is left as it is (settings.json keeps the generations run,
-    // never a smaller target).
-    RunResult r;
-    r.complete_already = true;
-    r.settings = settings_from_json(read_text(dir / kSettingsFile));
-    r.total_wall_s = cp.at("wall_s").get<double>();
-    r.population = std::move(pop);
-    return r;
+  // The checkpoint has reached the target: no generation runs, and settings.json keeps the
+  // generations run (never a smaller target). The run's final files are still written, as a
+  // kill after the last checkpoint may have left them unwritten.
+  const bool complete = pop.generation >= s.generations;
+  if (complete) {
+    s = settings_from_json(read_text(dir / kSettingsFile));
+    if (threads) s.threads = *threads;
+  } else if (generations || threads) {
+    write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   }
-  if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   Driver d(s, control, dir);
   truncate_log(dir / kLogFile, pop.generation);
   if (s.refine.enabled()) truncate_log(dir / kRefineFile, pop.generation, memetic_csv_header());
-  return d.run(std::move(pop), cp.at("wall_s").get<double>());
+  RunResult r = d.run(std::move(pop), cp.at("wall_s").get<double>());
+  r.complete_already = complete;
+  return r;
 }
 
 }  // namespace adam

@@ -100,8 +100,8 @@ RunResult run_evolution(const RunSettings& settings, const RunControl& control);
 /// Continues the run in `dir` (RunControl::out_dir is ignored) up to `generations` in all
 /// (default: the recorded number), with `threads` workers (default: the recorded number).
 /// Without a checkpoint the run restarts from settings.json (RunResult::restarted). When the
-/// checkpoint has reached the target, nothing runs and nothing is written
-/// (RunResult::complete_already). Throws std::invalid_argument when `dir` holds no run.
+/// checkpoint has reached the target, no generation runs and settings.json is not rewritten
+/// (RunResult::complete_already); the final files (population/, best.adam) are. Throws std::invalid_argument when `dir` holds no run.
 RunResult resume_evolution(const std::string& dir, std::optional<std::int64_t> generations,
                            std::optional<int> threads, const RunControl& control);
 
