@@ -191,7 +191,7 @@ try {
     check('report: fitness, invalid, evaluations/s, structure, diversity charts and the scatter plot are drawn',
           charts.length === 6 && charts.every(x => x > 0.01), charts.map(x => (100 * x).toFixed(1) + '%').join(' '));
     const titles = await page.evaluate(() => window.adam.data.charts.map(c => c.title + ':' + c.series.map(s => s.name).join('/')));
-    check('report: the fitness chart has best, median and mean', titles[0] === 'fitness:best/median/mean', titles.join(', '));
+    check('report: the fitness chart has best, best on held-out trials, median and mean', titles[0] === 'fitness:best/best, held-out trials/median/mean', titles.join(', '));
     const points = await page.evaluate(() => window.adam.data.population.points.length);
     check('report: the scatter plot has the population', points === 8, `${points} robots`);
     await page.locator('.replay').scrollIntoViewIfNeeded();
