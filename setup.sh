@@ -51,18 +51,22 @@ build() {
 }
 
 demo() {
-  # The main job: a short evolution from random robots (the seed's chapter 6), then where
-  # to find the best robot and how to look at it.
+  # The main job: a short evolution from random robots (the seed's chapter 6) under the
+  # evaluation protocol (docs/simulation.md), its champion's fidelity check, then where to
+  # find the best robot and how to look at it.
   local adam="$BUILD/adam"
   local out="runs/demo-$(date +%Y%m%d-%H%M%S)"
   echo "== adam check data/quadruped.adam (the seed's quadruped: parse, place, validate)"
   "$adam" check data/quadruped.adam
   echo
-  echo "== adam evolve --generations 100 --seed 1 --out $out   (population 100, the seed's default)"
-  "$adam" evolve --generations 100 --seed 1 --out "$out" --progress
+  echo "== adam evolve --pop 60 --generations 30 --seed 1 --out $out"
+  "$adam" evolve --pop 60 --generations 30 --seed 1 --out "$out" --progress
+  echo
+  echo "== adam fidelity $out/best.adam   (held-out trials, finer steps, the exact solver, energy audit)"
+  "$adam" fidelity "$out/best.adam" || true
   echo
   echo "Look at the best robot:"
-  echo "  $adam simulate $out/best.adam --record $out/best.html    # then open $out/best.html"
+  echo "  $adam simulate $out/best.adam --record $out/best.html   # then open $out/best.html"
   echo "  open $out/report.html                                     # fitness curves and the best robot"
 }
 

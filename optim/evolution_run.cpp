@@ -422,7 +422,7 @@ std::string simulate_command(const RunSettings& s, const std::string& file) {
   if (s.simulation.dt_s != d.dt_s) c += " --dt " + format_number(s.simulation.dt_s);
   if (s.simulation.rng_seed != d.rng_seed) c += " --seed " + std::to_string(s.simulation.rng_seed);
   if (s.simulation.cube_size_m != d.cube_size_m) c += " --cube-size " + format_number(s.simulation.cube_size_m);
-  if (s.simulation.stepper != d.stepper) c += " --exact";
+  if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
   // Settings `adam simulate` has no option for: name them, so that nobody expects equality.
   const json run = sim_json(s.simulation), def = sim_json(d);
   std::string other;
@@ -619,6 +619,9 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   if (complete) {
     s = settings_from_json(read_text(dir / kSettingsFile));
     if (threads) s.threads = *threads;
+    // The driver's target is where the checkpoint is (nothing runs), whatever the recorded
+    // target: a run stopped at 1 of 4 generations and resumed "up to 1" must not run to 4.
+    s.generations = pop.generation;
   } else if (generations || threads) {
     write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   }

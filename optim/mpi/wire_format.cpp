@@ -9,7 +9,7 @@ namespace adam::wire {
 // A field added to SimResult or SimulationOptions must travel too, or MPI runs would stop
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
-static_assert(sizeof(SimResult) == 224, "SimResult changed: update put/get_sim_result in wire_format.cpp");
+static_assert(sizeof(SimResult) == 232, "SimResult changed: update put/get_sim_result in wire_format.cpp");
 static_assert(sizeof(SimulationOptions) == 240,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
@@ -186,6 +186,7 @@ void put(Writer& w, const SimResult& s) {
   w.i32(s.ode_messages);
   w.f64(s.motor_work_j);
   w.f64(s.ground_work_j);
+  w.f64(s.unexplained_work_j);
   w.f64(s.max_penetration_m);
   w.f64(s.airborne_fraction);
   w.f64(s.max_body_speed_mps);
@@ -213,6 +214,7 @@ SimResult get_sim_result(Reader& r) {
   s.ode_messages = r.i32();
   s.motor_work_j = r.f64();
   s.ground_work_j = r.f64();
+  s.unexplained_work_j = r.f64();
   s.max_penetration_m = r.f64();
   s.airborne_fraction = r.f64();
   s.max_body_speed_mps = r.f64();

@@ -2,6 +2,7 @@
 // The protocol's score against held-out trials at dt, dt/2, dt/4, the exact solver and 4x
 // the iterations, an energy audit, and a verdict (exit 1 when not trustworthy).
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "adam/fidelity.hpp"
@@ -42,63 +43,35 @@ int run_fidelity(int argc, char** argv) {
       return kExitUsage;
     }
     const RobotSpec robot = expand(load_script(file, false));
-    PlacementOptions po;
-    po.cube_size_m = opt.cube_size_m;
-    const ValidationReport check = validate(place(robot, po));
-    if (!check.valid) {
-      std::cerr << "adam fidelity: " << input_name(file) << ": self-intersecting robot: "
-                << robot[check.intersections[0].first].name << " and " << robot[check.intersections[0].second].name
-                << " overlap\n";
+    if (const std::string bad = intersection_error(robot, opt.cube_size_m); !bad.empty()) {
+      std::cerr << "adam fidelity: " << input_name(file) << ": " << bad << "\n";
       return kExitFailure;
     }
     const FidelityReport rep = check_fidelity(robot, opt, held, threads);
     if (json) {
-      nlohmann::json variants = nlohmann::json::array();
-      for (const FidelityVariant& v : rep.variants) {
-        std::vector<double> f;
-        for (const SimResult& t : v.result.trials) f.push_back(t.fitness);
-        variants.push_back({{"name", v.name},
-                            {"dt_s", v.options.dt_s},
-                            {"stepper", v.options.stepper == Stepper::Exact ? "exact" : "quick"},
-                            {"iterations", v.options.quick_iterations},
-                            {"valid", v.result.valid},
-                            {"median_m", v.median},
-                            {"q1_m", v.q1},
-                            {"q3_m", v.q3},
-                            {"min_m", v.min},
-                            {"retention", v.retention},
-                            {"passes", v.passes},
-                            {"trials_m", f}});
-      }
       std::vector<double> train;
       for (const SimResult& t : rep.training.trials) train.push_back(t.fitness);
-      nlohmann::json out = {{"file", file},
-                            {"score_m", rep.score},
-                            {"protocol", {{"trials", opt.trials},
-                                          {"trial_seed", opt.trial_seed},
-                                          {"statistic", to_string(opt.statistic)},
-                                          {"time_s", opt.time_s},
-                                          {"settle_s", opt.settle_s},
-                                          {"dt_s", opt.dt_s},
-                                          {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
-                                          {"max_motor_torque_nm", opt.max_motor_torque_nm},
-                                          {"max_motor_speed_rps", opt.max_motor_speed_rps}}},
-                            {"training_trials_m", train},
-                            {"held_out_trials", held},
-                            {"variants", variants},
-                            {"audit", {{"motor_work_j", rep.motor_work_j},
-                                       {"ground_work_j", rep.ground_work_j},
-                                       {"worst_ground_share", rep.worst_ground_share},
-                                       {"max_penetration_m", rep.max_penetration_m},
-                                       {"airborne_fraction", rep.airborne_fraction},
-                                       {"max_body_speed_mps", rep.max_body_speed_mps}}},
-                            {"trustworthy", rep.trustworthy},
-                            {"reasons", rep.reasons}};
+      nlohmann::json out = nlohmann::json::parse(fidelity_json(rep));
+      const double inf_limit = std::numeric_limits<double>::infinity();
+      auto limit = [&](double v) { return v < inf_limit ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      out["file"] = file;
+      out["protocol"] = {{"trials", opt.trials},
+                         {"trial_seed", opt.trial_seed},
+                         {"statistic", to_string(opt.statistic)},
+                         {"time_s", opt.time_s},
+                         {"settle_s", opt.settle_s},
+                         {"dt_s", opt.dt_s},
+                         {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
+                         {"max_motor_torque_nm", limit(opt.max_motor_torque_nm)},
+                         {"max_motor_speed_rps", limit(opt.max_motor_speed_rps)}};
+      out["training_trials_m"] = train;
+      out["held_out_trials"] = held;
       std::cout << out.dump(2) << "\n";
     } else {
       std::cout << input_name(file) << ": score " << sig(rep.score) << " m (" << to_string(opt.statistic) << " of "
                 << opt.trials << " training trial" << (opt.trials == 1 ? "" : "s") << ", " << sig(opt.time_s)
-                << " s after " << sig(opt.settle_s) << " s of settling)\n"
+                << " s after " << sig(opt.settle_s) << " s of settling, "
+                << (opt.stepper == Stepper::Exact ? "exact solver" : "QuickStep") << " at dt " << sig(opt.dt_s) << " s)\n"
                 << "held-out trials: " << held << " per variant\n"
                 << "  variant          median      [q1, q3]           min    retention\n";
       for (const FidelityVariant& v : rep.variants) {
@@ -112,6 +85,8 @@ int run_fidelity(int argc, char** argv) {
                 << "  motors' positive work   " << sig(rep.motor_work_j) << " J\n"
                 << "  ground's net work       " << sig(rep.ground_work_j) << " J (worst trial "
                 << sig(100 * rep.worst_ground_share, 3) << " % of the motors')\n"
+                << "  unexplained energy      " << sig(rep.unexplained_work_j) << " J (worst trial gains "
+                << sig(100 * rep.worst_unexplained_share, 3) << " % of the motors' work from nowhere)\n"
                 << "  deepest ground contact  " << sig(rep.max_penetration_m * 1000, 3) << " mm\n"
                 << "  airborne                " << sig(100 * rep.airborne_fraction, 3) << " % of steps\n"
                 << "  fastest body            " << sig(rep.max_body_speed_mps, 3) << " m/s\n"

@@ -146,17 +146,10 @@ int run_optimize(int argc, char** argv) {
   const int rc = guarded("optimize", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
-    {
-      // Every command that scores a robot validates it first (an intersecting robot is no robot).
-      PlacementOptions po;
-      po.cube_size_m = ro.simulation.cube_size_m;
-      const ValidationReport check = validate(place(robot, po));
-      if (!check.valid) {
-        std::cerr << "adam optimize: " << input_name(file) << ": self-intersecting robot: "
-                  << robot[check.intersections[0].first].name << " and " << robot[check.intersections[0].second].name
-                  << " overlap\n";
-        return kExitFailure;
-      }
+    // Every command that scores a robot validates it first (an intersecting robot is no robot).
+    if (const std::string bad = intersection_error(robot, ro.simulation.cube_size_m); !bad.empty()) {
+      std::cerr << "adam optimize: " << input_name(file) << ": " << bad << "\n";
+      return kExitFailure;
     }
     std::vector<std::string> names;
     std::stringstream ss(modules);

@@ -59,14 +59,9 @@ int run_simulate(int argc, char** argv) {
     }
     opt.audit = true;
     const RobotSpec robot = expand(load_script(file, debug));
-    PlacementOptions po;
-    po.cube_size_m = opt.cube_size_m;
-    const ValidationReport check = validate(place(robot, po));
     SimResult r;
-    if (!check.valid) {
-      r.reason = "self-intersecting robot: " + robot[check.intersections[0].first].name + " and " +
-                 robot[check.intersections[0].second].name + " overlap";
-    } else {
+    r.reason = intersection_error(robot, opt.cube_size_m);
+    if (r.reason.empty()) {
       r = simulate(robot, opt);
       if (!record.empty()) {
         SimulationOptions ro = opt;
@@ -99,6 +94,7 @@ int run_simulate(int argc, char** argv) {
                             {"energy_j", r.energy_j},
                             {"motor_work_j", r.motor_work_j},
                             {"ground_work_j", r.ground_work_j},
+                            {"unexplained_work_j", r.unexplained_work_j},
                             {"max_penetration_m", r.max_penetration_m},
                             {"airborne_fraction", r.airborne_fraction},
                             {"max_body_speed_mps", r.max_body_speed_mps},
@@ -134,6 +130,8 @@ int run_simulate(int argc, char** argv) {
                 << "  ground      " << sig(r.ground_work_j, 4) << " J net work on the robot, deepest contact "
                 << sig(r.max_penetration_m * 1000, 3) << " mm, airborne "
                 << sig(100 * r.airborne_fraction, 3) << " % of steps\n"
+                << "  unexplained " << sig(r.unexplained_work_j, 4)
+                << " J (change of kinetic + potential energy not done by the motors or the ground)\n"
                 << "  bodies      " << r.bodies << ", hinge joints " << r.joints << "\n";
       if (r.ode_messages > 0) std::cout << "  ODE warnings " << r.ode_messages << "\n";
       if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";

@@ -1,5 +1,8 @@
 #include "cli/sim_options.hpp"
 
+#include "adam/placement.hpp"
+#include "adam/validation.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +10,15 @@
 #include <stdexcept>
 
 namespace adam::cli {
+
+std::string intersection_error(const RobotSpec& robot, double cube_size_m) {
+  PlacementOptions po;
+  po.cube_size_m = cube_size_m;
+  const ValidationReport check = validate(place(robot, po));
+  if (check.valid) return {};
+  return "self-intersecting robot: " + robot[check.intersections[0].first].name + " and " +
+         robot[check.intersections[0].second].name + " overlap";
+}
 
 std::string sig(double v, int digits) {
   char buf[64];
@@ -16,6 +28,9 @@ std::string sig(double v, int digits) {
 
 void apply_legacy_physics(SimulationOptions& o) {
   const double inf = std::numeric_limits<double>::infinity();
+  o.stepper = Stepper::Quick;
+  o.dt_s = 0.01;
+  o.contact_max_correcting_vel = 1e30;
   o.max_motor_torque_nm = inf;
   o.max_motor_speed_rps = inf;
   o.settle_s = 0;
@@ -31,7 +46,8 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
   app.add_option("--dt", o.dt_s, "step size (s); above 0.01 is outside the convergence study")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
-  app.add_flag("--exact", f.exact, "use ODE's dWorldStep (Dantzig LCP) instead of QuickStep");
+  app.add_flag("--exact", f.exact, "ODE's dWorldStep (Dantzig LCP; the default)");
+  app.add_flag("--quick", f.quick, "ODE's QuickStep (iterative, cheaper for large robots; its gaits may not survive the exact solver)");
   app.add_option("--iterations", o.quick_iterations, "QuickStep iterations per step")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
@@ -53,7 +69,8 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--legacy-physics", f.legacy,
-               "the physics before the fidelity protocol: no actuator limits, no settling, one unperturbed trial");
+               "the physics before the fidelity protocol: QuickStep at 0.01 s, no actuator limits, no contact "
+               "correction cap, no settling, one unperturbed trial");
   return f;
 }
 
@@ -66,8 +83,11 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
     if (app.count("--settle")) o.settle_s = given.settle_s;
     if (app.count("--max-torque")) o.max_motor_torque_nm = given.max_motor_torque_nm;
     if (app.count("--max-speed")) o.max_motor_speed_rps = given.max_motor_speed_rps;
+    if (app.count("--dt")) o.dt_s = given.dt_s;
   }
+  if (f.exact && f.quick) throw std::invalid_argument("--exact and --quick: expected one stepper, got both");
   if (f.exact) o.stepper = Stepper::Exact;
+  if (f.quick) o.stepper = Stepper::Quick;
   if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
   if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);
   if (o.dt_s > kMaxStudiedDt * (1 + 1e-9))

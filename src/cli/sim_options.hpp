@@ -14,6 +14,7 @@ namespace adam::cli {
 /// What add_simulation_options() adds to a command.
 struct SimulationFlags {
   bool exact = false;           ///< --exact
+  bool quick = false;           ///< --quick
   bool legacy = false;          ///< --legacy-physics
   std::string statistic;        ///< --statistic (empty: keep)
   CLI::Option* time = nullptr;  ///< --time, for commands that need to know whether it was given
@@ -28,9 +29,14 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& option
 /// it still win) and checks the result; throws std::invalid_argument with the option's name.
 void finish_simulation_options(SimulationOptions& options, const SimulationFlags& flags, const CLI::App& app);
 
-/// The old physics (before the fidelity protocol): no actuator limits, no settling, one
-/// unperturbed trial. Scripts and runs made before keep their meaning with it.
+/// The old physics (before the fidelity protocol): QuickStep at dt 0.01, no actuator limits,
+/// no contact correction cap, no settling, one unperturbed trial. Scripts and runs made
+/// before keep their meaning with it.
 void apply_legacy_physics(SimulationOptions& options);
+
+/// Why `robot` cannot be scored ("self-intersecting robot: A and B overlap"), or empty when it
+/// is valid: every command that scores a robot validates it first, with this message.
+std::string intersection_error(const RobotSpec& robot, double cube_size_m);
 
 /// `v` rounded to `digits` significant digits, for figures people read (not for files read back).
 std::string sig(double v, int digits = 4);

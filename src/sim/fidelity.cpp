@@ -1,12 +1,47 @@
 #include "adam/fidelity.hpp"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <atomic>
 #include <cmath>
 #include <sstream>
 #include <thread>
 
 namespace adam {
+
+std::string fidelity_json(const FidelityReport& rep, int indent) {
+  using nlohmann::json;
+  json variants = json::array();
+  for (const FidelityVariant& v : rep.variants) {
+    std::vector<double> f;
+    for (const SimResult& t : v.result.trials) f.push_back(t.fitness);
+    variants.push_back({{"name", v.name},
+                        {"dt_s", v.options.dt_s},
+                        {"stepper", v.options.stepper == Stepper::Exact ? "exact" : "quick"},
+                        {"iterations", v.options.quick_iterations},
+                        {"valid", v.result.valid},
+                        {"median_m", v.median},
+                        {"q1_m", v.q1},
+                        {"q3_m", v.q3},
+                        {"min_m", v.min},
+                        {"retention", v.retention},
+                        {"passes", v.passes},
+                        {"trials_m", f}});
+  }
+  const json out = {{"score_m", rep.score},
+                    {"variants", variants},
+                    {"audit", {{"motor_work_j", rep.motor_work_j},
+                               {"ground_work_j", rep.ground_work_j},
+                               {"worst_ground_share", rep.worst_ground_share},
+                               {"unexplained_work_j", rep.unexplained_work_j},
+                               {"worst_unexplained_share", rep.worst_unexplained_share},
+                               {"max_penetration_m", rep.max_penetration_m},
+                               {"airborne_fraction", rep.airborne_fraction},
+                               {"max_body_speed_mps", rep.max_body_speed_mps}}},
+                    {"trustworthy", rep.trustworthy},
+                    {"reasons", rep.reasons}};
+  return out.dump(indent);
+}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -45,9 +80,12 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   variant("default", [](SimulationOptions&) {});
   variant("dt/2", [](SimulationOptions& o) { o.dt_s /= 2; });
   variant("dt/4", [](SimulationOptions& o) { o.dt_s /= 4; });
-  variant("exact", [](SimulationOptions& o) { o.stepper = Stepper::Exact; });
-  variant("4x iterations", [](SimulationOptions& o) { o.quick_iterations *= 4; });
-  if (options.stepper == Stepper::Exact) rep.variants.pop_back();  // iterations do not apply
+  // With the exact solver as the protocol's own, "exact" is the default row and iterations do
+  // not apply; with QuickStep both are checks of the solver.
+  if (options.stepper == Stepper::Quick) {
+    variant("exact", [](SimulationOptions& o) { o.stepper = Stepper::Exact; });
+    variant("4x iterations", [](SimulationOptions& o) { o.quick_iterations *= 4; });
+  }
 
   // Jobs: the training evaluation and every (variant, trial), spread over threads.
   struct Job {
@@ -81,27 +119,11 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   const double slack = c.retention_slack_cubes * options.cube_size_m;
   for (std::size_t v = 0; v < rep.variants.size(); ++v) {
     FidelityVariant& fv = rep.variants[v];
-    // Aggregate as simulate() would.
     SimResult& agg = fv.result;
-    agg.valid = true;
-    agg.trials = trials[v];
+    agg = aggregate_trials(trials[v], TrialStatistic::Median);
+    if (!agg.valid) agg.reason = "held-out " + agg.reason;
     std::vector<double> fit;
-    for (std::size_t k = 0; k < agg.trials.size(); ++k) {
-      const SimResult& t = agg.trials[k];
-      if (!t.valid && agg.valid) {
-        agg.valid = false;
-        agg.reason = "held-out trial " + std::to_string(k) + ": " + t.reason;
-      }
-      fit.push_back(t.valid ? t.fitness : 0.0);
-      agg.motor_work_j += t.motor_work_j / static_cast<double>(agg.trials.size());
-      agg.ground_work_j += t.ground_work_j / static_cast<double>(agg.trials.size());
-      agg.energy_j += t.energy_j / static_cast<double>(agg.trials.size());
-      agg.airborne_fraction += t.airborne_fraction / static_cast<double>(agg.trials.size());
-      agg.max_penetration_m = std::max(agg.max_penetration_m, t.max_penetration_m);
-      agg.max_body_speed_mps = std::max(agg.max_body_speed_mps, t.max_body_speed_mps);
-      agg.steps += t.steps;
-      agg.wall_time_s += t.wall_time_s;
-    }
+    for (const SimResult& t : agg.trials) fit.push_back(t.valid ? t.fitness : 0.0);
     fv.median = quantile(fit, 0.5);
     fv.q1 = quantile(fit, 0.25);
     fv.q3 = quantile(fit, 0.75);
@@ -122,10 +144,18 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   rep.max_penetration_m = d.result.max_penetration_m;
   rep.airborne_fraction = d.result.airborne_fraction;
   rep.max_body_speed_mps = d.result.max_body_speed_mps;
+  rep.unexplained_work_j = d.result.unexplained_work_j;
   for (const SimResult& t : d.result.trials) {
-    if (t.ground_work_j <= c.ground_work_floor_j) continue;
-    rep.worst_ground_share = std::max(rep.worst_ground_share, t.ground_work_j / std::max(t.motor_work_j, c.ground_work_floor_j));
+    const double work = std::max(t.motor_work_j, c.ground_work_floor_j);
+    if (t.ground_work_j > c.ground_work_floor_j)
+      rep.worst_ground_share = std::max(rep.worst_ground_share, t.ground_work_j / work);
+    if (t.unexplained_work_j > c.ground_work_floor_j)
+      rep.worst_unexplained_share = std::max(rep.worst_unexplained_share, t.unexplained_work_j / work);
   }
+  if (rep.worst_unexplained_share > c.max_unexplained_share)
+    rep.reasons.push_back("the robot gains energy that neither its motors nor the ground gave it: up to " +
+                          fmt(100 * rep.worst_unexplained_share) + " % of the motors' positive work in a trial (at most " +
+                          fmt(100 * c.max_unexplained_share) + " % allowed): an energy leak of the integrator or the joints");
   if (rep.worst_ground_share > c.max_ground_work_share)
     rep.reasons.push_back("the ground does net positive work on the robot: up to " + fmt(100 * rep.worst_ground_share) +
                           " % of the motors' positive work in a trial (at most " + fmt(100 * c.max_ground_work_share) +

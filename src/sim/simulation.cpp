@@ -229,7 +229,9 @@ struct Simulation::Impl {
   bool holding = false;        // settling: powered hinges hold their initial angles
   // Audit of the measured time.
   double motor_work = 0;
+  double motor_net_work = 0;   // signed (audit)
   double ground_work = 0;
+  double energy_start = 0;     // kinetic + potential energy at the start of the measured time (audit)
   double max_penetration = 0;
   std::int64_t airborne_steps = 0;
   double max_speed2 = 0;
@@ -284,6 +286,19 @@ struct Simulation::Impl {
   }
 
   void build(const RobotSpec& robot, const Placement& pl);
+  /// Kinetic plus potential energy of the robot (J).
+  double mechanical_energy() const {
+    double e = 0;
+    for (dBodyID b : bodies) {
+      dMass m;
+      dBodyGetMass(b, &m);
+      const Eigen::Vector3d v = vec(dBodyGetLinearVel(b)), w = vec(dBodyGetAngularVel(b));
+      const Eigen::Matrix3d r = from_ode(dBodyGetRotation(b));
+      const Eigen::Vector3d wb = r.transpose() * w;  // body axes, where m.I holds
+      e += 0.5 * m.mass * v.squaredNorm() + 0.5 * wb.dot(from_ode(m.I) * wb) + m.mass * opt.gravity_mps2 * dBodyGetPosition(b)[2];
+    }
+    return e;
+  }
   bool self_contact_possible();
   bool step_once();
   double inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const;
@@ -496,6 +511,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   const Eigen::Vector3d h0 = pl.hinge_anchor(0);
   head_start = {h0.x(), h0.y(), h0.z()};
   if (opt.record_rate_hz > 0) record();
+  energy_start = mechanical_energy();
 }
 
 double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const {
@@ -544,9 +560,14 @@ void Simulation::Impl::after_step() {
     const Eigen::Vector3d c2 = vec(dBodyGetPosition(bodies[h.body2]));
     const Eigen::Vector3d r = vec(anchor) - c2;
     const Eigen::Vector3d tau = vec(h.feedback.t2) - r.cross(vec(h.feedback.f2));
-    const double power = tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint);
+    // Power into the robot: the joint turns body 2 by tau relative to body 1, at the rate
+    // (w2 - w1).axis; ODE's hinge rate is (w1 - w2).axis (its angle is body 1 relative to
+    // body 2, docs/simulation.md), hence the sign. (Checked: with it the energy balance of
+    // the worm closes to about 1 % of its motors' positive work.)
+    const double power = -tau.dot(vec(axis)) * dJointGetHingeAngleRate(h.joint);
     energy += std::fabs(power) * dt;
     motor_work += std::max(0.0, power) * dt;
+    motor_net_work += power * dt;
   }
   // Ground: airborne steps, and (audit) the power of each contact's force and torque on its
   // body at the velocities the step produced (the constraint forces act on those).
@@ -738,7 +759,8 @@ bool Simulation::settle(double seconds) {
   if (!s.valid) return false;
   // The measured time starts here, from the settled pose.
   s.steps = 0;
-  s.energy = s.motor_work = s.ground_work = s.max_penetration = s.max_speed2 = 0;
+  s.energy = s.motor_work = s.motor_net_work = s.ground_work = s.max_penetration = s.max_speed2 = 0;
+  s.energy_start = s.mechanical_energy();
   s.airborne_steps = 0;
   const Eigen::Vector3d h = head_position();
   s.head_start = {h.x(), h.y(), h.z()};
@@ -769,6 +791,9 @@ SimResult Simulation::result() const {
   r.ode_messages = static_cast<int>(detail::ode_messages_on_thread() - s.messages_at_start);
   r.motor_work_j = s.motor_work;
   r.ground_work_j = s.ground_work;
+  // What the motors and the ground do not account for: energy the integrator or the joint
+  // and self-contact corrections made (positive) or took (negative).
+  if (s.opt.audit) r.unexplained_work_j = (s.mechanical_energy() - s.energy_start) - s.motor_net_work - s.ground_work;
   r.max_penetration_m = s.max_penetration;
   r.airborne_fraction = s.steps > 0 ? static_cast<double>(s.airborne_steps) / static_cast<double>(s.steps) : 0.0;
   r.max_body_speed_mps = std::sqrt(s.max_speed2);
@@ -894,16 +919,15 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
   }
 }
 
-SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
+SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statistic) {
   SimResult out;
-  out.statistic = options.statistic;
-  if (std::string e = check_options(options); !e.empty()) {
-    out.reason = e;
+  out.statistic = statistic;
+  out.trials = std::move(trials);
+  if (out.trials.empty()) {
+    out.reason = "no trials";
     return out;
   }
-  const int k = options.trials;
-  out.trials.reserve(static_cast<std::size_t>(k));
-  for (int i = 0; i < k; ++i) out.trials.push_back(simulate_trial(robot, options, trial_setup(options, i)));
+  const auto k = static_cast<double>(out.trials.size());
   const SimResult& first = out.trials.front();
   out.valid = true;
   out.head_start = first.head_start;
@@ -913,26 +937,40 @@ SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
   out.joints = first.joints;
   out.state_hash = 14695981039346656037ull;
   std::vector<double> fit;
-  for (int i = 0; i < k; ++i) {
-    const SimResult& t = out.trials[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < out.trials.size(); ++i) {
+    const SimResult& t = out.trials[i];
     if (!t.valid && out.valid) {
       out.valid = false;
-      out.reason = (k > 1 ? "trial " + std::to_string(i) + ": " : std::string()) + t.reason;
+      out.reason = (out.trials.size() > 1 ? "trial " + std::to_string(i) + ": " : std::string()) + t.reason;
     }
-    fit.push_back(t.fitness);
+    fit.push_back(t.valid ? t.fitness : 0.0);
     out.steps += t.steps;
     out.wall_time_s += t.wall_time_s;
     out.ode_messages += t.ode_messages;
     out.energy_j += t.energy_j / k;
     out.motor_work_j += t.motor_work_j / k;
     out.ground_work_j += t.ground_work_j / k;
+    out.unexplained_work_j += t.unexplained_work_j / k;
     out.airborne_fraction += t.airborne_fraction / k;
     out.max_penetration_m = std::max(out.max_penetration_m, t.max_penetration_m);
     out.max_body_speed_mps = std::max(out.max_body_speed_mps, t.max_body_speed_mps);
     hash_bytes(out.state_hash, &t.state_hash, sizeof t.state_hash);
   }
-  out.fitness = out.valid ? apply_statistic(options.statistic, fit) : 0.0;
+  out.fitness = out.valid ? apply_statistic(statistic, fit) : 0.0;
   return out;
+}
+
+SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
+  if (std::string e = check_options(options); !e.empty()) {
+    SimResult out;
+    out.statistic = options.statistic;
+    out.reason = e;
+    return out;
+  }
+  std::vector<SimResult> trials;
+  trials.reserve(static_cast<std::size_t>(options.trials));
+  for (int i = 0; i < options.trials; ++i) trials.push_back(simulate_trial(robot, options, trial_setup(options, i)));
+  return aggregate_trials(std::move(trials), options.statistic);
 }
 
 SimulationOptions held_out(SimulationOptions options, int trials) {

@@ -320,7 +320,7 @@ std::string write_evolution_report(const std::string& dir, const EvolutionReport
       page.facts.emplace_back("fidelity of the best robot", j.at("trustworthy").get<bool>() ? "trustworthy" : "NOT trustworthy");
       page.facts.emplace_back("held-out median / score", ret);
       page.facts.emplace_back("ground's work / motors' (worst trial)",
-                              number_text(100 * j.at("worst_ground_share").get<double>(), 3) + " %");
+                              number_text(100 * j.at("audit").at("worst_ground_share").get<double>(), 3) + " %");
     } catch (const std::exception&) {
       // A fidelity.json being written or edited: no facts from it.
     }

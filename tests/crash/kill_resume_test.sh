@@ -30,7 +30,8 @@ RANDOM=${4:-1}
 MAX_DELAY_MS=${5:-50}
 FILE_KILLS=${6:-$KILLS}
 # Small, fast generations with big checkpoints: many checkpoint writes per second.
-ARGS=(--pop 60 --generations 40 --seed 11 --time 0.05 --quiet)
+# Short evaluations (the run, not the physics, is what is tested): two trials, no settling.
+ARGS=(--pop 60 --generations 40 --seed 11 --time 0.05 --trials 2 --settle 0 --quiet)
 
 fail() {
   echo "kill_resume_test: FAILED: $*" >&2

@@ -14,7 +14,7 @@ DATA=${2:?usage}
 ADAM=$(realpath "$ADAM")
 DATA=$(realpath "$DATA")
 WORK=${3:?usage}
-ARGS=(--from seed.adam --pop 12 --generations 30 --seed 3 --time 0.5 --mut 0.05 --quiet --threads 2)
+ARGS=(--from seed.adam --pop 12 --generations 30 --seed 3 --time 0.5 --trials 2 --settle 0 --mut 0.05 --quiet --threads 2)
 
 fail() {
   echo "script_vanishes_test: FAILED: $*" >&2

@@ -38,7 +38,9 @@ if [ "$(id -u)" -eq 0 ] && [ "$CASE" != root_message ]; then
 fi
 MPIRUN=(mpirun --oversubscribe --mca btl self,vader,tcp)
 # Small, quick generations (about 5 s for the whole run on one core).
-ARGS=(--pop 30 --generations 40 --seed 3 --time 10 --quiet --no-report)
+# The farm is what is tested here, not the physics: the old single-run physics keeps a run
+# short, and 2 trials per evaluation make the trials travel over the wire.
+ARGS=(--pop 30 --generations 40 --seed 3 --time 10 --legacy-physics --trials 2 --quiet --no-report)
 
 fail() {
   echo "mpi_test $CASE: FAILED: $*" >&2

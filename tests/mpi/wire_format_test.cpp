@@ -52,7 +52,7 @@ TEST(WireFormat, SimulationOptionsRoundTrip) {
   SimulationOptions o = default_simulation_options();
   o.time_s = 3.25;
   o.dt_s = 0.005;
-  o.stepper = Stepper::Exact;
+  o.stepper = Stepper::Quick;  // not the default
   o.quick_iterations = 17;
   o.rng_seed = 0xffffffffffffffffull;
   o.friction = 0.7;
@@ -68,7 +68,7 @@ TEST(WireFormat, SimulationOptionsRoundTrip) {
   wire::put(w1, o);
   wire::put(w2, back);
   EXPECT_EQ(w1.data(), w2.data());
-  EXPECT_EQ(back.stepper, Stepper::Exact);
+  EXPECT_EQ(back.stepper, Stepper::Quick);
   EXPECT_EQ(back.rng_seed, o.rng_seed);
 }
 

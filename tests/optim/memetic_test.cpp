@@ -38,6 +38,7 @@ RunSettings memetic_run(int generations) {
   s.ga.seed_robot = quadruped();
   s.ga.operators.mask = GeneMask::parameters_only("phase");
   s.simulation.time_s = 3.0;
+  s.simulation.trials = 2;  // the machinery with trials, at half the default cost
   s.generations = generations;
   s.seed = 5;
   s.threads = 2;
@@ -75,6 +76,7 @@ TEST(Memetic, RefinedRobotsAreWrittenBackWithTheirTrueFitness) {
   const SimulationOptions sim = [] {
     SimulationOptions o = default_simulation_options();
     o.time_s = 3.0;
+    o.trials = 2;
     return o;
   }();
   const FitnessFunction& f = find_fitness("distance");

@@ -91,7 +91,9 @@ RefineOptions short_run(const std::string& algorithm, int evals) {
   o.algorithm = algorithm;
   o.max_evals = evals;
   o.seed = 3;
-  o.simulation.time_s = 10;
+  // The optimiser's machinery, not the physics: one short trial per evaluation.
+  o.simulation.time_s = 2;
+  o.simulation.trials = 1;
   return o;
 }
 
@@ -100,16 +102,15 @@ RefineOptions short_run(const std::string& algorithm, int evals) {
 TEST(Refine, PhaseTuningImprovesTheQuadruped) {
   const RobotSpec q = load_robot(kQuadruped);
   const ParameterMap map(q, {TunedParam::Phase});
-  RefineOptions o = short_run("GN_DIRECT_L", 40);
-  o.simulation.time_s = 20;  // four periods of the legs' 0.2 Hz oscillation
+  RefineOptions o = short_run("GN_DIRECT_L", 30);
+  o.simulation.time_s = 10;  // two periods of the legs' 0.2 Hz oscillation
   const RefineResult r = refine(q, map, o);
-  EXPECT_EQ(r.evaluations, 40);
+  EXPECT_EQ(r.evaluations, 30);
   EXPECT_EQ(r.trace.front().x, map.encode(q));  // the start point is evaluated first
-  // Push-ups only drift (QuickStep's reordering breaks the symmetry: 0.1 to 2.2 m in 20 s
-  // over generator seeds, docs/simulation.md); tuned phases walk clearly further.
-  EXPECT_LT(r.start_fitness, 2.5);
-  EXPECT_GT(r.best_fitness, 2.0 * r.start_fitness) << "start " << r.start_fitness << " best " << r.best_fitness;
-  EXPECT_GT(r.best_fitness, r.start_fitness + 3.0) << "start " << r.start_fitness << " best " << r.best_fitness;
+  // Push-ups stay in place (the exact solver keeps their mirror symmetry; measured 0.002 m);
+  // tuned phases walk (3.5 m in the same 30 evaluations from the command line).
+  EXPECT_LT(r.start_fitness, 0.1);
+  EXPECT_GT(r.best_fitness, r.start_fitness + 1.0) << "start " << r.start_fitness << " best " << r.best_fitness;
   // The best robot re-simulates to the best fitness exactly.
   EXPECT_EQ(simulate(r.best_robot, o.simulation).fitness, r.best_fitness);
   // Best-so-far never decreases.

@@ -35,7 +35,9 @@ TEST(Determinism, QuickStepDrawsFromAdamsPerThreadGenerator) {
   EXPECT_TRUE(detail::rng_is_per_thread());
   const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
   const auto before = detail::rng_calls_on_thread();
-  Simulation sim(worm, place(worm));
+  SimulationOptions quick = default_simulation_options();
+  quick.stepper = Stepper::Quick;  // the exact solver draws nothing
+  Simulation sim(worm, place(worm), quick);
   sim.run(0.1);
   EXPECT_GT(detail::rng_calls_on_thread(), before);
 }
@@ -82,6 +84,7 @@ TEST(Determinism, InterleavedSimulationsInOneThreadDoNotDisturbEachOther) {
 TEST(Determinism, GeneratorSeedChangesQuickStepButNotValidity) {
   const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
   SimulationOptions o = short_run();
+  o.stepper = Stepper::Quick;
   const SimResult s0 = simulate(quad, o);
   o.rng_seed = 12345;
   const SimResult s1 = simulate(quad, o);

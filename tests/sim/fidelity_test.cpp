@@ -144,13 +144,19 @@ TEST(Fidelity, TheWormKeepsItsFitness) {
   const RobotSpec worm = data("worm.adam");
   SimulationOptions o = default_simulation_options();
   const FidelityReport rep = check_fidelity(worm, o, 4, 2);
-  ASSERT_EQ(rep.variants.size(), 5u);
+  // The exact solver is the default: its variants are the finer steps (QuickStep adds the
+  // exact solver and 4x its iterations).
+  ASSERT_EQ(rep.variants.size(), o.stepper == Stepper::Exact ? 3u : 5u);
   EXPECT_GT(rep.score, 2.0);
   for (const FidelityVariant& v : rep.variants) {
     EXPECT_TRUE(v.result.valid) << v.name;
     EXPECT_GE(v.retention, 0.8) << v.name;
   }
   EXPECT_LE(rep.worst_ground_share, 0.05);
+  EXPECT_LE(rep.worst_unexplained_share, 0.05);
+  // The energy balance closes: what the motors and the ground do not explain is a loss
+  // (joint stops, self-contacts), small against the motors' work.
+  EXPECT_LT(std::fabs(rep.unexplained_work_j), 0.05 * rep.motor_work_j);
   EXPECT_TRUE(rep.trustworthy) << (rep.reasons.empty() ? "" : rep.reasons.front());
 }
 

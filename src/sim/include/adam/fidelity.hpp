@@ -22,6 +22,7 @@ struct FidelityCriteria {
   double retention_slack_cubes = 0.1;  ///< a median within this many cube edges of the score also passes
   double max_ground_work_share = 0.05; ///< ground's net work over the motors' positive work (worst trial)
   double ground_work_floor_j = 1.0;  ///< ground work below this (J, per trial) passes whatever the share
+  double max_unexplained_share = 0.05; ///< energy gained from nowhere (kinetic + potential change beyond the motors' and the ground's work) over the motors' positive work, worst trial
   double max_penetration_cubes = 0.1;  ///< deepest ground contact, in cube edges (one impact step at ~10 m/s)
   double max_dt_s = 0.01;            ///< the largest step the convergence study covers
 };
@@ -44,6 +45,8 @@ struct FidelityReport {
   double motor_work_j = 0;           ///< mean positive motor work per trial
   double ground_work_j = 0;          ///< mean net ground work per trial
   double worst_ground_share = 0;     ///< max over trials of ground work / motor work (0 when both tiny)
+  double unexplained_work_j = 0;     ///< mean energy not accounted for by motors and ground (J; negative: lost in joints and self-contacts)
+  double worst_unexplained_share = 0;  ///< max over trials of positive unexplained energy / motor work
   double max_penetration_m = 0;
   double airborne_fraction = 0;
   double max_body_speed_mps = 0;
@@ -55,6 +58,12 @@ struct FidelityReport {
 /// `held_out_trials` the trials per variant, `threads` workers (<= 0: one per core).
 FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials = 8,
                               int threads = 0, const FidelityCriteria& criteria = {});
+
+/// The report as one JSON object: score_m, variants (name, dt_s, stepper, iterations, valid,
+/// median_m, q1_m, q3_m, min_m, retention, passes, trials_m), audit (motor_work_j,
+/// ground_work_j, worst_ground_share, unexplained_work_j, worst_unexplained_share,
+/// max_penetration_m, airborne_fraction, max_body_speed_mps), trustworthy, reasons.
+std::string fidelity_json(const FidelityReport& report, int indent = 2);
 
 /// Quantile q in [0, 1] of values (linear interpolation; empty: 0).
 double quantile(std::vector<double> values, double q);

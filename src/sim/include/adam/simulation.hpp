@@ -50,8 +50,8 @@ TrialStatistic parse_trial_statistic(const std::string& name);
 struct SimulationOptions {
   // Run.
   double time_s = 10.0;             ///< simulated duration of run() (s)
-  double dt_s = 0.005;              ///< step size (s); docs/simulation.md, "Convergence study" (was 0.01)
-  Stepper stepper = Stepper::Quick;
+  double dt_s = 0.01;               ///< step size (s); docs/simulation.md, "Convergence study"
+  Stepper stepper = Stepper::Exact;  ///< the exact LCP (was QuickStep: its champions did not survive the exact solver)
   int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
   std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator
@@ -71,7 +71,7 @@ struct SimulationOptions {
   double contact_erp = 0.2;         ///< contact softness: error reduction per step
   double contact_cfm = 1e-5;        ///< contact softness: constraint force mixing
   int max_contacts = 4;             ///< contact points per colliding geom pair, 1..16
-  double contact_max_correcting_vel = 0.1;  ///< fastest velocity (m/s) at which contacts push penetration out (was none: ODE's default)
+  double contact_max_correcting_vel = 1e30;  ///< fastest velocity (m/s) at which contacts push penetration out (>= 1e30: no cap, ODE's default)
   double contact_surface_layer = 0.0;        ///< penetration (m) contacts leave uncorrected
 
   // Sanity guard: exceeding a bound makes the run invalid.
@@ -125,6 +125,7 @@ struct SimResult {
   // Energy audit of the measured time (after settling).
   double motor_work_j = 0.0;             ///< positive work of the motors: integral of max(0, tau * omega) dt (J)
   double ground_work_j = 0.0;            ///< net work of the ground's contact forces on the robot (J; only with options.audit)
+  double unexplained_work_j = 0.0;       ///< change of kinetic + potential energy minus the motors' and the ground's net work (J; audit)
   double max_penetration_m = 0.0;        ///< deepest contact with the ground (m)
   double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge)
   double max_body_speed_mps = 0.0;       ///< fastest centre of mass seen (m/s)
@@ -241,6 +242,11 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
 /// aggregated as SimResult documents. fitness is the statistic of the trials' distances;
 /// the evaluation is invalid when any trial is. Never throws for a bad robot or options.
 SimResult simulate(const RobotSpec& robot, const SimulationOptions& options = default_simulation_options());
+
+/// The evaluation of `trials` as SimResult documents it: the statistic of their fitness
+/// (0 when any is invalid, with "trial k: reason"), energies and audit figures as means,
+/// maxima as maxima, steps and wall time summed, head positions of trial 0.
+SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statistic);
 
 /// `options` with the trial seed of held-out trials: seeds no training evaluation with the
 /// same trial_seed uses (docs/simulation.md, "Held-out trials").
