@@ -97,6 +97,8 @@ contains "evolve SIGTERM: how to continue" "$T/err" "continue with: adam evolve 
 
 # bench suite with a huge budget: stops at once, removes .lock, keeps runs.csv, says how to
 # continue; without --out it writes under runs/.
+# (Only in builds with benchmarks: the sanitizer build has no suite.)
+if "$ADAM" bench suite --help >/dev/null 2>&1; then
 interrupt "suite SIGINT" INT - "$ADAM" bench suite --data "$DATA" --budget 100000 --tasks quad_phase \
   --methods random,pagmo_cmaes --seeds 1 --time 1 --quiet
 SUITE=$(ls -d runs/suite-* 2>/dev/null | head -1)
@@ -108,6 +110,7 @@ interrupt "suite SIGTERM (--workers, ga)" TERM - "$ADAM" bench suite --data "$DA
   --tasks quad_phase --methods ga,LN_BOBYQA --seeds 1 --time 1 --workers 2 --quiet --out "$T/s2"
 ok "suite SIGTERM: .lock removed" test ! -e "$T/s2/.lock"
 check "suite --report-only needs --out" 2 "$ADAM" bench suite --report-only
+fi
 
 # optimize: SIGINT keeps the best so far in --out and exits 130; --time that cannot be run
 # is refused with the options' names; init_angle is accepted; the trace's columns carry units.

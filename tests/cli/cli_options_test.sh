@@ -66,14 +66,19 @@ for cmd in evolve optimize; do help_of "$cmd"; has "$cmd" --seed 1; done
 
 # Workers: --threads (0: all cores); the suite keeps --workers as an alias.
 for cmd in evolve fidelity; do help_of "$cmd"; has "$cmd" --threads 0; done
-help_of bench suite
-has "bench suite" --threads 0
-has "bench suite" --workers 0
-has "bench suite" --time 10
-has "bench suite" --evals 500
-has "bench suite" --budget 500
-has "bench suite" -o
-no_issue_numbers "bench suite"
+# The suite exists only in builds with benchmarks (the sanitizer build has none).
+HAVE_SUITE=0
+"$ADAM" bench suite --help >/dev/null 2>&1 && HAVE_SUITE=1
+if [ "$HAVE_SUITE" = 1 ]; then
+  help_of bench suite
+  has "bench suite" --threads 0
+  has "bench suite" --workers 0
+  has "bench suite" --time 10
+  has "bench suite" --evals 500
+  has "bench suite" --budget 500
+  has "bench suite" -o
+  no_issue_numbers "bench suite"
+fi
 help_of optimize
 has optimize --evals
 has optimize --budget
@@ -92,7 +97,9 @@ help_of bench sim
 has "bench sim" --json
 
 # One --mpi-timeout default.
-for cmd in evolve optimize "bench suite"; do
+MPI_CMDS=(evolve optimize)
+[ "$HAVE_SUITE" = 1 ] && MPI_CMDS+=("bench suite")
+for cmd in "${MPI_CMDS[@]}"; do
   # shellcheck disable=SC2086
   help_of $cmd
   has "$cmd" --mpi-timeout 60
