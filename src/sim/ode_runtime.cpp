@@ -1,6 +1,8 @@
 #include "detail/ode_runtime.hpp"
 
 #include <cstdarg>
+#include <cstdio>
+#include <string>
 #include <mutex>
 
 namespace adam::detail {
@@ -14,6 +16,16 @@ thread_local std::int64_t t_ode_messages = 0;
 std::mutex g_global_seed_mutex;  // only for the fallback when interposition is not live
 
 void count_message(int, const char*, va_list) { ++t_ode_messages; }
+
+// ODE aborts the process after an internal assertion ("ODE INTERNAL ERROR 1: assertion
+// \"*iret != i0\" failed in cullPoints()", seen once in a 100-generation evolution) unless
+// its debug handler does not return. Throwing turns it into an invalid run of that one robot
+// (Simulation::step catches it); libode is C++ and unwinds.
+[[noreturn]] void throw_internal_error(int num, const char* msg, va_list ap) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, msg, ap);
+  throw OdeInternalError("ODE internal error " + std::to_string(num) + ": " + text);
+}
 
 struct ThreadData {
   ThreadData() { dAllocateODEDataForThread(dAllocateMaskAll); }
@@ -64,6 +76,7 @@ void ensure_ode_thread() {
   std::call_once(once, [] {
     dInitODE2(0);
     dSetMessageHandler(&count_message);
+    dSetDebugHandler(&throw_internal_error);
   });
   thread_local ThreadData data;
   (void)data;

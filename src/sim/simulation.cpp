@@ -248,7 +248,12 @@ struct Simulation::Impl {
   Trajectory traj;
   dContact contact_buf[kMaxContactsCap];
 
+  bool ode_broken = false;  // an internal error of ODE left its space locked mid-collision
+
   ~Impl() {
+    // After an internal error ODE's space stays locked and destroying it would assert again:
+    // the world is leaked (a few kB, once per such rare run) rather than the process aborted.
+    if (ode_broken) return;
     if (contacts) dJointGroupDestroy(contacts);
     if (plane) dGeomDestroy(plane);   // in no space
     if (space) dSpaceDestroy(space);  // destroys the robot's geoms (cleanup mode on)
@@ -717,10 +722,20 @@ bool Simulation::Impl::step_once() {
       audit_w0[b] = vec(dBodyGetAngularVel(bodies[b]));
     }
   }
-  dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
-  if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
-  const bool stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)
-                                                     : dWorldStep(world, opt.dt_s) != 0;
+  bool stepped = false;
+  try {
+    dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
+    if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
+    stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)
+                                            : dWorldStep(world, opt.dt_s) != 0;
+  } catch (const detail::OdeInternalError& e) {
+    // The world may be half-updated: the run ends here, invalid, and is never scored.
+    ode_broken = true;
+    ++steps;
+    valid = false;
+    reason = std::string(e.what()) + " at t = " + num(time()) + " s";
+    return false;
+  }
   dJointGroupEmpty(contacts);
   ++steps;
   if (stepped)

@@ -18,11 +18,19 @@
 // stepping is serialised across threads.
 #pragma once
 
+#include <stdexcept>
+#include <string>
+
 #include <ode/ode.h>
 
 #include <cstdint>
 
 namespace adam::detail {
+
+/// An internal assertion of ODE, thrown by the debug handler ensure_ode_thread() installs.
+struct OdeInternalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 /// dInitODE2 once per process, dAllocateODEDataForThread once per calling thread, and Adam's
 /// silent ODE message handler (counts messages per thread). Call before any ODE use.
