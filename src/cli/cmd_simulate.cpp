@@ -62,14 +62,19 @@ int run_simulate(int argc, char** argv) {
     SimResult r;
     r.reason = intersection_error(robot, opt.cube_size_m);
     if (r.reason.empty()) {
-      r = simulate(robot, opt);
-      if (!record.empty()) {
+      if (record.empty()) {
+        r = simulate(robot, opt);
+      } else {
+        // The protocol's trials, trial 0 recorded (recording reads poses; it changes nothing),
+        // so that the recorded trial is not simulated a second time.
         SimulationOptions ro = opt;
         ro.record_rate_hz = rate;
         Trajectory traj;
-        const SimResult t0 = simulate_trial(robot, ro, trial_setup(ro, 0), &traj);
+        std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), &traj)};
+        for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
+        r = aggregate_trials(std::move(trials), opt.statistic);
         if (!record_json)  // the replay page (adam_viewer, docs/viewer.md)
-          write_replay_html(record, robot, traj, t0, {std::filesystem::path(file).filename().string()});
+          write_replay_html(record, robot, traj, r.trials.front(), {std::filesystem::path(file).filename().string()});
         else
           write_trajectory_json(traj, record);
       }

@@ -578,7 +578,7 @@ void Simulation::Impl::after_step() {
   // body at the velocities the step produced (the constraint forces act on those).
   // Airborne: no ground contact and every geom's box clear of the ground by 1 % of a cube
   // (a resting body leaves contact for a step now and then as contacts push it out).
-  if (plane_contacts == 0) {
+  if (opt.audit && plane_contacts == 0) {
     double lowest = std::numeric_limits<double>::infinity();
     for (int g = 0, n = dSpaceGetNumGeoms(space); g < n; ++g) {
       dReal aabb[6];

@@ -127,7 +127,7 @@ struct SimResult {
   double ground_work_j = 0.0;            ///< net work of the ground's contact forces on the robot (J; only with options.audit)
   double unexplained_work_j = 0.0;       ///< change of kinetic + potential energy minus the motors' and the ground's net work (J; audit)
   double max_penetration_m = 0.0;        ///< deepest contact with the ground (m)
-  double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge)
+  double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge; audit only)
   double max_body_speed_mps = 0.0;       ///< fastest centre of mass seen (m/s)
 
   // Trials (simulate() with options.trials >= 1): the fields above aggregate them (fitness
