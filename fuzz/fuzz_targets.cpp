@@ -271,6 +271,35 @@ int fuzz_parse(const std::uint8_t* data, std::size_t size) {
   return 0;
 }
 
+/// A section's nodes as a sorted list of keys that do not depend on the order in which
+/// siblings were written: write_script puts limbs in canonical order (by face) and writes
+/// a limb AT P9 as the chain's next module, so only this much of the text survives it.
+std::vector<std::string> node_keys(const BodyPartSpec& sec) {
+  std::vector<std::string> keys;
+  keys.reserve(sec.nodes.size());
+  for (const NodeSpec& n : sec.nodes) {
+    const std::string parent = n.parent >= 0 ? sec.nodes[static_cast<std::size_t>(n.parent)].name : "";
+    keys.push_back(n.name + (n.is_part ? "*" : "") + "<" + parent + "@" + std::to_string(static_cast<int>(n.at)) +
+                   "/" + std::to_string(static_cast<int>(n.with)) + "/" + std::to_string(static_cast<int>(n.orient)));
+  }
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+/// Whether two sections say the same up to the order of siblings.
+bool same_section(const BodyPartSpec& a, const BodyPartSpec& b) {
+  return a.name == b.name && a.params == b.params && a.nodes.size() == b.nodes.size() &&
+         (a.nodes.empty() || a.nodes[0].name == b.nodes[0].name) && node_keys(a) == node_keys(b);
+}
+
+/// parse(write_script(s)) is s up to the canonical order of siblings.
+bool same_script(const ScriptSpec& a, const ScriptSpec& b) {
+  if (a.head_orientation_deg != b.head_orientation_deg || a.parts.size() != b.parts.size()) return false;
+  for (std::size_t i = 0; i < a.parts.size(); ++i)
+    if (!same_section(a.parts[i], b.parts[i])) return false;
+  return same_section(a.main, b.main);
+}
+
 int fuzz_roundtrip(const std::uint8_t* data, std::size_t size) {
   const std::string_view text = as_text(data, size);
   ScriptSpec first;
@@ -286,7 +315,7 @@ int fuzz_roundtrip(const std::uint8_t* data, std::size_t size) {
   } catch (const ParseError& e) {
     fail(std::string("write_script's output does not parse: ") + e.what() + "\n--- written:\n" + written);
   }
-  ADAM_FUZZ_CHECK(second == first, "parse(write_script(s)) != s\n--- written:\n" + written);
+  ADAM_FUZZ_CHECK(same_script(first, second), "parse(write_script(s)) != s up to sibling order\n--- written:\n" + written);
   ADAM_FUZZ_CHECK(write_script(second) == written, "write_script is not a fixed point\n--- written:\n" + written);
 
   RobotSpec robot;
