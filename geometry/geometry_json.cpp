@@ -48,9 +48,14 @@ nlohmann::json descriptors_json(const Descriptors& d) {
       {"hull_area_m2", clean(d.hull_area_m2)},
       {"footprint", footprint},
       {"footprint_area_m2", clean(d.footprint_area_m2)},
-      {"center_of_mass", vec3(d.center_of_mass)},
+      {"center_of_mass_m", vec3(d.center_of_mass)},
+      {"center_of_mass", vec3(d.center_of_mass)},  // alias of center_of_mass_m (docs/cli.md)
       {"com_inside_footprint", d.com_inside_footprint},
       {"stability_margin_m", clean(d.stability_margin_m)},
+      {"bbox_min_m", vec3(d.bbox_min)},
+      {"bbox_max_m", vec3(d.bbox_max)},
+      {"extents_m", vec3(d.extents())},
+      // The names before the unit suffix, kept as aliases for scripts written against them.
       {"bbox_min", vec3(d.bbox_min)},
       {"bbox_max", vec3(d.bbox_max)},
       {"extents", vec3(d.extents())},
@@ -65,7 +70,12 @@ nlohmann::json geometry_json(const RobotSpec& robot, const GeometryCheck& check)
   for (std::size_t i = 0; i < robot.size(); ++i)
     for (int k = 0; k < 2; ++k) {
       const Pose& p = check.placement.cube(i, k);
-      cubes.push_back({{"module", robot[i].name}, {"cube", k}, {"center", vec3(p.position)}, {"rotation", rows(p.rotation)}});
+      // "center" is the key of DESIGN.md; "center_m" names the unit (docs/cli.md): both are written.
+      cubes.push_back({{"module", robot[i].name},
+                       {"cube", k},
+                       {"center_m", vec3(p.position)},
+                       {"center", vec3(p.position)},
+                       {"rotation", rows(p.rotation)}});
     }
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& [a, b] : check.validation.intersections) pairs.push_back(nlohmann::json::array({name_of(robot, a), name_of(robot, b)}));

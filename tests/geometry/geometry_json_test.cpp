@@ -38,6 +38,25 @@ TEST(GeometryJson, ValidChainLayout) {
   EXPECT_EQ(d["footprint"].size(), 4u);
 }
 
+TEST(GeometryJson, VectorsNameTheirUnitAndKeepTheOldNames) {
+  // docs/cli.md: a key with a unit names it; the old names stay as aliases (DESIGN.md's "center").
+  const RobotSpec robot = RobotSpec::from_modules({mod("Ha"), mod("Hb", 0)});
+  const nlohmann::json j = geometry_json(robot, check_geometry(robot));
+  for (const nlohmann::json& c : j["cubes"]) {
+    ASSERT_TRUE(c.contains("center_m"));
+    EXPECT_EQ(c["center_m"], c["center"]);
+  }
+  EXPECT_EQ(j["cubes"][3]["center_m"], nlohmann::json({2.5, 0.0, 0.5}));
+  const nlohmann::json& d = j["descriptors"];
+  for (const char* key : {"center_of_mass", "bbox_min", "bbox_max", "extents"}) {
+    const std::string with_unit = std::string(key) + "_m";
+    ASSERT_TRUE(d.contains(with_unit)) << with_unit;
+    EXPECT_EQ(d[with_unit], d[key]) << key;
+  }
+  EXPECT_EQ(d["extents_m"], nlohmann::json({4.0, 1.0, 1.0}));
+  EXPECT_EQ(d["bbox_min_m"], nlohmann::json({-1.0, -0.5, 0.0}));
+}
+
 TEST(GeometryJson, QuarterTurnRotationIsWrittenExactly) {
   // Ha at 90°: cube 1 stands up; its rotation maps x to z and z to -x.
   const RobotSpec robot = RobotSpec::from_modules({mod("Ha", -1, 9, 90)});

@@ -3,7 +3,7 @@
 //
 // geometry_json() gives
 //   { "valid": bool, "modules": n, "cube_size_m": s,
-//     "cubes": [ {"module": name, "cube": 0|1, "center": [x, y, z],
+//     "cubes": [ {"module": name, "cube": 0|1, "center_m": [x, y, z], "center": (the same),
 //                 "rotation": [[r00, r01, r02], [r10, r11, r12], [r20, r21, r22]]}, ... ],
 //     "intersections": [ [nameA, nameB], ... ],
 //     "descriptors": { ... see descriptors_json() } }
@@ -45,8 +45,9 @@ nlohmann::json geometry_json(const RobotSpec& robot, const GeometryCheck& check)
 
 /// The descriptors as JSON: modules, limbs, tree_depth, mass_kg, hull_volume_m3,
 /// hull_area_m2, footprint ([[x, y], ...] counter-clockwise), footprint_area_m2,
-/// center_of_mass [x, y, z], com_inside_footprint, stability_margin_m, bbox_min, bbox_max,
-/// extents (all [x, y, z], metres).
+/// center_of_mass_m [x, y, z], com_inside_footprint, stability_margin_m, bbox_min_m,
+/// bbox_max_m, extents_m (all [x, y, z], metres), and the same vectors under their old names
+/// without the unit (center_of_mass, bbox_min, bbox_max, extents) as aliases.
 nlohmann::json descriptors_json(const Descriptors& d);
 
 /// A sweep report as JSON: { "collision_free": bool, "hinges": [ { "module": name,
