@@ -385,13 +385,32 @@ struct MujocoWorld::Impl {
   }
 };
 
+namespace {
+
+// MuJoCo's own warning handler prints on standard output (and appends to MUJOCO_LOG.TXT in
+// the working folder): `adam bench sim --json` keeps standard output for its JSON.
+void warn_on_stderr(const char* msg) { std::fprintf(stderr, "adam bench sim: MuJoCo warning: %s\n", msg); }
+
+}  // namespace
+
 MujocoWorld::MujocoWorld(const RobotSpec& robot, const SimulationOptions& opt) : m(std::make_unique<Impl>()) {
+  mju_user_warning = warn_on_stderr;
   m->opt = opt;
   const std::string xml = mjcf(robot, opt);
   static int counter = 0;
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("adam_bench_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".xml");
-  std::ofstream(path) << xml;
+  std::filesystem::path dir;
+  try {
+    dir = std::filesystem::temp_directory_path();
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw std::runtime_error(std::string("cannot write the MuJoCo model: no temporary folder (set TMPDIR): ") +
+                             e.code().message());
+  }
+  const auto path = dir / ("adam_bench_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".xml");
+  {
+    std::ofstream file(path);
+    file << xml;
+    if (!file.flush()) throw std::runtime_error("cannot write the MuJoCo model to " + path.string());
+  }
   char err[1000] = "";
   m->model = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
   std::filesystem::remove(path);

@@ -19,7 +19,8 @@ int run_bench(int argc, char** argv) {
   CLI::App* sim = app.add_subcommand("sim", "simulation steps/s: Adam, raw ODE and MuJoCo on worms and the quadruped");
   bool json = false;
   int steps = 1000, repeats = 3;
-  sim->add_flag("--json", json, "print one JSON array of rows");
+  sim->add_flag("--json", json,
+               "print one JSON array of rows on standard output (an error: one object, {\"error\": {\"message\"}})");
   sim->add_option("--steps", steps, "steps per measured run")->check(CLI::PositiveNumber)->capture_default_str();
   sim->add_option("--repeats", repeats, "runs per robot and simulator; the best counts")
       ->check(CLI::PositiveNumber)
@@ -37,13 +38,40 @@ int run_bench(int argc, char** argv) {
               << "; the subcommands are sim, suite and mpi (adam bench --help)\n";
     return kExitUsage;
   }
-  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  std::string usage_error;
+  if (int rc = parse_args(app, argc, argv, &usage_error); rc >= 0) {
+    // --json given: a bad option or value is an error object too (the message is on stderr already).
+    bool wants_json = false;
+    for (int i = 1; i < argc; ++i) wants_json = wants_json || std::string(argv[i]) == "--json";
+    if (rc == kExitUsage && wants_json)
+      std::cout << nlohmann::json{{"error", {{"message", usage_error}}}}.dump(2) << "\n";
+    return rc;
+  }
+  // --json: standard output holds one JSON value whatever happens (docs/cli.md), the rows or,
+  // when the measurement fails, {"error": {"message": ...}}; the message also goes to stderr.
+  auto json_error = [&](const std::string& message, int code) {
+    std::cerr << "adam bench sim: " << message << "\n";
+    if (json) std::cout << nlohmann::json{{"error", {{"message", message}}}}.dump(2) << "\n";
+    return code;
+  };
 #if !ADAM_HAVE_SIM_MEASURE
-  std::cerr << "adam bench sim: this adam was built without benchmarks (configure with ADAM_BUILD_BENCHMARKS=ON)\n";
-  return kExitFailure;
+  (void)steps;
+  (void)repeats;
+  return json_error("this adam was built without benchmarks (configure with ADAM_BUILD_BENCHMARKS=ON)", kExitFailure);
 #else
-  return guarded("bench", [&] {
-    const auto rows = bench::run_sim_bench(steps, repeats);
+  return guarded("bench sim", [&] {
+    std::vector<bench::SimBenchRow> rows;
+    if (!json) {
+      rows = bench::run_sim_bench(steps, repeats);
+    } else {
+      try {
+        rows = bench::run_sim_bench(steps, repeats);
+      } catch (const std::invalid_argument& e) {
+        return json_error(e.what(), kExitUsage);
+      } catch (const std::exception& e) {
+        return json_error(e.what(), kExitFailure);
+      }
+    }
     if (json) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& r : rows)
@@ -51,7 +79,8 @@ int run_bench(int argc, char** argv) {
                        {"modules", r.modules},
                        {"bodies", r.bodies},
                        {"joints", r.joints},
-                       {"dt", r.dt_s},
+                       {"dt_s", r.dt_s},
+                       {"dt", r.dt_s},  // the old name of dt_s, kept for scripts written against it
                        {"steps", r.steps},
                        {"adam_steps_per_s", r.adam_steps_per_s},
                        {"raw_ode_steps_per_s", r.raw_ode_steps_per_s},

@@ -177,7 +177,7 @@ std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {
   return what;
 }
 
-int parse_args(CLI::App& app, int argc, char** argv) {
+int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -185,7 +185,9 @@ int parse_args(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << usage_message(app, e) << "\n(run with --help for usage)\n";
+    const std::string message = app.get_name() + ": " + usage_message(app, e);
+    std::cerr << message << "\n(run with --help for usage)\n";
+    if (usage_error) *usage_error = message;
     return kExitUsage;
   }
   return -1;

@@ -40,8 +40,9 @@ class StopOnSignals {
 std::string option_message(std::string message);
 
 /// Parses the command line of a subcommand; on --help prints it and returns 0, on a usage
-/// error prints the message and returns 2; otherwise returns -1 (go on).
-int parse_args(CLI::App& app, int argc, char** argv);
+/// error prints the message and returns 2 (and stores it in `usage_error` when given, for a
+/// --json command that reports it as a JSON object too); otherwise returns -1 (go on).
+int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error = nullptr);
 
 /// Runs `body`, mapping ParseError and usage errors to 2, ValidationError and other
 /// failures to 1, each printed on stderr as "adam <command>: message".

@@ -45,10 +45,44 @@ contains "json missing file valid false" "$T/out" '"valid": false'
 check "check --json valid robot" 0 "$ADAM" check --json "$DATA/quadruped.adam"
 lacks "json valid robot has no reason" "$T/out" '"reason"'
 lacks "json valid robot has no error" "$T/out" '"error"'
+# Vectors in metres name the unit; the old names stay as aliases with the same values.
+if python3 -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+d = j["descriptors"]
+for k in ("center_of_mass", "bbox_min", "bbox_max", "extents"):
+    assert d[k + "_m"] == d[k], k
+assert all(c["center_m"] == c["center"] for c in j["cubes"]), "center"
+' "$T/out"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL check --json vectors with _m and their aliases"; fi
 printf 'STRUCTURE\n  Ha\n    P1(Hc)\n    P5(Hb)\nPARAMETERS\n  Hb.initAngle(-90)\n' >"$T/folded.adam"
 check "check --json invalid robot exits 1" 1 "$ADAM" check --json "$T/folded.adam"
 json_ok "check --json invalid robot is JSON" "$T/out"
 contains "json invalid robot error" "$T/out" "modules 'Hc' and 'Hb' intersect"
+
+# ---- bench sim --json: one JSON value on stdout, keys with units, errors as an object -----
+# (Only in builds with benchmarks: the sanitizer build has no bench sim.)
+if "$ADAM" bench suite --help >/dev/null 2>&1; then
+  check "bench sim --json" 0 "$ADAM" bench sim --json --steps 2 --repeats 1
+  json_ok "bench sim --json is one JSON value" "$T/out"
+  if python3 -c '
+import json, sys
+rows = json.load(open(sys.argv[1]))
+assert isinstance(rows, list) and rows, "rows"
+for r in rows:
+    assert r["dt_s"] == r["dt"] > 0 and r["steps"] == 2, r
+    for k in ("adam_steps_per_s", "raw_ode_steps_per_s", "mujoco_steps_per_s", "adam_displacement_m"):
+        assert k in r, k
+' "$T/out"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL bench sim --json rows (dt_s, units)"; fi
+  # A measurement that fails (MuJoCo's model cannot be written: no temporary folder).
+  check "bench sim --json failure exits 1" 1 env TMPDIR="$T/no-such-folder" "$ADAM" bench sim --json --steps 2 --repeats 1
+  json_ok "bench sim --json failure is one JSON value" "$T/out"
+  contains "bench sim --json failure: error object" "$T/out" '"error": {'
+  contains "bench sim --json failure: message on stderr" "$T/err" "adam bench sim: "
+  check "bench sim --json bad value exits 2" 2 "$ADAM" bench sim --json --steps 0
+  json_ok "bench sim --json bad value is one JSON value" "$T/out"
+  contains "bench sim --json bad value: the option named" "$T/out" '--steps'
+  contains "bench sim --json bad value: message on stderr" "$T/err" '--steps'
+fi
 
 # ---- messages: which file and why; standard input ----------------------------------------
 check "missing file" 2 "$ADAM" check "$T/nope.adam"
