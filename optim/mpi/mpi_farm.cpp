@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +33,7 @@ constexpr int kTagStop = 13;
 constexpr int kTagHello = 14;
 constexpr int kTagBye = 15;
 constexpr int kTagBeat = 16;  // a worker is alive and computing
+constexpr int kTagCancel = 17;  // rank 0 stops: cancel the jobs with ids up to the one sent
 constexpr std::uint32_t kMagic = 0x4d414441;  // "ADAM"
 constexpr std::uint32_t kVersion = 1;
 
@@ -131,6 +133,7 @@ struct Farm::Worker {
   long pid = 0;
   bool alive = true;
   bool bye = false;
+  std::uint64_t cancelled_upto = 0;  // the highest job id a cancel was sent for
   Clock::time_point last_heard = Clock::now();   // any message (results, heartbeats)
   Clock::time_point last_result = Clock::now();  // the last result
   std::deque<InFlight> inflight;
@@ -305,6 +308,17 @@ std::vector<Bytes> Farm::run(std::uint32_t kind, const std::vector<Bytes>& jobs,
   Backoff backoff;
   while (remaining > 0) {
     if (stopping() && in_flight() == 0) break;
+    // Stopping: the workers cancel the jobs they have (a handler that takes job_stop() ends
+    // within a step of its work), so their answers come back at once.
+    if (stopping())
+      for (auto& wp : m_workers) {
+        Worker& w = *wp;
+        if (!w.alive || w.inflight.empty() || w.inflight.back().id <= w.cancelled_upto) continue;
+        w.cancelled_upto = w.inflight.back().id;
+        wire::Writer c;
+        c.u64(w.cancelled_upto);
+        start_send(w.rank, kTagCancel, c.take());
+      }
     // Hand out work.
     for (auto& wp : m_workers) {
       Worker& w = *wp;
@@ -477,6 +491,24 @@ int Farm::signal_silent_local_ranks(int signal) {
 
 namespace {
 
+std::atomic<bool> g_job_stop{false};            // the running job is cancelled (job_stop())
+std::atomic<std::uint64_t> g_job_id{0};         // the id of the running job
+std::atomic<std::uint64_t> g_cancelled_upto{0};  // rank 0 cancelled every job up to this id
+
+/// A cancel from rank 0 (kTagCancel, already probed): every job up to its id is cancelled,
+/// the running one included.
+void take_cancel(const MPI_Status& probed) {
+  const Bytes msg = receive(probed);
+  try {
+    wire::Reader r(msg);
+    const std::uint64_t upto = r.u64();
+    if (upto > g_cancelled_upto.load()) g_cancelled_upto = upto;
+  } catch (const std::exception&) {
+    return;  // not a cancel of this adam: ignored
+  }
+  if (g_job_id.load() != 0 && g_job_id.load() <= g_cancelled_upto.load()) g_job_stop = true;
+}
+
 /// While a job runs (inline, on the main thread), a thread of its own tells rank 0 about
 /// every period that this rank is alive, so a long job is never taken for a dead rank. MPI
 /// is initialised MPI_THREAD_SERIALIZED: the heartbeat thread calls MPI only while the main
@@ -519,7 +551,12 @@ class Heartbeat {
     std::unique_lock<std::mutex> lock(m_mu);
     while (!m_quit) {
       m_cv.wait_for(lock, m_period / 2, [this] { return m_quit; });
-      if (m_quit || !m_computing || Clock::now() - m_since < m_period) continue;
+      if (m_quit || !m_computing) continue;
+      // Under the mutex, so serialised with the main thread: a cancel from rank 0 (it stops).
+      int flag = 0;
+      MPI_Status st{};
+      if (MPI_Iprobe(0, kTagCancel, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS && flag) take_cancel(st);
+      if (Clock::now() - m_since < m_period) continue;
       char b = 0;
       MPI_Send(&b, 1, MPI_BYTE, 0, kTagBeat, MPI_COMM_WORLD);  // under the mutex: serialised
       m_since = Clock::now();
@@ -565,6 +602,10 @@ int serve(Session& session, const Handlers& handlers, double idle_timeout_s, dou
       continue;
     }
     backoff.reset();
+    if (st.MPI_TAG == kTagCancel) {
+      take_cancel(st);
+      continue;
+    }
     const Bytes msg = receive(st);
     if (st.MPI_TAG == kTagStop) {
       char b = 0;
@@ -589,6 +630,8 @@ int serve(Session& session, const Handlers& handlers, double idle_timeout_s, dou
       const Bytes payload = r.bytes();
       const auto h = handlers.find(kind);
       if (h == handlers.end()) throw std::runtime_error("no handler for job kind " + std::to_string(kind));
+      g_job_id = id;
+      g_job_stop = id <= g_cancelled_upto.load();  // cancelled while it waited: ends at once
       const Heartbeat::Computing computing(beat);
       result = h->second(payload);
     } catch (const std::exception& e) {
@@ -619,6 +662,8 @@ int serve(Session& session, const Handlers& handlers, double idle_timeout_s, dou
     idle_since = Clock::now();
   }
 }
+
+const std::atomic<bool>* job_stop() { return &g_job_stop; }
 
 Handler evaluation_handler(int threads) {
   return [threads](const Bytes& in) {

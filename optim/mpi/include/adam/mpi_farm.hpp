@@ -108,8 +108,10 @@ class Farm {
 
   /// Runs every job and returns the results in job order. units[i] (> 0) weighs job i for
   /// the deadline estimate (e.g. its number of robots); empty: 1 each. `on_result` (if
-  /// given) sees each result as it arrives. `stop` (if given and set) stops dispatching:
-  /// the call returns after the jobs in flight, with empty results for the others.
+  /// given) sees each result as it arrives. `stop` (if given and set) stops dispatching and
+  /// cancels the jobs in flight (job_stop()): the call returns once they answered (a
+  /// cancelled job's answer is whatever its handler returns when stopped), with empty
+  /// results for the others.
   /// Throws std::runtime_error when a handler fails (on any rank) or the kind is unknown.
   std::vector<wire::Bytes> run(std::uint32_t kind, const std::vector<wire::Bytes>& jobs,
                                const std::vector<double>& units = {},
@@ -165,6 +167,15 @@ class Farm {
 /// rank 0 has been silent for idle_timeout_s). While a job runs, a heartbeat thread sends
 /// rank 0 a message every heartbeat_s. Returns the process exit code.
 int serve(Session& session, const Handlers& handlers, double idle_timeout_s, double heartbeat_s = 1.0);
+
+/// On a worker rank: set while the running job is cancelled. When rank 0's Farm::run is
+/// stopped (`stop`), it sends every worker with jobs in flight a cancel of them; the
+/// worker's heartbeat thread reads it within half a heartbeat period and sets this flag, and
+/// a job received after its cancel starts with it set. A handler that passes it as the stop
+/// flag of its work (adam bench suite's runs, adam optimize's restarts) returns within a
+/// step of that work, so the stop does not wait for whole jobs. Jobs that ignore it (the GA's
+/// evaluation chunks, short) run to the end. Never set on rank 0.
+const std::atomic<bool>* job_stop();
 
 /// The evaluation handler: decodes options and robots, evaluate_many on `threads` threads
 /// (<= 0: all cores), encodes the results.
