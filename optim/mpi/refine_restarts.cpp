@@ -138,8 +138,12 @@ RefineResult decode_refine_result(const wire::Bytes& in) {
   return x;
 }
 
-mpi::Handler refine_handler() {
-  return [](const wire::Bytes& in) { return encode_refine_result(run_restart(decode_restart(in))); };
+mpi::Handler refine_handler(int trial_threads, const std::atomic<bool>* stop) {
+  return [trial_threads, stop](const wire::Bytes& in) {
+    RestartJob job = decode_restart(in);
+    job.options.trial_threads = trial_threads;
+    return encode_refine_result(run_restart(job, {}, stop));
+  };
 }
 
 }  // namespace adam

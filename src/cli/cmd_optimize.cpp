@@ -1,16 +1,20 @@
 // adam optimize FILE --params phase[,amplitude,...]: NLopt refinement of a fixed morphology.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "adam/refine.hpp"
@@ -116,7 +120,12 @@ int run_optimize(int argc, char** argv) {
   app.add_flag("--debug", debug, "print the parser's progress");
   bool json = false;
   app.add_flag("--json", json, "print the summary as one JSON object on standard output (needs --out)");
-  int restarts = 1;
+  int restarts = 1, threads = 0;
+  app.add_option("--threads,--workers", threads,
+                 "threads (0: all cores; --workers: alias): the restarts run in parallel, and when there are fewer "
+                 "restarts than threads, each evaluation's trials too; results do not depend on it")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   MpiOptions mpi_options;
   app.add_option("--restarts", restarts,
                  "independent refinements: the first from the robot, the others from random points (seeds S+k); "
@@ -126,10 +135,17 @@ int run_optimize(int argc, char** argv) {
   if (mpi_options.refuse_without_flag("optimize")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   mpi::Handlers handlers;
-  handlers[mpi::kRefineKind] = refine_handler();
+  const int cores = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // --mpi: a rank runs one restart at a time, its evaluations' trials on --threads threads.
+  // Rank 0 runs a restart itself only when no worker is left; a worker's restart ends when
+  // rank 0 stops (Ctrl-C) and cancels it, keeping its best so far.
+  handlers[mpi::kRefineKind] = refine_handler(cores, &g_stop);
   if (mpi_options.enabled && !list && !file.empty()) {
     mpi = std::make_unique<MpiCommand>("optimize", mpi_options.timeout_s, 1);
-    if (mpi->worker()) return mpi->serve(handlers);
+    if (mpi->worker()) {
+      handlers[mpi::kRefineKind] = refine_handler(cores, mpi::job_stop());
+      return mpi->serve(handlers);
+    }
   }
   if (list) {
     for (const auto& a : refine_algorithms()) std::cout << a << "\n";
@@ -179,6 +195,11 @@ int run_optimize(int argc, char** argv) {
     signals.emplace(g_stop, "adam optimize: stopping after this evaluation (the best so far is kept); signal again to abort");
     RefineResult r;
     std::vector<int> restart_of;  // with --restarts: the trace row's restart
+    // Threads: restarts first (each restart is one thread's sequence of evaluations); threads
+    // left over run the trials of each evaluation. Neither changes a result (a restart
+    // depends only on (robot, settings, k), a trial only on (robot, options, k)).
+    const int restart_threads = mpi ? 1 : std::min(cores, restarts);
+    ro.trial_threads = mpi ? cores : std::max(1, cores / restart_threads);
     if (restarts == 1 && !mpi) {
       r = refine(robot, map, ro);
     } else {
@@ -206,8 +227,43 @@ int run_optimize(int argc, char** argv) {
             &g_stop);
         for (std::size_t k = 0; k < out.size(); ++k)
           if (!out[k].empty()) results[k] = decode_refine_result(out[k]);
-      } else {
+      } else if (restart_threads <= 1) {
         for (std::size_t k = 0; k < jobs.size() && !g_stop.load(); ++k) results[k] = run_restart(jobs[k], ro.on_eval, &g_stop);
+      } else {
+        // restart_threads threads take the restarts in order; results[k] is restart k's
+        // wherever it ran. The progress line counts evaluations and restarts over all of them.
+        std::atomic<std::size_t> next{0};
+        std::mutex mu;
+        int evals = 0, finished = 0;
+        double best = 0;
+        bool any = false;
+        std::exception_ptr failure;
+        auto on_eval = [&](const RefineEval& e) {
+          if (!show) return;
+          std::lock_guard<std::mutex> lock(mu);
+          ++evals;
+          if (e.valid && (!any || e.fitness > best)) best = e.fitness, any = true;
+          std::fprintf(stderr, "\r%s: %d/%d evaluations, %d/%d restarts done, %d threads  best %.4g m   ",
+                       ro.algorithm.c_str(), evals, ro.max_evals * restarts, finished, restarts, restart_threads, best);
+          std::fflush(stderr);
+        };
+        auto work = [&] {
+          for (std::size_t k; !g_stop.load() && (k = next.fetch_add(1)) < jobs.size();) {
+            try {
+              results[k] = run_restart(jobs[k], on_eval, &g_stop);
+              std::lock_guard<std::mutex> lock(mu);
+              ++finished;
+            } catch (...) {
+              std::lock_guard<std::mutex> lock(mu);
+              if (!failure) failure = std::current_exception();
+            }
+          }
+        };
+        std::vector<std::thread> pool;
+        for (int w = 1; w < restart_threads; ++w) pool.emplace_back(work);
+        work();
+        for (auto& t : pool) t.join();
+        if (failure) std::rethrow_exception(failure);
       }
       std::vector<RefineResult> done;
       std::vector<int> index;
@@ -269,7 +325,7 @@ int run_optimize(int argc, char** argv) {
     // does on trials it was never selected on next to it.
     SimulationOptions held = held_out(ro.simulation, 8);
     held.statistic = TrialStatistic::Median;
-    const double held_median = simulate(r.best_robot, held).fitness;
+    const double held_median = simulate_trials(r.best_robot, held, cores).fitness;
     const bool interrupted = g_stop.load();
     if (json) {
       nlohmann::json j = {{"file", file},
@@ -280,6 +336,7 @@ int run_optimize(int argc, char** argv) {
                           {"evaluations", r.evaluations},
                           {"simulations", static_cast<long long>(r.evaluations) * ro.simulation.trials},
                           {"wall_time_s", wall},
+                          {"threads", cores},
                           {"start_fitness_m", r.start_fitness},
                           {"best_fitness_m", r.best_fitness},
                           {"held_out_median_m", held_median},

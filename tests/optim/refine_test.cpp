@@ -75,6 +75,48 @@ TEST(ParameterMap, RejectsWhatCannotBeTuned) {
   EXPECT_EQ(parse_tuned_params("phase,amplitude,phase").size(), 2u);
 }
 
+TEST(SimulateTrials, BitIdenticalToSimulateForAnyThreadCount) {
+  // adam optimize --threads: the trials of one evaluation on several threads change nothing.
+  const RobotSpec q = load_robot(kQuadruped);
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 0.5;
+  o.settle_s = 0;
+  o.trials = 3;
+  o.trial_seed = 7;
+  const SimResult ref = simulate(q, o);
+  ASSERT_TRUE(ref.valid) << ref.reason;
+  for (int threads : {1, 2, 3, 8}) {
+    const SimResult r = simulate_trials(q, o, threads);
+    EXPECT_EQ(r.fitness, ref.fitness) << threads;
+    EXPECT_EQ(r.state_hash, ref.state_hash) << threads;
+    EXPECT_EQ(r.energy_j, ref.energy_j) << threads;
+    ASSERT_EQ(r.trials.size(), ref.trials.size());
+    for (std::size_t k = 0; k < r.trials.size(); ++k) EXPECT_EQ(r.trials[k].fitness, ref.trials[k].fitness);
+  }
+  // Invalid options: simulate()'s own answer, not a trial's.
+  o.dt_s = 0;
+  EXPECT_EQ(simulate_trials(q, o, 4).reason, simulate(q, o).reason);
+}
+
+TEST(Refine, TrialThreadsDoNotChangeTheResult) {
+  const RobotSpec q = load_robot(kQuadruped);
+  const ParameterMap map(q, {TunedParam::Phase});
+  RefineOptions o;
+  o.algorithm = "GN_CRS2_LM";
+  o.max_evals = 4;
+  o.seed = 3;
+  o.simulation.time_s = 0.5;
+  o.simulation.settle_s = 0;
+  o.simulation.trials = 2;
+  const RefineResult one = refine(q, map, o);
+  o.trial_threads = 2;
+  const RefineResult two = refine(q, map, o);
+  EXPECT_EQ(one.best_fitness, two.best_fitness);
+  EXPECT_EQ(one.best_x, two.best_x);
+  ASSERT_EQ(one.trace.size(), two.trace.size());
+  for (std::size_t i = 0; i < one.trace.size(); ++i) EXPECT_EQ(one.trace[i].x, two.trace[i].x);
+}
+
 TEST(Refine, UnknownAlgorithmAndBudget) {
   const RobotSpec q = load_robot(kQuadruped);
   const ParameterMap map(q, {TunedParam::Phase});

@@ -92,6 +92,9 @@ struct RefineOptions {
   std::function<double(const SimResult&)> objective;
   std::function<void(const RefineEval&)> on_eval;  ///< called after every evaluation
   const std::atomic<bool>* stop = nullptr;         ///< set to stop early (Ctrl-C); best kept
+  /// Threads that run the trials of one evaluation (simulate_trials; <= 1: one after the
+  /// other). Nothing but the wall time depends on it.
+  int trial_threads = 1;
 };
 
 /// Outcome of a refinement.
@@ -107,6 +110,12 @@ struct RefineResult {
   /// nothing ran), so a caller can keep its distance, energy and state hash.
   std::optional<SimResult> best_result;
 };
+
+/// simulate(robot, options) with the trials run on up to `threads` threads (<= 1, or one
+/// trial: simulate() itself). Each trial depends only on (robot, options, k) and the trials
+/// are aggregated in trial order, so the result is bit-identical to simulate() for any
+/// number of threads (only wall_time_s, a measurement, differs). Thread safe.
+SimResult simulate_trials(const RobotSpec& robot, const SimulationOptions& options, int threads);
 
 /// Scores one candidate exactly as refine() does: decode (clamp, wrap), FCL gate when the
 /// map moves geometry, simulate, objective; the penalty when invalid. Thread safe.

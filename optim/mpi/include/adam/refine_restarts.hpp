@@ -37,13 +37,17 @@ RefineResult run_restart(const RestartJob& job, const std::function<void(const R
 /// std::invalid_argument for an empty list.
 std::size_t best_restart(const std::vector<RefineResult>& results);
 
-/// Bytes of a job and of a result (doubles bit for bit, robots as script text).
+/// Bytes of a job and of a result (doubles bit for bit, robots as script text; the job's
+/// options.trial_threads is not sent: decode_restart gives 1).
 wire::Bytes encode_restart(const RestartJob& job);
 RestartJob decode_restart(const wire::Bytes& in);
 wire::Bytes encode_refine_result(const RefineResult& r);
 RefineResult decode_refine_result(const wire::Bytes& in);
 
-/// The MPI handler of mpi::kRefineKind: one restart.
-mpi::Handler refine_handler();
+/// The MPI handler of mpi::kRefineKind: one restart, its evaluations' trials on
+/// `trial_threads` threads (RefineOptions::trial_threads; not part of the job, since it
+/// changes no result: each rank uses its own). `stop` ends the restart within an evaluation
+/// (on a worker rank mpi::job_stop(): rank 0 stopped), keeping its best so far.
+mpi::Handler refine_handler(int trial_threads = 1, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace adam
