@@ -26,7 +26,8 @@ target_link_libraries(adam_evolve_bench PRIVATE adam_optim adam_sim)
 # pagmo2's CMA-ES as the peer). A library so that `adam bench suite` runs it.
 add_library(adam_suite suite.cpp suite_ga.cpp)
 target_include_directories(adam_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(adam_suite PUBLIC adam_optim adam_sim adam_core PRIVATE adam_viewer Pagmo::pagmo Threads::Threads)
+target_link_libraries(adam_suite PUBLIC adam_optim adam_sim adam_core PRIVATE adam_viewer Pagmo::pagmo Threads::Threads
+                      nlohmann_json::nlohmann_json)
 
 # The FCL gate against 20 s of simulation of the same 30-module robots (ratio in one run).
 add_executable(adam_gate_bench gate_bench.cpp)

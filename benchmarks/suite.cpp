@@ -20,6 +20,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include "adam/evolution_run.hpp"
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
 #include "adam/viewer.hpp"
@@ -70,11 +73,13 @@ struct PagmoProblem {
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {map->lower(), map->upper()}; }
 };
 
-RefineOptions base_options(const Task& task, std::uint64_t seed) {
+RefineOptions base_options(const Task& task, std::uint64_t seed, const SimulationOptions& simulation) {
   RefineOptions o;
   o.seed = seed;
+  o.simulation = simulation;
   o.simulation.time_s = task.time_s;
-  o.simulation.trial_seed = seed;  // every seed of the suite draws its own trials (deterministic methods too)
+  // Every seed of the suite draws its own trials (deterministic methods too).
+  o.simulation.trial_seed = run_trial_seed(simulation.trial_seed, seed);
   return o;
 }
 
@@ -98,19 +103,25 @@ std::vector<std::string> default_methods() {
   return m;
 }
 
+std::uint64_t run_trial_seed(std::uint64_t trial_seed, std::uint64_t run_seed) { return trial_seed + run_seed - 1; }
+
 RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget,
-                  const std::atomic<bool>* stop) {
+                  const SimulationOptions& simulation, const std::atomic<bool>* stop) {
   auto stopped = [stop] { return stop && stop->load(); };
   if (budget < 1) throw std::invalid_argument("run_one: expected a budget >= 1, got " + std::to_string(budget));
   const auto t0 = std::chrono::steady_clock::now();
   const RobotSpec robot = load_robot(task.script);
   const ParameterMap map(robot, parse_tuned_params(task.params));
-  RefineOptions o = base_options(task, seed);
+  RefineOptions o = base_options(task, seed, simulation);
   RunRecord rec;
   rec.task = task.name;
   rec.method = method;
   rec.seed = seed;
   Curve curve{budget, {}};
+  if (stopped()) {  // stopped before it began (a cancelled MPI job): nothing evaluated
+    rec.status = kInterrupted;
+    return rec;
+  }
   rec.start_fitness = evaluate_candidate(robot, map, map.encode(robot), o).fitness;
 
   if (method == "random") {
@@ -245,6 +256,37 @@ int run_suite(const SuiteOptions& opt) {
     }
   } unlock{lock_fd, lock_path};
   const std::string runs_path = opt.out_dir + "/runs.csv";
+  // The physics of the runs already here must be the physics of the runs to come: one table
+  // of runs made with two settings would compare nothing.
+  const std::string settings_path = opt.out_dir + "/settings.json";
+  if (fs::exists(settings_path)) {
+    std::ifstream in(settings_path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string diff;
+    try {
+      diff = settings_difference(text.str(), opt.simulation);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(settings_path + ": " + e.what());
+    }
+    if (!diff.empty())
+      throw std::invalid_argument(opt.out_dir + " holds runs made with other simulation options (" + diff +
+                                  "); continue it with its recorded options (" + settings_path +
+                                  ") or give another --out");
+  } else {
+    if (!read_runs(runs_path).empty())
+      std::fprintf(stderr,
+                   "adam bench suite: warning: %s has runs but no settings.json (a suite from before the simulation "
+                   "options were recorded): its runs cannot be checked against these options; they are recorded now\n",
+                   opt.out_dir.c_str());
+    const std::string tmp = settings_path + ".tmp";
+    {
+      std::ofstream o(tmp);
+      o << settings_json(opt.simulation);
+      if (!o.flush()) throw std::runtime_error("cannot write " + tmp);
+    }
+    fs::rename(tmp, settings_path);
+  }
   std::set<std::string> done;
   for (const RunRecord& r : read_runs(runs_path))
     if (static_cast<int>(r.best.size()) >= opt.budget) done.insert(key(r.task, r.method, r.seed));
@@ -277,7 +319,7 @@ int run_suite(const SuiteOptions& opt) {
       const std::size_t i = next.fetch_add(1);
       if (i >= jobs.size()) return;
       try {
-        const RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget, opt.stop);
+        const RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget, opt.simulation, opt.stop);
         if (r.status == kInterrupted) return;
         std::lock_guard<std::mutex> lock(mu);
         out << record_line(r) << "\n" << std::flush;
@@ -298,8 +340,9 @@ int run_suite(const SuiteOptions& opt) {
   if (opt.runner) {
     // Elsewhere (MPI ranks): the same jobs, the same records, appended as they arrive.
     std::vector<SuiteJob> remote;
-    for (const Job& j : jobs) remote.push_back({*j.task, j.method, j.seed, opt.budget});
+    for (const Job& j : jobs) remote.push_back({*j.task, j.method, j.seed, opt.budget, opt.simulation});
     opt.runner(remote, [&](std::size_t, const RunRecord& r) {
+      if (r.status == kInterrupted) return;  // a run cancelled by the stop: not a result
       out << record_line(r) << "\n" << std::flush;
       const int n = ++finished;
       if (opt.progress)
@@ -316,6 +359,59 @@ int run_suite(const SuiteOptions& opt) {
   if (!first_error.empty()) throw std::runtime_error(first_error);
   write_report(opt);
   return finished.load();
+}
+
+namespace {
+
+constexpr const char* kTrialSeedRule = "run seed k uses trial seed trial_seed + k - 1";
+
+/// The command-line option of a recorded field, for messages.
+std::string option_of(const std::string& key) {
+  static const std::map<std::string, std::string> kOptions = {
+      {"time_s", "--time"},           {"dt_s", "--dt"},
+      {"stepper", "--exact/--quick"}, {"quick_iterations", "--iterations"},
+      {"trials", "--trials"},         {"trial_seed", "--trial-seed"},
+      {"statistic", "--statistic"},   {"settle_s", "--settle"},
+      {"max_motor_torque_nm", "--max-torque"}, {"max_motor_speed_rps", "--max-speed"},
+  };
+  const auto it = kOptions.find(key);
+  return it != kOptions.end() ? it->second : key + " (--legacy-physics)";
+}
+
+}  // namespace
+
+std::string settings_json(const SimulationOptions& simulation) {
+  nlohmann::json j;
+  j["simulation"] = nlohmann::json::parse(simulation_options_to_json(simulation));
+  j["trial_seeds"] = kTrialSeedRule;
+  return j.dump(2) + "\n";
+}
+
+std::string settings_difference(const std::string& recorded, const SimulationOptions& simulation) {
+  nlohmann::json was;
+  try {
+    was = nlohmann::json::parse(recorded);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("expected the JSON of a suite's settings: ") + e.what());
+  }
+  if (!was.is_object() || !was.contains("simulation") || !was["simulation"].is_object())
+    throw std::invalid_argument("expected an object with \"simulation\"");
+  const nlohmann::json now = nlohmann::json::parse(settings_json(simulation));
+  std::string diff;
+  auto add = [&diff](const std::string& what) { diff += (diff.empty() ? "" : ", ") + what; };
+  if (was.value("trial_seeds", std::string()) != now["trial_seeds"].get<std::string>())
+    add("trial seeds: recorded '" + was.value("trial_seeds", std::string("(none)")) + "', now '" +
+        now["trial_seeds"].get<std::string>() + "'");
+  const nlohmann::json& a = was["simulation"];
+  const nlohmann::json& b = now["simulation"];
+  for (auto it = b.begin(); it != b.end(); ++it) {
+    const std::string recorded_value = a.contains(it.key()) ? a[it.key()].dump() : "(none)";
+    if (!a.contains(it.key()) || a[it.key()] != it.value())
+      add(option_of(it.key()) + ": recorded " + recorded_value + ", given " + it.value().dump());
+  }
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (!b.contains(it.key())) add(it.key() + ": recorded " + it.value().dump() + ", unknown now");
+  return diff;
 }
 
 void write_report(const SuiteOptions& opt) {

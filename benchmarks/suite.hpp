@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "adam/simulation.hpp"
+
 namespace adam::suite {
 
 /// One refinement task: a robot, the parameters tuned, the simulated time.
@@ -39,10 +41,17 @@ struct RunRecord {
   std::string status;
 };
 
-/// Runs one (task, method, seed) with `budget` evaluations. Thread safe. When `stop` is set
-/// the run ends within an evaluation with status "INTERRUPTED" (such a record is never saved).
+/// The trial seed of run seed k (1, 2, ...) in a suite given --trial-seed S: S + k - 1. Every
+/// run seed draws its own trials, and the default S = 1 gives trial seed k, the trials of the
+/// suites made before --trial-seed existed (papers/refinement/results).
+std::uint64_t run_trial_seed(std::uint64_t trial_seed, std::uint64_t run_seed);
+
+/// Runs one (task, method, seed) with `budget` evaluations, scoring with `simulation` (the
+/// shared simulation options; task.time_s replaces its time_s and run_trial_seed() its
+/// trial_seed). Thread safe. When `stop` is set the run ends within an evaluation with status
+/// "INTERRUPTED" (such a record is never saved).
 RunRecord run_one(const Task& task, const std::string& method, std::uint64_t seed, int budget,
-                  const std::atomic<bool>* stop = nullptr);
+                  const SimulationOptions& simulation, const std::atomic<bool>* stop = nullptr);
 /// The status of a run cut short by SuiteOptions::stop.
 inline constexpr const char* kInterrupted = "INTERRUPTED";
 
@@ -52,9 +61,11 @@ struct SuiteJob {
   std::string method;
   std::uint64_t seed = 0;
   int budget = 0;
+  SimulationOptions simulation = default_simulation_options();  ///< as run_one() takes it
 };
 /// Runs jobs elsewhere (adam bench suite --mpi): must call done(i, record) on the calling
-/// thread for each finished job i, and return when all are done or `stop` is set.
+/// thread for each finished job i, and return when all are done or `stop` is set (records
+/// with status kInterrupted, of runs cut short by the stop, are dropped).
 using SuiteRunner = std::function<void(const std::vector<SuiteJob>& jobs,
                                        const std::function<void(std::size_t, const RunRecord&)>& done)>;
 
@@ -66,6 +77,9 @@ struct SuiteOptions {
   int budget = 500;
   std::vector<int> report_budgets{50, 100, 200, 500};
   int workers = 0;              ///< <= 0: all cores
+  /// The shared simulation options of every run (run_one()), recorded in out_dir/settings.json:
+  /// a suite continued with other options is refused.
+  SimulationOptions simulation = default_simulation_options();
   std::string out_dir;          ///< runs.csv (appended, resumable), table.md, plots
   bool progress = false;        ///< a progress line on stderr
   const std::atomic<bool>* stop = nullptr;
@@ -76,7 +90,19 @@ struct SuiteOptions {
 /// run, then writes out_dir/table.md (median and IQR per budget) and one SVG convergence
 /// plot per task. Returns the number of runs executed in this call. When `stop` is set, the
 /// runs in progress end within an evaluation and are not recorded; out_dir/.lock is removed.
+/// out_dir/settings.json records options.simulation (its trial_seed is --trial-seed S) and
+/// the trial-seed rule; when it exists and differs, run_suite throws std::invalid_argument
+/// naming the options that differ, before running anything. A folder with runs but no
+/// settings.json (a suite from before they were recorded) is continued with a warning on
+/// stderr, and settings.json is written.
 int run_suite(const SuiteOptions& options);
+
+/// Why `recorded` (the text of a settings.json) does not describe a suite with `simulation`,
+/// with the options' names ("--trials: recorded 4, given 2"), or empty when it does. Throws
+/// std::invalid_argument when the text is not such a record.
+std::string settings_difference(const std::string& recorded, const SimulationOptions& simulation);
+/// The text of out_dir/settings.json for `simulation`.
+std::string settings_json(const SimulationOptions& simulation);
 
 /// True for methods whose runs do not depend on the seed (NLopt's local methods start from
 /// the robot and draw no random numbers): the suite runs them once.

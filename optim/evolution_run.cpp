@@ -453,6 +453,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
+std::string simulation_options_to_json(const SimulationOptions& options) { return sim_json(options).dump(2); }
+
 std::string settings_to_json(const RunSettings& s) {
   const OperatorOptions& op = s.ga.operators;
   const GeneRanges& r = op.ranges;

@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "cli/mpi_cli.hpp"
+#include "cli/sim_options.hpp"
 
 #if ADAM_HAVE_SUITE
 #include "suite.hpp"
@@ -49,10 +50,13 @@ wire::Bytes encode_job(const suite::SuiteJob& j) {
   w.str(j.method);
   w.u64(j.seed);
   w.i32(j.budget);
+  wire::put(w, j.simulation);
   return w.take();
 }
 
-wire::Bytes run_job(const wire::Bytes& in) {
+/// One run; `stop` ends it within an evaluation (on a worker rank: mpi::job_stop(), set
+/// when rank 0 stops and cancels its jobs; the record is then kInterrupted and dropped).
+wire::Bytes run_job(const wire::Bytes& in, const std::atomic<bool>* stop) {
   wire::Reader r(in);
   suite::Task t;
   t.name = r.str();
@@ -62,8 +66,9 @@ wire::Bytes run_job(const wire::Bytes& in) {
   const std::string method = r.str();
   const std::uint64_t seed = r.u64();
   const int budget = r.i32();
+  const SimulationOptions simulation = wire::get_simulation_options(r);
   r.expect_end();
-  const suite::RunRecord rec = suite::run_one(t, method, seed, budget);
+  const suite::RunRecord rec = suite::run_one(t, method, seed, budget, simulation, stop);
   wire::Writer w;
   w.str(rec.task);
   w.str(rec.method);
@@ -115,7 +120,8 @@ int run_bench_suite(int argc, char** argv) {
                "adam bench suite"};
   std::string out, data = "data", tasks, methods;
   int seeds = 5, budget = 500, workers = 0;
-  double time_s = 10;
+  SimulationOptions simulation = default_simulation_options();
+  SimulationFlags sim_flags;
   bool quiet = false, report_only = false, list = false;
   app.add_option("--out,-o", out,
                  "results folder; runs.csv is appended, so the same --out continues an interrupted suite (default: a "
@@ -127,9 +133,12 @@ int run_bench_suite(int argc, char** argv) {
   app.add_option("--evals,--budget", budget, "evaluations per run (--budget: alias)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app.add_option("--time", time_s, "simulated seconds per evaluation (s; papers/refinement/results used 12)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_simulation_options(app, simulation, sim_flags);
+  sim_flags.time->check(CLI::PositiveNumber);
+  sim_flags.time->description("measured simulated time per trial (s), after settling; papers/refinement/results used 12");
+  app.get_option("--trial-seed")
+      ->description("seed S of the trials' perturbations: run seed k (1 to --seeds) uses trial seed S + k - 1, so "
+                    "every run seed draws its own trials");
   app.add_option("--threads,--workers", workers, "parallel runs (0: all cores; --workers: alias)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -142,10 +151,14 @@ int run_bench_suite(int argc, char** argv) {
   if (mpi_options.refuse_without_flag("bench suite")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   mpi::Handlers handlers;
-  handlers[mpi::kSuiteRunKind] = run_job;
+  // Rank 0 runs a job itself only when no worker is left: its stop is the suite's.
+  handlers[mpi::kSuiteRunKind] = [](const wire::Bytes& in) { return run_job(in, &g_suite_stop); };
   if (mpi_options.enabled && !list && !report_only) {
     mpi = std::make_unique<MpiCommand>("bench suite", mpi_options.timeout_s, 1);
-    if (mpi->worker()) return mpi->serve(handlers);
+    if (mpi->worker()) {
+      handlers[mpi::kSuiteRunKind] = [](const wire::Bytes& in) { return run_job(in, mpi::job_stop()); };
+      return mpi->serve(handlers);
+    }
   }
   const int rc = guarded("bench suite", [&] {
     const bool out_given = !out.empty();
@@ -161,7 +174,13 @@ int run_bench_suite(int argc, char** argv) {
     for (int b : {50, 100, 200, 500})
       if (b <= budget) o.report_budgets.push_back(b);
     if (o.report_budgets.empty() || o.report_budgets.back() != budget) o.report_budgets.push_back(budget);
-    const auto all_tasks = suite::default_tasks(data, time_s);
+    try {
+      finish_simulation_options(simulation, sim_flags, app);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(option_message(e.what()));
+    }
+    o.simulation = simulation;
+    const auto all_tasks = suite::default_tasks(data, simulation.time_s);
     const auto all_methods = suite::default_methods();
     if (list) {
       for (const auto& t : all_tasks) std::cout << "task   " << t.name << "  (" << t.script << ", " << t.params << ")\n";

@@ -110,7 +110,57 @@ interrupt "suite SIGTERM (--workers, ga)" TERM - "$ADAM" bench suite --data "$DA
   --tasks quad_phase --methods ga,LN_BOBYQA --seeds 1 --time 1 --workers 2 --quiet --out "$T/s2"
 ok "suite SIGTERM: .lock removed" test ! -e "$T/s2/.lock"
 check "suite --report-only needs --out" 2 "$ADAM" bench suite --report-only
+# The shared simulation options: recorded in settings.json; run seed k uses trial seed S + k - 1
+# (seed 2 of --trial-seed 5 scores as seed 1 of --trial-seed 6); a suite continued with
+# other physics is refused before it runs anything; a folder from before settings.json is
+# continued with a warning.
+SOPT=(--data "$DATA" --tasks worm_phase --methods random --evals 2 --time 1 --settle 0 --quiet --seeds)
+check "suite --trials 2 --trial-seed 5" 0 "$ADAM" bench suite "${SOPT[@]}" 2 --trials 2 --trial-seed 5 --out "$T/st"
+contains "suite settings: --trials" "$T/st/settings.json" '"trials": 2'
+contains "suite settings: --trial-seed" "$T/st/settings.json" '"trial_seed": 5'
+contains "suite settings: --settle" "$T/st/settings.json" '"settle_s": 0.0'
+contains "suite settings: the trial seeds' rule" "$T/st/settings.json" "trial seed trial_seed + k - 1"
+check "suite --trial-seed 6, one seed" 0 "$ADAM" bench suite "${SOPT[@]}" 1 --trials 2 --trial-seed 6 --out "$T/st6"
+ok "suite: seed 2 of S = 5 draws the trials of seed 1 of S = 6" \
+  test "$(grep ',random,2,' "$T/st/runs.csv" | cut -d, -f4)" = "$(grep ',random,1,' "$T/st6/runs.csv" | cut -d, -f4)"
+ok "suite: seeds 1 and 2 draw other trials" \
+  test "$(grep ',random,1,' "$T/st/runs.csv" | cut -d, -f4)" != "$(grep ',random,2,' "$T/st/runs.csv" | cut -d, -f4)"
+cp "$T/st/runs.csv" "$T/st.runs.before"
+check "suite continued with other --trials" 2 "$ADAM" bench suite "${SOPT[@]}" 2 --trials 3 --trial-seed 5 --out "$T/st"
+contains "other physics: the option named" "$T/err" "--trials: recorded 2, given 3"
+check "suite continued with other --dt and --quick" 2 "$ADAM" bench suite "${SOPT[@]}" 2 --trials 2 --trial-seed 5 --dt 0.005 \
+  --quick --out "$T/st"
+contains "other physics: --dt named" "$T/err" "--dt: recorded 0.01, given 0.005"
+ok "other physics: runs.csv untouched" cmp -s "$T/st/runs.csv" "$T/st.runs.before"
+check "suite continued with the same options" 0 "$ADAM" bench suite "${SOPT[@]}" 2 --trials 2 --trial-seed 5 --out "$T/st"
+contains "same options: nothing to run" "$T/out" "0 runs done"
+rm "$T/st/settings.json"
+check "suite from before settings.json" 0 "$ADAM" bench suite "${SOPT[@]}" 2 --trials 2 --trial-seed 5 --out "$T/st"
+contains "no settings.json: warned" "$T/err" "has runs but no settings.json"
+ok "no settings.json: recorded now" test -f "$T/st/settings.json"
+check "suite --trials 0" 2 "$ADAM" bench suite "${SOPT[@]}" 2 --trials 0 --out "$T/st0"
+ok "suite --trials 0: nothing written" test ! -e "$T/st0"
 fi
+
+# optimize --threads (--workers): the restarts in parallel, or the trials of each evaluation
+# when there are fewer restarts than threads; the result is the one of --threads 1, bit for bit.
+# GN_CRS2_LM draws from NLopt's generator, which must be per thread.
+OPT=("$DATA/quadruped.adam" --params phase --algorithm GN_CRS2_LM --evals 6 --time 1 --settle 0 --quiet --trials)
+check "optimize --restarts 3 --threads 1" 0 "$ADAM" optimize "${OPT[@]}" 2 --restarts 3 --threads 1 --out "$T/r1.adam" \
+  --trace "$T/r1.csv"
+check "optimize --restarts 3 --threads 3" 0 "$ADAM" optimize "${OPT[@]}" 2 --restarts 3 --threads 3 --out "$T/r3.adam" \
+  --trace "$T/r3.csv"
+ok "restarts in threads: the same robot" cmp -s "$T/r1.adam" "$T/r3.adam"
+ok "restarts in threads: the same trace" cmp -s "$T/r1.csv" "$T/r3.csv"
+check "optimize --trials 3 --threads 1" 0 "$ADAM" optimize "${OPT[@]}" 3 --threads 1 --out "$T/k1.adam" \
+  --trace "$T/k1.csv"
+check "optimize --trials 3 --workers 3" 0 "$ADAM" optimize "${OPT[@]}" 3 --workers 3 --out "$T/k3.adam" \
+  --trace "$T/k3.csv" --json
+ok "trials in threads: the same robot" cmp -s "$T/k1.adam" "$T/k3.adam"
+ok "trials in threads: the same trace" cmp -s "$T/k1.csv" "$T/k3.csv"
+contains "optimize --json: threads" "$T/out" '"threads": 3'
+check "optimize --threads -1" 2 "$ADAM" optimize "${OPT[@]}" 2 --threads -1
+contains "optimize --threads -1: range" "$T/err" "--threads: -1 is out of range"
 
 # optimize: SIGINT keeps the best so far in --out and exits 130; --time that cannot be run
 # is refused with the options' names; init_angle is accepted; the trace's columns carry units.

@@ -53,6 +53,11 @@ std::string settings_to_json(const RunSettings& settings);
 /// Reads settings_to_json's text. Throws std::invalid_argument on malformed input.
 RunSettings settings_from_json(const std::string& text);
 
+/// The simulation options as settings.json records them: JSON text of one object with the
+/// fields' names (time_s, dt_s, stepper, trials, trial_seed, ...; an actuator limit that is
+/// off is null). Also the record of `adam bench suite` (OUT/settings.json).
+std::string simulation_options_to_json(const SimulationOptions& options);
+
 /// Thrown when the output folder exists and --force was not given (a usage error, exit 2).
 class OutputFolderExists : public std::invalid_argument {
  public:
