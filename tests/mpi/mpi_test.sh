@@ -19,6 +19,8 @@
 #   suite                   adam bench suite --mpi equals the local suite (runs.csv sorted,
 #                           wall_s removed)
 #   optimize                adam optimize --restarts 3 --mpi equals the local restarts
+#   stop_cancels            SIGINT to rank 0 of bench suite --mpi / optimize --mpi: the runs on
+#                           the workers are cancelled, the command stops within 5 s
 #   root_message            as root without Open MPI's opt-in, scripts/adam-mpirun explains how
 #                           to allow it (exit 2); skipped (77) when not root
 # Every mpirun is bounded by `timeout`, so a hang fails the test instead of stalling CI.
@@ -161,7 +163,9 @@ interrupt_resume)
   same_run ref run
   ;;
 suite)
-  SARGS=(--data "$SRC/data" --tasks quad_phase --methods LN_BOBYQA,GN_CRS2_LM,random --seeds 2 --budget 12 --time 2 --quiet)
+  # --trials and --trial-seed travel with each job (the shared simulation options).
+  SARGS=(--data "$SRC/data" --tasks quad_phase --methods LN_BOBYQA,GN_CRS2_LM,random --seeds 2 --budget 12 --time 2
+         --trials 2 --trial-seed 3 --quiet)
   "$ADAM" bench suite "${SARGS[@]}" --workers 1 --out local >local.out 2>&1 || fail "the local suite failed"
   timeout -k 10 150 "${MPIRUN[@]}" -np 3 "$ADAM" bench suite "${SARGS[@]}" --workers 1 --mpi --out mpi >mpi.out 2>&1 ||
     fail "the MPI suite failed"
@@ -169,14 +173,56 @@ suite)
   [ "$(strip local | wc -l)" -ge 5 ] || fail "the local suite recorded too few runs"
   diff <(strip local) <(strip mpi) >/dev/null || fail "runs.csv differs: $(diff <(strip local) <(strip mpi) | head -4)"
   diff local/table.md mpi/table.md >/dev/null || fail "table.md differs"
+  cmp -s local/settings.json mpi/settings.json || fail "settings.json differs"
+  grep -q '"trials": 2' mpi/settings.json || fail "settings.json does not record --trials"
   ;;
 optimize)
   OARGS=("$SRC/data/quadruped.adam" --params phase --algorithm LN_BOBYQA --evals 15 --time 2 --restarts 4 --seed 9 --quiet)
-  "$ADAM" optimize "${OARGS[@]}" --out local.adam --trace local.csv >local.out 2>&1 || fail "local restarts failed"
+  "$ADAM" optimize "${OARGS[@]}" --threads 2 --out local.adam --trace local.csv >local.out 2>&1 || fail "local restarts failed"
   timeout -k 10 150 "${MPIRUN[@]}" -np 3 "$ADAM" optimize "${OARGS[@]}" --mpi --out mpi.adam --trace mpi.csv >mpi.out 2>&1 ||
     fail "restarts over MPI failed"
   cmp -s local.adam mpi.adam || fail "the refined robot differs"
   cmp -s local.csv mpi.csv || fail "the trace differs"
+  ;;
+stop_cancels)
+  # SIGINT to rank 0 alone (mpirun's own Ctrl-C SIGTERMs every rank): rank 0 cancels the
+  # jobs its workers are running, so runs of a huge budget stop within seconds, not at
+  # their end; nothing cut short is recorded, and the same command continues.
+  SARGS=(--data "$SRC/data" --tasks quad_phase --methods random --seeds 4 --evals 100000 --time 1 --settle 0 --trials 1
+         --workers 1 --quiet)
+  timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" bench suite "${SARGS[@]}" --mpi --out suite >suite.out 2>&1 &
+  mpirun_pid=$!
+  sleep 4  # both workers deep in a run
+  root=$(rank_pid "$mpirun_pid" 0) || fail "rank 0 not found"
+  start=$(date +%s%N)
+  kill -INT "$root"
+  wait "$mpirun_pid"
+  rc=$?
+  took_ms=$((($(date +%s%N) - start) / 1000000))
+  echo "bench suite --mpi: mpirun exit $rc, $took_ms ms after SIGINT to rank 0"
+  [ "$rc" -eq 124 ] && fail "the suite did not stop (killed by timeout)"
+  [ "$rc" -ne 0 ] || fail "an interrupted suite exited 0"
+  [ "$took_ms" -le 5000 ] || fail "the suite took $took_ms ms to stop"
+  grep -q "continue with: adam bench suite" suite.out || fail "rank 0 did not say how to continue"
+  [ ! -e suite/.lock ] || fail ".lock left behind"
+  [ "$(wc -l <suite/runs.csv)" -eq 1 ] || fail "runs cut short were recorded: $(tail -n +2 suite/runs.csv | cut -c1-80)"
+  # The same for the restarts of adam optimize: the best so far is written.
+  OARGS=("$SRC/data/quadruped.adam" --params phase --evals 100000 --time 1 --settle 0 --trials 1 --restarts 4 --threads 1
+         --quiet)
+  timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" optimize "${OARGS[@]}" --mpi --out tuned.adam >optimize.out 2>&1 &
+  mpirun_pid=$!
+  sleep 4
+  root=$(rank_pid "$mpirun_pid" 0) || fail "rank 0 of optimize not found"
+  start=$(date +%s%N)
+  kill -INT "$root"
+  wait "$mpirun_pid"
+  rc=$?
+  took_ms=$((($(date +%s%N) - start) / 1000000))
+  echo "optimize --mpi: mpirun exit $rc, $took_ms ms after SIGINT to rank 0"
+  [ "$rc" -eq 124 ] && fail "optimize did not stop (killed by timeout)"
+  [ "$took_ms" -le 5000 ] || fail "optimize took $took_ms ms to stop"
+  [ -s tuned.adam ] || fail "optimize wrote no best so far"
+  grep -q "interrupted after" optimize.out || fail "optimize did not say what is kept"
   ;;
 root_message)
   [ "$(id -u)" -eq 0 ] || { echo "not root: nothing to test"; exit 77; }
