@@ -12,25 +12,12 @@
 
 #include "adam/placement.hpp"
 #include "adam/robot_spec.hpp"
+#include "adam/splitmix.hpp"
 #include "adam/validation.hpp"
 
 namespace adam::detail {
 
-/// SplitMix64 (Steele, Lea, Flood 2014): small, fast, portable.
-struct SplitMix64 {
-  std::uint64_t state;
-  explicit SplitMix64(std::uint64_t seed) : state(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform integer in [0, n), n > 0 (the modulo bias is irrelevant here).
-  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
-  /// Uniform real in [lo, hi).
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
+using SplitMix64 = adam::SplitMix64;
 
 /// Shape of a random robot.
 enum class RandomShape {

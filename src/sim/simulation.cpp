@@ -1,4 +1,5 @@
 #include "adam/simulation.hpp"
+#include "adam/splitmix.hpp"
 
 #include <ode/ode.h>
 
@@ -875,15 +876,6 @@ void Simulation::invalidate(const std::string& reason) {
 }
 
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-double unit_interval(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
 
 /// Turns a placement about the vertical through the world origin (the head's x, y) and lifts it.
 void move_placement(Placement& pl, double yaw_rad, double lift_m) {

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "adam/splitmix.hpp"
+
 namespace adam {
 
 /// xoshiro256** (Blackman & Vigna 2018), seeded through SplitMix64.
@@ -22,13 +24,8 @@ class Rng {
   explicit Rng(std::uint64_t seed = 0) { reseed(seed); }
 
   void reseed(std::uint64_t seed) {
-    std::uint64_t x = seed;
-    for (auto& w : m_s) {
-      std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      w = z ^ (z >> 31);
-    }
+    SplitMix64 gen(seed);
+    for (auto& w : m_s) w = gen.next();
   }
 
   /// Next raw 64-bit output.
