@@ -24,6 +24,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libmujoco-dev libpagmo-dev
   clang-14 libclang-rt-14-dev strace
+  python3
 )
 
 install_missing() {
