@@ -69,6 +69,8 @@ json sim_json(const SimulationOptions& o) {
           {"max_speed_mps", o.max_speed_mps},
           {"max_angular_speed_rps", o.max_angular_speed_rps},
           {"max_accel_mps2", o.max_accel_mps2},
+          {"max_energy_gain", finite_or_null(o.max_energy_gain)},
+          {"energy_gain_slack", o.energy_gain_slack},
           {"contact_max_correcting_vel", o.contact_max_correcting_vel},
           {"contact_surface_layer", o.contact_surface_layer},
           {"max_motor_torque_nm", finite_or_null(o.max_motor_torque_nm)},
@@ -117,6 +119,9 @@ SimulationOptions sim_from(const json& j) {
   o.statistic = parse_trial_statistic(j.value("statistic", std::string("mean")));
   o.trial_yaw_deg = j.value("trial_yaw_deg", 0.0);
   o.trial_drop_m = j.value("trial_drop_m", 0.0);
+  // Runs made before the energy guard resume without it.
+  o.max_energy_gain = j.contains("max_energy_gain") ? number_or_inf(j.at("max_energy_gain")) : inf;
+  o.energy_gain_slack = j.value("energy_gain_slack", 0.05);
   return o;
 }
 

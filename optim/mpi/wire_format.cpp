@@ -9,8 +9,8 @@ namespace adam::wire {
 // A field added to SimResult or SimulationOptions must travel too, or MPI runs would stop
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
-static_assert(sizeof(SimResult) == 232, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 240,
+static_assert(sizeof(SimResult) == 240, "SimResult changed: update put/get_sim_result in wire_format.cpp");
+static_assert(sizeof(SimulationOptions) == 256,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
@@ -109,6 +109,8 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.max_speed_mps);
   w.f64(o.max_angular_speed_rps);
   w.f64(o.max_accel_mps2);
+  w.f64(o.max_energy_gain);
+  w.f64(o.energy_gain_slack);
   w.f64(o.record_rate_hz);
   w.f64(o.max_motor_torque_nm);
   w.f64(o.max_motor_speed_rps);
@@ -155,6 +157,8 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.max_speed_mps = r.f64();
   o.max_angular_speed_rps = r.f64();
   o.max_accel_mps2 = r.f64();
+  o.max_energy_gain = r.f64();
+  o.energy_gain_slack = r.f64();
   o.record_rate_hz = r.f64();
   o.max_motor_torque_nm = r.f64();
   o.max_motor_speed_rps = r.f64();
@@ -190,6 +194,7 @@ void put(Writer& w, const SimResult& s) {
   w.f64(s.max_penetration_m);
   w.f64(s.airborne_fraction);
   w.f64(s.max_body_speed_mps);
+  w.f64(s.max_excess_energy_j);
   w.u8(static_cast<std::uint8_t>(s.statistic));
   w.u64(s.trials.size());
   for (const SimResult& t : s.trials) put(w, t);
@@ -218,6 +223,7 @@ SimResult get_sim_result(Reader& r) {
   s.max_penetration_m = r.f64();
   s.airborne_fraction = r.f64();
   s.max_body_speed_mps = r.f64();
+  s.max_excess_energy_j = r.f64();
   s.statistic = get_statistic(r);
   const std::uint64_t n = r.u64();
   if (n > 1000) throw FormatError("trials: expected at most 1000, got " + std::to_string(n));

@@ -90,6 +90,7 @@ int run_fidelity(int argc, char** argv) {
                 << "  deepest ground contact  " << sig(rep.max_penetration_m * 1000, 3) << " mm\n"
                 << "  airborne                " << sig(100 * rep.airborne_fraction, 3) << " % of steps\n"
                 << "  fastest body            " << sig(rep.max_body_speed_mps, 3) << " m/s\n"
+                << "  energy beyond motors    " << sig(rep.max_excess_energy_j, 3) << " J (most in a trial)\n"
                 << "verdict: " << (rep.trustworthy ? "trustworthy" : "NOT trustworthy") << "\n";
       for (const std::string& r : rep.reasons) std::cout << "  - " << r << "\n";
     }

@@ -103,6 +103,7 @@ int run_simulate(int argc, char** argv) {
                             {"max_penetration_m", r.max_penetration_m},
                             {"airborne_fraction", r.airborne_fraction},
                             {"max_body_speed_mps", r.max_body_speed_mps},
+                            {"max_excess_energy_j", r.max_excess_energy_j},
                             {"modules", robot.size()},
                             {"bodies", r.bodies},
                             {"joints", r.joints},

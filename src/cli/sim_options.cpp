@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <stdexcept>
@@ -26,6 +27,23 @@ std::string sig(double v, int digits) {
   return buf;
 }
 
+namespace {
+/// A limit: a number >= 0 (> 0 when `positive`), or `inf` for none. CLI11's ranges stop at
+/// the largest finite double, so `--max-torque inf`, which the help offers, needs this.
+CLI::Validator limit_or_inf(bool positive) {
+  return CLI::Validator(
+      [positive](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || end != v.c_str() + v.size() || std::isnan(x)) return "'" + v + "' is not a number";
+        if (positive ? !(x > 0) : !(x >= 0))
+          return v + " is out of range: expected a number " + (positive ? "> 0" : ">= 0") + " (inf: no limit)";
+        return std::string();
+      },
+      positive ? "POSITIVE" : "NONNEGATIVE");
+}
+}  // namespace
+
 void apply_legacy_physics(SimulationOptions& o) {
   const double inf = std::numeric_limits<double>::infinity();
   o.stepper = Stepper::Quick;
@@ -37,6 +55,7 @@ void apply_legacy_physics(SimulationOptions& o) {
   o.trials = 1;
   o.trial_yaw_deg = 0;
   o.trial_drop_m = 0;
+  o.max_energy_gain = inf;
 }
 
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
@@ -63,14 +82,19 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--max-torque", o.max_motor_torque_nm, "servo stall torque, caps every Fmax (N m; inf: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(limit_or_inf(false))
       ->capture_default_str();
   app.add_option("--max-speed", o.max_motor_speed_rps, "servo no-load speed (rad/s; inf: none)")
-      ->check(CLI::PositiveNumber)
+      ->check(limit_or_inf(true))
+      ->capture_default_str();
+  app.add_option("--max-energy-gain", o.max_energy_gain,
+                 "energy guard: a trial is invalid once the robot has more energy than its motors gave it, by this "
+                 "share of their positive work (plus 0.05 M g s); inf: off")
+      ->check(limit_or_inf(false))
       ->capture_default_str();
   app.add_flag("--legacy-physics", f.legacy,
                "the physics before the fidelity protocol: QuickStep at 0.01 s, no actuator limits, no contact "
-               "correction cap, no settling, one unperturbed trial");
+               "correction cap, no settling, no energy guard, one unperturbed trial");
   return f;
 }
 
@@ -84,6 +108,7 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
     if (app.count("--max-torque")) o.max_motor_torque_nm = given.max_motor_torque_nm;
     if (app.count("--max-speed")) o.max_motor_speed_rps = given.max_motor_speed_rps;
     if (app.count("--dt")) o.dt_s = given.dt_s;
+    if (app.count("--max-energy-gain")) o.max_energy_gain = given.max_energy_gain;
   }
   if (f.exact && f.quick) throw std::invalid_argument("--exact and --quick: expected one stepper, got both");
   if (f.exact) o.stepper = Stepper::Exact;

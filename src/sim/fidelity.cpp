@@ -37,7 +37,8 @@ std::string fidelity_json(const FidelityReport& rep, int indent) {
                                {"worst_unexplained_share", rep.worst_unexplained_share},
                                {"max_penetration_m", rep.max_penetration_m},
                                {"airborne_fraction", rep.airborne_fraction},
-                               {"max_body_speed_mps", rep.max_body_speed_mps}}},
+                               {"max_body_speed_mps", rep.max_body_speed_mps},
+                               {"max_excess_energy_j", rep.max_excess_energy_j}}},
                     {"trustworthy", rep.trustworthy},
                     {"reasons", rep.reasons}};
   return out.dump(indent);
@@ -144,6 +145,7 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   rep.max_penetration_m = d.result.max_penetration_m;
   rep.airborne_fraction = d.result.airborne_fraction;
   rep.max_body_speed_mps = d.result.max_body_speed_mps;
+  rep.max_excess_energy_j = d.result.max_excess_energy_j;
   rep.unexplained_work_j = d.result.unexplained_work_j;
   for (const SimResult& t : d.result.trials) {
     const double work = std::max(t.motor_work_j, c.ground_work_floor_j);

@@ -181,6 +181,9 @@ std::string check_options(const SimulationOptions& o) {
   if (!(o.max_speed_mps > 0)) return bad("max_speed_mps", "> 0", o.max_speed_mps);
   if (!(o.max_angular_speed_rps > 0)) return bad("max_angular_speed_rps", "> 0", o.max_angular_speed_rps);
   if (!(o.max_accel_mps2 > 0)) return bad("max_accel_mps2", "> 0", o.max_accel_mps2);
+  if (!(o.max_energy_gain >= 0)) return bad("max_energy_gain", ">= 0 (infinity: no energy guard)", o.max_energy_gain);
+  if (!(o.energy_gain_slack >= 0 && std::isfinite(o.energy_gain_slack)))
+    return bad("energy_gain_slack", "a finite share >= 0", o.energy_gain_slack);
   if (!(o.record_rate_hz >= 0 && std::isfinite(o.record_rate_hz)))
     return bad("record_rate_hz", "a finite rate >= 0", o.record_rate_hz);
   if (!(o.max_motor_torque_nm >= 0)) return bad("max_motor_torque_nm", ">= 0 (infinity: no limit)", o.max_motor_torque_nm);
@@ -236,6 +239,8 @@ struct Simulation::Impl {
   double max_penetration = 0;
   std::int64_t airborne_steps = 0;
   double max_speed2 = 0;
+  double max_excess = 0;       // running maximum of energy - energy_start - motor_net_work (J)
+  double guard_slack_j = 0;    // energy_gain_slack * M g s
   int plane_contacts = 0;      // ground contact points of the last step
   std::vector<dJointFeedback> ground_feedback;  // [geoms * max_contacts] (audit only)
   std::vector<dBodyID> ground_feedback_body;
@@ -303,6 +308,10 @@ struct Simulation::Impl {
       const Eigen::Vector3d wb = r.transpose() * w;  // body axes, where m.I holds
       e += 0.5 * m.mass * v.squaredNorm() + 0.5 * wb.dot(from_ode(m.I) * wb) + m.mass * opt.gravity_mps2 * dBodyGetPosition(b)[2];
     }
+    // The springs of elastic hinges store 1/2 k q^2 (both forms: the explicit torque -k q and
+    // the implicit stop at q = 0 model the same spring).
+    for (int i : jointed)
+      if (hinges[i].kind == HingeKind::Elastic) e += 0.5 * hinges[i].spring * hinges[i].angle_rad * hinges[i].angle_rad;
     return e;
   }
   bool self_contact_possible();
@@ -518,6 +527,13 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   head_start = {h0.x(), h0.y(), h0.z()};
   if (opt.record_rate_hz > 0) record();
   energy_start = mechanical_energy();
+  double total_mass = 0;
+  for (dBodyID b : bodies) {
+    dMass m;
+    dBodyGetMass(b, &m);
+    total_mass += m.mass;
+  }
+  guard_slack_j = opt.energy_gain_slack * total_mass * opt.gravity_mps2 * cube_size;
 }
 
 double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const {
@@ -599,6 +615,18 @@ void Simulation::Impl::after_step() {
       const Eigen::Vector3d v = 0.5 * (vec(dBodyGetLinearVel(body)) + audit_v0[b]);
       const Eigen::Vector3d w = 0.5 * (vec(dBodyGetAngularVel(body)) + audit_w0[b]);
       ground_work += (vec(f.f1).dot(v) + vec(f.t1).dot(w)) * dt;
+    }
+  }
+  // Energy guard: energy the motors did not give (docs/simulation.md, "Energy guard").
+  if (opt.max_energy_gain < std::numeric_limits<double>::infinity() || opt.audit) {
+    const double excess = mechanical_energy() - energy_start - motor_net_work;
+    max_excess = std::max(max_excess, excess);
+    if (excess > opt.max_energy_gain * motor_work + guard_slack_j) {
+      reason = "energy from nowhere: the robot has " + num(excess) + " J more than its motors gave it (" +
+               num(motor_work) + " J of positive work) at t = " + num(time()) +
+               " s, an integrator or contact error (energy guard)";
+      valid = false;
+      return;
     }
   }
   // Sanity guard. The common case (every body finite and well inside the bounds) is decided
@@ -775,7 +803,7 @@ bool Simulation::settle(double seconds) {
   if (!s.valid) return false;
   // The measured time starts here, from the settled pose.
   s.steps = 0;
-  s.energy = s.motor_work = s.motor_net_work = s.ground_work = s.max_penetration = s.max_speed2 = 0;
+  s.energy = s.motor_work = s.motor_net_work = s.ground_work = s.max_penetration = s.max_speed2 = s.max_excess = 0;
   s.energy_start = s.mechanical_energy();
   s.airborne_steps = 0;
   const Eigen::Vector3d h = head_position();
@@ -813,6 +841,7 @@ SimResult Simulation::result() const {
   r.max_penetration_m = s.max_penetration;
   r.airborne_fraction = s.steps > 0 ? static_cast<double>(s.airborne_steps) / static_cast<double>(s.steps) : 0.0;
   r.max_body_speed_mps = std::sqrt(s.max_speed2);
+  r.max_excess_energy_j = s.max_excess;
   return r;
 }
 
@@ -961,6 +990,7 @@ SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statist
     out.airborne_fraction += t.airborne_fraction / k;
     out.max_penetration_m = std::max(out.max_penetration_m, t.max_penetration_m);
     out.max_body_speed_mps = std::max(out.max_body_speed_mps, t.max_body_speed_mps);
+    out.max_excess_energy_j = std::max(out.max_excess_energy_j, t.max_excess_energy_j);
     hash_bytes(out.state_hash, &t.state_hash, sizeof t.state_hash);
   }
   out.fitness = out.valid ? apply_statistic(statistic, fit) : 0.0;

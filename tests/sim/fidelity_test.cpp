@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -81,6 +82,32 @@ TEST(Audit, DroppedRigidRobotGetsNoEnergyFromTheGround) {
     EXPECT_LE(res.ground_work_j, 1e-3) << text;
     EXPECT_LT(res.ground_work_j, 0.0) << text << ": the impact dissipates";
     EXPECT_NEAR(res.motor_work_j, 0.0, 1e-12);
+  }
+}
+
+TEST(EnergyGuard, RejectsEnergyFromNowhereAndLetsPhysicsBe) {
+  // data/energy_leak.adam: a champion evolved before the guard, which found an energy leak of
+  // the exact solver at dt 0.01. With the guard off, one trial gains thousands of joules that
+  // no motor gave; with it, that trial ends invalid, and so the evaluation.
+  const RobotSpec leak = data("energy_leak.adam");
+  SimulationOptions off = default_simulation_options();
+  off.max_energy_gain = std::numeric_limits<double>::infinity();
+  off.audit = true;  // the running excess is measured with the guard off too
+  const SimResult free_run = simulate(leak, off);
+  ASSERT_TRUE(free_run.valid) << free_run.reason;
+  EXPECT_GT(free_run.max_excess_energy_j, 1000.0);
+  const SimResult guarded = simulate(leak, default_simulation_options());
+  EXPECT_FALSE(guarded.valid);
+  EXPECT_NE(guarded.reason.find("energy from nowhere"), std::string::npos) << guarded.reason;
+
+  // Physics as it is: what the worm and the snake gain, their motors gave them (up to
+  // round-off and a joint's settling), far from the guard's slack of 0.05 M g s.
+  for (const char* name : {"worm.adam", "snake.adam"}) {
+    SimulationOptions o = default_simulation_options();
+    o.time_s = 5;
+    const SimResult r = simulate(data(name), o);
+    ASSERT_TRUE(r.valid) << name << ": " << r.reason;
+    EXPECT_LT(r.max_excess_energy_j, 0.005 * 9.81 * r.bodies) << name;
   }
 }
 

@@ -293,8 +293,11 @@ TEST(Simulation, ContactsWithThePlaneAndBetweenBodiesNotJoinedByAHinge) {
     EXPECT_GT(ground.contact_count(), 0);  // lying on the plane
   }
   // Folded by 150 degrees at two hinges: B0 overlaps B2 (not jointed); still in the air.
+  // The overlap is pushed apart from nothing, so the energy guard is off for this test.
   const RobotSpec folded = chain(150);
-  Simulation sim(folded, lifted(place(folded), 10.0));
+  SimulationOptions no_guard = default_simulation_options();
+  no_guard.max_energy_gain = std::numeric_limits<double>::infinity();
+  Simulation sim(folded, lifted(place(folded), 10.0), no_guard);
   ASSERT_TRUE(sim.step());
   EXPECT_GT(sim.contact_count(), 0);
 }

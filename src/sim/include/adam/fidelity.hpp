@@ -50,6 +50,7 @@ struct FidelityReport {
   double max_penetration_m = 0;
   double airborne_fraction = 0;
   double max_body_speed_mps = 0;
+  double max_excess_energy_j = 0;  ///< most energy beyond the motors' net work in a trial (J)
   bool trustworthy = false;
   std::vector<std::string> reasons;  ///< why not (empty when trustworthy)
 };

@@ -78,6 +78,13 @@ struct SimulationOptions {
   double max_speed_mps = 100.0;         ///< linear speed of any body's centre of mass
   double max_angular_speed_rps = 500.0; ///< angular speed of any body (rad/s)
   double max_accel_mps2 = 1.0e5;        ///< |change of linear velocity| / dt of any body (m/s^2)
+  // Energy guard (docs/simulation.md, "Energy guard"): a robot's mechanical energy (kinetic,
+  // potential, its springs') can grow only by what its motors put in; the ground, friction,
+  // dampers and self-contacts only take. A trial is invalid once the energy gained beyond
+  // the motors' net work exceeds max_energy_gain times the motors' positive work so far plus
+  // energy_gain_slack times the robot's weight times the cube edge (M g s). Infinity: off.
+  double max_energy_gain = 0.1;
+  double energy_gain_slack = 0.05;
 
   // Recording (0 = off): body poses this many times per simulated second.
   double record_rate_hz = 0.0;
@@ -129,6 +136,7 @@ struct SimResult {
   double max_penetration_m = 0.0;        ///< deepest contact with the ground (m)
   double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge; audit only)
   double max_body_speed_mps = 0.0;       ///< fastest centre of mass seen (m/s)
+  double max_excess_energy_j = 0.0;      ///< most energy the robot had beyond what its motors gave it since the start (J; >= 0)
 
   // Trials (simulate() with options.trials >= 1): the fields above aggregate them (fitness
   // by the statistic, energies and audit figures as means, maxima as maxima, steps and wall
