@@ -110,7 +110,9 @@ adamRun(['render', path.join(dataDir, 'quadruped.adam'), still, '--at', '3', '--
 {
   const img = decodePng(fs.readFileSync(still));
   const st = imageStats(img);
-  check('adam render writes a picture that is not blank', img.width === 640 && img.height === 400 && st.colors > 100 && st.stddev > 8,
+  // A blank canvas has a handful of colours; a drawn scene 80-500 (fewer when Chromium runs
+  // on a loaded machine: a test run beside two evolutions saw 81), so the bound is 40.
+  check('adam render writes a picture that is not blank', img.width === 640 && img.height === 400 && st.colors > 40 && st.stddev > 8,
         `${img.width}x${img.height}, ${st.colors} colours, luma stddev ${st.stddev.toFixed(1)}`);
 }
 

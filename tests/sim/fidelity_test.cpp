@@ -126,8 +126,8 @@ TEST(Trials, ChaoticTrialsDifferWhileATrialRepeatsBitForBit) {
     distinct.insert(a.trials[k].fitness);
   }
   EXPECT_EQ(distinct.size(), 4u) << "the perturbations reach the motion";
-  EXPECT_EQ(a.fitness, apply_statistic(TrialStatistic::Mean, {a.trials[0].fitness, a.trials[1].fitness,
-                                                               a.trials[2].fitness, a.trials[3].fitness}));
+  EXPECT_EQ(a.fitness, apply_statistic(o.statistic, {a.trials[0].fitness, a.trials[1].fitness,
+                                                      a.trials[2].fitness, a.trials[3].fitness}));
   // A different trial seed gives other trials; held-out trials use neither.
   SimulationOptions other = o;
   other.trial_seed = o.trial_seed + 1;

@@ -99,7 +99,7 @@ struct SimulationOptions {
   double settle_s = 1.0;            ///< motors hold the initial angles this long before the measured time
   int trials = 4;                   ///< K: trials per evaluation
   std::uint64_t trial_seed = 1;     ///< seed of the trials' perturbations (QuickStep seed, yaw, drop)
-  TrialStatistic statistic = TrialStatistic::Mean;  ///< how the K trial fitnesses become one
+  TrialStatistic statistic = TrialStatistic::Min;   ///< how the K trial fitnesses become one (docs/simulation.md: the worst, chosen by measurement)
   double trial_yaw_deg = 180.0;     ///< start yaw drawn uniformly in [-this, this] (degrees)
   double trial_drop_m = 0.02;       ///< start height above resting drawn uniformly in [0, this] (m, times cube size)
 
