@@ -190,19 +190,25 @@ stop_cancels)
   # their end; nothing cut short is recorded, and the same command continues.
   SARGS=(--data "$SRC/data" --tasks quad_phase --methods random --seeds 4 --evals 100000 --time 1 --settle 0 --trials 1
          --workers 1 --quiet)
+  # interrupt_root WHAT: 4 s into the mpirun started last, SIGINT to its rank 0; sets rc and
+  # took_ms. Without the cancel a run of this budget takes minutes; 15 s leaves room for a
+  # loaded machine's MPI teardown (2 s when quiet).
+  interrupt_root() {
+    mpirun_pid=$!
+    sleep 4  # both workers deep in a run
+    root=$(rank_pid "$mpirun_pid" 0) || fail "rank 0 of $1 not found"
+    start=$(date +%s%N)
+    kill -INT "$root"
+    wait "$mpirun_pid"
+    rc=$?
+    took_ms=$((($(date +%s%N) - start) / 1000000))
+    echo "$1 --mpi: mpirun exit $rc, $took_ms ms after SIGINT to rank 0"
+    [ "$rc" -eq 124 ] && fail "$1 did not stop (killed by timeout)"
+    [ "$took_ms" -le 15000 ] || fail "$1 took $took_ms ms to stop"
+  }
   timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" bench suite "${SARGS[@]}" --mpi --out suite >suite.out 2>&1 &
-  mpirun_pid=$!
-  sleep 4  # both workers deep in a run
-  root=$(rank_pid "$mpirun_pid" 0) || fail "rank 0 not found"
-  start=$(date +%s%N)
-  kill -INT "$root"
-  wait "$mpirun_pid"
-  rc=$?
-  took_ms=$((($(date +%s%N) - start) / 1000000))
-  echo "bench suite --mpi: mpirun exit $rc, $took_ms ms after SIGINT to rank 0"
-  [ "$rc" -eq 124 ] && fail "the suite did not stop (killed by timeout)"
+  interrupt_root "bench suite"
   [ "$rc" -ne 0 ] || fail "an interrupted suite exited 0"
-  [ "$took_ms" -le 5000 ] || fail "the suite took $took_ms ms to stop"
   grep -q "continue with: adam bench suite" suite.out || fail "rank 0 did not say how to continue"
   [ ! -e suite/.lock ] || fail ".lock left behind"
   [ "$(wc -l <suite/runs.csv)" -eq 1 ] || fail "runs cut short were recorded: $(tail -n +2 suite/runs.csv | cut -c1-80)"
@@ -210,17 +216,7 @@ stop_cancels)
   OARGS=("$SRC/data/quadruped.adam" --params phase --evals 100000 --time 1 --settle 0 --trials 1 --restarts 4 --threads 1
          --quiet)
   timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" optimize "${OARGS[@]}" --mpi --out tuned.adam >optimize.out 2>&1 &
-  mpirun_pid=$!
-  sleep 4
-  root=$(rank_pid "$mpirun_pid" 0) || fail "rank 0 of optimize not found"
-  start=$(date +%s%N)
-  kill -INT "$root"
-  wait "$mpirun_pid"
-  rc=$?
-  took_ms=$((($(date +%s%N) - start) / 1000000))
-  echo "optimize --mpi: mpirun exit $rc, $took_ms ms after SIGINT to rank 0"
-  [ "$rc" -eq 124 ] && fail "optimize did not stop (killed by timeout)"
-  [ "$took_ms" -le 5000 ] || fail "optimize took $took_ms ms to stop"
+  interrupt_root optimize
   [ -s tuned.adam ] || fail "optimize wrote no best so far"
   grep -q "interrupted after" optimize.out || fail "optimize did not say what is kept"
   ;;
