@@ -109,6 +109,10 @@ int run_optimize(int argc, char** argv) {
   ro.seed = 1;  // the convention's seed default (docs/cli.md), as evolve
   app.add_option("--seed", ro.seed, "seed of NLopt's random generator; the same seed gives the same result")
       ->capture_default_str();
+  // 8 trials, not evolve's 4: a tuner that evaluates neighbouring points of one body again
+  // and again over-fits a small fixed set of starts. Measured on the quadruped's phases
+  // (papers/refinement): with 4, 2 of 5 tuned gaits were trustworthy; with 8, 5 of 5.
+  ro.simulation.trials = 8;
   add_simulation_options(app, ro.simulation, sim_flags);
   sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--out,-o", out_path, "write the refined robot here (default: standard output)");
