@@ -1,4 +1,4 @@
-// adam simulate FILE [--time T] [--trials K] [--trial-seed S] [--json] [--record out.html]:
+// adam simulate FILE [--time T] [--trials K] [--trial-seed S] [--fitness NAME] [--json] [--record out.html]:
 // evaluate a robot exactly as evolve scores it (settle, K perturbed trials, the statistic)
 // and report its fitness, each trial, the motors' energy and the energy audit.
 #include <cctype>
@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "adam/fitness.hpp"
 #include "adam/placement.hpp"
 #include "adam/simulation.hpp"
 #include "adam/validation.hpp"
@@ -23,7 +24,11 @@ int run_simulate(int argc, char** argv) {
   std::string file, record;
   bool json = false, debug = false, force = false, record_json = false;
   double rate = 30;
+  std::string fitness_name = fitness_functions().front().name;
   app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
+  std::string fitness_help = "also score the robot by this fitness function, as evolve --fitness would:";
+  for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
+  app.add_option("--fitness", fitness_name, fitness_help)->capture_default_str();
   add_simulation_options(app, opt, flags, /*seed_alias=*/true);
   auto* record_opt = app.add_option("--record,-o,--out", record, "write trial 0's body poses to this file: .json (raw trajectory) "
                                     "or .html (3-D replay page); no name: FILE's name with .html (-o/--out: aliases)")->expected(0, 1);
@@ -51,7 +56,9 @@ int run_simulate(int argc, char** argv) {
     }
   }
   return guarded("simulate", [&] {
+    const FitnessFunction* fitness = nullptr;
     try {
+      fitness = &find_fitness(fitness_name);
       finish_simulation_options(opt, flags, app);
     } catch (const std::invalid_argument& e) {
       std::cerr << "adam simulate: " << option_message(e.what()) << "\n";
@@ -79,8 +86,12 @@ int run_simulate(int argc, char** argv) {
           write_trajectory_json(traj, record);
       }
     }
-    std::vector<double> trial_fitness;
-    for (const SimResult& t : r.trials) trial_fitness.push_back(t.fitness);
+    std::vector<double> trial_fitness, trial_scores;
+    for (const SimResult& t : r.trials) {
+      trial_fitness.push_back(t.fitness);
+      trial_scores.push_back(t.valid ? fitness->score(t) : 0.0);
+    }
+    const double total_score = score(*fitness, r);
     if (json) {
       nlohmann::json out = {{"file", file},
                             {"valid", r.valid},
@@ -88,6 +99,10 @@ int run_simulate(int argc, char** argv) {
                             {"statistic", to_string(opt.statistic)},
                             {"trials_m", trial_fitness},
                             {"trial_seed", opt.trial_seed},
+                            {"fitness_function", fitness->name},
+                            {"score", total_score},
+                            {"score_unit", fitness->unit},
+                            {"score_trials", trial_scores},
                             {"head_start_m", r.head_start},
                             {"head_end_m", r.head_end},
                             {"time_s", r.time_s},
@@ -125,7 +140,11 @@ int run_simulate(int argc, char** argv) {
       std::cout << input_name(file) << ": " << (r.valid ? "valid" : "INVALID: " + r.reason) << "\n"
                 << "  fitness     " << sig(r.fitness, 4) << " m (" << to_string(opt.statistic) << " of "
                 << opt.trials << " trial" << (opt.trials == 1 ? "" : "s") << ", trial seed " << opt.trial_seed << ")\n"
-                << "  trials      " << trials << " m\n"
+                << "  trials      " << trials << " m\n";
+      if (fitness != &fitness_functions().front())
+        std::cout << "  score       " << sig(total_score, 4) << " " << fitness->unit << " (fitness " << fitness->name
+                  << ", as evolve --fitness " << fitness->name << " scores it)\n";
+      std::cout
                 << "  head (trial 0) " << v(r.head_start) << " -> " << v(r.head_end) << " m\n"
                 << "  time        " << format_number(r.time_s) << " s after " << format_number(opt.settle_s)
                 << " s of settling, steps of " << format_number(opt.dt_s) << " s ("

@@ -101,6 +101,21 @@ check_in "fmt --check - on canonical text" 0 "$DATA/worm.adam" "$ADAM" fmt --che
 check_in "fmt -i - refused" 2 "$DATA/worm.adam" "$ADAM" fmt -i -
 check_in "simulate - reads stdin" 0 "$DATA/worm.adam" "$ADAM" simulate - --time 0.5
 
+# ---- simulate --fitness: the score evolve --fitness would give --------------------------
+check "simulate --fitness efficiency --json" 0 "$ADAM" simulate "$DATA/worm.adam" --time 1 --settle 0 --trials 3 \
+  --fitness efficiency --json
+json_ok "simulate --fitness --json is JSON" "$T/out"
+if python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+per = [t for t in d["score_trials"]]
+ok = (d["fitness_function"] == "efficiency" and d["score_unit"] == "m/J" and len(per) == 3
+      and abs(d["score"] - min(per)) < 1e-12 and 0 < d["score"] < d["fitness_m"])
+sys.exit(0 if ok else 1)' "$T/out"; then pass=$((pass + 1)); else
+  fail=$((fail + 1)); echo "FAIL simulate --fitness efficiency: score is not the min of the trials' m/J"; fi
+check "simulate --fitness nope" 2 "$ADAM" simulate "$DATA/worm.adam" --time 1 --fitness nope
+contains "simulate --fitness nope names the functions" "$T/err" "expected one of distance"
+
 # ---- mistyped options and values (the shared parse helper) --------------------------------
 check "--tim" 2 "$ADAM" simulate "$DATA/worm.adam" --tim 5
 contains "--tim hint" "$T/err" "unknown option '--tim' (did you mean --time?)"
