@@ -5,6 +5,7 @@
 add_library(adam_sim_measure sim_measure.cpp)
 target_include_directories(adam_sim_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adam_sim_measure PUBLIC adam_sim adam_core PRIVATE PkgConfig::ODE adam_mujoco)
+target_include_directories(adam_sim_measure PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # detail::quick_step
 
 add_executable(adam_sim_bench sim_bench.cpp)
 target_link_libraries(adam_sim_bench PRIVATE adam_sim_measure adam_sim benchmark::benchmark)
@@ -37,3 +38,11 @@ target_include_directories(adam_gate_bench PRIVATE ${PROJECT_SOURCE_DIR}/geometr
 # The convergence study of the simulation defaults (docs/simulation.md, "Convergence study").
 add_executable(adam_fidelity_study fidelity_study.cpp)
 target_link_libraries(adam_fidelity_study PRIVATE adam_optim adam_sim adam_core)
+
+# The benchmark's own correctness: the raw-ODE anchor repeats a run exactly (a test, not a
+# benchmark; here because the measuring library is defined here).
+if(ADAM_BUILD_TESTS)
+  add_executable(adam_sim_measure_tests sim_measure_test.cpp)
+  target_link_libraries(adam_sim_measure_tests PRIVATE adam_sim_measure adam_sim adam_core GTest::gtest_main)
+  gtest_discover_tests(adam_sim_measure_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,5 +1,7 @@
 #include "sim_measure.hpp"
 
+#include "detail/ode_runtime.hpp"
+
 #include <ode/ode.h>
 
 #include <Eigen/Geometry>
@@ -143,6 +145,7 @@ struct RawOdeWorld::Impl {
   std::int64_t steps = 0;
   dGeomID head = nullptr;  // box of cube 0
   int contacts = 0;        // created by the last step
+  std::uint32_t rng_state = 0;  // QuickStep's reordering generator of this world
   dContact buf[16];
 
   ~Impl() {
@@ -174,6 +177,11 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   dAllocateODEDataForThread(dAllocateMaskAll);
   m->opt = opt;
   m->robot = robot;
+  // QuickStep reorders its constraints with random numbers. Adam gives each Simulation its
+  // own generator (detail::quick_step, seeded from rng_seed); the raw world does the same, so
+  // every world is the same run. Drawing from the thread's leftover state, repeats were
+  // different runs (worm20's head ended 13.2, 17.5 and 19.7 m away in three worlds).
+  m->rng_state = static_cast<std::uint32_t>(opt.rng_seed);
   PlacementOptions po;
   po.cube_size_m = opt.cube_size_m;
   const Placement pl = place(robot, po);
@@ -275,7 +283,7 @@ void RawOdeWorld::step() {
   m->contacts = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(m->space), m->plane, m.get(), &Impl::near);
   dSpaceCollide(m->space, m.get(), &Impl::near);
-  dWorldQuickStep(m->world, m->opt.dt_s);
+  detail::quick_step(m->world, m->opt.dt_s, &m->rng_state);
   dJointGroupEmpty(m->group);
   ++m->steps;
 }
@@ -495,7 +503,14 @@ struct Measure {
 }  // namespace
 
 std::vector<SimBenchRow> run_sim_bench(int steps, int repeats) {
-  const SimulationOptions opt = default_simulation_options();
+  // The raw-ODE anchor and the MuJoCo model implement the seed's motor law on QuickStep, with
+  // no servo limits: Adam is measured with the same physics (not with the protocol's exact
+  // solver, speed limit and energy guard), so the rates compare equal work.
+  SimulationOptions opt = default_simulation_options();
+  opt.stepper = Stepper::Quick;
+  opt.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  opt.max_motor_torque_nm = std::numeric_limits<double>::infinity();
+  opt.max_energy_gain = std::numeric_limits<double>::infinity();
   std::vector<SimBenchRow> rows;
   for (const auto& [name, robot] : benchmark_robots()) {
     SimBenchRow row;
@@ -535,6 +550,7 @@ std::vector<SimBenchRow> run_sim_bench(int steps, int repeats) {
     row.raw_ode_displacement_m = raw.displacement_m;
     row.mujoco_displacement_m = mujoco.displacement_m;
     row.adam_contacts_per_step = adam.contacts_per_step;
+    row.raw_ode_contacts_per_step = raw.contacts_per_step;
     row.mujoco_contacts_per_step = mujoco.contacts_per_step;
     rows.push_back(row);
   }

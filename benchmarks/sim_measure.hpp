@@ -84,6 +84,7 @@ struct SimBenchRow {
   double raw_ode_displacement_m = 0;
   double mujoco_displacement_m = 0;
   double adam_contacts_per_step = 0;    ///< mean contact joints per step
+  double raw_ode_contacts_per_step = 0; ///< the same for the raw-ODE anchor
   double mujoco_contacts_per_step = 0;  ///< mean mjData::ncon per step
   double overhead_ratio() const { return raw_ode_steps_per_s / adam_steps_per_s; }
   double adam_over_mujoco() const { return adam_steps_per_s / mujoco_steps_per_s; }

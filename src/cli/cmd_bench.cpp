@@ -94,22 +94,24 @@ int run_bench(int argc, char** argv) {
                        {"raw_ode_displacement_m", r.raw_ode_displacement_m},
                        {"mujoco_displacement_m", r.mujoco_displacement_m},
                        {"adam_contacts_per_step", r.adam_contacts_per_step},
+                       {"raw_ode_contacts_per_step", r.raw_ode_contacts_per_step},
                        {"mujoco_contacts_per_step", r.mujoco_contacts_per_step}});
       std::cout << out.dump(2) << "\n";
       return kExitOk;
     }
-    std::printf("%-10s %7s %6s %12s %12s %12s %8s %9s %9s %7s %7s %7s %6s %6s\n", "robot", "modules", "bodies",
+    std::printf("%-10s %7s %6s %12s %12s %12s %8s %9s %9s %7s %7s %7s %6s %6s %6s\n", "robot", "modules", "bodies",
                 "adam_st/s", "raw_ode_st/s", "mujoco_st/s", "adam_rtf", "overhead", "adam/mjc", "adam_m", "raw_m",
-                "mjc_m", "adam_c", "mjc_c");
+                "mjc_m", "adam_c", "raw_c", "mjc_c");
     for (const auto& r : rows)
-      std::printf("%-10s %7d %6d %12.0f %12.0f %12.0f %8.1f %9.3f %9.2f %7.2f %7.2f %7.2f %6.1f %6.1f\n",
+      std::printf("%-10s %7d %6d %12.0f %12.0f %12.0f %8.1f %9.3f %9.2f %7.2f %7.2f %7.2f %6.1f %6.1f %6.1f\n",
                   r.robot.c_str(), r.modules, r.bodies, r.adam_steps_per_s, r.raw_ode_steps_per_s,
                   r.mujoco_steps_per_s, r.adam_steps_per_s * r.dt_s, r.overhead_ratio(), r.adam_over_mujoco(),
                   r.adam_displacement_m, r.raw_ode_displacement_m, r.mujoco_displacement_m,
-                  r.adam_contacts_per_step, r.mujoco_contacts_per_step);
+                  r.adam_contacts_per_step, r.raw_ode_contacts_per_step, r.mujoco_contacts_per_step);
     std::printf("dt = %g s, %d steps per run; rates in steps per second of thread CPU time (best of %d, runs "
                 "interleaved); overhead = raw ODE steps/s over Adam's; adam/mjc = Adam steps/s over MuJoCo's; "
-                "*_m = distance travelled by cube 0 in one run; *_c = contacts per step\n",
+                "*_m = distance travelled by cube 0 in one run; *_c = contacts per step; all three on QuickStep with the "
+                "seed's motor law and no servo limits\n",
                 rows.empty() ? 0.0 : rows[0].dt_s, steps, repeats);
     return kExitOk;
   });
