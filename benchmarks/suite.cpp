@@ -279,13 +279,7 @@ int run_suite(const SuiteOptions& opt) {
                    "adam bench suite: warning: %s has runs but no settings.json (a suite from before the simulation "
                    "options were recorded): its runs cannot be checked against these options; they are recorded now\n",
                    opt.out_dir.c_str());
-    const std::string tmp = settings_path + ".tmp";
-    {
-      std::ofstream o(tmp);
-      o << settings_json(opt.simulation);
-      if (!o.flush()) throw std::runtime_error("cannot write " + tmp);
-    }
-    fs::rename(tmp, settings_path);
+    write_file_atomically(settings_path, settings_json(opt.simulation));
   }
   std::set<std::string> done;
   for (const RunRecord& r : read_runs(runs_path))

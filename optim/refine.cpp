@@ -1,16 +1,13 @@
 #include "adam/refine.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <nlopt.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "adam/parallel.hpp"
 #include "adam/validation.hpp"
 
 namespace adam {
@@ -168,27 +165,10 @@ const std::vector<std::string>& refine_algorithms() {
 SimResult simulate_trials(const RobotSpec& robot, const SimulationOptions& options, int threads) {
   // Invalid options: simulate() says why, before any trial.
   if (threads <= 1 || options.trials <= 1 || !check_options(options).empty()) return simulate(robot, options);
-  const int n = options.trials;
-  std::vector<SimResult> trials(static_cast<std::size_t>(n));
-  std::atomic<int> next{0};
-  std::mutex mu;
-  std::exception_ptr failure;  // e.g. std::bad_alloc: rethrown on the calling thread
-  auto work = [&] {
-    for (int k; (k = next.fetch_add(1)) < n;) {
-      try {
-        trials[static_cast<std::size_t>(k)] = simulate_trial(robot, options, trial_setup(options, k));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const int workers = std::min(threads, n);
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();  // the calling thread is one of the workers
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  std::vector<SimResult> trials(static_cast<std::size_t>(options.trials));
+  parallel_for(trials.size(), threads, [&](std::size_t k) {
+    trials[k] = simulate_trial(robot, options, trial_setup(options, static_cast<int>(k)));
+  });
   return aggregate_trials(std::move(trials), options.statistic);
 }
 

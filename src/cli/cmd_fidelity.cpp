@@ -2,9 +2,9 @@
 // The protocol's score against held-out trials at dt, dt/2, dt/4, the exact solver and 4x
 // the iterations, an energy audit, and a verdict (exit 1 when not trustworthy).
 #include <iostream>
-#include <limits>
 #include <nlohmann/json.hpp>
 
+#include "adam/evolution_run.hpp"
 #include "adam/fidelity.hpp"
 #include "adam/placement.hpp"
 #include "adam/validation.hpp"
@@ -52,18 +52,9 @@ int run_fidelity(int argc, char** argv) {
       std::vector<double> train;
       for (const SimResult& t : rep.training.trials) train.push_back(t.fitness);
       nlohmann::json out = nlohmann::json::parse(fidelity_json(rep));
-      const double inf_limit = std::numeric_limits<double>::infinity();
-      auto limit = [&](double v) { return v < inf_limit ? nlohmann::json(v) : nlohmann::json(nullptr); };
       out["file"] = file;
-      out["protocol"] = {{"trials", opt.trials},
-                         {"trial_seed", opt.trial_seed},
-                         {"statistic", to_string(opt.statistic)},
-                         {"time_s", opt.time_s},
-                         {"settle_s", opt.settle_s},
-                         {"dt_s", opt.dt_s},
-                         {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
-                         {"max_motor_torque_nm", limit(opt.max_motor_torque_nm)},
-                         {"max_motor_speed_rps", limit(opt.max_motor_speed_rps)}};
+      // Every option of the protocol checked, as a run folder's settings.json records them.
+      out["protocol"] = nlohmann::json::parse(simulation_options_to_json(opt));
       out["training_trials_m"] = train;
       out["held_out_trials"] = held;
       std::cout << out.dump(2) << "\n";

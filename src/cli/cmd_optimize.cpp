@@ -5,7 +5,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,9 +13,9 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 #include <nlohmann/json.hpp>
 
+#include "adam/parallel.hpp"
 #include "adam/refine.hpp"
 #include "adam/refine_restarts.hpp"
 #include "cli/commands.hpp"
@@ -139,7 +138,7 @@ int run_optimize(int argc, char** argv) {
   if (mpi_options.refuse_without_flag("optimize")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   mpi::Handlers handlers;
-  const int cores = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = thread_count(threads);
   // --mpi: a rank runs one restart at a time, its evaluations' trials on --threads threads.
   // Rank 0 runs a restart itself only when no worker is left; a worker's restart ends when
   // rank 0 stops (Ctrl-C) and cancels it, keeping its best so far.
@@ -236,12 +235,10 @@ int run_optimize(int argc, char** argv) {
       } else {
         // restart_threads threads take the restarts in order; results[k] is restart k's
         // wherever it ran. The progress line counts evaluations and restarts over all of them.
-        std::atomic<std::size_t> next{0};
         std::mutex mu;
         int evals = 0, finished = 0;
         double best = 0;
         bool any = false;
-        std::exception_ptr failure;
         auto on_eval = [&](const RefineEval& e) {
           if (!show) return;
           std::lock_guard<std::mutex> lock(mu);
@@ -251,23 +248,14 @@ int run_optimize(int argc, char** argv) {
                        ro.algorithm.c_str(), evals, ro.max_evals * restarts, finished, restarts, restart_threads, best);
           std::fflush(stderr);
         };
-        auto work = [&] {
-          for (std::size_t k; !g_stop.load() && (k = next.fetch_add(1)) < jobs.size();) {
-            try {
+        parallel_for(
+            jobs.size(), restart_threads,
+            [&](std::size_t k) {
               results[k] = run_restart(jobs[k], on_eval, &g_stop);
               std::lock_guard<std::mutex> lock(mu);
               ++finished;
-            } catch (...) {
-              std::lock_guard<std::mutex> lock(mu);
-              if (!failure) failure = std::current_exception();
-            }
-          }
-        };
-        std::vector<std::thread> pool;
-        for (int w = 1; w < restart_threads; ++w) pool.emplace_back(work);
-        work();
-        for (auto& t : pool) t.join();
-        if (failure) std::rethrow_exception(failure);
+            },
+            &g_stop);
       }
       std::vector<RefineResult> done;
       std::vector<int> index;

@@ -89,7 +89,7 @@ int run_simulate(int argc, char** argv) {
     std::vector<double> trial_fitness, trial_scores;
     for (const SimResult& t : r.trials) {
       trial_fitness.push_back(t.fitness);
-      trial_scores.push_back(t.valid ? fitness->score(t) : 0.0);
+      trial_scores.push_back(score(*fitness, t));
     }
     const double total_score = score(*fitness, r);
     if (json) {

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
-#include <atomic>
 #include <cmath>
 #include <sstream>
-#include <thread>
+
+#include "adam/parallel.hpp"
 
 namespace adam {
 
@@ -97,23 +97,15 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   for (int v = 0; v < static_cast<int>(rep.variants.size()); ++v)
     for (int k = 0; k < held_out_trials; ++k) jobs.push_back({v, k});
   std::vector<std::vector<SimResult>> trials(rep.variants.size(), std::vector<SimResult>(held_out_trials));
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      const Job& j = jobs[i];
-      if (j.variant < 0) {
-        rep.training = simulate(robot, train);
-        continue;
-      }
-      const SimulationOptions& o = rep.variants[j.variant].options;
-      trials[j.variant][j.trial] = simulate_trial(robot, o, trial_setup(o, j.trial));
+  parallel_for(jobs.size(), threads, [&](std::size_t i) {
+    const Job& j = jobs[i];
+    if (j.variant < 0) {
+      rep.training = simulate(robot, train);
+      return;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(threads, static_cast<int>(jobs.size())); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+    const SimulationOptions& o = rep.variants[j.variant].options;
+    trials[j.variant][j.trial] = simulate_trial(robot, o, trial_setup(o, j.trial));
+  });
 
   rep.score = rep.training.fitness;
   if (!rep.training.valid) rep.reasons.push_back("the protocol's own evaluation is invalid: " + rep.training.reason);

@@ -209,6 +209,9 @@ struct Simulation::Impl {
   dThreadingImplementationID threading = nullptr;
 
   std::vector<dBodyID> bodies;
+  std::vector<double> body_mass;              // [bodies] (kg), as given to ODE
+  std::vector<Eigen::Matrix3d> body_inertia;  // [bodies] about the centre of mass, body axes
+  double total_mass = 0;
   std::vector<int> cube_body;        // [2*modules]
   std::vector<Pose> cube_in_body;    // [2*modules]
   std::vector<Hinge> hinges;         // [modules]
@@ -300,13 +303,13 @@ struct Simulation::Impl {
   /// Kinetic plus potential energy of the robot (J).
   double mechanical_energy() const {
     double e = 0;
-    for (dBodyID b : bodies) {
-      dMass m;
-      dBodyGetMass(b, &m);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const dBodyID b = bodies[i];
       const Eigen::Vector3d v = vec(dBodyGetLinearVel(b)), w = vec(dBodyGetAngularVel(b));
       const Eigen::Matrix3d r = from_ode(dBodyGetRotation(b));
-      const Eigen::Vector3d wb = r.transpose() * w;  // body axes, where m.I holds
-      e += 0.5 * m.mass * v.squaredNorm() + 0.5 * wb.dot(from_ode(m.I) * wb) + m.mass * opt.gravity_mps2 * dBodyGetPosition(b)[2];
+      const Eigen::Vector3d wb = r.transpose() * w;  // body axes, where the inertia holds
+      e += 0.5 * body_mass[i] * v.squaredNorm() + 0.5 * wb.dot(body_inertia[i] * wb) +
+           body_mass[i] * opt.gravity_mps2 * dBodyGetPosition(b)[2];
     }
     // The springs of elastic hinges store 1/2 k q^2 (both forms: the explicit torque -k q and
     // the implicit stop at q = 0 model the same spring).
@@ -386,6 +389,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   // One body per group: at the centre of mass, axes of its first cube; one box geom per cube.
   cube_in_body.resize(2 * n);
   bodies.resize(members.size());
+  body_mass.resize(members.size());
+  body_inertia.resize(members.size());
   traj.cube_size_m = s;
   traj.body_cubes = members;
   traj.cube_local.resize(2 * n);
@@ -417,6 +422,9 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     // The centre of mass is the body origin up to round-off; ODE requires it exactly.
     dMassTranslate(&total, -total.c[0], -total.c[1], -total.c[2]);
     dBodySetMass(body, &total);
+    body_mass[b] = total.mass;
+    body_inertia[b] = from_ode(total.I);
+    total_mass += total.mass;
     dMatrix3 r;
     to_ode(frame.rotation, r);
     dBodySetPosition(body, com.x(), com.y(), com.z());
@@ -527,12 +535,6 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   head_start = {h0.x(), h0.y(), h0.z()};
   if (opt.record_rate_hz > 0) record();
   energy_start = mechanical_energy();
-  double total_mass = 0;
-  for (dBodyID b : bodies) {
-    dMass m;
-    dBodyGetMass(b, &m);
-    total_mass += m.mass;
-  }
   guard_slack_j = opt.energy_gain_slack * total_mass * opt.gravity_mps2 * cube_size;
 }
 
