@@ -23,7 +23,7 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libmujoco-dev libpagmo-dev
-  clang-14 libclang-rt-14-dev strace
+  clang-14 libclang-rt-14-dev strace liburdfdom-tools
   python3
 )
 

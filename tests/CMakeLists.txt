@@ -37,6 +37,10 @@ add_test(NAME cli_convention COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convent
 # --resume of finished runs, rounded summaries, simulate --record refusals, aliases (~10 s).
 add_test(NAME cli_long_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_long_commands_test.sh $<TARGET_FILE:adam>
                                         ${PROJECT_SOURCE_DIR}/data)
+# adam export: both formats, -o, refusals, script errors; check_urdf (liburdfdom-tools) on the
+# URDFs when it is installed.
+add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_export_test.sh $<TARGET_FILE:adam>
+                                 ${PROJECT_SOURCE_DIR}/data)
 # Every subcommand's --help: the shared options spelled and defaulted alike.
 add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 
@@ -45,9 +49,12 @@ add_executable(adam_sim_tests
   sim/simulation_test.cpp
   sim/evaluation_test.cpp
   sim/fidelity_test.cpp
+  sim/export_test.cpp
 )
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# export_test uses the deterministic random robots of geometry/detail/random_robot.hpp.
+target_include_directories(adam_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
 gtest_discover_tests(adam_sim_tests DISCOVERY_TIMEOUT 60)
 
 # NLopt refinement (optim/refine).

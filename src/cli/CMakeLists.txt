@@ -12,6 +12,7 @@ add_executable(adam
   cmd_evolve.cpp
   cmd_view.cpp
   cmd_render.cpp
+  cmd_export.cpp
   mpi_cli.cpp
   cmd_bench_mpi.cpp
 )

@@ -15,6 +15,7 @@ int run_simulate_unused_(int, char**);  ///< adam simulate FILE [--time T] [--dt
 int run_evolve(int argc, char** argv);    ///< adam evolve [--pop N] [--mut R] [--generations G] [--out DIR] [--resume DIR] ...
 int run_view(int argc, char** argv);     ///< adam view FILE [--out page.html] [--time T]
 int run_render(int argc, char** argv);   ///< adam render FILE out.png [--at T] [--size WxH]
+int run_export(int argc, char** argv);    ///< adam export FILE --format mjcf|urdf [-o OUT] [--force]
 int run_bench(int argc, char** argv);     ///< adam bench sim [--json] [--steps N] [--repeats R]
 int run_bench_mpi(int argc, char** argv); ///< adam bench mpi [--pop N] [--time T] [--repeats R] (under mpirun)
 

@@ -24,6 +24,7 @@ const Command kCommands[] = {
     {"view", adam::cli::run_view, "simulate a robot and write its 3-D replay page (HTML)"},
     {"render", adam::cli::run_render, "simulate a robot and save a picture of it (PNG, headless Chromium)"},
     {"optimize", adam::cli::run_optimize, "refine oscillator parameters of a fixed morphology with NLopt"},
+    {"export", adam::cli::run_export, "write a robot for other simulators: MJCF (MuJoCo) or URDF (ROS, Gazebo)"},
     {"bench", adam::cli::run_bench, "benchmarks: adam bench sim (throughput), adam bench suite (refinement), adam bench mpi"},
 };
 
