@@ -2,7 +2,7 @@
 
 # Simulation throughput (adam_sim) against raw ODE and MuJoCo. The measuring code is a small
 # library so that `adam bench sim` runs the same code; MuJoCo is linked only here.
-add_library(adam_sim_measure sim_measure.cpp)
+add_library(adam_sim_measure sim_measure.cpp accuracy.cpp)
 target_include_directories(adam_sim_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adam_sim_measure PUBLIC adam_sim adam_core PRIVATE PkgConfig::ODE adam_mujoco)
 target_include_directories(adam_sim_measure PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)  # detail::quick_step
@@ -45,4 +45,9 @@ if(ADAM_BUILD_TESTS)
   add_executable(adam_sim_measure_tests sim_measure_test.cpp)
   target_link_libraries(adam_sim_measure_tests PRIVATE adam_sim_measure adam_sim adam_core GTest::gtest_main)
   gtest_discover_tests(adam_sim_measure_tests DISCOVERY_TIMEOUT 60)
+  # `adam bench accuracy` (accuracy.cpp): the study's rows on worm5, a short window.
+  add_executable(adam_accuracy_tests accuracy_test.cpp)
+  target_link_libraries(adam_accuracy_tests PRIVATE adam_sim_measure adam_sim adam_core GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  gtest_discover_tests(adam_accuracy_tests DISCOVERY_TIMEOUT 60)
 endif()

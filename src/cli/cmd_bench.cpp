@@ -1,5 +1,7 @@
 // adam bench sim [--json] [--steps N] [--repeats R]: simulation throughput of Adam against
 // raw ODE and MuJoCo on the benchmark robots (the measuring code is benchmarks/sim_measure).
+// adam bench accuracy [--json] [--time T] [--trials K] [--svg FILE]: error against cost of
+// the engine configurations (benchmarks/accuracy).
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -8,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #if ADAM_HAVE_SIM_MEASURE
+#include "accuracy.hpp"
 #include "sim_measure.hpp"
 #endif
 
@@ -25,17 +28,54 @@ int run_bench(int argc, char** argv) {
   sim->add_option("--repeats", repeats, "runs per robot and simulator; the best counts")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  CLI::App* accuracy = app.add_subcommand(
+      "accuracy",
+      "error against cost of ODE and MuJoCo configurations (Erez, Tassa and Todorov 2015), each engine against "
+      "its own converged reference");
+  bool acc_json = false;
+  double acc_time = 2.0;
+  int acc_trials = 4;
+  std::string acc_svg;
+  accuracy->add_flag("--json", acc_json,
+                     "print one JSON array of rows on standard output (an error: one object, {\"error\": {\"message\"}})");
+  accuracy->add_option("--time", acc_time, "measured window per trial (s), after the protocol's 1 s settle")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  accuracy->add_option("--trials", acc_trials, "K: held-out trials per configuration (held_out(defaults, K))")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  int acc_threads = 2;
+  accuracy->add_option("--threads", acc_threads,
+                       "threads the trials are spread over (the results do not depend on it; the timings do)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  accuracy->add_option("--svg", acc_svg, "also write one log-log panel per robot (error against cost) to FILE");
+  accuracy->footer(
+      "Robots worm5, worm20, quadruped and data/evolved.adam (skipped with a note when absent). Configurations:\n"
+      "ODE QuickStep 10 and 40 iterations at dt 0.01, 0.005, 0.0025; ODE exact at 0.01 (Adam's default), 0.005;\n"
+      "MuJoCo implicit at 0.01, 0.005, 0.0025; euler at 0.005, 0.0025; rk4 at 0.01, 0.005.\n"
+      "The engines differ in their contact model, so they do not converge to the same motion: each\n"
+      "configuration is compared with its own engine's converged reference, ODE exact at dt 0.00125 and\n"
+      "MuJoCo implicit at dt 0.000625 (their rows have error 0).\n"
+      "error = mean over the K held-out trials of |head_end - reference's head_end| / cube edge;\n"
+      "fitness_error = |median fitness - reference's| / max(reference's median, 0.1 m).\n"
+      "Cost: steps_per_s and wall_s_per_sim_s (wall seconds per simulated second), build and settle included\n"
+      "(cpu_s_per_sim_s: the same in thread CPU time, steadier on a loaded machine).\n"
+      "Per robot: whether the default lies on the Pareto front (lowest cost for its error over both engines'\n"
+      "configurations) and, for robots of >= 20 modules, speedup_vs_mujoco_at_equal_accuracy = the cost of the\n"
+      "cheapest MuJoCo configuration with error <= the default's over the default's cost (\"none\" when no\n"
+      "MuJoCo configuration is that accurate). Progress on standard error, one line per robot.");
   // main.cpp hands `bench suite` and `bench mpi` to their own commands before this one.
   app.footer(
       "Also:\n"
       "  suite                       refinement suite: NLopt, GA, random search, CMA-ES on the task robots "
       "(adam bench suite --help)\n"
       "  mpi                         evaluations/s over MPI ranks, run under mpirun (adam bench mpi --help)");
-  if (argc < 2 || (argv[1][0] != '-' && std::string(argv[1]) != "sim")) {
+  if (argc < 2 || (argv[1][0] != '-' && std::string(argv[1]) != "sim" && std::string(argv[1]) != "accuracy")) {
     std::cerr << "adam bench: "
               << (argc < 2 ? std::string("expected a bench subcommand")
                            : "unknown bench subcommand '" + std::string(argv[1]) + "'")
-              << "; the subcommands are sim, suite and mpi (adam bench --help)\n";
+              << "; the subcommands are sim, accuracy, suite and mpi (adam bench --help)\n";
     return kExitUsage;
   }
   std::string usage_error;
@@ -49,16 +89,49 @@ int run_bench(int argc, char** argv) {
   }
   // --json: standard output holds one JSON value whatever happens (docs/cli.md), the rows or,
   // when the measurement fails, {"error": {"message": ...}}; the message also goes to stderr.
+  const bool is_accuracy = accuracy->parsed();
+  if (is_accuracy) json = acc_json;
+  const std::string command = is_accuracy ? "bench accuracy" : "bench sim";
   auto json_error = [&](const std::string& message, int code) {
-    std::cerr << "adam bench sim: " << message << "\n";
+    std::cerr << "adam " << command << ": " << message << "\n";
     if (json) std::cout << nlohmann::json{{"error", {{"message", message}}}}.dump(2) << "\n";
     return code;
   };
 #if !ADAM_HAVE_SIM_MEASURE
   (void)steps;
   (void)repeats;
+  (void)acc_time;
+  (void)acc_trials;
+  (void)acc_threads;
   return json_error("this adam was built without benchmarks (configure with ADAM_BUILD_BENCHMARKS=ON)", kExitFailure);
 #else
+  if (is_accuracy)
+    return guarded("bench accuracy", [&] {
+      bench::AccuracyReport report;
+      auto measure = [&] {
+        std::vector<std::string> notes;
+        const auto robots = bench::accuracy_robots(&notes);
+        for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";
+        report = bench::run_accuracy(robots, acc_time, acc_trials,
+                                     [](const std::string& line) { std::cerr << "adam bench accuracy: " << line << "\n"; },
+                                     acc_threads);
+        report.notes = notes;
+        if (!acc_svg.empty()) bench::write_accuracy_svg(report, acc_svg);
+      };
+      if (!json) {
+        measure();
+      } else {
+        try {
+          measure();
+        } catch (const std::invalid_argument& e) {
+          return json_error(e.what(), kExitUsage);
+        } catch (const std::exception& e) {
+          return json_error(e.what(), kExitFailure);
+        }
+      }
+      std::cout << (json ? bench::accuracy_json(report) + "\n" : bench::accuracy_text(report));
+      return kExitOk;
+    });
   return guarded("bench sim", [&] {
     std::vector<bench::SimBenchRow> rows;
     if (!json) {
