@@ -17,7 +17,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "adam/export.hpp"
 #include "adam/placement.hpp"
+#include "adam/sim_model.hpp"
 #include "adam/script.hpp"
 
 #include <mujoco/mujoco.h>
@@ -26,8 +28,6 @@
 namespace adam::bench {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 constexpr const char* kQuadruped = R"(
 leg {
@@ -44,61 +44,11 @@ STRUCTURE
 PARAMETERS
 )";
 
-/// Rigid groups of cubes, as Adam's Simulation forms them (DESIGN.md).
-struct Groups {
-  std::vector<int> cube_group;              // [2*modules]
-  std::vector<std::vector<int>> members;    // [groups] cube indices
-  std::vector<Pose> frame;                  // [groups] world pose: first cube's axes, centre of mass
-};
-
-Groups make_groups(const RobotSpec& robot, const Placement& pl) {
-  const std::size_t n = robot.size();
-  std::vector<int> parent(2 * n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!robot[i].params.is_jointed()) unite(static_cast<int>(2 * i), static_cast<int>(2 * i + 1));
-    if (robot[i].parent >= 0)
-      unite(2 * robot[i].parent + cube_of_face(robot[i].at), static_cast<int>(2 * i) + cube_of_face(robot[i].with));
-  }
-  Groups g;
-  g.cube_group.assign(2 * n, -1);
-  std::vector<int> id(2 * n, -1);
-  for (int c = 0; c < static_cast<int>(2 * n); ++c) {
-    const int r = find(c);
-    if (id[r] < 0) {
-      id[r] = static_cast<int>(g.members.size());
-      g.members.emplace_back();
-    }
-    g.cube_group[c] = id[r];
-    g.members[id[r]].push_back(c);
-  }
-  for (const auto& mem : g.members) {
-    Eigen::Vector3d com = Eigen::Vector3d::Zero();
-    for (int c : mem) com += pl.cubes[c].position;
-    g.frame.push_back({pl.cubes[mem[0]].rotation, com / static_cast<double>(mem.size())});
-  }
-  return g;
-}
-
 void to_ode(const Eigen::Matrix3d& r, dMatrix3 out) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) out[4 * i + j] = r(i, j);
     out[4 * i + 3] = 0;
   }
-}
-
-double target(const HingeParams& p, double t) {
-  return std::clamp(p.amplitude_deg * kDeg * std::sin(2 * kPi * p.frequency_hz * t + p.phase_deg * kDeg),
-                    -p.lo_stop_deg * kDeg, p.hi_stop_deg * kDeg);
 }
 
 }  // namespace
@@ -133,13 +83,13 @@ std::vector<std::pair<std::string, RobotSpec>> benchmark_robots() {
 
 struct RawOdeWorld::Impl {
   SimulationOptions opt;
-  RobotSpec robot;
+  SimModel model;
   dWorldID world = nullptr;
   dSpaceID space = nullptr;  // the robot's geoms
   dGeomID plane = nullptr;   // in no space
   dJointGroupID group = nullptr;
   std::vector<dBodyID> bodies;
-  std::vector<std::pair<dJointID, int>> motors;  // joint, module
+  std::vector<std::pair<dJointID, const SimJoint*>> motors;
   struct Spring { dJointID joint; double k, c; };
   std::vector<Spring> springs;                   // elastic hinges with an explicit torque
   std::int64_t steps = 0;
@@ -176,7 +126,6 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   dInitODE2(0);
   dAllocateODEDataForThread(dAllocateMaskAll);
   m->opt = opt;
-  m->robot = robot;
   // QuickStep reorders its constraints with random numbers. Adam gives each Simulation its
   // own generator (detail::quick_step, seeded from rng_seed); the raw world does the same, so
   // every world is the same run. Drawing from the thread's leftover state, repeats were
@@ -184,9 +133,10 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   m->rng_state = static_cast<std::uint32_t>(opt.rng_seed);
   PlacementOptions po;
   po.cube_size_m = opt.cube_size_m;
-  const Placement pl = place(robot, po);
-  const Groups g = make_groups(robot, pl);
-  const double s = opt.cube_size_m;
+  // The compiled model Adam's Simulation is built from (adam/sim_model.hpp).
+  m->model = compile(robot, place(robot, po), opt);
+  const SimModel& model = m->model;
+  const double s = model.cube_size_m;
   m->world = dWorldCreate();
   dWorldSetGravity(m->world, 0, 0, -opt.gravity_mps2);
   dWorldSetERP(m->world, opt.world_erp);
@@ -198,69 +148,53 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   m->space = dSimpleSpaceCreate(nullptr);
   m->group = dJointGroupCreate(0);
   m->plane = dCreatePlane(nullptr, 0, 0, 1, 0);
-  for (std::size_t b = 0; b < g.members.size(); ++b) {
-    const Pose inv = g.frame[b].inverse();
+  for (const SimBody& b : model.bodies) {
     dBodyID body = dBodyCreate(m->world);
-    dMass total;
-    dMassSetZero(&total);
-    for (int c : g.members[b]) {
-      const Pose local = inv * pl.cubes[c];
+    for (std::size_t k = 0; k < b.cubes.size(); ++k) {
+      const Pose& local = b.cube_local[k];
       dMatrix3 r;
       to_ode(local.rotation, r);
-      dMass mc;
-      dMassSetBoxTotal(&mc, opt.cube_mass_kg, s, s, s);
-      dMassRotate(&mc, r);
-      dMassTranslate(&mc, local.position.x(), local.position.y(), local.position.z());
-      dMassAdd(&total, &mc);
       dGeomID geom = dCreateBox(m->space, s, s, s);
-      if (c == 0) m->head = geom;
+      if (b.cubes[k] == 0) m->head = geom;
       dGeomSetBody(geom, body);
       dGeomSetOffsetPosition(geom, local.position.x(), local.position.y(), local.position.z());
       dGeomSetOffsetRotation(geom, r);
     }
-    dMassTranslate(&total, -total.c[0], -total.c[1], -total.c[2]);
-    dBodySetMass(body, &total);
+    dMass mass;
+    dMassSetZero(&mass);
+    mass.mass = b.mass_kg;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) mass.I[4 * i + j] = b.inertia(i, j);
+    dBodySetMass(body, &mass);
     dMatrix3 r;
-    to_ode(g.frame[b].rotation, r);
-    dBodySetPosition(body, g.frame[b].position.x(), g.frame[b].position.y(), g.frame[b].position.z());
+    to_ode(b.frame.rotation, r);
+    dBodySetPosition(body, b.frame.position.x(), b.frame.position.y(), b.frame.position.z());
     dBodySetRotation(body, r);
     m->bodies.push_back(body);
   }
-  for (std::size_t i = 0; i < robot.size(); ++i) {
-    const HingeParams& p = robot[i].params;
-    if (!p.is_jointed()) continue;
+  for (const SimJoint& sj : model.joints) {
     dJointID j = dJointCreateHinge(m->world, nullptr);
-    dJointAttach(j, m->bodies[g.cube_group[2 * i]], m->bodies[g.cube_group[2 * i + 1]]);
-    const Eigen::Vector3d a = pl.hinge_anchor(i), x = pl.hinge_axis(i);
-    dJointSetHingeAnchor(j, a.x(), a.y(), a.z());
-    dJointSetHingeAxis(j, x.x(), x.y(), x.z());
-    if (p.powered) {
-      dJointSetHingeParam(j, dParamLoStop, -p.lo_stop_deg * kDeg);
-      dJointSetHingeParam(j, dParamHiStop, p.hi_stop_deg * kDeg);
-      dJointSetHingeParam(j, dParamFMax, p.fmax);
-      m->motors.emplace_back(j, static_cast<int>(i));
+    dJointAttach(j, m->bodies[sj.body1], m->bodies[sj.body2]);
+    dJointSetHingeAnchor(j, sj.anchor.x(), sj.anchor.y(), sj.anchor.z());
+    dJointSetHingeAxis(j, sj.axis.x(), sj.axis.y(), sj.axis.z());
+    if (sj.kind == JointKind::Powered) {
+      dJointSetHingeParam(j, dParamLoStop, -sj.lo_rad);
+      dJointSetHingeParam(j, dParamHiStop, sj.hi_rad);
+      dJointSetHingeParam(j, dParamFMax, sj.max_torque_nm);
+      m->motors.emplace_back(j, &sj);
     } else {
       // Adam's rule (simulation.cpp): explicit torque while the hinge's fastest mode is
       // resolved, else the implicit zero-width stop.
-      auto inertia = [&](dBodyID body) {
-        dMass mass;
-        dBodyGetMass(body, &mass);
-        Eigen::Matrix3d in;
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) in(r, c) = mass.I[4 * r + c];
-        const dReal* rot = dBodyGetRotation(body);
-        Eigen::Matrix3d rm;
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) rm(r, c) = rot[4 * r + c];
-        const dReal* pos = dBodyGetPosition(body);
-        const Eigen::Vector3d axis = x.normalized(), ab = rm.transpose() * axis;
-        const Eigen::Vector3d rr = Eigen::Vector3d(pos[0], pos[1], pos[2]) - a;
-        return ab.dot(in * ab) + mass.mass * (rr - rr.dot(axis) * axis).squaredNorm();
+      auto inertia = [&](int b) {
+        const SimBody& body = model.bodies[static_cast<std::size_t>(b)];
+        const Eigen::Vector3d axis = sj.axis, ab = body.frame.rotation.transpose() * axis;
+        const Eigen::Vector3d rr = body.frame.position - sj.anchor;
+        return ab.dot(body.inertia * ab) + body.mass_kg * (rr - rr.dot(axis) * axis).squaredNorm();
       };
-      const double inv_i = 1 / inertia(m->bodies[g.cube_group[2 * i]]) + 1 / inertia(m->bodies[g.cube_group[2 * i + 1]]);
-      const double hk = opt.dt_s * p.spring, d = hk + p.damping;
-      if (p.spring * inv_i * opt.dt_s * opt.dt_s < 0.25 && p.damping * inv_i * opt.dt_s < 0.5) {
-        if (d > 0) m->springs.push_back({j, p.spring, p.damping});
+      const double inv_i = 1 / inertia(sj.body1) + 1 / inertia(sj.body2);
+      const double hk = opt.dt_s * sj.spring, d = hk + sj.damping;
+      if (sj.spring * inv_i * opt.dt_s * opt.dt_s < 0.25 && sj.damping * inv_i * opt.dt_s < 0.5) {
+        if (d > 0) m->springs.push_back({j, sj.spring, sj.damping});
       } else if (d > 0) {
         dJointSetHingeParam(j, dParamLoStop, 0);
         dJointSetHingeParam(j, dParamHiStop, 0);
@@ -277,9 +211,8 @@ void RawOdeWorld::step() {
   const double t = static_cast<double>(m->steps) * m->opt.dt_s;
   for (const auto& sp : m->springs)
     dJointAddHingeTorque(sp.joint, -sp.k * dJointGetHingeAngle(sp.joint) - sp.c * dJointGetHingeAngleRate(sp.joint));
-  for (auto [j, i] : m->motors)
-    dJointSetHingeParam(j, dParamVel,
-                        m->opt.motor_gain_per_s * (target(m->robot[i].params, t) - dJointGetHingeAngle(j)));
+  for (auto [j, sj] : m->motors)
+    dJointSetHingeParam(j, dParamVel, m->opt.motor_gain_per_s * (sj->target_rad(t) - dJointGetHingeAngle(j)));
   m->contacts = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(m->space), m->plane, m.get(), &Impl::near);
   dSpaceCollide(m->space, m.get(), &Impl::near);
@@ -301,92 +234,16 @@ int RawOdeWorld::contacts() const { return m->contacts; }
 std::string mjcf(const RobotSpec& robot, const SimulationOptions& opt) {
   PlacementOptions po;
   po.cube_size_m = opt.cube_size_m;
-  const Placement pl = place(robot, po);
-  const Groups g = make_groups(robot, pl);
-  const double h = opt.cube_size_m / 2;
-  // Tree of groups over hinge edges, rooted at the head's cube 0.
-  std::vector<std::vector<std::pair<int, int>>> edges(g.members.size());  // (other group, module)
-  for (std::size_t i = 0; i < robot.size(); ++i)
-    if (robot[i].params.is_jointed()) {
-      const int a = g.cube_group[2 * i], b = g.cube_group[2 * i + 1];
-      edges[a].emplace_back(b, static_cast<int>(i));
-      edges[b].emplace_back(a, static_cast<int>(i));
-    }
-  std::ostringstream xml;
-  xml.precision(17);
-  auto quat = [](const Eigen::Matrix3d& r) {
-    const Eigen::Quaterniond q(r);
-    std::ostringstream os;
-    os.precision(17);
-    os << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
-    return os.str();
-  };
-  auto v3 = [](const Eigen::Vector3d& v) {
-    std::ostringstream os;
-    os.precision(17);
-    os << v.x() << ' ' << v.y() << ' ' << v.z();
-    return os.str();
-  };
-  xml << "<mujoco model=\"adam\">\n<compiler angle=\"radian\"/>\n<option timestep=\"" << opt.dt_s
-      << "\" gravity=\"0 0 " << -opt.gravity_mps2 << "\"/>\n"
-      // MuJoCo 2.2 preallocates contacts and constraint rows; its default (100) overflows for
-      // worms of 20 modules and more. 8 contacts per cube and 6 rows per contact cover every case.
-      << "<size nconmax=\"" << 16 * robot.size() + 8 << "\" njmax=\"" << 100 * robot.size() + 50 << "\"/>\n<worldbody>\n"
-      << "<geom name=\"floor\" type=\"plane\" size=\"0 0 1\" friction=\"" << opt.friction << " 0.005 0.0001\"/>\n";
-  std::ostringstream act;
-  // Iterative depth-first writing of nested bodies.
-  struct Item { int group, parent, via; bool close; };
-  std::vector<Item> stack = {{g.cube_group[0], -1, -1, false}};
-  while (!stack.empty()) {
-    const Item it = stack.back();
-    stack.pop_back();
-    if (it.close) {
-      xml << "</body>\n";
-      continue;
-    }
-    const Pose world = g.frame[it.group];
-    const Pose rel = it.parent < 0 ? world : g.frame[it.parent].inverse() * world;
-    xml << "<body name=\"b" << it.group << "\" pos=\"" << v3(rel.position) << "\" quat=\"" << quat(rel.rotation) << "\">\n";
-    const Pose inv = world.inverse();
-    if (it.parent < 0) xml << "<freejoint/>\n";
-    else {
-      const HingeParams& p = robot[it.via].params;
-      // Child = this group. DESIGN.md's q turns cube 1 by -q about +y: if this group holds
-      // cube 1 of the module the MuJoCo axis is -y, else +y.
-      const bool holds_cube1 = g.cube_group[2 * it.via + 1] == it.group;
-      const Eigen::Vector3d axis = inv.rotation * pl.hinge_axis(it.via) * (holds_cube1 ? -1.0 : 1.0);
-      xml << "<joint name=\"j" << it.via << "\" type=\"hinge\" pos=\"" << v3(inv.apply(pl.hinge_anchor(it.via)))
-          << "\" axis=\"" << v3(axis) << "\"";
-      if (p.powered) {
-        xml << " limited=\"true\" range=\"" << -p.lo_stop_deg * kDeg << ' ' << p.hi_stop_deg * kDeg << "\"";
-        act << "<velocity name=\"a" << it.via << "\" joint=\"j" << it.via << "\" kv=\"20\" forcelimited=\"true\" forcerange=\""
-            << -p.fmax << ' ' << p.fmax << "\"/>\n";
-      } else {
-        xml << " stiffness=\"" << p.spring << "\" damping=\"" << p.damping << "\"";
-      }
-      xml << "/>\n";
-    }
-    for (int c : g.members[it.group]) {
-      const Pose local = inv * pl.cubes[c];
-      xml << "<geom type=\"box\" size=\"" << h << ' ' << h << ' ' << h << "\" mass=\"" << opt.cube_mass_kg
-          << "\" pos=\"" << v3(local.position) << "\" quat=\"" << quat(local.rotation) << "\" friction=\""
-          << opt.friction << " 0.005 0.0001\"/>\n";
-    }
-    stack.push_back({it.group, it.parent, it.via, true});
-    for (auto [other, module] : edges[it.group])
-      if (other != it.parent) stack.push_back({other, it.group, module, false});
-  }
-  xml << "</worldbody>\n<actuator>\n" << act.str() << "</actuator>\n</mujoco>\n";
-  return xml.str();
+  return adam::mjcf(compile(robot, place(robot, po), opt), opt);
 }
 
 struct MujocoWorld::Impl {
   mjModel* model = nullptr;
   mjData* data = nullptr;
   SimulationOptions opt;
-  std::vector<HingeParams> params;  // [actuators]
-  std::vector<int> qadr;            // [actuators]
-  std::vector<double> sign;         // [actuators] qpos = sign * q
+  SimModel sim_model;
+  std::vector<const SimJoint*> joints;  // [actuators]
+  std::vector<int> qadr;                // [actuators] qpos = q
   ~Impl() {
     if (data) mj_deleteData(data);
     if (model) mj_deleteModel(model);
@@ -404,7 +261,10 @@ void warn_on_stderr(const char* msg) { std::fprintf(stderr, "adam bench sim: MuJ
 MujocoWorld::MujocoWorld(const RobotSpec& robot, const SimulationOptions& opt) : m(std::make_unique<Impl>()) {
   mju_user_warning = warn_on_stderr;
   m->opt = opt;
-  const std::string xml = mjcf(robot, opt);
+  PlacementOptions po;
+  po.cube_size_m = opt.cube_size_m;
+  m->sim_model = compile(robot, place(robot, po), opt);
+  const std::string xml = adam::mjcf(m->sim_model, opt);
   static int counter = 0;
   std::filesystem::path dir;
   try {
@@ -427,11 +287,9 @@ MujocoWorld::MujocoWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   for (int a = 0; a < m->model->nu; ++a) {
     const int j = m->model->actuator_trnid[2 * a];
     const std::string name = mj_id2name(m->model, mjOBJ_JOINT, j);
-    const int module = std::stoi(name.substr(1));
-    m->params.push_back(robot[static_cast<std::size_t>(module)].params);
+    for (const SimJoint& sj : m->sim_model.joints)
+      if (sj.name == name) m->joints.push_back(&sj);
     m->qadr.push_back(m->model->jnt_qposadr[j]);
-    // Sign: the joint axis was written as -y for the cube-1 side; qpos then equals q.
-    m->sign.push_back(1.0);
   }
 }
 
@@ -439,8 +297,8 @@ MujocoWorld::~MujocoWorld() = default;
 
 void MujocoWorld::step() {
   const double t = m->data->time;
-  for (std::size_t a = 0; a < m->params.size(); ++a)
-    m->data->ctrl[a] = m->opt.motor_gain_per_s * (target(m->params[a], t) - m->sign[a] * m->data->qpos[m->qadr[a]]);
+  for (std::size_t a = 0; a < m->joints.size(); ++a)
+    m->data->ctrl[a] = m->opt.motor_gain_per_s * (m->joints[a]->target_rad(t) - m->data->qpos[m->qadr[a]]);
   mj_step(m->model, m->data);
 }
 

@@ -1,11 +1,11 @@
 // Simulation throughput: Adam's Simulation against two anchors on the same robots.
 //
-//   raw ODE  the same bodies, geoms and hinge joints built and stepped with bare ODE calls
-//            (no guard, no energy, no angle unwrapping, no feedback): Adam's overhead is
-//            raw_ode_steps_per_s / adam_steps_per_s.
-//   MuJoCo   the same placed robot written as MJCF (one MuJoCo body per ODE body, hinge
-//            joints, velocity actuators with the same control law), MuJoCo's default solver
-//            at the same step size.
+//   raw ODE  the same bodies, geoms and hinge joints, built from the same compiled model
+//            (adam::compile) and stepped with bare ODE calls (no guard, no energy, no angle
+//            unwrapping, no feedback): Adam's overhead is raw_ode_steps_per_s / adam_steps_per_s.
+//   MuJoCo   the compiled model as adam::mjcf writes it (the file `adam export --format mjcf`
+//            writes and `--engine mujoco` runs), stepped with bare mj_step calls and the same
+//            control law, at the same step size.
 // Used by benchmarks/sim_bench.cpp (Google Benchmark) and by `adam bench sim`.
 #pragma once
 
@@ -45,7 +45,7 @@ class RawOdeWorld {
   std::unique_ptr<Impl> m;
 };
 
-/// MJCF of the placed robot: one body per rigid group, hinge joints, velocity actuators.
+/// adam::mjcf of the robot placed at its initial angles and compiled with `options`.
 std::string mjcf(const RobotSpec& robot, const SimulationOptions& options);
 
 /// The same robot in MuJoCo. Throws std::runtime_error when MuJoCo rejects the model.

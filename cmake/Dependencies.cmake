@@ -19,17 +19,15 @@ if(ADAM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)                          # libbenchmark-dev
 endif()
 
-# --- Benchmarks only: MuJoCo, the peer simulator of the simulation benchmark -------------
-# (benchmarks/sim_measure.cpp, `adam bench sim`). Nothing outside benchmarks/ links it.
-# Found by path: Debian's mujocoConfig.cmake lists /usr/include/libqhull_r, which the
-# package does not install, and CMake refuses such an imported target.
-if(ADAM_BUILD_BENCHMARKS)
-  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)    # libmujoco-dev (2.2.2)
-  find_library(MUJOCO_LIBRARY mujoco REQUIRED)
-  add_library(adam_mujoco INTERFACE IMPORTED)
-  target_include_directories(adam_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
-  target_link_libraries(adam_mujoco INTERFACE ${MUJOCO_LIBRARY})
-endif()
+# --- MuJoCo: Adam's second engine (src/sim/mujoco_engine.cpp, `--engine mujoco`) ----------
+# and the peer of the simulation benchmark. Found by path: Debian's mujocoConfig.cmake lists
+# /usr/include/libqhull_r, which the package does not install, and CMake refuses such an
+# imported target.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)      # libmujoco-dev (2.2.2)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(adam_mujoco INTERFACE IMPORTED)
+target_include_directories(adam_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(adam_mujoco INTERFACE ${MUJOCO_LIBRARY})
 
 # --- Benchmarks only: pagmo2, whose CMA-ES is the peer of the refinement suite ------------
 # (benchmarks/suite.cpp, `adam bench suite`). Nothing outside benchmarks/ links it.

@@ -53,6 +53,9 @@ json sim_json(const SimulationOptions& o) {
   return {{"time_s", o.time_s},
           {"dt_s", o.dt_s},
           {"stepper", o.stepper == Stepper::Quick ? "quick" : "exact"},
+          {"engine", to_string(o.engine)},
+          {"mujoco_integrator", to_string(o.mujoco_integrator)},
+          {"mujoco_substeps", o.mujoco_substeps},
           {"quick_iterations", o.quick_iterations},
           {"quick_sor_w", o.quick_sor_w},
           {"rng_seed", o.rng_seed},
@@ -90,6 +93,10 @@ SimulationOptions sim_from(const json& j) {
   const std::string st = j.at("stepper").get<std::string>();
   if (st != "quick" && st != "exact") throw std::invalid_argument("settings: stepper: expected quick or exact, got " + st);
   o.stepper = st == "quick" ? Stepper::Quick : Stepper::Exact;
+  // Runs made before the second engine ran in ODE.
+  o.engine = parse_engine(j.value("engine", std::string("ode")));
+  o.mujoco_integrator = parse_mujoco_integrator(j.value("mujoco_integrator", std::string("implicit")));
+  o.mujoco_substeps = j.value("mujoco_substeps", 4);
   o.quick_iterations = j.at("quick_iterations").get<int>();
   o.quick_sor_w = j.at("quick_sor_w").get<double>();
   o.rng_seed = j.at("rng_seed").get<std::uint64_t>();
@@ -428,11 +435,14 @@ std::string simulate_command(const RunSettings& s, const std::string& file) {
   if (s.simulation.rng_seed != d.rng_seed) c += " --seed " + std::to_string(s.simulation.rng_seed);
   if (s.simulation.cube_size_m != d.cube_size_m) c += " --cube-size " + format_number(s.simulation.cube_size_m);
   if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
+  if (s.simulation.engine != d.engine) c += std::string(" --engine ") + to_string(s.simulation.engine);
   // Settings `adam simulate` has no option for: name them, so that nobody expects equality.
   const json run = sim_json(s.simulation), def = sim_json(d);
   std::string other;
   for (const auto& [key, value] : run.items()) {
-    if (key == "time_s" || key == "dt_s" || key == "rng_seed" || key == "cube_size_m" || key == "stepper") continue;
+    if (key == "time_s" || key == "dt_s" || key == "rng_seed" || key == "cube_size_m" || key == "stepper" ||
+        key == "engine")
+      continue;
     if (value != def.at(key)) other += (other.empty() ? "" : ", ") + key + " " + value.dump();
   }
   if (!other.empty()) c += "  (differs from its defaults in: " + other + "; see settings.json)";

@@ -50,6 +50,7 @@ add_executable(adam_sim_tests
   sim/evaluation_test.cpp
   sim/fidelity_test.cpp
   sim/export_test.cpp
+  sim/engine_test.cpp
 )
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -91,6 +91,8 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.time_s);
   w.f64(o.dt_s);
   w.u8(static_cast<std::uint8_t>(o.stepper));
+  w.u8(static_cast<std::uint8_t>(o.engine));
+  w.u8(static_cast<std::uint8_t>(o.mujoco_integrator));
   w.i32(o.quick_iterations);
   w.f64(o.quick_sor_w);
   w.u64(o.rng_seed);
@@ -104,6 +106,7 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.contact_erp);
   w.f64(o.contact_cfm);
   w.i32(o.max_contacts);
+  w.i32(o.mujoco_substeps);
   w.f64(o.contact_max_correcting_vel);
   w.f64(o.contact_surface_layer);
   w.f64(o.max_speed_mps);
@@ -139,6 +142,13 @@ SimulationOptions get_simulation_options(Reader& r) {
   const std::uint8_t st = r.u8();
   if (st > static_cast<std::uint8_t>(Stepper::Exact)) throw FormatError("stepper: expected 0 or 1, got " + std::to_string(st));
   o.stepper = static_cast<Stepper>(st);
+  const std::uint8_t en = r.u8();
+  if (en > static_cast<std::uint8_t>(Engine::Mujoco)) throw FormatError("engine: expected 0 or 1, got " + std::to_string(en));
+  o.engine = static_cast<Engine>(en);
+  const std::uint8_t in = r.u8();
+  if (in > static_cast<std::uint8_t>(MujocoIntegrator::Rk4))
+    throw FormatError("MuJoCo integrator: expected 0..2, got " + std::to_string(in));
+  o.mujoco_integrator = static_cast<MujocoIntegrator>(in);
   o.quick_iterations = r.i32();
   o.quick_sor_w = r.f64();
   o.rng_seed = r.u64();
@@ -152,6 +162,7 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.contact_erp = r.f64();
   o.contact_cfm = r.f64();
   o.max_contacts = r.i32();
+  o.mujoco_substeps = r.i32();
   o.contact_max_correcting_vel = r.f64();
   o.contact_surface_layer = r.f64();
   o.max_speed_mps = r.f64();

@@ -62,14 +62,17 @@ int run_fidelity(int argc, char** argv) {
       std::cout << input_name(file) << ": score " << sig(rep.score) << " m (" << to_string(opt.statistic) << " of "
                 << opt.trials << " training trial" << (opt.trials == 1 ? "" : "s") << ", " << sig(opt.time_s)
                 << " s after " << sig(opt.settle_s) << " s of settling, "
-                << (opt.stepper == Stepper::Exact ? "exact solver" : "QuickStep") << " at dt " << sig(opt.dt_s) << " s)\n"
+                << (opt.engine == Engine::Mujoco ? "MuJoCo"
+                                                 : opt.stepper == Stepper::Exact ? "ODE, exact solver" : "ODE, QuickStep")
+                << " at dt " << sig(opt.dt_s) << " s)\n"
                 << "held-out trials: " << held << " per variant\n"
                 << "  variant          median      [q1, q3]           min    retention\n";
       for (const FidelityVariant& v : rep.variants) {
         char line[200];
-        std::snprintf(line, sizeof line, "  %-14s %8s m  [%7s, %7s]  %7s m  %7s %s\n", v.name.c_str(),
+        std::snprintf(line, sizeof line, "  %-14s %8s m  [%7s, %7s]  %7s m  %7s %s%s\n", v.name.c_str(),
                       sig(v.median, 4).c_str(), sig(v.q1, 4).c_str(), sig(v.q3, 4).c_str(), sig(v.min, 4).c_str(),
-                      sig(v.retention, 3).c_str(), v.result.valid ? (v.passes ? "ok" : "LOW") : "INVALID");
+                      sig(v.retention, 3).c_str(), v.result.valid ? (v.passes ? "ok" : "LOW") : "INVALID",
+                      v.in_verdict ? "" : " (other engine: not in the verdict; 0.6 expected)");
         std::cout << line;
       }
       std::cout << "energy audit (default step, held-out trials, mean per trial):\n"

@@ -108,6 +108,7 @@ int run_simulate(int argc, char** argv) {
                             {"time_s", r.time_s},
                             {"settle_s", opt.settle_s},
                             {"dt_s", opt.dt_s},
+                            {"engine", to_string(opt.engine)},
                             {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
                             {"steps", r.steps},
                             {"wall_time_s", r.wall_time_s},
@@ -148,17 +149,22 @@ int run_simulate(int argc, char** argv) {
                 << "  head (trial 0) " << v(r.head_start) << " -> " << v(r.head_end) << " m\n"
                 << "  time        " << format_number(r.time_s) << " s after " << format_number(opt.settle_s)
                 << " s of settling, steps of " << format_number(opt.dt_s) << " s ("
-                << (opt.stepper == Stepper::Exact ? "exact" : "QuickStep") << "), " << r.steps << " steps in all\n"
+                << (opt.engine == Engine::Mujoco ? "MuJoCo, " + std::to_string(opt.mujoco_substeps) + " substeps"
+                                                 : opt.stepper == Stepper::Exact ? std::string("exact") : std::string("QuickStep"))
+                << "), " << r.steps << " steps in all\n"
                 << "  wall time   " << sig(r.wall_time_s, 3) << " s\n"
                 << "  motors      " << sig(r.energy_j, 4) << " J of |work|, " << sig(r.motor_work_j, 4)
                 << " J positive (mean per trial)\n"
-                << "  ground      " << sig(r.ground_work_j, 4) << " J net work on the robot, deepest contact "
-                << sig(r.max_penetration_m * 1000, 3) << " mm, airborne "
-                << sig(100 * r.airborne_fraction, 3) << " % of steps\n"
-                << "  unexplained " << sig(r.unexplained_work_j, 4)
-                << " J (change of kinetic + potential energy not done by the motors or the ground)\n"
+                << (opt.engine == Engine::Mujoco
+                        ? "  ground      deepest contact " + sig(r.max_penetration_m * 1000, 3) +
+                              " mm (the ground's work is audited in ODE only)\n"
+                        : "  ground      " + sig(r.ground_work_j, 4) + " J net work on the robot, deepest contact " +
+                              sig(r.max_penetration_m * 1000, 3) + " mm, airborne " + sig(100 * r.airborne_fraction, 3) +
+                              " % of steps\n  unexplained " + sig(r.unexplained_work_j, 4) +
+                              " J (change of kinetic + potential energy not done by the motors or the ground)\n")
                 << "  bodies      " << r.bodies << ", hinge joints " << r.joints << "\n";
-      if (r.ode_messages > 0) std::cout << "  ODE warnings " << r.ode_messages << "\n";
+      if (r.ode_messages > 0)
+        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.ode_messages << "\n";
       if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";
     }
     return r.valid ? kExitOk : kExitFailure;

@@ -59,6 +59,15 @@ void apply_legacy_physics(SimulationOptions& o) {
 }
 
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
+  app.add_option("--engine", f.engine,
+                 "physics engine: ode (Adam's own, the default) or mujoco (the same robot, controller and trials in "
+                 "MuJoCo 2.2; ODE's solver options do not apply)")
+      ->check(CLI::IsMember({"ode", "mujoco"}));
+  app.add_option("--mujoco-integrator", f.integrator, "MuJoCo's integrator: implicit (the default), euler or rk4")
+      ->check(CLI::IsMember({"implicit", "euler", "rk4"}));
+  app.add_option("--mujoco-substeps", o.mujoco_substeps, "MuJoCo steps per control step --dt (engine mujoco)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   f.time = app.add_option("--time", o.time_s, "measured simulated time per trial (s), after settling")
                ->check(CLI::NonNegativeNumber)
                ->capture_default_str();
@@ -114,6 +123,8 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
   if (f.exact) o.stepper = Stepper::Exact;
   if (f.quick) o.stepper = Stepper::Quick;
   if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
+  if (!f.engine.empty()) o.engine = parse_engine(f.engine);
+  if (!f.integrator.empty()) o.mujoco_integrator = parse_mujoco_integrator(f.integrator);
   if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);
   if (o.dt_s > kMaxStudiedDt * (1 + 1e-9))
     std::cerr << "adam: warning: --dt " << o.dt_s << " is above " << kMaxStudiedDt

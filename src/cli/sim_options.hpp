@@ -17,10 +17,12 @@ struct SimulationFlags {
   bool quick = false;           ///< --quick
   bool legacy = false;          ///< --legacy-physics
   std::string statistic;        ///< --statistic (empty: keep)
+  std::string engine;           ///< --engine (empty: keep)
+  std::string integrator;       ///< --mujoco-integrator (empty: keep)
   CLI::Option* time = nullptr;  ///< --time, for commands that need to know whether it was given
 };
 
-/// Adds --time, --dt, --exact, --iterations, --trials, --trial-seed (--seed alias where
+/// Adds --engine, --mujoco-integrator, --time, --dt, --exact, --iterations, --trials, --trial-seed (--seed alias where
 /// `seed_alias`), --statistic, --settle, --max-torque, --max-speed, --legacy-physics.
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& options, SimulationFlags& flags,
                                         bool seed_alias = false);

@@ -1,6 +1,10 @@
-# adam_sim: ODE simulation of placed robots. Depends on adam_geometry.
+# adam_sim: simulation of placed robots in ODE (and MuJoCo, the second engine). Depends on adam_geometry.
 add_library(adam_sim
   simulation.cpp
+  sim_model.cpp
+  mjcf.cpp
+  urdf.cpp
+  mujoco_engine.cpp
   fidelity.cpp
   ode_runtime.cpp
   evaluation.cpp
@@ -10,4 +14,4 @@ target_include_directories(adam_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adam_sim
   PUBLIC adam_geometry
-  PRIVATE PkgConfig::ODE nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE PkgConfig::ODE adam_mujoco nlohmann_json::nlohmann_json Threads::Threads)

@@ -17,6 +17,7 @@ std::string fidelity_json(const FidelityReport& rep, int indent) {
     for (const SimResult& t : v.result.trials) f.push_back(t.fitness);
     variants.push_back({{"name", v.name},
                         {"dt_s", v.options.dt_s},
+                        {"engine", to_string(v.options.engine)},
                         {"stepper", v.options.stepper == Stepper::Exact ? "exact" : "quick"},
                         {"iterations", v.options.quick_iterations},
                         {"valid", v.result.valid},
@@ -26,6 +27,7 @@ std::string fidelity_json(const FidelityReport& rep, int indent) {
                         {"min_m", v.min},
                         {"retention", v.retention},
                         {"passes", v.passes},
+                        {"in_verdict", v.in_verdict},
                         {"trials_m", f}});
   }
   const json out = {{"score_m", rep.score},
@@ -83,9 +85,15 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   variant("dt/4", [](SimulationOptions& o) { o.dt_s /= 4; });
   // With the exact solver as the protocol's own, "exact" is the default row and iterations do
   // not apply; with QuickStep both are checks of the solver.
-  if (options.stepper == Stepper::Quick) {
+  if (options.stepper == Stepper::Quick && options.engine == Engine::Ode) {
     variant("exact", [](SimulationOptions& o) { o.stepper = Stepper::Exact; });
     variant("4x iterations", [](SimulationOptions& o) { o.quick_iterations *= 4; });
+  }
+  if (c.other_engine) {
+    variant(options.engine == Engine::Ode ? "mujoco" : "ode", [](SimulationOptions& o) {
+      o.engine = o.engine == Engine::Ode ? Engine::Mujoco : Engine::Ode;
+    });
+    rep.variants.back().in_verdict = false;
   }
 
   // Jobs: the training evaluation and every (variant, trial), spread over threads.
@@ -123,7 +131,9 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
     fv.min = fit.empty() ? 0.0 : *std::min_element(fit.begin(), fit.end());
     agg.fitness = fv.median;
     fv.retention = rep.score > 0 ? fv.median / rep.score : (fv.median == 0 ? 1.0 : 0.0);
-    fv.passes = agg.valid && (fv.retention >= c.min_retention || std::fabs(fv.median - rep.score) <= slack);
+    const double needed = fv.in_verdict ? c.min_retention : c.min_engine_retention;
+    fv.passes = agg.valid && (fv.retention >= needed || std::fabs(fv.median - rep.score) <= slack);
+    if (!fv.in_verdict) continue;
     if (!agg.valid) rep.reasons.push_back(fv.name + ": " + agg.reason);
     else if (!fv.passes)
       rep.reasons.push_back(fv.name + ": held-out median " + fmt(fv.median) + " m keeps " + fmt(fv.retention) +

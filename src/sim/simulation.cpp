@@ -1,4 +1,6 @@
 #include "adam/simulation.hpp"
+#include "adam/sim_model.hpp"
+#include "adam/mujoco_engine.hpp"
 #include "adam/splitmix.hpp"
 
 #include <ode/ode.h>
@@ -31,24 +33,6 @@ std::string num(double v) {
   return os.str();
 }
 
-/// Union-find over cube indices 2*module + k.
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t n) : m_parent(n) { std::iota(m_parent.begin(), m_parent.end(), 0); }
-  int find(int x) {
-    while (m_parent[x] != x) x = m_parent[x] = m_parent[m_parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) m_parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
-  }
-
- private:
-  std::vector<int> m_parent;
-};
-
 void to_ode(const Eigen::Matrix3d& r, dMatrix3 out) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) out[4 * i + j] = r(i, j);
@@ -80,29 +64,6 @@ void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
   }
 }
 
-/// Checks hinge parameters before ODE sees them; empty when usable.
-std::string check_hinge(const Module& m) {
-  const HingeParams& p = m.params;
-  auto bad = [&](const char* field, const std::string& expected, double got) {
-    return "module " + m.name + ": " + field + ": expected " + expected + ", got " + num(got);
-  };
-  if (!std::isfinite(p.init_angle_deg)) return bad("initAngle", "a finite angle", p.init_angle_deg);
-  if (p.powered) {
-    if (!(p.lo_stop_deg >= 0 && p.lo_stop_deg * kDegToRad < kMaxStopRad))
-      return bad("loStop", "a deviation in [0, 180) degrees", p.lo_stop_deg);
-    if (!(p.hi_stop_deg >= 0 && p.hi_stop_deg * kDegToRad < kMaxStopRad))
-      return bad("hiStop", "a deviation in [0, 180) degrees", p.hi_stop_deg);
-    if (!(p.fmax >= 0 && std::isfinite(p.fmax))) return bad("Fmax", "a finite torque >= 0", p.fmax);
-    if (!std::isfinite(p.amplitude_deg)) return bad("amplitude", "a finite angle", p.amplitude_deg);
-    if (!std::isfinite(p.frequency_hz)) return bad("frequency", "a finite frequency", p.frequency_hz);
-    if (!std::isfinite(p.phase_deg)) return bad("phase", "a finite angle", p.phase_deg);
-  } else if (p.soft) {
-    if (!(p.spring >= 0 && std::isfinite(p.spring))) return bad("spring", "a finite constant >= 0", p.spring);
-    if (!(p.damping >= 0 && std::isfinite(p.damping))) return bad("damping", "a finite constant >= 0", p.damping);
-  }
-  return {};
-}
-
 enum class HingeKind : std::uint8_t { Rigid, Powered, Elastic };
 
 struct Hinge {
@@ -130,6 +91,29 @@ const char* to_string(TrialStatistic s) {
     case TrialStatistic::Min: return "min";
   }
   return "?";
+}
+
+const char* to_string(Engine e) { return e == Engine::Mujoco ? "mujoco" : "ode"; }
+
+Engine parse_engine(const std::string& name) {
+  if (name == "ode") return Engine::Ode;
+  if (name == "mujoco") return Engine::Mujoco;
+  throw std::invalid_argument("engine: expected ode or mujoco, got '" + name + "'");
+}
+
+const char* to_string(MujocoIntegrator i) {
+  switch (i) {
+    case MujocoIntegrator::Implicit: return "implicit";
+    case MujocoIntegrator::Euler: return "euler";
+    case MujocoIntegrator::Rk4: return "rk4";
+  }
+  return "?";
+}
+
+MujocoIntegrator parse_mujoco_integrator(const std::string& name) {
+  for (MujocoIntegrator i : {MujocoIntegrator::Implicit, MujocoIntegrator::Euler, MujocoIntegrator::Rk4})
+    if (name == to_string(i)) return i;
+  throw std::invalid_argument("MuJoCo integrator: expected implicit, euler or rk4, got '" + name + "'");
 }
 
 TrialStatistic parse_trial_statistic(const std::string& name) {
@@ -190,6 +174,11 @@ std::string check_options(const SimulationOptions& o) {
   if (!(o.max_motor_speed_rps > 0)) return bad("max_motor_speed_rps", "> 0 (infinity: no limit)", o.max_motor_speed_rps);
   if (!(o.settle_s >= 0 && std::isfinite(o.settle_s))) return bad("settle_s", "a finite time >= 0", o.settle_s);
   if (o.trials < 1 || o.trials > kMaxTrials) return bad("trials", "1..1000", o.trials);
+  if (o.mujoco_substeps < 1 || o.mujoco_substeps > 1000) return bad("mujoco_substeps", "1..1000", o.mujoco_substeps);
+  if (static_cast<int>(o.engine) > static_cast<int>(Engine::Mujoco))
+    return bad("engine", "ode or mujoco", static_cast<int>(o.engine));
+  if (static_cast<int>(o.mujoco_integrator) > static_cast<int>(MujocoIntegrator::Rk4))
+    return bad("mujoco_integrator", "implicit, euler or rk4", static_cast<int>(o.mujoco_integrator));
   if (static_cast<int>(o.statistic) > static_cast<int>(TrialStatistic::Min))
     return bad("statistic", "mean, median or min", static_cast<int>(o.statistic));
   if (!(o.trial_yaw_deg >= 0 && o.trial_yaw_deg <= 180)) return bad("trial_yaw_deg", "a range in [0, 180] degrees", o.trial_yaw_deg);
@@ -326,38 +315,17 @@ struct Simulation::Impl {
 };
 
 void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
+  // The robot as plain data (adam/sim_model.hpp); this world is built from it alone.
+  SimModel model;
+  try {
+    model = compile(robot, pl, opt);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("Simulation: ") + e.what());
+  }
   const std::size_t n = robot.size();
-  if (n == 0) throw std::invalid_argument("Simulation: expected a robot with at least one module, got 0");
-  if (pl.module_count() != n || pl.cubes.size() != 2 * n)
-    throw std::invalid_argument("Simulation: expected a placement of " + std::to_string(n) + " modules, got " +
-                                std::to_string(pl.module_count()));
-  if (std::string e = check_options(opt); !e.empty()) throw std::invalid_argument("Simulation: " + e);
-  for (const Module& m : robot.modules())
-    if (std::string e = check_hinge(m); !e.empty()) throw std::invalid_argument("Simulation: " + e);
-  cube_size = pl.cube_size_m;
+  cube_size = model.cube_size_m;
   const double s = cube_size;
-
-  // Rigid groups: every attachment joins the parent's AT cube with the child's WITH cube;
-  // a rigid hinge joins its module's two cubes.
-  DisjointSets sets(2 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Module& m = robot[i];
-    if (!m.params.is_jointed()) sets.unite(static_cast<int>(2 * i), static_cast<int>(2 * i + 1));
-    if (m.parent >= 0)
-      sets.unite(2 * m.parent + cube_of_face(m.at), static_cast<int>(2 * i) + cube_of_face(m.with));
-  }
-  cube_body.assign(2 * n, -1);
-  std::vector<int> root_body(2 * n, -1);
-  std::vector<std::vector<int>> members;
-  for (int c = 0; c < static_cast<int>(2 * n); ++c) {
-    const int r = sets.find(c);
-    if (root_body[r] < 0) {
-      root_body[r] = static_cast<int>(members.size());
-      members.emplace_back();
-    }
-    cube_body[c] = root_body[r];
-    members[root_body[r]].push_back(c);
-  }
+  cube_body = model.cube_body;
 
   detail::ensure_ode_thread();
   messages_at_start = detail::ode_messages_on_thread();
@@ -386,48 +354,43 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   plane = dCreatePlane(nullptr, 0, 0, 1, 0);
   rng_state = static_cast<std::uint32_t>(opt.rng_seed ^ (opt.rng_seed >> 32));
 
-  // One body per group: at the centre of mass, axes of its first cube; one box geom per cube.
+  // One ODE body per model body, one box geom per cube.
+  const std::size_t nb = model.bodies.size();
   cube_in_body.resize(2 * n);
-  bodies.resize(members.size());
-  body_mass.resize(members.size());
-  body_inertia.resize(members.size());
+  bodies.resize(nb);
+  body_mass.resize(nb);
+  body_inertia.resize(nb);
   traj.cube_size_m = s;
-  traj.body_cubes = members;
+  traj.body_cubes.clear();
   traj.cube_local.resize(2 * n);
-  for (std::size_t b = 0; b < members.size(); ++b) {
-    Eigen::Vector3d com = Eigen::Vector3d::Zero();
-    for (int c : members[b]) com += pl.cubes[c].position;
-    com /= static_cast<double>(members[b].size());
-    const Pose frame{pl.cubes[members[b][0]].rotation, com};
-    const Pose inv = frame.inverse();
+  for (std::size_t b = 0; b < nb; ++b) {
+    const SimBody& mb = model.bodies[b];
+    traj.body_cubes.push_back(mb.cubes);
     dBodyID body = dBodyCreate(world);
-    dMass total;
-    dMassSetZero(&total);
-    for (int c : members[b]) {
-      const Pose local = inv * pl.cubes[c];
+    for (std::size_t k = 0; k < mb.cubes.size(); ++k) {
+      const int c = mb.cubes[k];
+      const Pose& local = mb.cube_local[k];
       cube_in_body[c] = local;
       traj.cube_local[c] = pose7(local);
       dMatrix3 r;
       to_ode(local.rotation, r);
-      dMass mc;
-      dMassSetBoxTotal(&mc, opt.cube_mass_kg, s, s, s);
-      dMassRotate(&mc, r);
-      dMassTranslate(&mc, local.position.x(), local.position.y(), local.position.z());
-      dMassAdd(&total, &mc);
       dGeomID g = dCreateBox(space, s, s, s);
       dGeomSetBody(g, body);
       dGeomSetOffsetPosition(g, local.position.x(), local.position.y(), local.position.z());
       dGeomSetOffsetRotation(g, r);
     }
-    // The centre of mass is the body origin up to round-off; ODE requires it exactly.
-    dMassTranslate(&total, -total.c[0], -total.c[1], -total.c[2]);
-    dBodySetMass(body, &total);
-    body_mass[b] = total.mass;
-    body_inertia[b] = from_ode(total.I);
-    total_mass += total.mass;
+    dMass mass;
+    dMassSetZero(&mass);
+    mass.mass = mb.mass_kg;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) mass.I[4 * i + j] = mb.inertia(i, j);
+    dBodySetMass(body, &mass);
+    body_mass[b] = mb.mass_kg;
+    body_inertia[b] = mb.inertia;
+    total_mass += mb.mass_kg;
     dMatrix3 r;
-    to_ode(frame.rotation, r);
-    dBodySetPosition(body, com.x(), com.y(), com.z());
+    to_ode(mb.frame.rotation, r);
+    dBodySetPosition(body, mb.frame.position.x(), mb.frame.position.y(), mb.frame.position.z());
     dBodySetRotation(body, r);
     dBodySetData(body, reinterpret_cast<void*>(static_cast<std::intptr_t>(b)));
     bodies[b] = body;
@@ -437,11 +400,10 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   // The bounding box of each body's cubes in its own frame. The margin covers round-off
   // between this box and ODE's own geom boxes (1e-6 s, far above 1e-16 relative error), so
   // the prefilter only ever skips pairs whose geom boxes are disjoint.
-  body_box.resize(bodies.size());
-  for (std::size_t b = 0; b < members.size(); ++b) {
+  body_box.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (int c : members[b]) {
-      const Pose& local = cube_in_body[c];
+    for (const Pose& local : model.bodies[b].cube_local) {
       const Eigen::Vector3d half = 0.5 * s * local.rotation.cwiseAbs().rowwise().sum();
       lo = lo.cwiseMin(local.position - half);
       hi = hi.cwiseMax(local.position + half);
@@ -449,36 +411,32 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     const Eigen::Vector3d c = 0.5 * (lo + hi), h = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(1e-6 * s);
     body_box[b] = {c.x(), c.y(), c.z(), h.x(), h.y(), h.z()};
   }
-  body_aabb.resize(bodies.size());
+  body_aabb.resize(nb);
 
   // Hinge joints. ODE 0.16's hinge angle is the rotation of body 1 relative to body 2 about
   // the joint axis (measured: tests/sim/simulation_test.cpp, HingeAngleSignAgreesWithPlacement).
   // With body 1 = cube 0, body 2 = cube 1 and axis +y of the module it is the rotation of
   // cube 1 about -y, which is DESIGN.md's q.
   hinges.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const HingeParams& p = robot[i].params;
+  for (const SimJoint& j : model.joints) {
+    const auto i = static_cast<std::size_t>(j.module);
     Hinge& h = hinges[i];
-    if (!p.is_jointed()) continue;
-    const int b1 = cube_body[2 * i], b2 = cube_body[2 * i + 1];
-    if (b1 == b2)
-      throw std::invalid_argument("Simulation: module " + robot[i].name + ": expected its cubes on two bodies, got one");
+    const int b1 = j.body1, b2 = j.body2;
     h.joint = dJointCreateHinge(world, nullptr);
     dJointAttach(h.joint, bodies[b1], bodies[b2]);
-    const Eigen::Vector3d anchor = pl.hinge_anchor(i), axis = pl.hinge_axis(i).normalized();
-    dJointSetHingeAnchor(h.joint, anchor.x(), anchor.y(), anchor.z());
-    dJointSetHingeAxis(h.joint, axis.x(), axis.y(), axis.z());
+    dJointSetHingeAnchor(h.joint, j.anchor.x(), j.anchor.y(), j.anchor.z());
+    dJointSetHingeAxis(h.joint, j.axis.x(), j.axis.y(), j.axis.z());
     h.body2 = b2;
     ++joint_count;
     jointed.push_back(static_cast<int>(i));
-    if (p.powered) {
+    if (j.kind == JointKind::Powered) {
       h.kind = HingeKind::Powered;
-      h.lo_rad = p.lo_stop_deg * kDegToRad;
-      h.hi_rad = p.hi_stop_deg * kDegToRad;
-      h.fmax = std::min(p.fmax, opt.max_motor_torque_nm);
-      h.amp_rad = p.amplitude_deg * kDegToRad;
-      h.omega_rps = 2 * kPi * p.frequency_hz;
-      h.phase_rad = p.phase_deg * kDegToRad;
+      h.lo_rad = j.lo_rad;
+      h.hi_rad = j.hi_rad;
+      h.fmax = j.max_torque_nm;
+      h.amp_rad = j.amplitude_rad;
+      h.omega_rps = j.omega_rps;
+      h.phase_rad = j.phase_rad;
       dJointSetHingeParam(h.joint, dParamLoStop, -h.lo_rad);
       dJointSetHingeParam(h.joint, dParamHiStop, h.hi_rad);
       dJointSetHingeParam(h.joint, dParamFMax, h.fmax);
@@ -487,17 +445,17 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       powered.push_back(static_cast<int>(i));
     } else {
       h.kind = HingeKind::Elastic;
-      h.spring = p.spring;
-      h.damping = p.damping;
+      h.spring = j.spring;
+      h.damping = j.damping;
       // Torque -k q - c dq/dt. Applied explicitly (symplectic in ODE's integrator, no numerical
       // damping) while the fastest mode of the hinge is well resolved: w dt < 0.5 with
       // w^2 = k (1/I1 + 1/I2), I the bodies' inertias about the axis, and c dt (1/I1 + 1/I2) < 0.5.
       // Stiffer hinges use the implicit form, a zero-width stop with ERP = h k / (h k + c),
       // CFM = 1 / (h k + c) (ODE manual, "springs"): stable for any k, with some numerical damping.
-      const double inv_i = 1.0 / inertia_about(b1, anchor, axis) + 1.0 / inertia_about(b2, anchor, axis);
+      const double inv_i = 1.0 / inertia_about(b1, j.anchor, j.axis) + 1.0 / inertia_about(b2, j.anchor, j.axis);
       const double dt = opt.dt_s;
-      h.explicit_spring = p.spring * inv_i * dt * dt < 0.25 && p.damping * inv_i * dt < 0.5;
-      const double hk = dt * p.spring, denom = hk + p.damping;
+      h.explicit_spring = h.spring * inv_i * dt * dt < 0.25 && h.damping * inv_i * dt < 0.5;
+      const double hk = dt * h.spring, denom = hk + h.damping;
       if (!h.explicit_spring && denom > 0) {
         dJointSetHingeParam(h.joint, dParamLoStop, 0);
         dJointSetHingeParam(h.joint, dParamHiStop, 0);
@@ -511,16 +469,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
 
   // Body pairs ODE's self-collision pass would hand to dCollide: every pair not joined by a
   // hinge (geoms of one body are never paired).
-  {
-    std::vector<char> joined(bodies.size() * bodies.size(), 0);
-    for (int i : jointed) {
-      const int a = cube_body[2 * i], b = cube_body[2 * i + 1];
-      joined[a * bodies.size() + b] = joined[b * bodies.size() + a] = 1;
-    }
-    for (int a = 0; a < static_cast<int>(bodies.size()); ++a)
-      for (int b = a + 1; b < static_cast<int>(bodies.size()); ++b)
-        if (!joined[a * bodies.size() + b]) unjointed_pairs.emplace_back(a, b);
-  }
+  unjointed_pairs = model.unjointed_pairs;
+
 
   if (opt.audit) {
     const std::size_t slots = 2 * n * static_cast<std::size_t>(opt.max_contacts);
@@ -535,7 +485,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   head_start = {h0.x(), h0.y(), h0.z()};
   if (opt.record_rate_hz > 0) record();
   energy_start = mechanical_energy();
-  guard_slack_j = opt.energy_gain_slack * total_mass * opt.gravity_mps2 * cube_size;
+  // A microjoule at least: without gravity the slack would be 0 and round-off alone would trip it.
+  guard_slack_j = std::max(1e-6, opt.energy_gain_slack * total_mass * opt.gravity_mps2 * cube_size);
 }
 
 double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const {
@@ -931,6 +882,18 @@ TrialSetup trial_setup(const SimulationOptions& o, int k) {
   return t;
 }
 
+namespace {
+
+template <class Engine>
+SimResult run_trial(const RobotSpec& robot, const Placement& pl, const SimulationOptions& o, Trajectory* trajectory) {
+  Engine sim(robot, pl, o);
+  SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
+  if (trajectory) *trajectory = sim.trajectory();
+  return r;
+}
+
+}  // namespace
+
 SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& options, const TrialSetup& setup,
                          Trajectory* trajectory) {
   try {
@@ -941,9 +904,8 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     move_placement(pl, yaw, setup.drop_m);
     SimulationOptions o = options;
     o.rng_seed = setup.rng_seed;
-    Simulation sim(robot, pl, o);
-    SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
-    if (trajectory) *trajectory = sim.trajectory();
+    SimResult r = o.engine == Engine::Mujoco ? run_trial<MujocoSimulation>(robot, pl, o, trajectory)
+                                             : run_trial<Simulation>(robot, pl, o, trajectory);
     // Positions in the trial's own frame (turned back by its yaw), so that directional
     // fitness functions mean the same in every trial.
     r.head_start = unturn(r.head_start, yaw);

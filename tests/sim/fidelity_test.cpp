@@ -172,8 +172,10 @@ TEST(Fidelity, TheWormKeepsItsFitness) {
   SimulationOptions o = default_simulation_options();
   const FidelityReport rep = check_fidelity(worm, o, 4, 2);
   // The exact solver is the default: its variants are the finer steps (QuickStep adds the
-  // exact solver and 4x its iterations).
-  ASSERT_EQ(rep.variants.size(), o.stepper == Stepper::Exact ? 3u : 5u);
+  // exact solver and 4x its iterations), then the other engine's row.
+  ASSERT_EQ(rep.variants.size(), o.stepper == Stepper::Exact ? 4u : 6u);
+  EXPECT_EQ(rep.variants.back().name, "mujoco");
+  EXPECT_FALSE(rep.variants.back().in_verdict);
   EXPECT_GT(rep.score, 2.0);
   for (const FidelityVariant& v : rep.variants) {
     EXPECT_TRUE(v.result.valid) << v.name;

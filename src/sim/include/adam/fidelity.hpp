@@ -4,6 +4,9 @@
 // it), then re-simulated on held-out trials, trials whose seeds no training evaluation uses,
 // at the default step, at dt/2 and dt/4, with the exact solver and with 4x the QuickStep
 // iterations. Each variant's held-out median over the training score is its retention.
+// A last row runs the held-out trials in the other engine (MuJoCo for ODE and back): how much
+// of the score survives a different contact and actuator model; it is reported with its own
+// threshold and is not part of the verdict (docs/simulation.md, "The MuJoCo engine").
 // An energy audit (positive motor work, the ground's net work, penetration, time in the
 // air) tells whether the robot moves by its motors or by the simulator's leaks.
 #pragma once
@@ -25,6 +28,8 @@ struct FidelityCriteria {
   double max_unexplained_share = 0.05; ///< energy gained from nowhere (kinetic + potential change beyond the motors' and the ground's work) over the motors' positive work, worst trial
   double max_penetration_cubes = 0.1;  ///< deepest ground contact, in cube edges (one impact step at ~10 m/s)
   double max_dt_s = 0.01;            ///< the largest step the convergence study covers
+  double min_engine_retention = 0.6; ///< held-out median in the other engine / training score (reported, not part of the verdict)
+  bool other_engine = true;          ///< add the other engine's row
 };
 
 /// One variant of the physics, on held-out trials.
@@ -35,6 +40,7 @@ struct FidelityVariant {
   double median = 0, q1 = 0, q3 = 0, min = 0;  ///< of the trials' fitness (m)
   double retention = 0;              ///< median / training score (1 when both are 0)
   bool passes = false;
+  bool in_verdict = true;            ///< false for the other engine's row: reported beside the verdict
 };
 
 struct FidelityReport {

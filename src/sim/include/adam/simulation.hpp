@@ -34,6 +34,25 @@ enum class Stepper : std::uint8_t {
   Exact,  ///< dWorldStep: Dantzig LCP, O(constraints^3); uses no random generator
 };
 
+/// The physics engine of an evaluation (docs/simulation.md, "The MuJoCo engine").
+enum class Engine : std::uint8_t {
+  Ode,     ///< ODE 0.16, Adam's own (the default)
+  Mujoco,  ///< MuJoCo 2.2, built from the same compiled model (adam/sim_model.hpp)
+};
+
+/// MuJoCo's integrator (engine mujoco only).
+enum class MujocoIntegrator : std::uint8_t {
+  Implicit,  ///< implicit in velocity: stable with the stiff servo (the default)
+  Euler,     ///< semi-implicit Euler
+  Rk4,       ///< 4th-order Runge-Kutta
+};
+
+/// "ode", "mujoco"; "implicit", "euler", "rk4". The parsers throw std::invalid_argument.
+const char* to_string(Engine e);
+Engine parse_engine(const std::string& name);
+const char* to_string(MujocoIntegrator i);
+MujocoIntegrator parse_mujoco_integrator(const std::string& name);
+
 /// How the trials of one evaluation are scored (docs/simulation.md, "Trials").
 enum class TrialStatistic : std::uint8_t {
   Mean,    ///< mean over trials
@@ -52,6 +71,8 @@ struct SimulationOptions {
   double time_s = 10.0;             ///< simulated duration of run() (s)
   double dt_s = 0.01;               ///< step size (s); docs/simulation.md, "Convergence study"
   Stepper stepper = Stepper::Exact;  ///< the exact LCP (was QuickStep: its champions did not survive the exact solver)
+  Engine engine = Engine::Ode;      ///< which engine runs the evaluation (ODE's settings above apply to ODE only)
+  MujocoIntegrator mujoco_integrator = MujocoIntegrator::Implicit;  ///< MuJoCo's integrator (engine mujoco)
   int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
   std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator
@@ -70,7 +91,8 @@ struct SimulationOptions {
   double friction = 1.0;            ///< Coulomb friction coefficient mu (pyramid approximation)
   double contact_erp = 0.2;         ///< contact softness: error reduction per step
   double contact_cfm = 1e-5;        ///< contact softness: constraint force mixing
-  int max_contacts = 4;             ///< contact points per colliding geom pair, 1..16
+  int max_contacts = 4;             ///< contact points per colliding geom pair, 1..16 (ODE)
+  int mujoco_substeps = 4;          ///< MuJoCo steps per control step dt (engine mujoco; docs/simulation.md, "The MuJoCo engine")
   double contact_max_correcting_vel = 1e30;  ///< fastest velocity (m/s) at which contacts push penetration out (>= 1e30: no cap, ODE's default)
   double contact_surface_layer = 0.0;        ///< penetration (m) contacts leave uncorrected
 

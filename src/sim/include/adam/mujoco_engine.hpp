@@ -1,0 +1,67 @@
+// The second engine: one evaluation of a placed robot in MuJoCo 2.2 (docs/simulation.md,
+// "The MuJoCo engine"). Built from the same compiled model as the ODE world (adam::compile)
+// through its MJCF (adam::mjcf), with the same controller, settling, trials, guards and
+// result as adam::Simulation, so that simulate_trial() can run either engine.
+//
+// Deterministic: MuJoCo's step uses no random numbers and no threads; the same robot and
+// options give bit-identical results.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adam/placement.hpp"
+#include "adam/robot_spec.hpp"
+#include "adam/sim_model.hpp"
+#include "adam/simulation.hpp"
+
+namespace adam {
+
+class MujocoSimulation {
+ public:
+  /// Builds the MuJoCo model. Throws std::invalid_argument for unusable options or hinges and
+  /// std::runtime_error when MuJoCo rejects the model.
+  MujocoSimulation(const RobotSpec& robot, const Placement& placement,
+                   const SimulationOptions& options = default_simulation_options());
+  ~MujocoSimulation();
+  MujocoSimulation(MujocoSimulation&&) noexcept;
+  MujocoSimulation& operator=(MujocoSimulation&&) noexcept;
+
+  bool step();
+  SimResult run(double time_s);
+  bool settle(double seconds);
+  SimResult result() const;
+  bool valid() const;
+  const std::string& invalid_reason() const;
+  const Trajectory& trajectory() const;
+  Eigen::Vector3d head_position() const;
+  /// Hinge angle q of module i relative to its initial angle (rad); 0 for rigid hinges.
+  double hinge_angle_rad(std::size_t module) const;
+  /// World pose of cube k of module i (after run() or settle()).
+  Pose cube_pose(std::size_t module, int k) const;
+
+  /// What MuJoCo compiled (for the tests that ODE and MuJoCo agree on the robot).
+  struct BodyInfo {
+    std::string name;
+    double mass_kg = 0;
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();        ///< world (m)
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();    ///< about the centre of mass, world axes
+  };
+  struct JointInfo {
+    std::string name;
+    Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world (m)
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();    ///< world, oriented so that qpos = q
+    double lo_rad = 0, hi_rad = 0;                     ///< range (powered hinges)
+  };
+  std::vector<BodyInfo> bodies() const;   ///< without the world body
+  std::vector<JointInfo> joints() const;  ///< hinge joints, without the free joint
+  const SimModel& model() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m;
+};
+
+}  // namespace adam

@@ -1,0 +1,157 @@
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "adam/export.hpp"
+#include "mujoco_settings.hpp"
+
+namespace adam {
+namespace {
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+struct Num {
+  double v;
+};
+std::ostream& operator<<(std::ostream& os, Num n) {
+  std::ostringstream s;
+  s.precision(17);
+  s << n.v;
+  return os << s.str();
+}
+std::string v3(const Eigen::Vector3d& v) {
+  std::ostringstream os;
+  os << Num{v.x()} << ' ' << Num{v.y()} << ' ' << Num{v.z()};
+  return os.str();
+}
+std::string quat(const Eigen::Matrix3d& r) {
+  const Eigen::Quaterniond q(r);
+  std::ostringstream os;
+  os << Num{q.w()} << ' ' << Num{q.x()} << ' ' << Num{q.y()} << ' ' << Num{q.z()};
+  return os.str();
+}
+
+}  // namespace
+
+std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std::string& model_name) {
+  const detail::MujocoSettings ms = detail::mujoco_settings(opt);
+  const double h = model.cube_size_m / 2;
+  // The bodies form a tree over the hinges (the module tree with rigid joins contracted);
+  // MuJoCo nests them, rooted at the head's body.
+  std::vector<std::vector<int>> edges(model.bodies.size());  // joint indices at each body
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    edges[model.joints[j].body1].push_back(static_cast<int>(j));
+    edges[model.joints[j].body2].push_back(static_cast<int>(j));
+  }
+  std::ostringstream xml;
+  xml << "<mujoco model=\"" << xml_escape(model_name) << "\">\n"
+      << "  <!-- Written by adam (docs/export.md). Controller: every powered hinge's velocity\n"
+      << "       actuator gets ctrl = " << Num{opt.motor_gain_per_s}
+      << " * (target - qpos), target = clamp(A sin(w t + phi), -lo, hi),\n"
+      << "       with A, w, phi in the custom numeric adam.<joint> and lo, hi its range; the ctrlrange\n"
+      << "       is the servo's speed limit, the forcerange its torque limit. qpos = 0 at the initial angle. -->\n"
+      << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
+      << "  <!-- Adam sets the controls every " << Num{opt.dt_s} << " s (" << opt.mujoco_substeps
+      << " MuJoCo steps). -->\n"
+      << "  <option timestep=\"" << Num{opt.dt_s / opt.mujoco_substeps} << "\" gravity=\"0 0 " << Num{-opt.gravity_mps2}
+      << "\" integrator=\"" << ms.integrator << "\" cone=\"" << ms.cone << "\" iterations=\"" << ms.iterations
+      << "\"/>\n"
+      // MuJoCo 2.2 preallocates contacts and constraint rows (its default of 100 overflows for
+      // worms of 20 modules): 8 contacts per cube, 6 rows per contact and the joints' limits.
+      << "  <size nconmax=\"" << 16 * model.module_count() + 8 << "\" njmax=\"" << 100 * model.module_count() + 50
+      << "\"/>\n"
+      << "  <default>\n"
+      << "    <geom condim=\"3\" friction=\"" << Num{ms.friction} << " 0 0\" solref=\"" << Num{ms.solref_timeconst_s}
+      << ' ' << Num{ms.solref_dampratio} << "\"/>\n"
+      << "  </default>\n";
+  xml << "  <custom>\n"
+      << "    <numeric name=\"adam.motor_gain\" data=\"" << Num{opt.motor_gain_per_s} << "\"/>\n";
+  for (const SimJoint& j : model.joints)
+    if (j.kind == JointKind::Powered)
+      xml << "    <numeric name=\"adam." << xml_escape(j.name) << "\" data=\"" << Num{j.amplitude_rad} << ' '
+          << Num{j.omega_rps} << ' ' << Num{j.phase_rad} << "\"/>\n";
+  xml << "  </custom>\n  <worldbody>\n"
+      << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\"/>\n";
+  std::ostringstream act;
+  // Iterative depth-first writing of the nested bodies.
+  struct Item {
+    int body, parent, via;
+    bool close;
+  };
+  std::vector<Item> stack = {{model.head_body, -1, -1, false}};
+  int depth = 1;
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    if (it.close) {
+      --depth;
+      xml << std::string(2 * depth + 2, ' ') << "</body>\n";
+      continue;
+    }
+    const SimBody& b = model.bodies[it.body];
+    const Pose rel = it.parent < 0 ? b.frame : model.bodies[it.parent].frame.inverse() * b.frame;
+    const std::string pad(2 * depth + 2, ' ');
+    xml << pad << "<body name=\"" << xml_escape(b.name) << "\" pos=\"" << v3(rel.position) << "\" quat=\""
+        << quat(rel.rotation) << "\">\n";
+    const Pose inv = b.frame.inverse();
+    if (it.parent < 0) {
+      xml << pad << "  <freejoint name=\"root\"/>\n";
+    } else {
+      const SimJoint& j = model.joints[it.via];
+      // q turns body2 (cube 1) by -q about the axis relative to body1 (cube 0): the child's
+      // axis is -axis when the child is body2, +axis when it is body1, and qpos = q.
+      const Eigen::Vector3d axis = inv.rotation * j.axis * (j.body2 == it.body ? -1.0 : 1.0);
+      xml << pad << "  <joint name=\"" << xml_escape(j.name) << "\" type=\"hinge\" pos=\"" << v3(inv.apply(j.anchor))
+          << "\" axis=\"" << v3(axis) << "\"";
+      if (j.kind == JointKind::Powered) {
+        xml << " limited=\"true\" range=\"" << Num{-j.lo_rad} << ' ' << Num{j.hi_rad} << "\"";
+        if (j.max_torque_nm > 0) {
+          act << "    <velocity name=\"" << xml_escape(j.name) << "\" joint=\"" << xml_escape(j.name) << "\" kv=\""
+              << Num{ms.servo_kv} << "\"";
+          if (std::isfinite(j.max_torque_nm))
+            act << " forcelimited=\"true\" forcerange=\"" << Num{-j.max_torque_nm} << ' ' << Num{j.max_torque_nm} << "\"";
+          if (std::isfinite(j.max_speed_rps))
+            act << " ctrllimited=\"true\" ctrlrange=\"" << Num{-j.max_speed_rps} << ' ' << Num{j.max_speed_rps} << "\"";
+          act << "/>\n";
+        }
+      } else {
+        xml << " stiffness=\"" << Num{j.spring} << "\" damping=\"" << Num{j.damping} << "\"";
+      }
+      xml << "/>\n";
+    }
+    for (std::size_t k = 0; k < b.cubes.size(); ++k) {
+      const Pose& local = b.cube_local[k];
+      xml << pad << "  <geom name=\"" << xml_escape(model.cube_names[static_cast<std::size_t>(b.cubes[k])])
+          << "\" type=\"box\" size=\"" << Num{h} << ' ' << Num{h} << ' ' << Num{h} << "\" mass=\""
+          << Num{model.cube_mass_kg} << "\" pos=\"" << v3(local.position) << "\" quat=\"" << quat(local.rotation)
+          << "\"/>\n";
+    }
+    stack.push_back({it.body, it.parent, it.via, true});
+    ++depth;
+    // Children in reverse so that they are written in joint order.
+    for (auto e = edges[it.body].rbegin(); e != edges[it.body].rend(); ++e) {
+      const SimJoint& j = model.joints[*e];
+      const int other = j.body1 == it.body ? j.body2 : j.body1;
+      if (other != it.parent) stack.push_back({other, it.body, *e, false});
+    }
+  }
+  xml << "  </worldbody>\n  <actuator>\n" << act.str() << "  </actuator>\n</mujoco>\n";
+  return xml.str();
+}
+
+}  // namespace adam
