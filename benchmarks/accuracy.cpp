@@ -410,8 +410,10 @@ std::string accuracy_text(const AccuracyReport& report) {
     if (s.speedup_applicable) {
       if (s.mujoco_match)
         out << "; at equal accuracy MuJoCo " << s.mujoco_match_config << " dt " << fmt("%g", s.mujoco_match_dt_s)
-            << " costs " << fmt("%.3g", s.speedup_vs_mujoco) << "x the default (speedup "
-            << fmt("%.3g", s.speedup_vs_mujoco) << ")";
+            << " (error <= the default's) costs " << fmt("%.3g", s.speedup_vs_mujoco)
+            << "x the default's wall time per simulated s: speedup " << fmt("%.3g", s.speedup_vs_mujoco)
+            << (s.speedup_vs_mujoco < 1 ? " (MuJoCo " + fmt("%.3g", 1 / s.speedup_vs_mujoco) + "x faster)"
+                                        : " (the default " + fmt("%.3g", s.speedup_vs_mujoco) + "x faster)");
       else
         out << "; at equal accuracy: none (no MuJoCo configuration is as accurate)";
     }
