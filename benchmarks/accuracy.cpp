@@ -46,11 +46,14 @@ AccuracyConfig ode_exact(double dt, bool reference = false) {
   return c;
 }
 
-AccuracyConfig mujoco(MujocoIntegrator integrator, double dt, bool reference = false) {
+// MuJoCo at one substep: dt is its step (and the control step). The engine's default sets the
+// controls every dt and takes `substeps` MuJoCo steps of dt / substeps: "implicit x4".
+AccuracyConfig mujoco(MujocoIntegrator integrator, double dt, bool reference = false, int substeps = 1) {
   AccuracyConfig c;
   c.engine = Engine::Mujoco;
-  c.config = to_string(integrator);
+  c.config = std::string(to_string(integrator)) + (substeps > 1 ? " x" + std::to_string(substeps) : "");
   c.dt_s = dt;
+  c.substeps = substeps;
   c.integrator = integrator;
   c.reference = reference;
   return c;
@@ -121,6 +124,7 @@ const char* family_colour(const std::string& engine, const std::string& config) 
     return "#2ca02c";  // exact
   }
   if (config == "implicit") return "#d62728";
+  if (config == "implicit x4") return "#8c564b";
   if (config == "euler") return "#ff7f0e";
   return "#9467bd";  // rk4
 }
@@ -140,6 +144,8 @@ std::vector<AccuracyConfig> accuracy_configs() {
   for (double dt : {0.01, 0.005, 0.0025}) c.push_back(mujoco(MujocoIntegrator::Implicit, dt));
   for (double dt : {0.005, 0.0025}) c.push_back(mujoco(MujocoIntegrator::Euler, dt));
   for (double dt : {0.01, 0.005}) c.push_back(mujoco(MujocoIntegrator::Rk4, dt));
+  const SimulationOptions d = default_simulation_options();
+  c.push_back(mujoco(MujocoIntegrator::Implicit, d.dt_s, false, d.mujoco_substeps));
   c.push_back(mujoco(MujocoIntegrator::Implicit, 0.000625, true));
   return c;
 }
@@ -154,6 +160,7 @@ SimulationOptions accuracy_options(const AccuracyConfig& config, double time_s, 
     o.quick_iterations = config.quick_iterations;
   } else {
     o.mujoco_integrator = config.integrator;
+    o.mujoco_substeps = config.substeps;
   }
   return o;
 }
@@ -440,7 +447,7 @@ std::string accuracy_svg(const AccuracyReport& report) {
     << report.trials << " trials, " << fmt("%g", report.time_s) << " s; points labelled by dt</text>\n";
   const std::vector<std::pair<std::string, std::string>> families = {
       {"ode", "quick it10"}, {"ode", "quick it40"}, {"ode", "exact"},
-      {"mujoco", "implicit"}, {"mujoco", "euler"}, {"mujoco", "rk4"}};
+      {"mujoco", "implicit"}, {"mujoco", "euler"}, {"mujoco", "rk4"}, {"mujoco", "implicit x4"}};
   for (std::size_t f = 0; f < families.size(); ++f) {
     const double x = 8 + static_cast<double>(f) * 118, y = 32;
     o << "<line x1=\"" << x << "\" y1=\"" << y - 3 << "\" x2=\"" << x + 18 << "\" y2=\"" << y - 3 << "\" stroke=\""

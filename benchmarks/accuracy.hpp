@@ -31,11 +31,12 @@ namespace adam::bench {
 /// One engine configuration of the study.
 struct AccuracyConfig {
   Engine engine = Engine::Ode;
-  std::string config;  ///< "quick it10", "quick it40", "exact", "implicit", "euler", "rk4"
+  std::string config;  ///< "quick it10", "quick it40", "exact", "implicit", "euler", "rk4", "implicit x4"
   double dt_s = 0.01;
   Stepper stepper = Stepper::Exact;            ///< ODE
   int quick_iterations = 10;                   ///< ODE QuickStep
   MujocoIntegrator integrator = MujocoIntegrator::Implicit;  ///< MuJoCo
+  int substeps = 1;        ///< MuJoCo steps per control step dt ("implicit x4": --engine mujoco's default)
   bool reference = false;  ///< the engine's converged reference
 };
 
@@ -108,7 +109,7 @@ std::vector<std::pair<std::string, RobotSpec>> accuracy_robots(std::vector<std::
 /// trial a job of its own, so everything but the timings is deterministic and independent of
 /// `threads`). `progress` gets one line per robot. Throws std::invalid_argument for time_s
 /// <= 0 (or not finite), trials outside 1..1000 or threads < 1.
-AccuracyReport run_accuracy(const std::vector<std::pair<std::string, RobotSpec>>& robots, double time_s = 2.0,
+AccuracyReport run_accuracy(const std::vector<std::pair<std::string, RobotSpec>>& robots, double time_s = 0.5,
                             int trials = 4, const std::function<void(const std::string&)>& progress = {},
                             int threads = 1);
 

@@ -34,7 +34,7 @@ int run_bench(int argc, char** argv) {
       "error against cost of ODE and MuJoCo configurations (Erez, Tassa and Todorov 2015), each engine against "
       "its own converged reference");
   bool acc_json = false;
-  double acc_time = 2.0;
+  double acc_time = 0.5;
   int acc_trials = 4;
   std::string acc_svg;
   accuracy->add_flag("--json", acc_json,
@@ -54,7 +54,8 @@ int run_bench(int argc, char** argv) {
   accuracy->footer(
       "Robots worm5, worm20, quadruped and data/evolved.adam (skipped with a note when absent). Configurations:\n"
       "ODE QuickStep 10 and 40 iterations at dt 0.01, 0.005, 0.0025; ODE exact at 0.01 (Adam's default), 0.005;\n"
-      "MuJoCo implicit at 0.01, 0.005, 0.0025; euler at 0.005, 0.0025; rk4 at 0.01, 0.005.\n"
+      "MuJoCo implicit at 0.01, 0.005, 0.0025; euler at 0.005, 0.0025; rk4 at 0.01, 0.005 (one MuJoCo step per\n"
+      "control step); implicit x4: --engine mujoco's default, controls every 0.01 s, 4 MuJoCo steps of 0.0025 s.\n"
       "The engines differ in their contact model, so they do not converge to the same motion: each\n"
       "configuration is compared with its own engine's converged reference, ODE exact at dt 0.00125 and\n"
       "MuJoCo implicit at dt 0.000625 (their rows have error 0).\n"

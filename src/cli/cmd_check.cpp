@@ -7,6 +7,8 @@
 
 #include <optional>
 
+#include "adam/sim_model.hpp"
+
 #include "adam/geometry_json.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
@@ -107,6 +109,18 @@ int run_check(int argc, char** argv) {
       swept = sweep_hinges(robot, gopt.placement, sopt);
     }
     const int rc = geo.validation.valid ? kExitOk : kExitFailure;
+    // The rigid bodies and hinge joints every engine and exporter builds (adam/sim_model.hpp).
+    SimulationOptions sim_opt = default_simulation_options();
+    sim_opt.cube_size_m = cube_size;
+    sim_opt.cube_mass_kg = cube_mass;
+    PlacementOptions popt;
+    popt.cube_size_m = cube_size;
+    std::optional<SimModel> model;
+    try {
+      model = compile(robot, place(robot, popt), sim_opt);
+    } catch (const std::invalid_argument&) {
+      // A hinge ODE could not simulate (e.g. a stop outside (-180, 180)): no model to count.
+    }
     if (json) {
       nlohmann::json out = geometry_json(robot, geo);
       out["file"] = name;
@@ -125,6 +139,11 @@ int run_check(int argc, char** argv) {
       }
       if (!warnings.empty()) out["warnings"] = warnings;
       out["body_parts"] = script.parts.size();
+      if (model) {
+        out["bodies"] = model->bodies.size();
+        out["joints"] = model->joints.size();
+        out["mass_kg"] = model->total_mass_kg;
+      }
       nlohmann::json mods = nlohmann::json::array();
       for (std::size_t i = 0; i < robot.size(); ++i) mods.push_back(module_json(robot, i));
       out["module_list"] = mods;
@@ -142,7 +161,9 @@ int run_check(int argc, char** argv) {
     const Descriptors& d = geo.descriptors;
     std::cout << name << ": " << (geo.validation.valid ? "valid" : "INVALID") << ", " << robot.size()
               << " modules (" << powered << " powered, " << elastic << " elastic, "
-              << robot.size() - powered - elastic << " rigid), " << script.parts.size() << " body parts\n";
+              << robot.size() - powered - elastic << " rigid), " << script.parts.size() << " body parts";
+    if (model) std::cout << ", " << model->bodies.size() << " rigid bodies as simulated and exported";
+    std::cout << "\n";
     if (!geo.validation.valid) std::cout << "  " << validation_message(robot, geo.validation) << "\n";
     std::cout << "  tree depth " << d.tree_depth << ", " << d.limbs << " limbs, mass " << human(d.total_mass_kg)
               << " kg, extents " << human(d.extents().x()) << " x " << human(d.extents().y()) << " x "

@@ -152,6 +152,9 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     mm = mj_loadXML(name, vfs.get(), err, sizeof err);
     mj_deleteVFS(vfs.get());
     if (!mm) throw std::runtime_error(std::string("MuJoCo rejected the model Adam wrote: ") + err);
+    // A model MuJoCo loads with a warning is not the model Adam meant: refuse it too (so every
+    // robot the tests build also proves that its MJCF loads without warnings).
+    if (err[0] != '\0') throw std::runtime_error(std::string("MuJoCo warned when loading the model Adam wrote: ") + err);
   }
   mm->opt.enableflags |= mjENBL_ENERGY;
   kv = detail::mujoco_settings(opt).servo_kv;
@@ -213,7 +216,9 @@ void MujocoSimulation::Impl::after_substep() {
   // actuators' force and velocity, the contacts.
   const double excess = mechanical_energy() - energy_start - motor_net_work;
   max_excess = std::max(max_excess, excess);
-  if (opt.max_energy_gain < std::numeric_limits<double>::infinity() &&
+  // RK4 applies the servos' torques at four stages; their work is not known from the one
+  // actuator_force MuJoCo keeps, so the guard is off there (docs/simulation.md).
+  if (opt.max_energy_gain < std::numeric_limits<double>::infinity() && opt.mujoco_integrator != MujocoIntegrator::Rk4 &&
       excess > opt.max_energy_gain * motor_work + guard_slack_j) {
     reason = "energy from nowhere: the robot has " + num(excess) + " J more than its motors gave it (" +
              num(motor_work) + " J of positive work) at t = " + num(time()) + " s, an integrator or contact error (energy guard)";

@@ -138,12 +138,12 @@ contains "--sweep-samples range" "$T/err" "out of range [2, 1000]"
 
 # ---- discovery ---------------------------------------------------------------------------
 check "bench --help" 0 "$ADAM" bench --help
-for sub in sim suite mpi; do contains "bench --help lists $sub" "$T/out" "  $sub "; done
+for sub in sim accuracy suite mpi; do contains "bench --help lists $sub" "$T/out" "  $sub "; done
 check "bench nope" 2 "$ADAM" bench nope
 contains "bench nope message" "$T/err" "unknown bench subcommand 'nope'"
-contains "bench nope lists" "$T/err" "sim, suite and mpi"
+contains "bench nope lists" "$T/err" "sim, accuracy, suite and mpi"
 check "bench alone" 2 "$ADAM" bench
-contains "bench alone lists" "$T/err" "sim, suite and mpi"
+contains "bench alone lists" "$T/err" "sim, accuracy, suite and mpi"
 check "-open without a file" 2 "$ADAM" -open
 contains "-open needs a FILE" "$T/err" "-open needs a FILE"
 lacks "-open not an unknown command" "$T/err" "unknown command"

@@ -81,7 +81,9 @@ contains "stops" "$T/out" 'upper="0.78539816339744828"'
 check "mjcf options" 0 "$ADAM" export "$T/two.adam" --format mjcf --motor-gain 5 --friction 0.5 --dt 0.005 --cube-size 0.1
 contains "--motor-gain" "$T/out" '<numeric name="adam.motor_gain" data="5"/>'
 contains "--friction" "$T/out" 'friction="0.5 0 0"'
-contains "--dt" "$T/out" 'timestep="0.0050000000000000001"'
+# MuJoCo steps 4 times per control step --dt (--mujoco-substeps).
+contains "--dt" "$T/out" 'timestep="0.00125"'
+contains "--dt control step" "$T/out" 'controls every 0.0050000000000000001 s (4 MuJoCo steps)'
 contains "--cube-size" "$T/out" 'size="0.050000000000000003 0.050000000000000003 0.050000000000000003"'
 
 # check_urdf on every example robot and on a 50-module worm of powered and soft hinges.
@@ -109,6 +111,29 @@ if command -v check_urdf >/dev/null; then
 else
   echo "SKIP check_urdf: not installed (Debian: apt-get install liburdfdom-tools)"
 fi
+
+# Every data robot: the MJCF's bodies and total cube mass, and the URDF's links, are those
+# `adam check --json` reports (bodies, mass_kg) -- the issue's check on hidden robots.
+for f in "$DATA"/*.adam; do
+  name=$(basename "$f" .adam)
+  "$ADAM" check --json "$f" >"$T/check.json" 2>/dev/null
+  "$ADAM" export "$f" --format mjcf >"$T/agree.xml" 2>/dev/null
+  "$ADAM" export "$f" --format urdf >"$T/agree.urdf" 2>/dev/null
+  if python3 - "$T/check.json" "$T/agree.xml" "$T/agree.urdf" <<'PY'
+import json, re, sys
+c = json.load(open(sys.argv[1]))
+x = open(sys.argv[2]).read()
+u = open(sys.argv[3]).read()
+bodies = len(re.findall(r"<body ", x))
+mass = sum(float(m) for m in re.findall(r'<geom name="[^"]*" type="box" size="[^"]*" mass="([^"]*)"', x))
+links = len(re.findall(r"<link ", u))
+ok = bodies == c["bodies"] == links and abs(mass - c["mass_kg"]) < 1e-9
+if not ok:
+    print(f"check {c['bodies']} bodies {c['mass_kg']} kg; MJCF {bodies} bodies {mass} kg; URDF {links} links")
+sys.exit(0 if ok else 1)
+PY
+  then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL $name: export and check disagree"; fi
+done
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
