@@ -264,7 +264,11 @@ MujocoWorld::MujocoWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   PlacementOptions po;
   po.cube_size_m = opt.cube_size_m;
   m->sim_model = compile(robot, place(robot, po), opt);
-  const std::string xml = adam::mjcf(m->sim_model, opt);
+  // One MuJoCo step of dt per step() (the engine's default takes 4 per control step): the
+  // benchmark is an equal-step race.
+  SimulationOptions one = opt;
+  one.mujoco_substeps = 1;
+  const std::string xml = adam::mjcf(m->sim_model, one);
   static int counter = 0;
   std::filesystem::path dir;
   try {
