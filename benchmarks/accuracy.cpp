@@ -2,6 +2,8 @@
 // cost (Erez, Tassa and Todorov 2015). See accuracy.hpp for the protocol.
 #include "accuracy.hpp"
 
+#include "adam/xml_escape.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -103,19 +105,6 @@ std::string json_bool(bool b) { return b ? "true" : "false"; }
 
 // SVG -------------------------------------------------------------------------------------
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
 
 const char* family_colour(const std::string& engine, const std::string& config) {
   if (engine == "ode") {

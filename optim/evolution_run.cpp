@@ -83,7 +83,8 @@ json sim_json(const SimulationOptions& o) {
           {"trial_seed", o.trial_seed},
           {"statistic", to_string(o.statistic)},
           {"trial_yaw_deg", o.trial_yaw_deg},
-          {"trial_drop_m", o.trial_drop_m}};
+          {"trial_drop_m", o.trial_drop_m},
+          {"trial_friction", o.trial_friction}};
 }
 
 SimulationOptions sim_from(const json& j) {
@@ -126,6 +127,7 @@ SimulationOptions sim_from(const json& j) {
   o.statistic = parse_trial_statistic(j.value("statistic", std::string("mean")));
   o.trial_yaw_deg = j.value("trial_yaw_deg", 0.0);
   o.trial_drop_m = j.value("trial_drop_m", 0.0);
+  o.trial_friction = j.value("trial_friction", 1.0);
   // Runs made before the energy guard resume without it.
   o.max_energy_gain = j.contains("max_energy_gain") ? number_or_inf(j.at("max_energy_gain")) : inf;
   o.energy_gain_slack = j.value("energy_gain_slack", 0.05);

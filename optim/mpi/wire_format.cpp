@@ -10,7 +10,7 @@ namespace adam::wire {
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
 static_assert(sizeof(SimResult) == 240, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 256,
+static_assert(sizeof(SimulationOptions) == 264,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
@@ -123,6 +123,7 @@ void put(Writer& w, const SimulationOptions& o) {
   w.u8(static_cast<std::uint8_t>(o.statistic));
   w.f64(o.trial_yaw_deg);
   w.f64(o.trial_drop_m);
+  w.f64(o.trial_friction);
   w.u8(o.audit ? 1 : 0);
 }
 
@@ -179,6 +180,7 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.statistic = get_statistic(r);
   o.trial_yaw_deg = r.f64();
   o.trial_drop_m = r.f64();
+  o.trial_friction = r.f64();
   const std::uint8_t audit = r.u8();
   if (audit > 1) throw FormatError("audit: expected 0 or 1, got " + std::to_string(audit));
   o.audit = audit == 1;

@@ -87,6 +87,10 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
   app.add_option("--statistic", f.statistic, "how K trials score: mean, median or min (default " +
                                                  std::string(to_string(o.statistic)) + ")")
       ->check(CLI::IsMember({"mean", "median", "min"}));
+  app.add_option("--trial-friction", o.trial_friction,
+                 "each trial's friction is mu times a factor drawn log-uniformly in [1/F, F] (1: every trial at mu)")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
   app.add_option("--settle", o.settle_s, "seconds the motors hold the initial angles before the measured time")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

@@ -6,24 +6,12 @@
 #include <vector>
 
 #include "adam/export.hpp"
+#include "adam/xml_escape.hpp"
 #include "mujoco_settings.hpp"
 
 namespace adam {
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 struct Num {
   double v;

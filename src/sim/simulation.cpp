@@ -183,6 +183,7 @@ std::string check_options(const SimulationOptions& o) {
     return bad("statistic", "mean, median or min", static_cast<int>(o.statistic));
   if (!(o.trial_yaw_deg >= 0 && o.trial_yaw_deg <= 180)) return bad("trial_yaw_deg", "a range in [0, 180] degrees", o.trial_yaw_deg);
   if (!(o.trial_drop_m >= 0 && std::isfinite(o.trial_drop_m))) return bad("trial_drop_m", "a finite height >= 0", o.trial_drop_m);
+  if (!(o.trial_friction >= 1 && o.trial_friction <= 100)) return bad("trial_friction", "a factor in [1, 100]", o.trial_friction);
   // A run is a count of steps: refuse what no machine could step (and what overflows the count).
   if (o.time_s / o.dt_s > kMaxSteps || o.settle_s / o.dt_s > kMaxSteps)
     return "time_s / dt_s: expected at most " + num(kMaxSteps) + " steps, got " + num(std::max(o.time_s, o.settle_s) / o.dt_s);
@@ -879,6 +880,9 @@ TrialSetup trial_setup(const SimulationOptions& o, int k) {
   t.rng_seed = splitmix64(base ^ 1) ^ o.rng_seed;  // rng_seed (0) offsets every trial's QuickStep seed
   t.yaw_deg = (2 * unit_interval(splitmix64(base ^ 2)) - 1) * o.trial_yaw_deg;
   t.drop_m = unit_interval(splitmix64(base ^ 3)) * o.trial_drop_m * o.cube_size_m;
+  // A draw of its own, so that the other perturbations are those of runs without it.
+  if (o.trial_friction > 1)
+    t.friction_scale = std::exp((2 * unit_interval(splitmix64(base ^ 4)) - 1) * std::log(o.trial_friction));
   return t;
 }
 
@@ -904,6 +908,7 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     move_placement(pl, yaw, setup.drop_m);
     SimulationOptions o = options;
     o.rng_seed = setup.rng_seed;
+    o.friction = options.friction * setup.friction_scale;
     SimResult r = o.engine == Engine::Mujoco ? run_trial<MujocoSimulation>(robot, pl, o, trajectory)
                                              : run_trial<Simulation>(robot, pl, o, trajectory);
     // Positions in the trial's own frame (turned back by its yaw), so that directional

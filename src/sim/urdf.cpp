@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "adam/export.hpp"
+#include "adam/xml_escape.hpp"
 
 namespace adam {
 namespace {
@@ -22,20 +23,6 @@ namespace {
 /// infinite --max-speed or --max-torque): URDF limits are finite numbers.
 constexpr double kNoLimit = 1e6;
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 /// A number with 17 significant digits: what is read back is the double that was written
 /// (-0 as 0).

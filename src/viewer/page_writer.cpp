@@ -1,5 +1,7 @@
 #include "detail/page_writer.hpp"
 
+#include "adam/xml_escape.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,19 +13,6 @@
 namespace adam::detail {
 namespace {
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 /// JSON text that is safe inside <script>: "</" cannot close the element ("<\/" is the same
 /// string in JSON), and "<!--" cannot open a comment.
@@ -44,7 +33,7 @@ std::string render_page(const std::string& title, const nlohmann::json& data) {
   const std::string& tpl = web_page_template();
   const std::pair<const char*, std::string> fills[] = {
       {"@ADAM_GENERATOR@", "adam 0.1.0"},
-      {"@ADAM_TITLE@", html_escape(title)},
+      {"@ADAM_TITLE@", xml_escape(title)},
       {"@ADAM_CSS@", web_page_css()},
       {"@ADAM_DATA@", script_safe_json(data)},
       {"@ADAM_SCRIPT@", web_page_script()},

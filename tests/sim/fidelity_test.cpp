@@ -139,6 +139,34 @@ TEST(Trials, ChaoticTrialsDifferWhileATrialRepeatsBitForBit) {
   EXPECT_EQ(simulate_trial(r, o, trial_setup(o, 2)).state_hash, a.trials[2].state_hash);
 }
 
+// --trial-friction F: each trial's friction is mu times a factor drawn log-uniformly in
+// [1/F, F], from a draw of its own (the yaw, drop and reordering seed are those without it).
+TEST(Trials, FrictionPerturbationDrawsItsOwnFactor) {
+  SimulationOptions o = default_simulation_options();
+  SimulationOptions f = o;
+  f.trial_friction = 2;
+  double lo = 10, hi = 0;
+  for (int k = 0; k < 64; ++k) {
+    const TrialSetup a = trial_setup(o, k), b = trial_setup(f, k);
+    EXPECT_EQ(a.friction_scale, 1.0);
+    EXPECT_EQ(a.yaw_deg, b.yaw_deg);
+    EXPECT_EQ(a.drop_m, b.drop_m);
+    EXPECT_EQ(a.rng_seed, b.rng_seed);
+    EXPECT_GE(b.friction_scale, 0.5);
+    EXPECT_LE(b.friction_scale, 2.0);
+    lo = std::min(lo, b.friction_scale);
+    hi = std::max(hi, b.friction_scale);
+  }
+  EXPECT_LT(lo, 0.6);
+  EXPECT_GT(hi, 1.7);
+  // It reaches the physics: a trial at another friction is another run.
+  const RobotSpec worm = data("worm.adam");
+  o.time_s = f.time_s = 2;
+  EXPECT_NE(simulate_trial(worm, o, trial_setup(o, 0)).state_hash, simulate_trial(worm, f, trial_setup(f, 0)).state_hash);
+  f.trial_friction = 0.5;
+  EXPECT_FALSE(check_options(f).empty());
+}
+
 TEST(Trials, StatisticsAndInvalidTrials) {
   EXPECT_DOUBLE_EQ(apply_statistic(TrialStatistic::Median, {3, 1, 2, 10}), 2.5);
   EXPECT_DOUBLE_EQ(apply_statistic(TrialStatistic::Min, {3, 1, 2}), 1);

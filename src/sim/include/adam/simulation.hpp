@@ -124,6 +124,7 @@ struct SimulationOptions {
   TrialStatistic statistic = TrialStatistic::Min;   ///< how the K trial fitnesses become one (docs/simulation.md: the worst, chosen by measurement)
   double trial_yaw_deg = 180.0;     ///< start yaw drawn uniformly in [-this, this] (degrees)
   double trial_drop_m = 0.02;       ///< start height above resting drawn uniformly in [0, this] (m, times cube size)
+  double trial_friction = 1.0;      ///< friction of each trial: mu times a factor drawn log-uniformly in [1/this, this] (1: off)
 
   // Energy audit (costs a contact feedback per ground contact): work of the ground on the robot.
   bool audit = false;
@@ -258,6 +259,7 @@ struct TrialSetup {
   std::uint64_t rng_seed = 0;  ///< QuickStep's reordering seed
   double yaw_deg = 0.0;        ///< start rotation about the vertical through the head's origin
   double drop_m = 0.0;         ///< start height above resting on the ground
+  double friction_scale = 1.0; ///< the trial's friction over options.friction
 };
 TrialSetup trial_setup(const SimulationOptions& options, int k);
 
