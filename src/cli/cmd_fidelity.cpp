@@ -76,14 +76,18 @@ int run_fidelity(int argc, char** argv) {
         std::cout << line;
       }
       std::cout << "energy audit (default step, held-out trials, mean per trial):\n"
-                << "  motors' positive work   " << sig(rep.motor_work_j) << " J\n"
-                << "  ground's net work       " << sig(rep.ground_work_j) << " J (worst trial "
-                << sig(100 * rep.worst_ground_share, 3) << " % of the motors')\n"
-                << "  unexplained energy      " << sig(rep.unexplained_work_j) << " J (worst trial gains "
-                << sig(100 * rep.worst_unexplained_share, 3) << " % of the motors' work from nowhere)\n"
-                << "  deepest ground contact  " << sig(rep.max_penetration_m * 1000, 3) << " mm\n"
-                << "  airborne                " << sig(100 * rep.airborne_fraction, 3) << " % of steps\n"
-                << "  fastest body            " << sig(rep.max_body_speed_mps, 3) << " m/s\n"
+                << "  motors' positive work   " << sig(rep.motor_work_j) << " J\n";
+      if (rep.ground_audited)
+        std::cout << "  ground's net work       " << sig(rep.ground_work_j) << " J (worst trial "
+                  << sig(100 * rep.worst_ground_share, 3) << " % of the motors')\n"
+                  << "  unexplained energy      " << sig(rep.unexplained_work_j) << " J (worst trial gains "
+                  << sig(100 * rep.worst_unexplained_share, 3) << " % of the motors' work from nowhere)\n";
+      else
+        std::cout << "  ground's net work, unexplained energy, airborne share: audited in ODE only (the energy "
+                     "guard still bounds energy from nowhere)\n";
+      std::cout << "  deepest ground contact  " << sig(rep.max_penetration_m * 1000, 3) << " mm\n";
+      if (rep.ground_audited) std::cout << "  airborne                " << sig(100 * rep.airborne_fraction, 3) << " % of steps\n";
+      std::cout << "  fastest body            " << sig(rep.max_body_speed_mps, 3) << " m/s\n"
                 << "  energy beyond motors    " << sig(rep.max_excess_energy_j, 3) << " J (most in a trial)\n"
                 << "verdict: " << (rep.trustworthy ? "trustworthy" : "NOT trustworthy") << "\n";
       for (const std::string& r : rep.reasons) std::cout << "  - " << r << "\n";

@@ -40,7 +40,8 @@ std::string fidelity_json(const FidelityReport& rep, int indent) {
                                {"max_penetration_m", rep.max_penetration_m},
                                {"airborne_fraction", rep.airborne_fraction},
                                {"max_body_speed_mps", rep.max_body_speed_mps},
-                               {"max_excess_energy_j", rep.max_excess_energy_j}}},
+                               {"max_excess_energy_j", rep.max_excess_energy_j},
+                               {"ground_audited", rep.ground_audited}}},
                     {"trustworthy", rep.trustworthy},
                     {"reasons", rep.reasons}};
   return out.dump(indent);
@@ -149,6 +150,9 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   rep.max_body_speed_mps = d.result.max_body_speed_mps;
   rep.max_excess_energy_j = d.result.max_excess_energy_j;
   rep.unexplained_work_j = d.result.unexplained_work_j;
+  // The MuJoCo engine does not audit the ground: its zeros would pass the two energy criteria
+  // without having measured anything, so they are not applied (and reported as not audited).
+  rep.ground_audited = options.engine == Engine::Ode;
   for (const SimResult& t : d.result.trials) {
     const double work = std::max(t.motor_work_j, c.ground_work_floor_j);
     if (t.ground_work_j > c.ground_work_floor_j)
@@ -156,11 +160,11 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
     if (t.unexplained_work_j > c.ground_work_floor_j)
       rep.worst_unexplained_share = std::max(rep.worst_unexplained_share, t.unexplained_work_j / work);
   }
-  if (rep.worst_unexplained_share > c.max_unexplained_share)
+  if (rep.ground_audited && rep.worst_unexplained_share > c.max_unexplained_share)
     rep.reasons.push_back("the robot gains energy that neither its motors nor the ground gave it: up to " +
                           fmt(100 * rep.worst_unexplained_share) + " % of the motors' positive work in a trial (at most " +
                           fmt(100 * c.max_unexplained_share) + " % allowed): an energy leak of the integrator or the joints");
-  if (rep.worst_ground_share > c.max_ground_work_share)
+  if (rep.ground_audited && rep.worst_ground_share > c.max_ground_work_share)
     rep.reasons.push_back("the ground does net positive work on the robot: up to " + fmt(100 * rep.worst_ground_share) +
                           " % of the motors' positive work in a trial (at most " + fmt(100 * c.max_ground_work_share) +
                           " % allowed): an energy leak of the contact model");

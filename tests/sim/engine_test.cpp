@@ -202,3 +202,26 @@ TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
 
 }  // namespace
 }  // namespace adam
+
+namespace adam {
+namespace {
+
+// Under --engine mujoco the fidelity check's last row is ODE's, and the ground's audit (ODE
+// only) is reported as not done instead of as zeros that would pass.
+TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) {
+  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  SimulationOptions o = default_simulation_options();
+  o.engine = Engine::Mujoco;
+  o.time_s = 4;
+  const FidelityReport rep = check_fidelity(worm, o, 2, 2);
+  ASSERT_EQ(rep.variants.back().name, "ode");
+  EXPECT_FALSE(rep.variants.back().in_verdict);
+  EXPECT_EQ(rep.variants.front().options.engine, Engine::Mujoco);
+  EXPECT_FALSE(rep.ground_audited);
+  EXPECT_NE(fidelity_json(rep).find("\"ground_audited\": false"), std::string::npos);
+  o.engine = Engine::Ode;
+  EXPECT_TRUE(check_fidelity(worm, o, 2, 2).ground_audited);
+}
+
+}  // namespace
+}  // namespace adam
