@@ -1,5 +1,6 @@
 #include "sim_measure.hpp"
 
+#include "detail/ode_body.hpp"
 #include "detail/ode_runtime.hpp"
 
 #include <ode/ode.h>
@@ -44,12 +45,6 @@ STRUCTURE
 PARAMETERS
 )";
 
-void to_ode(const Eigen::Matrix3d& r, dMatrix3 out) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) out[4 * i + j] = r(i, j);
-    out[4 * i + 3] = 0;
-  }
-}
 
 }  // namespace
 
@@ -149,28 +144,10 @@ RawOdeWorld::RawOdeWorld(const RobotSpec& robot, const SimulationOptions& opt) :
   m->group = dJointGroupCreate(0);
   m->plane = dCreatePlane(nullptr, 0, 0, 1, 0);
   for (const SimBody& b : model.bodies) {
-    dBodyID body = dBodyCreate(m->world);
-    for (std::size_t k = 0; k < b.cubes.size(); ++k) {
-      const Pose& local = b.cube_local[k];
-      dMatrix3 r;
-      to_ode(local.rotation, r);
-      dGeomID geom = dCreateBox(m->space, s, s, s);
-      if (b.cubes[k] == 0) m->head = geom;
-      dGeomSetBody(geom, body);
-      dGeomSetOffsetPosition(geom, local.position.x(), local.position.y(), local.position.z());
-      dGeomSetOffsetRotation(geom, r);
-    }
-    dMass mass;
-    dMassSetZero(&mass);
-    mass.mass = b.mass_kg;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) mass.I[4 * i + j] = b.inertia(i, j);
-    dBodySetMass(body, &mass);
-    dMatrix3 r;
-    to_ode(b.frame.rotation, r);
-    dBodySetPosition(body, b.frame.position.x(), b.frame.position.y(), b.frame.position.z());
-    dBodySetRotation(body, r);
-    m->bodies.push_back(body);
+    std::vector<dGeomID> geoms;
+    m->bodies.push_back(detail::create_ode_body(m->world, m->space, b, s, &geoms));
+    for (std::size_t k = 0; k < b.cubes.size(); ++k)
+      if (b.cubes[k] == 0) m->head = geoms[k];
   }
   for (const SimJoint& sj : model.joints) {
     dJointID j = dJointCreateHinge(m->world, nullptr);
@@ -230,12 +207,6 @@ int RawOdeWorld::contacts() const { return m->contacts; }
 
 // ---------------------------------------------------------------------------------------
 // MuJoCo.
-
-std::string mjcf(const RobotSpec& robot, const SimulationOptions& opt) {
-  PlacementOptions po;
-  po.cube_size_m = opt.cube_size_m;
-  return adam::mjcf(compile(robot, place(robot, po), opt), opt);
-}
 
 struct MujocoWorld::Impl {
   mjModel* model = nullptr;

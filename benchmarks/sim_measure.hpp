@@ -45,9 +45,6 @@ class RawOdeWorld {
   std::unique_ptr<Impl> m;
 };
 
-/// adam::mjcf of the robot placed at its initial angles and compiled with `options`.
-std::string mjcf(const RobotSpec& robot, const SimulationOptions& options);
-
 /// The same robot in MuJoCo. Throws std::runtime_error when MuJoCo rejects the model.
 class MujocoWorld {
  public:

@@ -64,9 +64,9 @@ int run_export(int argc, char** argv) {
   // The shared simulation options: the servo limits, the step and MuJoCo's integrator go
   // into the model (the protocol's trials do not).
   add_simulation_options(app, opt, flags);
-  // The model's own quantities, unless the shared options hold them already.
+  // The model's own quantities (the shared options do not have them).
   auto add = [&](const std::string& name, double& value, const std::string& help, const CLI::Validator& check) {
-    if (app.get_option_no_throw(name) == nullptr) app.add_option(name, value, help)->check(check)->capture_default_str();
+    app.add_option(name, value, help)->check(check)->capture_default_str();
   };
   add("--cube-size", opt.cube_size_m, "edge of a cube (m)", CLI::PositiveNumber);
   add("--cube-mass", opt.cube_mass_kg, "mass of a cube (kg)", CLI::PositiveNumber);

@@ -1,5 +1,7 @@
 #include "adam/sim_model.hpp"
 
+#include "detail/ode_body.hpp"
+
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -39,12 +41,6 @@ class DisjointSets {
   std::vector<int> m_parent;
 };
 
-void to_ode(const Eigen::Matrix3d& r, dMatrix3 out) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) out[4 * i + j] = r(i, j);
-    out[4 * i + 3] = 0;
-  }
-}
 
 }  // namespace
 
@@ -128,7 +124,7 @@ SimModel compile(const RobotSpec& robot, const Placement& pl, const SimulationOp
       const Pose local = inv * pl.cubes[c];
       body.cube_local.push_back(local);
       dMatrix3 r;
-      to_ode(local.rotation, r);
+      detail::to_ode(local.rotation, r);
       dMass mc;
       dMassSetBoxTotal(&mc, opt.cube_mass_kg, s, s, s);
       dMassRotate(&mc, r);

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "detail/ode_body.hpp"
 #include "detail/ode_runtime.hpp"
 
 namespace adam {
@@ -22,7 +23,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
-constexpr double kMaxStopRad = kPi - 1e-6;  // ODE ignores stops outside (-pi, pi)
 constexpr int kMaxContactsCap = 16;
 constexpr int kMaxTrials = 1000;
 constexpr double kMaxSteps = 1e9;
@@ -33,12 +33,6 @@ std::string num(double v) {
   return os.str();
 }
 
-void to_ode(const Eigen::Matrix3d& r, dMatrix3 out) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) out[4 * i + j] = r(i, j);
-    out[4 * i + 3] = 0;
-  }
-}
 
 Eigen::Matrix3d from_ode(const dReal* r) {
   Eigen::Matrix3d m;
@@ -70,10 +64,7 @@ struct Hinge {
   HingeKind kind = HingeKind::Rigid;
   dJointID joint = nullptr;
   dJointFeedback feedback{};
-  double lo_rad = 0, hi_rad = 0;         // allowed deviation: [-lo, hi]
-  double fmax = 0;                       // min(script Fmax, the servo's stall torque)
-  double amp_rad = 0, omega_rps = 0, phase_rad = 0;
-  double spring = 0, damping = 0;        // elastic (N m/rad, N m s/rad)
+  SimJoint spec;                         // the compiled hinge: stops, servo, oscillator, spring
   bool explicit_spring = false;          // elastic torque applied explicitly (else implicit stop)
   double angle_rad = 0;                  // unwrapped, relative to the initial angle
   double raw_angle_rad = 0;              // last dJointGetHingeAngle
@@ -304,7 +295,7 @@ struct Simulation::Impl {
     // The springs of elastic hinges store 1/2 k q^2 (both forms: the explicit torque -k q and
     // the implicit stop at q = 0 model the same spring).
     for (int i : jointed)
-      if (hinges[i].kind == HingeKind::Elastic) e += 0.5 * hinges[i].spring * hinges[i].angle_rad * hinges[i].angle_rad;
+      if (hinges[i].kind == HingeKind::Elastic) e += 0.5 * hinges[i].spec.spring * hinges[i].angle_rad * hinges[i].angle_rad;
     return e;
   }
   bool self_contact_possible();
@@ -367,34 +358,15 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   for (std::size_t b = 0; b < nb; ++b) {
     const SimBody& mb = model.bodies[b];
     traj.body_cubes.push_back(mb.cubes);
-    dBodyID body = dBodyCreate(world);
     for (std::size_t k = 0; k < mb.cubes.size(); ++k) {
-      const int c = mb.cubes[k];
-      const Pose& local = mb.cube_local[k];
-      cube_in_body[c] = local;
-      traj.cube_local[c] = pose7(local);
-      dMatrix3 r;
-      to_ode(local.rotation, r);
-      dGeomID g = dCreateBox(space, s, s, s);
-      dGeomSetBody(g, body);
-      dGeomSetOffsetPosition(g, local.position.x(), local.position.y(), local.position.z());
-      dGeomSetOffsetRotation(g, r);
+      cube_in_body[mb.cubes[k]] = mb.cube_local[k];
+      traj.cube_local[mb.cubes[k]] = pose7(mb.cube_local[k]);
     }
-    dMass mass;
-    dMassSetZero(&mass);
-    mass.mass = mb.mass_kg;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) mass.I[4 * i + j] = mb.inertia(i, j);
-    dBodySetMass(body, &mass);
+    bodies[b] = detail::create_ode_body(world, space, mb, s);
+    dBodySetData(bodies[b], reinterpret_cast<void*>(static_cast<std::intptr_t>(b)));
     body_mass[b] = mb.mass_kg;
     body_inertia[b] = mb.inertia;
     total_mass += mb.mass_kg;
-    dMatrix3 r;
-    to_ode(mb.frame.rotation, r);
-    dBodySetPosition(body, mb.frame.position.x(), mb.frame.position.y(), mb.frame.position.z());
-    dBodySetRotation(body, r);
-    dBodySetData(body, reinterpret_cast<void*>(static_cast<std::intptr_t>(b)));
-    bodies[b] = body;
   }
   prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
 
@@ -430,24 +402,17 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     h.body2 = b2;
     ++joint_count;
     jointed.push_back(static_cast<int>(i));
+    h.spec = j;
     if (j.kind == JointKind::Powered) {
       h.kind = HingeKind::Powered;
-      h.lo_rad = j.lo_rad;
-      h.hi_rad = j.hi_rad;
-      h.fmax = j.max_torque_nm;
-      h.amp_rad = j.amplitude_rad;
-      h.omega_rps = j.omega_rps;
-      h.phase_rad = j.phase_rad;
-      dJointSetHingeParam(h.joint, dParamLoStop, -h.lo_rad);
-      dJointSetHingeParam(h.joint, dParamHiStop, h.hi_rad);
-      dJointSetHingeParam(h.joint, dParamFMax, h.fmax);
+      dJointSetHingeParam(h.joint, dParamLoStop, -j.lo_rad);
+      dJointSetHingeParam(h.joint, dParamHiStop, j.hi_rad);
+      dJointSetHingeParam(h.joint, dParamFMax, j.max_torque_nm);
       dJointSetHingeParam(h.joint, dParamVel, 0);
       dJointSetFeedback(h.joint, &h.feedback);
       powered.push_back(static_cast<int>(i));
     } else {
       h.kind = HingeKind::Elastic;
-      h.spring = j.spring;
-      h.damping = j.damping;
       // Torque -k q - c dq/dt. Applied explicitly (symplectic in ODE's integrator, no numerical
       // damping) while the fastest mode of the hinge is well resolved: w dt < 0.5 with
       // w^2 = k (1/I1 + 1/I2), I the bodies' inertias about the axis, and c dt (1/I1 + 1/I2) < 0.5.
@@ -455,8 +420,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       // CFM = 1 / (h k + c) (ODE manual, "springs"): stable for any k, with some numerical damping.
       const double inv_i = 1.0 / inertia_about(b1, j.anchor, j.axis) + 1.0 / inertia_about(b2, j.anchor, j.axis);
       const double dt = opt.dt_s;
-      h.explicit_spring = h.spring * inv_i * dt * dt < 0.25 && h.damping * inv_i * dt < 0.5;
-      const double hk = dt * h.spring, denom = hk + h.damping;
+      h.explicit_spring = j.spring * inv_i * dt * dt < 0.25 && j.damping * inv_i * dt < 0.5;
+      const double hk = dt * j.spring, denom = hk + j.damping;
       if (!h.explicit_spring && denom > 0) {
         dJointSetHingeParam(h.joint, dParamLoStop, 0);
         dJointSetHingeParam(h.joint, dParamHiStop, 0);
@@ -504,14 +469,14 @@ double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, c
 void Simulation::Impl::control() {
   for (int i : elastic) {
     const Hinge& h = hinges[i];
-    dJointAddHingeTorque(h.joint, -h.spring * h.angle_rad - h.damping * dJointGetHingeAngleRate(h.joint));
+    dJointAddHingeTorque(h.joint, -h.spec.spring * h.angle_rad - h.spec.damping * dJointGetHingeAngleRate(h.joint));
   }
   const double t = time();
   const double vmax = opt.max_motor_speed_rps;
   for (int i : powered) {
     Hinge& h = hinges[i];
     const double target =
-        holding ? 0.0 : std::clamp(h.amp_rad * std::sin(h.omega_rps * t + h.phase_rad), -h.lo_rad, h.hi_rad);
+        holding ? 0.0 : h.spec.target_rad(t);
     dJointSetHingeParam(h.joint, dParamVel, std::clamp(opt.motor_gain_per_s * (target - h.angle_rad), -vmax, vmax));
   }
 }
@@ -836,7 +801,7 @@ double Simulation::hinge_angle_rad(std::size_t module) const { return m->hinges.
 double Simulation::hinge_target_rad(std::size_t module) const {
   const Hinge& h = m->hinges.at(module);
   if (h.kind != HingeKind::Powered) return 0.0;
-  return std::clamp(h.amp_rad * std::sin(h.omega_rps * m->time() + h.phase_rad), -h.lo_rad, h.hi_rad);
+  return h.spec.target_rad(m->time());
 }
 
 std::uint64_t Simulation::state_hash() const {
