@@ -24,8 +24,9 @@ add_executable(adam_evolve_bench evolve_bench.cpp)
 target_link_libraries(adam_evolve_bench PRIVATE adam_optim adam_sim)
 
 # Refinement suite: tasks x methods x seeds (NLopt, the restricted GA, random search and
-# pagmo2's CMA-ES as the peer). A library so that `adam bench suite` runs it.
-add_library(adam_suite suite.cpp suite_ga.cpp)
+# pagmo2's CMA-ES as the peer). A library so that `adam bench suite` runs it. suite_stats.cpp:
+# the comparisons' statistics (Mann-Whitney U, A12, Holm, bootstrap CI), matching scipy 1.10.
+add_library(adam_suite suite.cpp suite_ga.cpp suite_stats.cpp)
 target_include_directories(adam_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adam_suite PUBLIC adam_optim adam_sim adam_core PRIVATE adam_viewer Pagmo::pagmo Threads::Threads
                       nlohmann_json::nlohmann_json)
@@ -50,4 +51,8 @@ if(ADAM_BUILD_TESTS)
   target_link_libraries(adam_accuracy_tests PRIVATE adam_sim_measure adam_sim adam_core GTest::gtest_main
                         nlohmann_json::nlohmann_json)
   gtest_discover_tests(adam_accuracy_tests DISCOVERY_TIMEOUT 60)
+  # The suite's statistics (suite_stats.cpp) against values computed with scipy 1.10.
+  add_executable(adam_suite_stats_tests suite_stats_test.cpp)
+  target_link_libraries(adam_suite_stats_tests PRIVATE adam_suite GTest::gtest_main)
+  gtest_discover_tests(adam_suite_stats_tests DISCOVERY_TIMEOUT 60)
 endif()
