@@ -145,10 +145,19 @@ std::string report_html(const ReportPage& page) {
       if (s.y.size() != c.x.size())
         throw std::invalid_argument("chart '" + c.title + "', series '" + s.name + "': expected " +
                                     std::to_string(c.x.size()) + " values, got " + std::to_string(s.y.size()));
-      series.push_back({{"name", s.name}, {"y", series_json(s.y, 6)}});
+      json one = {{"name", s.name}, {"y", series_json(s.y, 6)}};
+      if (!s.lo.empty() || !s.hi.empty()) {  // a band: both of x's length
+        if (s.lo.size() != c.x.size() || s.hi.size() != c.x.size())
+          throw std::invalid_argument("chart '" + c.title + "', series '" + s.name + "': expected a band (lo, hi) of " +
+                                      std::to_string(c.x.size()) + " values each, got " + std::to_string(s.lo.size()) +
+                                      " and " + std::to_string(s.hi.size()));
+        one["lo"] = series_json(s.lo, 6);
+        one["hi"] = series_json(s.hi, 6);
+      }
+      series.push_back(std::move(one));
     }
     charts.push_back({{"title", c.title}, {"x_label", c.x_label}, {"y_label", c.y_label}, {"x", series_json(c.x, 6)},
-                      {"series", series}, {"y_from_zero", c.y_from_zero}});
+                      {"series", series}, {"y_from_zero", c.y_from_zero}, {"x_log", c.x_log}});
   }
   json facts = json::array();
   for (const auto& [k, v] : page.facts) facts.push_back({k, v});

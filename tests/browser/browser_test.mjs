@@ -7,8 +7,9 @@
 // adam evolve run, then adam view RUN_DIR), opens each, waits for the first frame and
 // asserts: no console errors, the canvas is not blank, the robot covers a plausible share
 // of it (a mask pass renders only the robot's cubes), the head's path ends where the
-// simulation says, and moving the time slider changes the picture. Screenshots are kept in
-// OUT_DIR. Exit 0 when every check passed; the last line reads "N passed, M failed".
+// simulation says, and moving the time slider changes the picture. A tiny adam bench suite
+// gives a report of anytime charts: log x axes and interquartile bands are drawn. Screenshots
+// are kept in OUT_DIR. Exit 0 when every check passed; the last line reads "N passed, M failed".
 import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
 import fs from 'node:fs';
@@ -213,6 +214,50 @@ try {
     check('report: changing a scatter axis redraws the plot', (await scatter()) !== before);
     check('report: no console errors', errors.length === 0, errors.join(' | '));
     await context.close();
+  }
+  // ---- Suite report: anytime charts (log x axis, a band per method) ----
+  {
+    const suiteDir = path.join(outDir, 'suite');
+    fs.rmSync(suiteDir, { recursive: true, force: true });  // runs.csv is appended to: start afresh
+    let made = '';
+    try {
+      adamRun(['bench', 'suite', '--data', dataDir, '--tasks', 'quad_phase', '--methods', 'random,pagmo_cmaes', '--seeds', '2',
+               '--evals', '6', '--time', '1', '--settle', '0', '--trials', '1', '--quiet', '--out', suiteDir]);
+    } catch (e) {
+      made = String(e.stderr || e.message).trim();
+    }
+    const suitePage = path.join(suiteDir, 'report.html');
+    check('suite: adam bench suite writes report.html', fs.existsSync(suitePage), made);
+    if (fs.existsSync(suitePage)) {
+      check('suite: report.html is self-contained (no external script, style or URL)',
+            !/<script[^>]+src=|<link[^>]+href=|https?:\/\/(?!www\.w3\.org)/.test(fs.readFileSync(suitePage, 'utf8').replace(/\/\*![\s\S]*?\*\//g, '')));
+      const { page, errors, context } = await open(suitePage, '#play=0&refresh=0', { width: 1100, height: 1600 });
+      const st = imageStats(await shot(page, 'suite_report.png'));
+      check('suite: the page is not blank', st.colors > 100 && st.stddev > 8, `${st.colors} colours`);
+      const charts = await page.evaluate(() => [...document.querySelectorAll('canvas.chart')].map(c => {
+        const g = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let ink = 0;
+        for (let i = 3; i < g.length; i += 4) if (g[i] > 0) ++ink;
+        return ink / (c.width * c.height);
+      }));
+      const data = await page.evaluate(() => window.adam.data.charts.map((c, i) => ({
+        title: c.title, x_log: c.x_log, banded: c.series.filter(s => s.lo && s.hi).length, series: c.series.length,
+        drawn: window.adam.charts[i] })));
+      check('suite: every chart is drawn', data.length > 0 && charts.length >= data.length && charts.every(x => x > 0.01),
+            charts.map(x => (100 * x).toFixed(1) + '%').join(' '));
+      // On a log axis the x labels are 1, 2 or 5 times a power of ten.
+      const logLabels = d => d.drawn && d.drawn.xTicks.length >= 2 && d.drawn.xTicks.every(t => /^(0\.0*[125]|[125]0*|[125]e-?\d+)$/.test(t));
+      const budget = data.filter(d => d.title.includes('fixed budget'));
+      check('suite: a "fixed budget" chart: log x axis, labelled 1, 2, 5, ..., a band per method drawn',
+            budget.length > 0 && budget.every(d => d.x_log === true && logLabels(d) && d.banded === d.series && d.drawn.bands >= d.banded),
+            data.map(d => `${d.title} [${d.x_log ? 'log' : 'linear'}; ${d.banded}/${d.series} banded; ` +
+                          `${d.drawn ? d.drawn.bands : 0} bands drawn; x ${d.drawn ? d.drawn.xTicks.join(' ') : ''}]`).join(', '));
+      const ecdf = data.filter(d => d.title.includes('ECDF'));
+      check('suite: an "ECDF" chart on a log x axis', ecdf.length > 0 && ecdf.every(d => d.x_log === true && logLabels(d)),
+            data.map(d => d.title).join(', '));
+      check('suite: no console errors', errors.length === 0, errors.join(' | '));
+      await context.close();
+    }
   }
 } catch (e) {
   check('browser session ran to the end', false, String(e && e.stack || e));

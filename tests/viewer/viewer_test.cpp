@@ -2,6 +2,7 @@
 // and the evolution report read from a run folder (tests/browser checks the pages render).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -136,6 +137,42 @@ TEST(EvolutionReport, ChartsComeFromTheLogColumns) {
   EXPECT_EQ(d["replay"]["modules"].size(), 2u);
   EXPECT_EQ(d["population"]["points"].size(), 1u);
   fs::remove_all(dir);
+}
+
+TEST(ReportPage, ChartsCarryTheLogAxisAndTheBands) {
+  ReportPage page;
+  Chart anytime{"quad_phase: held-out score, fixed budget", "evaluations", "score", {1, 10, 100}, {}, false};
+  anytime.x_log = true;
+  anytime.series.push_back({"random", {0.5, 1.0, 1.5}, {0.25, NAN, 1.0}, {0.75, 1.25, 2.0}});
+  anytime.series.push_back({"cmaes", {0.5, 2.0, 3.0}});
+  page.charts = {anytime, Chart{"plain", "generation", "m", {0, 1}, {{"best", {1, 2}}}, true}};
+  const nlohmann::json d = page_data(report_html(page));
+  ASSERT_EQ(d["charts"].size(), 2u);
+  const nlohmann::json& c = d["charts"][0];
+  EXPECT_EQ(c["x_log"], true);
+  EXPECT_EQ(c["series"][0]["lo"], nlohmann::json::parse("[0.25, null, 1.0]"));  // NaN: a gap
+  EXPECT_EQ(c["series"][0]["hi"], nlohmann::json::parse("[0.75, 1.25, 2.0]"));
+  EXPECT_FALSE(c["series"][1].contains("lo"));  // no band: no keys, as before bands existed
+  EXPECT_FALSE(c["series"][1].contains("hi"));
+  EXPECT_EQ(d["charts"][1]["x_log"], false);
+  EXPECT_EQ(d["charts"][1]["y_from_zero"], true);
+}
+
+TEST(ReportPage, RejectsABandOfAnotherLength) {
+  ReportPage page;
+  page.charts = {Chart{"anytime", "evaluations", "score", {1, 10, 100}, {{"random", {1, 2, 3}, {0, 1}, {2, 3, 4}}}}};
+  try {
+    report_html(page);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "chart 'anytime', series 'random': expected a band (lo, hi) of 3 values each, got 2 and 3");
+  }
+  page.charts[0].series[0].lo = {0, 1, 2};
+  EXPECT_NO_THROW(report_html(page));
+  page.charts[0].series[0].hi.clear();  // lo without hi is no band either
+  EXPECT_THROW(report_html(page), std::invalid_argument);
+  page.charts[0].series[0] = {"random", {1, 2}};
+  EXPECT_THROW(report_html(page), std::invalid_argument);  // y's own length check
 }
 
 TEST(EvolutionReport, MissingLogIsAnError) {

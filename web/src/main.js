@@ -5,7 +5,7 @@
 //             evolution report of `adam evolve`, or any other chart page)
 // Options in the address's fragment: #t=SECONDS&play=0&camera=orbit|follow&still=1&speed=X
 //   still=1 hides the controls (for `adam render` and pictures): paused at t.
-// window.adam exposes the state to tests: {ready, page, replay, errors}.
+// window.adam exposes the state to tests: {ready, page, replay, errors, data, charts}.
 import { createReplay, KIND_COLORS } from './replay.js';
 import { lineChart, scatterPlot } from './plots.js';
 
@@ -102,11 +102,12 @@ function reportPage(root, data) {
   const charts = h('div', { class: 'charts' });
   root.append(charts);
   const draws = [];
-  for (const c of data.charts || []) {
+  window.adam.charts = [];  // per line chart, what its last drawing drew (plots.js lineChart)
+  (data.charts || []).forEach((c, i) => {
     const canvas = h('canvas', { class: 'chart' });
     charts.append(h('div', { class: 'card' }, canvas));
-    draws.push(() => lineChart(canvas, c));
-  }
+    draws.push(() => { window.adam.charts[i] = lineChart(canvas, c); });
+  });
   let viewer = null;
   if (data.replay) {
     const card = h('div', { class: 'card wide' }, h('h2', {}, data.replay.title || 'best robot'));

@@ -1,5 +1,7 @@
 // Small 2-D charts on a canvas (no library): line charts for the evolution log and a
-// scatter plot of the population's morphology descriptors.
+// scatter plot of the population's morphology descriptors. A line chart may have a
+// logarithmic x axis (anytime plots over evaluations) and a band per series (e.g. the
+// interquartile range over seeds), filled translucent under the lines.
 
 export const PALETTE = ['#d62828', '#1d6fb8', '#2a9d8f', '#e9a23b', '#6a4c93', '#555555'];
 
@@ -12,6 +14,21 @@ function niceTicks(lo, hi, n) {
   return ticks;
 }
 const fmt = v => (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0)) ? v.toExponential(1) : String(+v.toPrecision(4));
+// A log axis' labels are 1, 2 or 5 times a power of ten: "5e4" rather than "5.0e+4".
+const fmtLog = v => (v >= 1e4 || v < 1e-3) ? v.toExponential(0).replace('+', '') : String(+v.toPrecision(4));
+
+// Ticks of a log10 axis over [lo, hi] (exponents): 1, 2, 5 times each power of ten, as
+// [exponent, value]; linear nice ticks when the range holds fewer than two of them.
+function logTicks(lo, hi) {
+  const ticks = [];
+  for (let k = Math.floor(lo); k <= Math.ceil(hi); ++k)
+    for (const m of [1, 2, 5]) {
+      const v = m * Math.pow(10, k), e = Math.log10(v);
+      if (e >= lo - 1e-9 && e <= hi + 1e-9) ticks.push([e, +v.toPrecision(6)]);
+    }
+  if (ticks.length >= 2) return ticks;
+  return niceTicks(Math.pow(10, lo), Math.pow(10, hi), 4).filter(v => v > 0).map(v => [Math.log10(v), v]);
+}
 
 function setup(canvas) {
   const dpr = window.devicePixelRatio || 1;
@@ -42,9 +59,26 @@ function frame(g, w, h, xr, yr, labels) {
   }
   g.textAlign = 'center';
   g.textBaseline = 'top';
-  for (const v of niceTicks(xr[0], xr[1], 6)) {
-    g.beginPath(); g.moveTo(X(v), m.t); g.lineTo(X(v), h - m.b); g.stroke();
-    g.fillText(fmt(v), X(v), h - m.b + 5);
+  const xTicks = [];  // the labels written under the x axis
+  if (labels.xLog) {
+    // Every tick gets a grid line; when the labels would overlap, only powers of ten keep one.
+    const ticks = logTicks(xr[0], xr[1]);
+    let last = -Infinity, crowded = false;
+    for (const [e, v] of ticks) {
+      const half = g.measureText(fmtLog(v)).width / 2 + 3;
+      if (X(e) - half < last) crowded = true;
+      last = X(e) + half;
+    }
+    for (const [e, v] of ticks) {
+      g.beginPath(); g.moveTo(X(e), m.t); g.lineTo(X(e), h - m.b); g.stroke();
+      if (!crowded || Math.abs(e - Math.round(e)) < 1e-9) { g.fillText(fmtLog(v), X(e), h - m.b + 5); xTicks.push(fmtLog(v)); }
+    }
+  } else {
+    for (const v of niceTicks(xr[0], xr[1], 6)) {
+      g.beginPath(); g.moveTo(X(v), m.t); g.lineTo(X(v), h - m.b); g.stroke();
+      g.fillText(fmt(v), X(v), h - m.b + 5);
+      xTicks.push(fmt(v));
+    }
   }
   g.strokeStyle = '#888';
   g.strokeRect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
@@ -60,7 +94,7 @@ function frame(g, w, h, xr, yr, labels) {
   g.font = 'bold 13px system-ui, sans-serif';
   g.fillText(labels.title || '', m.l, 5);
   g.font = '12px system-ui, sans-serif';
-  return { X, Y, m };
+  return { X, Y, m, xTicks };
 }
 
 function range(values, pad) {
@@ -72,13 +106,19 @@ function range(values, pad) {
   return [lo - p, hi + p];
 }
 
-/// chart: {title, x_label, y_label, x: [..], series: [{name, y: [..]}]}
+/// chart: {title, x_label, y_label, x: [..], series: [{name, y: [..], lo?: [..], hi?: [..]}],
+///         y_from_zero, x_log}. With x_log the x axis is log10 and points at x <= 0 are not
+/// drawn; lo/hi, when there, are a band filled under the lines. null (NaN) leaves a gap.
+/// Returns what was drawn, for tests: {xTicks: [label, ..], bands: polygons filled}.
 export function lineChart(canvas, chart) {
   const { g, w, h } = setup(canvas);
-  const all = chart.series.flatMap(s => s.y);
+  // Positions along x in axis units (exponents on a log axis); NaN: the point is not drawn.
+  const xs = chart.x_log ? chart.x.map(v => (v > 0 ? Math.log10(v) : NaN)) : chart.x;
+  const shown = j => !chart.x_log || Number.isFinite(xs[j]);
+  const all = chart.series.flatMap(s => [s.y, s.lo || [], s.hi || []].flatMap(a => a.filter((v, j) => shown(j))));
   const yr = range(all, 0.06);
   if (chart.y_from_zero && yr[0] > 0) yr[0] = 0;
-  const xr = range(chart.x, 0);
+  const xr = range(xs, 0);
   // Legend entries left to right, wrapped onto more rows when a name would be cut at the edge.
   const place = [];
   let lx = 58, row = 0;
@@ -88,7 +128,33 @@ export function lineChart(canvas, chart) {
     place.push([lx, row]);
     lx += width + 16;
   }
-  const { X, Y } = frame(g, w, h, xr, yr, { title: chart.title, x: chart.x_label, y: chart.y_label, legend: row + 1 });
+  const { X, Y, xTicks } = frame(g, w, h, xr, yr, { title: chart.title, x: chart.x_label, y: chart.y_label, legend: row + 1,
+                                             xLog: !!chart.x_log });
+  // Bands first, so that every line lies on top of every band: each run of points where
+  // x, lo and hi are all finite is one filled polygon (along lo, back along hi).
+  let bands = 0;
+  chart.series.forEach((s, i) => {
+    if (!s.lo || !s.hi) return;
+    g.fillStyle = PALETTE[i % PALETTE.length];
+    g.globalAlpha = 0.18;
+    let run = [];
+    const fill = () => {
+      if (run.length > 1) {
+        g.beginPath();
+        run.forEach((j, k) => (k ? g.lineTo(X(xs[j]), Y(s.lo[j])) : g.moveTo(X(xs[j]), Y(s.lo[j]))));
+        for (let k = run.length - 1; k >= 0; --k) g.lineTo(X(xs[run[k]]), Y(s.hi[run[k]]));
+        g.closePath();
+        g.fill();
+        bands += 1;
+      }
+      run = [];
+    };
+    s.lo.forEach((v, j) => {
+      if (Number.isFinite(xs[j]) && Number.isFinite(v) && Number.isFinite(s.hi[j])) run.push(j); else fill();
+    });
+    fill();
+    g.globalAlpha = 1;
+  });
   chart.series.forEach((s, i) => {
     const color = PALETTE[i % PALETTE.length];
     g.strokeStyle = color;
@@ -96,11 +162,11 @@ export function lineChart(canvas, chart) {
     g.beginPath();
     let started = false;
     s.y.forEach((v, j) => {
-      if (!Number.isFinite(v)) { started = false; return; }
-      if (started) g.lineTo(X(chart.x[j]), Y(v)); else g.moveTo(X(chart.x[j]), Y(v));
+      if (!Number.isFinite(v) || !shown(j)) { started = false; return; }
+      if (started) g.lineTo(X(xs[j]), Y(v)); else g.moveTo(X(xs[j]), Y(v));
       started = true;
     });
-    if (chart.x.length === 1 && Number.isFinite(s.y[0])) g.arc(X(chart.x[0]), Y(s.y[0]), 2.5, 0, 7);
+    if (chart.x.length === 1 && Number.isFinite(s.y[0]) && shown(0)) g.arc(X(xs[0]), Y(s.y[0]), 2.5, 0, 7);
     g.stroke();
     // Legend: under the title, in the order of the series.
     const [px, pr] = place[i];
@@ -109,6 +175,7 @@ export function lineChart(canvas, chart) {
     g.fillStyle = '#333';
     g.fillText(s.name, px + 18, 21 + 16 * pr);
   });
+  return { xTicks, bands };
 }
 
 /// points: [{...numbers}], axes chosen by key; colour by `colorKey` (blue low .. red high).

@@ -68,10 +68,14 @@ Replay simulate_replay(const RobotSpec& robot, const SimulationOptions& options 
 
 // ---- Report pages -------------------------------------------------------------------
 
-/// One curve of a chart.
+/// One curve of a chart, with an optional band around it (e.g. the interquartile range).
 struct ChartSeries {
   std::string name;
   std::vector<double> y;  ///< [points] same length as the chart's x; NaN leaves a gap
+  /// Band from lo to hi, filled translucent in the series' colour under its line: empty
+  /// (no band) or [points] like y, else report_html throws std::invalid_argument; NaN
+  /// leaves a gap. The chart's y range includes the band.
+  std::vector<double> lo = {}, hi = {};  // "= {}": a {name, y} initialiser stays warning-free
 };
 
 /// A line chart.
@@ -80,6 +84,7 @@ struct Chart {
   std::vector<double> x;  ///< [points]
   std::vector<ChartSeries> series;
   bool y_from_zero = false;  ///< include 0 in the y range
+  bool x_log = false;        ///< logarithmic x axis (base 10); points with x <= 0 are not drawn
 };
 
 /// Morphology descriptors of one robot of a population, for the scatter plot.
