@@ -24,7 +24,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libmujoco-dev libpagmo-dev
   clang-14 libclang-rt-14-dev strace liburdfdom-tools
-  python3
+  python3 python3-scipy   # python3-scipy: the suite's statistics are recomputed by scipy in a test
 )
 
 install_missing() {

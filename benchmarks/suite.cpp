@@ -8,7 +8,12 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/de.hpp>
+#include <pagmo/algorithms/pso.hpp>
+#include <pagmo/algorithms/sade.hpp>
+#include <pagmo/algorithms/xnes.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <set>
@@ -27,6 +32,8 @@
 #include "adam/script.hpp"
 #include "adam/viewer.hpp"
 #include "suite_ga.hpp"
+#include "suite_stats.hpp"
+#include "adam/xml_escape.hpp"
 
 namespace adam::suite {
 namespace {
@@ -43,21 +50,49 @@ struct SplitMix {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 };
 
-/// Records every score into a best-so-far curve, stopping at the budget.
+/// The best-so-far curve of a run, stopping at the budget, with a copy of the best-so-far
+/// robot at each held-out budget.
 struct Curve {
   int budget;
+  std::vector<int> checkpoints;  ///< heldout_budgets(budget)
   std::vector<double> best;
+  RobotSpec best_robot;
+  int best_id = -1;  ///< counts improvements: equal ids, the same robot
+  struct Snapshot {
+    RobotSpec robot;
+    int id;
+  };
+  std::vector<Snapshot> snapshots;  ///< [checkpoint]
   bool full() const { return static_cast<int>(best.size()) >= budget; }
-  void add(double f) {
+  /// Records a score; `robot()` makes the candidate's robot, called only when it improves.
+  template <class MakeRobot>
+  void add(double f, MakeRobot&& robot) {
     if (full()) return;
+    if (best.empty() || f > best.back()) {
+      best_robot = robot();
+      ++best_id;
+    }
     best.push_back(best.empty() ? f : std::max(best.back(), f));
+    snap();
+  }
+  /// A run that stopped early keeps its best up to the budget.
+  void pad() {
+    while (!full()) best.push_back(best.back());
+    snap();
+  }
+  void snap() {
+    while (snapshots.size() < checkpoints.size() &&
+           checkpoints[snapshots.size()] <= static_cast<int>(best.size()))
+      snapshots.push_back({best_robot, best_id});
   }
 };
 
-/// pagmo user-defined problem: minimise minus the fitness; every evaluation is recorded.
-/// Thrown inside pagmo's loop to end an interrupted run.
+/// Thrown inside pagmo's loop to end an interrupted run, and to cut a peer at its budget
+/// (its generations would overshoot it: the evaluations past the budget are never run).
 struct Stopped {};
+struct BudgetSpent {};
 
+/// pagmo user-defined problem: minimise minus the fitness; every evaluation is recorded.
 struct PagmoProblem {
   const std::atomic<bool>* stop = nullptr;
   const RobotSpec* robot = nullptr;
@@ -66,12 +101,37 @@ struct PagmoProblem {
   Curve* curve = nullptr;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
     if (stop && stop->load()) throw Stopped{};
+    if (curve->full()) throw BudgetSpent{};
     const RefineEval e = evaluate_candidate(*robot, *map, x, *options);
-    curve->add(e.fitness);
+    curve->add(e.fitness, [&] { return map->decode(*robot, x); });
     return {-e.fitness};
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {map->lower(), map->upper()}; }
 };
+
+/// pagmo2's algorithm of a peer method, with the settings docs/suite.md gives; `gens` is more
+/// than the budget needs (the budget cuts the run).
+pagmo::algorithm pagmo_algorithm(const std::string& method, unsigned gens, unsigned seed) {
+  if (method == "pagmo_cmaes")  // pagmo's defaults, sigma0 0.5, force_bounds
+    return pagmo::algorithm(pagmo::cmaes(gens, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true, seed));
+  if (method == "pagmo_xnes")  // pagmo's defaults (learning rates from the dimension), sigma0 0.5, force_bounds
+    return pagmo::algorithm(pagmo::xnes(gens, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true, seed));
+  if (method == "pagmo_sade")  // jDE adaptation (variant_adptv 1) of DE/rand/1/exp (variant 2)
+    return pagmo::algorithm(pagmo::sade(gens, 2, 1, 1e-6, 1e-6, false, seed));
+  if (method == "pagmo_de")  // F 0.8, CR 0.9, DE/rand/1/exp
+    return pagmo::algorithm(pagmo::de(gens, 0.8, 0.9, 2, 1e-6, 1e-6, seed));
+  if (method == "pagmo_pso")  // canonical constriction PSO (variant 5), lbest ring of 4 neighbours
+    return pagmo::algorithm(pagmo::pso(gens, 0.7298, 2.05, 2.05, 0.5, 5, 2, 4, false, seed));
+  throw std::invalid_argument("unknown pagmo method " + method);
+}
+
+/// Individuals of a peer's population: CMA-ES and xNES 4 + floor(3 ln n) (their default
+/// lambda), DE, SADE and PSO 10 (SADE needs 7 at least; more would leave few generations).
+unsigned pagmo_population(const std::string& method, std::size_t dimension) {
+  if (method == "pagmo_cmaes" || method == "pagmo_xnes")
+    return 4u + static_cast<unsigned>(std::floor(3.0 * std::log(static_cast<double>(dimension))));
+  return 10u;
+}
 
 RefineOptions base_options(const Task& task, std::uint64_t seed, const SimulationOptions& simulation) {
   RefineOptions o;
@@ -91,6 +151,8 @@ std::vector<Task> default_tasks(const std::string& data_dir, double time_s) {
       {"quad_phase_amp", data_dir + "/quadruped.adam", "phase,amplitude", time_s},
       {"worm_phase", data_dir + "/worm.adam", "phase", time_s},
       {"evolved_phase", data_dir + "/evolved.adam", "phase", time_s},
+      {"champion_phase", data_dir + "/champion.adam", "phase", time_s},
+      {"quad_full", data_dir + "/quadruped.adam", "phase,amplitude,frequency", time_s},
   };
   return t;
 }
@@ -99,8 +161,17 @@ std::vector<std::string> default_methods() {
   std::vector<std::string> m = refine_algorithms();
   m.push_back("ga");
   m.push_back("random");
-  m.push_back("pagmo_cmaes");
+  for (const char* p : {"pagmo_cmaes", "pagmo_xnes", "pagmo_sade", "pagmo_de", "pagmo_pso"}) m.push_back(p);
   return m;
+}
+
+std::vector<int> heldout_budgets(int budget) {
+  std::vector<int> out;
+  for (long decade = 1; decade <= budget; decade *= 10)
+    for (long step : {1, 2, 5})
+      if (decade * step <= budget) out.push_back(static_cast<int>(decade * step));
+  if (out.empty() || out.back() != budget) out.push_back(budget);
+  return out;
 }
 
 std::uint64_t run_trial_seed(std::uint64_t trial_seed, std::uint64_t run_seed) { return trial_seed + run_seed - 1; }
@@ -117,7 +188,8 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
   rec.task = task.name;
   rec.method = method;
   rec.seed = seed;
-  Curve curve{budget, {}};
+  Curve curve{budget, heldout_budgets(budget), {}, robot, -1, {}};
+  auto decoded = [&](const std::vector<double>& x) { return [&map, &robot, &x] { return map.decode(robot, x); }; };
   if (stopped()) {  // stopped before it began (a cancelled MPI job): nothing evaluated
     rec.status = kInterrupted;
     return rec;
@@ -127,54 +199,78 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
   if (method == "random") {
     SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 1};
     const auto lo = map.lower(), hi = map.upper();
-    curve.add(rec.start_fitness);  // the start point is the first sample, as for every method
+    curve.add(rec.start_fitness, [&] { return robot; });  // the start point is the first sample, as for every method
     while (!curve.full() && !stopped()) {
       std::vector<double> x(map.dimension());
       for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
-      curve.add(evaluate_candidate(robot, map, x, o).fitness);
+      curve.add(evaluate_candidate(robot, map, x, o).fitness, decoded(x));
     }
     rec.status = "BUDGET";
-  } else if (method == "pagmo_cmaes") {
+  } else if (method.rfind("pagmo_", 0) == 0) {
     // The whole of pagmo's part is inside the try: pushing the first individuals evaluates them.
     try {
       PagmoProblem udp{stop, &robot, &map, &o, &curve};
       pagmo::problem prob(udp);
-      const auto n = static_cast<double>(map.dimension());
-      const unsigned lambda = 4u + static_cast<unsigned>(std::floor(3.0 * std::log(n)));
-      const unsigned gens =
-          static_cast<unsigned>(std::max(1, (budget - static_cast<int>(lambda)) / static_cast<int>(lambda) + 1));
-      // Defaults of pagmo's cmaes, with force_bounds so candidates stay in the box; the start
-      // point is the first individual (the others are uniform in the bounds).
+      const unsigned size = pagmo_population(method, map.dimension());
+      // The start point is the first individual, the others are uniform in the bounds.
       pagmo::population pop(prob, 0u, static_cast<unsigned>(seed));
       pop.push_back(map.encode(robot));
       SplitMix rng{seed * 0x9E3779B97F4A7C15ull + 7};
       const auto lo = map.lower(), hi = map.upper();
-      for (unsigned i = 1; i < lambda; ++i) {
+      for (unsigned i = 1; i < size; ++i) {
         pagmo::vector_double x(map.dimension());
         for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
         pop.push_back(x);
       }
-      pagmo::algorithm algo(pagmo::cmaes(gens, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, false, true, static_cast<unsigned>(seed)));
+      pagmo::algorithm algo = pagmo_algorithm(method, static_cast<unsigned>(budget), static_cast<unsigned>(seed));
       algo.evolve(pop);
       rec.status = curve.full() ? "BUDGET" : "CONVERGED";
     } catch (const Stopped&) {
       rec.status = kInterrupted;
+    } catch (const BudgetSpent&) {
+      rec.status = "BUDGET";
     }
   } else if (method == "ga") {
-    rec.status = run_restricted_ga(robot, task.params, seed, budget, o.simulation, curve.best, stop);
-    if (curve.best.size() > static_cast<std::size_t>(budget)) curve.best.resize(budget);
+    rec.status = run_restricted_ga(
+        robot, task.params, seed, o.simulation,
+        [&](double f, const RobotSpec& r) {
+          curve.add(f, [&r] { return r; });
+          return !curve.full();
+        },
+        stop);
   } else {
     o.algorithm = method;
     o.max_evals = budget;
     o.stop = stop;
     const RefineResult r = refine(robot, map, o);
-    for (const RefineEval& e : r.trace) curve.add(e.fitness);
+    for (const RefineEval& e : r.trace) curve.add(e.fitness, decoded(e.x));
     rec.status = r.status;
   }
   if (stopped() && !curve.full()) rec.status = kInterrupted;  // cut short: not a result
-  if (curve.best.empty()) curve.add(rec.start_fitness);
-  while (!curve.full()) curve.best.push_back(curve.best.back());  // stopped early: keeps its best
+  if (curve.best.empty()) curve.add(rec.start_fitness, [&] { return robot; });
+  curve.pad();
   rec.best = std::move(curve.best);
+  // Held-out scores of the best-so-far robot at each held-out budget: trials no training
+  // evaluation of this seed saw (the same for every method of the seed), their median.
+  if (rec.status != kInterrupted) {
+    RefineOptions h = o;
+    h.simulation = held_out(o.simulation, kHeldOutTrials);
+    h.simulation.statistic = TrialStatistic::Median;
+    int scored_id = -2;
+    double score = 0;
+    for (std::size_t i = 0; i < curve.snapshots.size(); ++i) {
+      if (stopped()) {
+        rec.status = kInterrupted;
+        break;
+      }
+      const Curve::Snapshot& snap = curve.snapshots[i];
+      if (snap.id != scored_id) {
+        score = evaluate_robot(snap.robot, map.moves_geometry(), h).fitness;
+        scored_id = snap.id;
+      }
+      rec.heldout.emplace_back(curve.checkpoints[i], score);
+    }
+  }
   rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rec;
 }
@@ -189,8 +285,12 @@ std::string record_line(const RunRecord& r) {
   o << r.task << "," << r.method << "," << r.seed << "," << r.start_fitness << "," << r.wall_s << "," << r.status
     << ",";
   for (std::size_t i = 0; i < r.best.size(); ++i) o << (i ? ";" : "") << r.best[i];
+  o << ",";
+  for (std::size_t i = 0; i < r.heldout.size(); ++i) o << (i ? ";" : "") << r.heldout[i].first << "=" << r.heldout[i].second;
   return o.str();
 }
+
+constexpr const char* kRunsHeader = "task,method,seed,start_fitness,wall_s,status,best_per_evaluation,heldout";
 
 std::string key(const std::string& task, const std::string& method, std::uint64_t seed) {
   return task + "|" + method + "|" + std::to_string(seed);
@@ -213,18 +313,23 @@ std::string fmt(double v, int digits = 3) {
 
 }  // namespace
 
-bool is_deterministic(const std::string& method) { return method.rfind("LN_", 0) == 0; }
-
 std::vector<RunRecord> read_runs(const std::string& path) {
   std::vector<RunRecord> out;
   std::ifstream in(path);
   std::string line;
+  bool first = true;
   while (std::getline(in, line)) {
+    if (first && !line.empty() && line != kRunsHeader)
+      throw std::invalid_argument(path + ":1: not a runs.csv with held-out scores (header '" + line.substr(0, 80) +
+                                  "', expected '" + kRunsHeader +
+                                  "'): a suite from before held-out scores were kept scores its runs by their luckiest "
+                                  "training evaluation; give another --out");
+    first = false;
     if (line.empty() || line.rfind("task,", 0) == 0) continue;
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    if (f.size() != 7) continue;  // a line cut by a kill: ignored, the run is redone
+    if (f.size() != 8) continue;  // a line cut by a kill: ignored, the run is redone
     RunRecord r;
     r.task = f[0];
     r.method = f[1];
@@ -234,7 +339,13 @@ std::vector<RunRecord> read_runs(const std::string& path) {
     r.status = f[5];
     std::stringstream bs(f[6]);
     for (std::string x; std::getline(bs, x, ';');) r.best.push_back(std::stod(x));
-    if (!r.best.empty()) out.push_back(std::move(r));
+    std::stringstream hs(f[7]);
+    for (std::string x; std::getline(hs, x, ';');) {
+      const std::size_t eq = x.find('=');
+      if (eq == std::string::npos) continue;
+      r.heldout.emplace_back(std::stoi(x.substr(0, eq)), std::stod(x.substr(eq + 1)));
+    }
+    if (!r.best.empty() && !r.heldout.empty()) out.push_back(std::move(r));
   }
   return out;
 }
@@ -282,7 +393,8 @@ int run_suite(const SuiteOptions& opt) {
     write_file_atomically(settings_path, settings_json(opt.simulation));
   }
   std::set<std::string> done;
-  for (const RunRecord& r : read_runs(runs_path))
+  const std::vector<RunRecord> before = read_runs(runs_path);  // throws for a file from before held-out scores
+  for (const RunRecord& r : before)
     if (static_cast<int>(r.best.size()) >= opt.budget) done.insert(key(r.task, r.method, r.seed));
   struct Job {
     const Task* task;
@@ -293,13 +405,13 @@ int run_suite(const SuiteOptions& opt) {
   for (const Task& t : opt.tasks) {
     if (!fs::exists(t.script)) throw std::invalid_argument("task " + t.name + ": no script " + t.script);
     for (const std::string& m : opt.methods)
-      for (int s = 1; s <= (is_deterministic(m) ? 1 : opt.seeds); ++s)
+      for (int s = 1; s <= opt.seeds; ++s)  // every seed: its trials differ, deterministic methods too
         if (!done.count(key(t.name, m, static_cast<std::uint64_t>(s)))) jobs.push_back({&t, m, static_cast<std::uint64_t>(s)});
   }
   const bool fresh = !fs::exists(runs_path);
   std::ofstream out(runs_path, std::ios::app);
   if (!out) throw std::runtime_error("cannot write " + runs_path);
-  if (fresh) out << "task,method,seed,start_fitness,wall_s,status,best_per_evaluation\n" << std::flush;
+  if (fresh) out << kRunsHeader << "\n" << std::flush;
   std::mutex mu;
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{0};
@@ -358,6 +470,9 @@ int run_suite(const SuiteOptions& opt) {
 namespace {
 
 constexpr const char* kTrialSeedRule = "run seed k uses trial seed trial_seed + k - 1";
+constexpr const char* kHeldOutRule =
+    "median of 8 held-out trials (held_out() of the run's trial seed) of the best-so-far solution at 1, 2, 5, 10, "
+    "20, 50, ... evaluations and at the budget";
 
 /// The command-line option of a recorded field, for messages.
 std::string option_of(const std::string& key) {
@@ -379,6 +494,7 @@ std::string settings_json(const SimulationOptions& simulation) {
   nlohmann::json j;
   j["simulation"] = nlohmann::json::parse(simulation_options_to_json(simulation));
   j["trial_seeds"] = kTrialSeedRule;
+  j["heldout"] = kHeldOutRule;
   return j.dump(2) + "\n";
 }
 
@@ -394,6 +510,9 @@ std::string settings_difference(const std::string& recorded, const SimulationOpt
   const nlohmann::json now = nlohmann::json::parse(settings_json(simulation));
   std::string diff;
   auto add = [&diff](const std::string& what) { diff += (diff.empty() ? "" : ", ") + what; };
+  if (was.value("heldout", std::string()) != now["heldout"].get<std::string>())
+    add("held-out scores: recorded '" + was.value("heldout", std::string("(none: a suite from before them)")) +
+        "', now '" + now["heldout"].get<std::string>() + "'");
   if (was.value("trial_seeds", std::string()) != now["trial_seeds"].get<std::string>())
     add("trial seeds: recorded '" + was.value("trial_seeds", std::string("(none)")) + "', now '" +
         now["trial_seeds"].get<std::string>() + "'");
@@ -409,151 +528,381 @@ std::string settings_difference(const std::string& recorded, const SimulationOpt
   return diff;
 }
 
+namespace {
+
+/// FNV-1a of a text: a portable seed for each bootstrap.
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+/// A p-value or effect size for table.md: 7 significant digits (a recomputation agrees to
+/// 1e-6), "-" when the comparison was not made.
+std::string fmt_stat(double v) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.7g", v);
+  return buf;
+}
+
+/// Full precision for stats.csv; empty when not made.
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+const char* const kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+                               "#7f7f7f", "#bcbd22", "#17becf", "#000000", "#aec7e8", "#ffbb78", "#98df8a",
+                               "#c5b0d5", "#c49c94", "#f7b6d2"};
+constexpr std::size_t kColorCount = sizeof kColors / sizeof kColors[0];
+
+/// The held-out score of a run at `budget` (NaN when it has none there).
+double heldout_at(const RunRecord& r, int budget) {
+  for (const auto& [b, v] : r.heldout)
+    if (b == budget) return v;
+  return NAN;
+}
+
+/// A line chart as SVG text: one polyline per series, its band (lo, hi) filled under it,
+/// x logarithmic when `log_x`. NaN points leave gaps.
+std::string svg_chart(const std::string& title, const std::string& y_label, const std::vector<double>& x,
+                      const std::vector<ChartSeries>& series, bool log_x, const std::string& x_label) {
+  const int W = 900, H = 520, L = 70, R = 190, T = 40, B = 50;
+  double ymin = 1e300, ymax = -1e300;
+  for (const ChartSeries& s : series)
+    for (const std::vector<double>* v : {&s.y, &s.lo, &s.hi})
+      for (double y : *v)
+        if (std::isfinite(y)) ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+  if (ymin > ymax) ymin = 0, ymax = 1;
+  if (ymax <= ymin) ymax = ymin + 1;
+  const double x0 = x.empty() ? 1 : x.front(), x1 = x.empty() ? 2 : std::max(x.back(), x0 + 1);
+  auto X = [&](double e) {
+    return log_x ? L + (W - L - R) * std::log10(e / x0) / std::log10(x1 / x0) : L + (W - L - R) * (e - x0) / (x1 - x0);
+  };
+  auto Y = [&](double y) { return H - B - (H - T - B) * (y - ymin) / (ymax - ymin); };
+  std::ostringstream svg;
+  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
+      << "<text x='" << L << "' y='24' font-size='15'>" << xml_escape(title) << "</text>\n"
+      << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
+      << "' fill='none' stroke='#444'/>\n";
+  for (double e = 1; e <= x1 * 1.0001; e *= 10)
+    for (double step : {1.0, 2.0, 5.0}) {
+      const double t = e * step;
+      if (t < x0 || t > x1 * 1.0001) continue;
+      svg << "<line x1='" << X(t) << "' x2='" << X(t) << "' y1='" << T << "' y2='" << H - B
+          << "' stroke='#ddd'/><text x='" << X(t) - 10 << "' y='" << H - B + 18 << "'>" << t << "</text>\n";
+    }
+  for (int k = 0; k <= 5; ++k) {
+    const double y = ymin + (ymax - ymin) * k / 5;
+    svg << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(y) << "' y2='" << Y(y)
+        << "' stroke='#eee'/><text x='8' y='" << Y(y) + 4 << "'>" << fmt(y, 2) << "</text>\n";
+  }
+  svg << "<text x='" << (L + W - R) / 2 - 60 << "' y='" << H - 12 << "'>" << xml_escape(x_label)
+      << (log_x ? " (log scale)" : "") << "</text>\n<text x='8' y='" << T - 8 << "'>" << xml_escape(y_label)
+      << "</text>\n";
+  for (std::size_t c = 0; c < series.size(); ++c) {
+    const ChartSeries& s = series[c];
+    const char* col = kColors[c % kColorCount];
+    if (s.lo.size() == x.size() && s.hi.size() == x.size()) {
+      svg << "<polygon fill='" << col << "' fill-opacity='0.15' stroke='none' points='";
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::isfinite(s.hi[i])) svg << X(x[i]) << "," << Y(s.hi[i]) << " ";
+      for (std::size_t i = x.size(); i-- > 0;)
+        if (std::isfinite(s.lo[i])) svg << X(x[i]) << "," << Y(s.lo[i]) << " ";
+      svg << "'/>\n";
+    }
+    svg << "<polyline fill='none' stroke='" << col << "' stroke-width='1.6' points='";
+    for (std::size_t i = 0; i < x.size() && i < s.y.size(); ++i)
+      if (std::isfinite(s.y[i])) svg << X(x[i]) << "," << Y(s.y[i]) << " ";
+    svg << "'/>\n<text x='" << W - R + 10 << "' y='" << T + 14 + 16 * static_cast<int>(c) << "' fill='" << col << "'>"
+        << xml_escape(s.name) << "</text>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+/// One (task, method, budget) of the table.
+struct StatRow {
+  std::string task, method;
+  int budget = 0;
+  std::vector<double> heldout, training;  ///< in seed order
+  double median = NAN, train_median = NAN;
+  stats::Interval ci{NAN, NAN};
+  double p_peer = NAN, a12_peer = NAN, p_peer_holm = NAN;
+  double p_best = NAN, a12_best = NAN, p_best_holm = NAN;
+};
+
+}  // namespace
+
 void write_report(const SuiteOptions& opt) {
   const std::vector<RunRecord> runs = read_runs(opt.out_dir + "/runs.csv");
-  std::map<std::string, std::map<std::string, std::vector<const RunRecord*>>> by;  // task -> method -> runs
-  std::set<std::string> seen;  // a run appended twice (two suites on one folder) counts once
+  // task -> method -> seed -> run; the first line of a (task, method, seed) counts (a run
+  // appended twice, by two suites on one folder, counts once).
+  std::map<std::string, std::map<std::string, std::map<std::uint64_t, const RunRecord*>>> by;
+  std::size_t run_count = 0;
   for (const RunRecord& r : runs)
-    if (static_cast<int>(r.best.size()) >= opt.budget && seen.insert(key(r.task, r.method, r.seed)).second)
-      by[r.task][r.method].push_back(&r);
-  std::ofstream md(opt.out_dir + "/table.md");
-  md << "# Refinement suite: median [interquartile range] of the best fitness (m)\n\n"
-     << "Each cell: best head distance after that many evaluations, over the seeds run (n).\n"
-     << "Every method starts from the script's robot and scores candidates the same way\n"
-     << "(invalid candidates score -1). Local methods (LN_*) start from that robot and use no\n"
-     << "random numbers, so one run stands for every seed. Produced by `adam bench suite`;\n"
-     << "raw curves in runs.csv.\n";
+    if (static_cast<int>(r.best.size()) >= opt.budget && by[r.task][r.method].emplace(r.seed, &r).second) ++run_count;
+  const std::vector<int> checkpoints = heldout_budgets(opt.budget);
+  std::vector<int> budgets;  // the report budgets that are held-out budgets
+  for (int b : opt.report_budgets)
+    if (std::find(checkpoints.begin(), checkpoints.end(), b) != checkpoints.end()) budgets.push_back(b);
+
+  // ---- statistics ----
+  std::vector<StatRow> rows;
+  for (const Task& t : opt.tasks) {
+    auto it = by.find(t.name);
+    if (it == by.end()) continue;
+    for (int b : budgets) {
+      const std::size_t first = rows.size();
+      for (const std::string& m : opt.methods) {
+        auto mt = it->second.find(m);
+        if (mt == it->second.end()) continue;
+        StatRow row;
+        row.task = t.name;
+        row.method = m;
+        row.budget = b;
+        for (const auto& [seed, r] : mt->second) {
+          const double h = heldout_at(*r, b);
+          if (std::isnan(h)) continue;
+          row.heldout.push_back(h);
+          row.training.push_back(r->best[b - 1]);
+        }
+        if (row.heldout.empty()) continue;
+        row.median = stats::median(row.heldout);
+        row.train_median = stats::median(row.training);
+        row.ci = stats::bootstrap_median_ci(row.heldout, fnv1a(t.name + "|" + m + "|" + std::to_string(b)));
+        rows.push_back(std::move(row));
+      }
+      // Against the peer and against the best median of this task and budget.
+      const StatRow* peer = nullptr;
+      const StatRow* best = nullptr;
+      for (std::size_t i = first; i < rows.size(); ++i) {
+        if (rows[i].method == kPeer) peer = &rows[i];
+        if (!best || rows[i].median > best->median) best = &rows[i];
+      }
+      for (std::size_t i = first; i < rows.size(); ++i) {
+        StatRow& row = rows[i];
+        if (peer && &row != peer) {
+          row.p_peer = stats::mann_whitney_u(row.heldout, peer->heldout).p;
+          row.a12_peer = stats::a12(row.heldout, peer->heldout);
+        }
+        if (best && &row != best) {
+          row.p_best = stats::mann_whitney_u(row.heldout, best->heldout).p;
+          row.a12_best = stats::a12(row.heldout, best->heldout);
+        }
+      }
+    }
+  }
+  // Holm over the whole table: one family of every test against the peer, one of every test
+  // against the best method.
+  {
+    std::vector<double> pp, pb;
+    for (const StatRow& r : rows) pp.push_back(r.p_peer), pb.push_back(r.p_best);
+    pp = stats::holm(pp);
+    pb = stats::holm(pb);
+    for (std::size_t i = 0; i < rows.size(); ++i) rows[i].p_peer_holm = pp[i], rows[i].p_best_holm = pb[i];
+  }
+  {
+    std::ostringstream csv;
+    csv << "task,method,budget,n,median,ci_lo,ci_hi,p_vs_peer,p_holm,a12_vs_peer,p_vs_best,p_best_holm,a12_vs_best,"
+           "training_median\n";
+    for (const StatRow& r : rows)
+      csv << r.task << "," << r.method << "," << r.budget << "," << r.heldout.size() << "," << csv_number(r.median) << ","
+          << csv_number(r.ci.lo) << "," << csv_number(r.ci.hi) << "," << csv_number(r.p_peer) << ","
+          << csv_number(r.p_peer_holm) << "," << csv_number(r.a12_peer) << "," << csv_number(r.p_best) << ","
+          << csv_number(r.p_best_holm) << "," << csv_number(r.a12_best) << "," << csv_number(r.train_median) << "\n";
+    write_file_atomically(opt.out_dir + "/stats.csv", csv.str());
+  }
+
+  // ---- table.md ----
+  std::ostringstream md;
+  const int trials = opt.simulation.trials;
+  md << "# Refinement suite: held-out scores (m)\n\n"
+     << "A run's score at a budget is the held-out score of its best-so-far solution: the median head\n"
+     << "distance over " << kHeldOutTrials << " trials that no training evaluation of that seed saw (the same trials for\n"
+     << "every method of the seed; every seed draws its own training and held-out trials, so\n"
+     << "deterministic methods get a distribution too). Training (the best score seen, the worst of\n"
+     << trials << " trials per evaluation) is beside it. An evaluation is " << trials
+     << " simulations; budgets count evaluations.\n\n"
+     << "Cells: median [bootstrap 95 % interval of the median, 2000 resamples]. Tests: two-sided\n"
+     << "Mann-Whitney U of each method's held-out scores against pagmo2 CMA-ES (the peer) and\n"
+     << "against the method with the best median (scipy.stats.mannwhitneyu(x, y,\n"
+     << "alternative='two-sided'): exact when a sample has at most 8 values and there are no ties,\n"
+     << "else normal with tie and continuity corrections); Holm's correction over the whole table,\n"
+     << "one family for the tests against the peer and one for those against the best. A12 =\n"
+     << "P(method > other) + P(=)/2 (Vargha-Delaney). Marks: + better than the peer, - worse,\n"
+     << "Holm p < 0.05; none: no significant difference. stats.csv has every number, runs.csv every\n"
+     << "run's held-out scores (column heldout) to recompute them. Produced by `adam bench suite`.\n";
+  for (const Task& t : opt.tasks) {
+    bool any = false;
+    for (const StatRow& r : rows) any = any || r.task == t.name;
+    if (!any) continue;
+    md << "\n## " << t.name << " (" << t.params << ", " << fmt(t.time_s, 0) << " s simulated)\n";
+    for (int b : budgets) {
+      md << "\n### " << b << " evaluations (" << static_cast<long>(b) * trials << " simulations)\n\n"
+         << "| method | n | held-out median [95 % CI] | training median | vs peer | p | Holm p | A12 | p vs best | Holm p | A12 |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      const StatRow* best_nlopt = nullptr;
+      const StatRow* peer = nullptr;
+      for (const StatRow& r : rows) {
+        if (r.task != t.name || r.budget != b) continue;
+        const bool significant = !std::isnan(r.p_peer_holm) && r.p_peer_holm < 0.05;
+        const std::string mark = r.method == kPeer ? "peer" : significant ? (r.a12_peer > 0.5 ? "+" : "-") : "";
+        md << "| " << r.method << " | " << r.heldout.size() << " | " << fmt(r.median) << " [" << fmt(r.ci.lo, 2) << ", "
+           << fmt(r.ci.hi, 2) << "] | " << fmt(r.train_median) << " | " << mark << " | " << fmt_stat(r.p_peer) << " | "
+           << fmt_stat(r.p_peer_holm) << " | " << fmt_stat(r.a12_peer) << " | " << fmt_stat(r.p_best) << " | "
+           << fmt_stat(r.p_best_holm) << " | " << fmt_stat(r.a12_best) << " |\n";
+        if (r.method == kPeer) peer = &r;
+        if (r.method.rfind("LN_", 0) == 0 || r.method.rfind("GN_", 0) == 0 || r.method.rfind("G_", 0) == 0)
+          if (!best_nlopt || r.median > best_nlopt->median) best_nlopt = &r;
+      }
+      if (best_nlopt && peer) {
+        const bool significant = best_nlopt->p_peer_holm < 0.05;
+        md << "\nBest NLopt method: " << best_nlopt->method << ", held-out median " << fmt(best_nlopt->median)
+           << " m against CMA-ES " << fmt(peer->median) << " m (A12 " << fmt_stat(best_nlopt->a12_peer)
+           << ", Holm p " << fmt_stat(best_nlopt->p_peer_holm) << "): "
+           << (significant ? (best_nlopt->a12_peer > 0.5 ? "it beats the peer." : "the peer beats it.")
+                           : "no significant difference.")
+           << "\n";
+      }
+    }
+    md << "\n![held-out score, fixed budget](" << t.name << "_fixed_budget.svg)\n![training score](" << t.name
+       << ".svg)\n";
+  }
+  md << "\n![fixed-target ECDF over tasks](ecdf.svg)\n";
+  write_file_atomically(opt.out_dir + "/table.md", md.str());
+
+  // ---- plots ----
   ReportPage page;
   page.title = "Adam refinement suite";
-  page.subtitle = "median best fitness over seeds vs evaluations; table.md has the numbers";
+  page.subtitle = "held-out scores of the best-so-far solutions against evaluations; table.md has the tests";
   page.facts = {{"tasks", std::to_string(opt.tasks.size())},
                 {"methods", std::to_string(opt.methods.size())},
                 {"seeds", std::to_string(opt.seeds)},
                 {"budget", std::to_string(opt.budget)},
-                {"runs", std::to_string(seen.size())}};
-  static const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
-                                  "#7f7f7f", "#bcbd22", "#17becf", "#000000", "#aec7e8", "#ffbb78", "#98df8a"};
+                {"runs", std::to_string(run_count)}};
+  std::vector<double> cx(checkpoints.begin(), checkpoints.end());
+  // Fixed-target ECDF: per task, 10 targets evenly between the median held-out score at the
+  // first evaluation and the best held-out score any run reached at the budget; a (run,
+  // target) pair is reached at the first held-out budget whose score (or an earlier one's)
+  // is at least the target.
+  std::map<std::string, std::vector<double>> reached;  // method -> [checkpoint] pairs reached
+  std::map<std::string, double> pairs;                 // method -> pairs
+  std::vector<Chart> training_charts;
   for (const Task& t : opt.tasks) {
     auto it = by.find(t.name);
     if (it == by.end()) continue;
-    md << "\n## " << t.name << " (" << t.params << ", " << fmt(t.time_s, 0) << " s simulated)\n\n| method | n |";
-    for (int b : opt.report_budgets) md << " " << b << " |";
-    md << "\n|---|---|";
-    for (std::size_t i = 0; i < opt.report_budgets.size(); ++i) md << "---|";
-    md << "\n";
-    std::map<std::uint64_t, double> starts;
-    std::map<std::string, double> median_at_200;
+    std::vector<ChartSeries> fixed;
+    std::vector<double> firsts;
+    double top = -1e300;
     for (const std::string& m : opt.methods) {
       auto mt = it->second.find(m);
       if (mt == it->second.end()) continue;
-      md << "| " << m << " | " << (is_deterministic(m) ? "1 (deterministic)" : std::to_string(mt->second.size()))
-         << " |";
-      for (int b : opt.report_budgets) {
+      ChartSeries s;
+      s.name = m;
+      for (int c : checkpoints) {
         std::vector<double> v;
-        for (const RunRecord* r : mt->second)
-          if (static_cast<int>(r->best.size()) >= b) v.push_back(r->best[b - 1]);
-        if (v.empty()) {
-          md << " - |";
-          continue;
-        }
-        md << " " << fmt(quantile(v, 0.5)) << " [" << fmt(quantile(v, 0.25), 2) << ", " << fmt(quantile(v, 0.75), 2)
-           << "] |";
-        if (b == 200) median_at_200[m] = quantile(v, 0.5);
+        for (const auto& [seed, r] : mt->second)
+          if (!std::isnan(heldout_at(*r, c))) v.push_back(heldout_at(*r, c));
+        s.y.push_back(v.empty() ? NAN : quantile(v, 0.5));
+        s.lo.push_back(v.empty() ? NAN : quantile(v, 0.25));
+        s.hi.push_back(v.empty() ? NAN : quantile(v, 0.75));
       }
-      md << "\n";
-      for (const RunRecord* r : mt->second) starts[r->seed] = r->start_fitness;
-    }
-    // Each seed draws its own trials, so the unrefined robot scores per seed (in seed order,
-    // whatever order the runs finished in).
-    std::vector<double> start_values;
-    for (const auto& [seed, f] : starts) start_values.push_back(f);
-    md << "\nUnrefined robot: " << fmt(quantile(start_values, 0.5)) << " m (median over " << start_values.size()
-       << " seed" << (start_values.size() == 1 ? "" : "s") << ").";
-    if (!median_at_200.empty() && median_at_200.count("pagmo_cmaes")) {
-      std::string best_m;
-      double best_v = -1e300;
-      for (const auto& [m, v] : median_at_200)
-        if (m != "pagmo_cmaes" && v > best_v) best_v = v, best_m = m;
-      const double peer = median_at_200["pagmo_cmaes"];
-      md << " At 200 evaluations the best Adam method is " << best_m << " (median " << fmt(best_v) << " m) against "
-         << "pagmo2 CMA-ES " << fmt(peer) << " m: " << (best_v > peer ? "Adam's best beats the peer." : "the peer is not beaten.");
-    }
-    md << "\n\n![convergence](" << t.name << ".svg)\n";
-
-    // Convergence plot: median best-so-far per evaluation, one line per method.
-    const int W = 900, H = 520, L = 70, R = 190, T = 40, B = 50;
-    double ymin = 1e300, ymax = -1e300;
-    std::map<std::string, std::vector<double>> med;
-    for (const std::string& m : opt.methods) {
-      auto mt = it->second.find(m);
-      if (mt == it->second.end()) continue;
-      std::vector<double> curve(opt.budget);
-      for (int e = 0; e < opt.budget; ++e) {
-        std::vector<double> v;
-        for (const RunRecord* r : mt->second)
-          if (static_cast<int>(r->best.size()) > e) v.push_back(r->best[e]);
-        curve[e] = quantile(v, 0.5);
-        ymin = std::min(ymin, curve[e]);
-        ymax = std::max(ymax, curve[e]);
+      for (const auto& [seed, r] : mt->second) {
+        if (!std::isnan(heldout_at(*r, checkpoints.front()))) firsts.push_back(heldout_at(*r, checkpoints.front()));
+        if (!std::isnan(heldout_at(*r, opt.budget))) top = std::max(top, heldout_at(*r, opt.budget));
       }
-      med[m] = std::move(curve);
+      fixed.push_back(std::move(s));
     }
-    if (med.empty()) continue;
-    if (ymax <= ymin) ymax = ymin + 1;
-    {
-      // The same curves in the report page, at about 60 log-spaced evaluation counts.
-      Chart chart;
-      chart.title = t.name + " (" + t.params + ")";
-      chart.x_label = "evaluations";
-      chart.y_label = "median best fitness (m)";
-      std::vector<int> at;
-      for (int k = 0; k <= 60; ++k) {
-        const int e = static_cast<int>(std::lround(std::pow(static_cast<double>(opt.budget), k / 60.0)));
-        if (at.empty() || e > at.back()) at.push_back(e);
-      }
-      for (int e : at) chart.x.push_back(e);
+    if (fixed.empty()) continue;
+    const std::string fixed_title = t.name + ": held-out score, fixed budget";
+    write_file_atomically(opt.out_dir + "/" + t.name + "_fixed_budget.svg",
+               svg_chart(fixed_title + " (median and interquartile band)", "held-out score (m)", cx, fixed, true,
+                         "evaluations"));
+    Chart chart;
+    chart.title = fixed_title;
+    chart.x_label = "evaluations";
+    chart.y_label = "held-out score (m), median and IQR";
+    chart.x = cx;
+    chart.x_log = true;
+    chart.series = fixed;
+    page.charts.push_back(std::move(chart));
+    // Targets and pairs reached.
+    if (!firsts.empty() && top > quantile(firsts, 0.5)) {
+      const double lo = quantile(firsts, 0.5);
       for (const std::string& m : opt.methods) {
-        auto mt = med.find(m);
-        if (mt == med.end()) continue;
-        ChartSeries series;
-        series.name = m;
-        for (int e : at) series.y.push_back(mt->second[e - 1]);
-        chart.series.push_back(std::move(series));
+        auto mt = it->second.find(m);
+        if (mt == it->second.end()) continue;
+        std::vector<double>& count = reached[m];
+        count.resize(checkpoints.size(), 0.0);
+        for (const auto& [seed, r] : mt->second)
+          for (int j = 1; j <= 10; ++j) {
+            const double target = lo + (top - lo) * j / 10.0;
+            pairs[m] += 1;
+            bool hit = false;
+            for (std::size_t c = 0; c < checkpoints.size(); ++c) {
+              hit = hit || heldout_at(*r, checkpoints[c]) >= target;
+              if (hit) count[c] += 1;
+            }
+          }
       }
-      page.charts.push_back(std::move(chart));
     }
-    std::ofstream svg(opt.out_dir + "/" + t.name + ".svg");
-    svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-        << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-    svg << "<text x='" << L << "' y='24' font-size='15'>" << t.name << ": median best fitness (m) vs evaluations</text>\n";
-    auto X = [&](double e) { return L + (W - L - R) * std::log10(e) / std::log10(static_cast<double>(opt.budget)); };
-    auto Y = [&](double y) { return H - B - (H - T - B) * (y - ymin) / (ymax - ymin); };
-    svg << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
-        << "' fill='none' stroke='#444'/>\n";
-    for (int e : {1, 10, 50, 100, 200, 500, 1000, 2000}) {
-      if (e > opt.budget) continue;
-      svg << "<line x1='" << X(e) << "' x2='" << X(e) << "' y1='" << T << "' y2='" << H - B
-          << "' stroke='#ddd'/><text x='" << X(e) - 10 << "' y='" << H - B + 18 << "'>" << e << "</text>\n";
+    // Training curves (the best score seen: the luckiest evaluation), at about 60 log-spaced
+    // evaluation counts.
+    std::vector<int> at;
+    for (int k = 0; k <= 60; ++k) {
+      const int e = static_cast<int>(std::lround(std::pow(static_cast<double>(opt.budget), k / 60.0)));
+      if (at.empty() || e > at.back()) at.push_back(e);
     }
-    for (int k = 0; k <= 5; ++k) {
-      const double y = ymin + (ymax - ymin) * k / 5;
-      svg << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(y) << "' y2='" << Y(y)
-          << "' stroke='#eee'/><text x='" << 8 << "' y='" << Y(y) + 4 << "'>" << fmt(y, 2) << "</text>\n";
-    }
-    svg << "<text x='" << (L + W - R) / 2 - 40 << "' y='" << H - 12 << "'>evaluations (log scale)</text>\n";
-    int c = 0;
+    Chart train;
+    train.title = t.name + ": training score (best seen)";
+    train.x_label = "evaluations";
+    train.y_label = "median best training score (m)";
+    train.x_log = true;
+    for (int e : at) train.x.push_back(e);
     for (const std::string& m : opt.methods) {
-      auto mt = med.find(m);
-      if (mt == med.end()) continue;
-      const char* col = kColors[c % 14];
-      svg << "<polyline fill='none' stroke='" << col << "' stroke-width='1.6' points='";
-      for (int e = 0; e < opt.budget; ++e) svg << X(e + 1) << "," << Y(mt->second[e]) << " ";
-      svg << "'/>\n<text x='" << W - R + 10 << "' y='" << T + 14 + 16 * c << "' fill='" << col << "'>" << m
-          << "</text>\n";
-      ++c;
+      auto mt = it->second.find(m);
+      if (mt == it->second.end()) continue;
+      ChartSeries s;
+      s.name = m;
+      for (int e : at) {
+        std::vector<double> v;
+        for (const auto& [seed, r] : mt->second) v.push_back(r->best[e - 1]);
+        s.y.push_back(quantile(v, 0.5));
+      }
+      train.series.push_back(std::move(s));
     }
-    svg << "</svg>\n";
+    write_file_atomically(opt.out_dir + "/" + t.name + ".svg",
+               svg_chart(t.name + ": median best training score (m), the luckiest evaluation", "training score (m)",
+                         train.x, train.series, true, "evaluations"));
+    training_charts.push_back(std::move(train));
   }
+  {
+    Chart ecdf;
+    ecdf.title = "ECDF over tasks: share of (run, target) pairs reached";
+    ecdf.x_label = "evaluations";
+    ecdf.y_label = "share of (run, target) pairs";
+    ecdf.x = cx;
+    ecdf.x_log = true;
+    ecdf.y_from_zero = true;
+    for (const std::string& m : opt.methods) {
+      auto rt = reached.find(m);
+      if (rt == reached.end() || pairs[m] <= 0) continue;
+      ChartSeries s;
+      s.name = m;
+      for (double c : rt->second) s.y.push_back(c / pairs[m]);
+      ecdf.series.push_back(std::move(s));
+    }
+    write_file_atomically(opt.out_dir + "/ecdf.svg",
+               svg_chart("Fixed-target ECDF over tasks (10 targets per task, held-out scores)",
+                         "share of (run, target) pairs reached", cx, ecdf.series, true, "evaluations"));
+    page.charts.push_back(std::move(ecdf));
+  }
+  for (Chart& c : training_charts) page.charts.push_back(std::move(c));
   write_report_html(opt.out_dir + "/report.html", page);
 }
 

@@ -3,14 +3,19 @@
 //
 // Every method scores candidates with evaluate_candidate() (optim/refine.hpp), so all of
 // them see the same bounds, the same penalties and the same simulation. A run records the
-// best score after each evaluation (its anytime curve); a method that stops before the
-// budget keeps its best, without restarts. pagmo2's CMA-ES is the peer (benchmarks only).
+// best training score after each evaluation (its anytime curve) and, at each held-out budget
+// (heldout_budgets()), the held-out score of its best-so-far solution: the median of
+// kHeldOutTrials trials that no training evaluation of any method of that seed saw. Tables,
+// plots and tests use the held-out scores (docs/suite.md). A method that stops before the
+// budget keeps its best, without restarts. pagmo2's CMA-ES is the peer; xNES, SADE, DE and
+// PSO from pagmo2 are more peers (benchmarks only).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adam/simulation.hpp"
@@ -25,17 +30,30 @@ struct Task {
   double time_s = 10;  ///< simulated time per evaluation (the papers/refinement results used 12)
 };
 
-/// The default tasks of issue 6 (paths relative to the data folder).
+/// The default tasks (scripts in the data folder): the quadruped's phases; its phases and
+/// amplitudes; its phases, amplitudes and frequencies; the worm's and the evolved robot's
+/// phases; the phases of an evolved champion that passes `adam fidelity`.
 std::vector<Task> default_tasks(const std::string& data_dir, double time_s);
 /// The default methods: each NLopt algorithm, the GA restricted to the parameters ("ga"),
-/// uniform random search ("random") and pagmo2's CMA-ES ("pagmo_cmaes").
+/// uniform random search ("random") and pagmo2's CMA-ES, xNES, SADE, DE and PSO
+/// ("pagmo_cmaes", ...; settings in docs/suite.md).
 std::vector<std::string> default_methods();
+/// The method every other is tested against: pagmo2's CMA-ES.
+inline constexpr const char* kPeer = "pagmo_cmaes";
+
+/// Held-out trials per held-out score (adam fidelity's count).
+inline constexpr int kHeldOutTrials = 8;
+/// The budgets at which a run of `budget` evaluations is scored on held-out trials:
+/// 1, 2, 5, 10, 20, 50, ... up to the budget, and the budget itself.
+std::vector<int> heldout_budgets(int budget);
 
 /// One finished run.
 struct RunRecord {
   std::string task, method;
   std::uint64_t seed = 0;
-  std::vector<double> best;  ///< [budget] best score after evaluation 1..budget
+  std::vector<double> best;  ///< [budget] best training score after evaluation 1..budget
+  /// (budget, held-out score of the best-so-far solution), at heldout_budgets(best.size())
+  std::vector<std::pair<int, double>> heldout;
   double start_fitness = 0;  ///< score of the unrefined robot
   double wall_s = 0;
   std::string status;
@@ -73,9 +91,9 @@ using SuiteRunner = std::function<void(const std::vector<SuiteJob>& jobs,
 struct SuiteOptions {
   std::vector<Task> tasks;
   std::vector<std::string> methods;
-  int seeds = 5;
-  int budget = 500;
-  std::vector<int> report_budgets{50, 100, 200, 500};
+  int seeds = 15;
+  int budget = 200;
+  std::vector<int> report_budgets{50, 100, 200};  ///< each one of heldout_budgets(budget)
   int workers = 0;              ///< <= 0: all cores
   /// The shared simulation options of every run (run_one()), recorded in out_dir/settings.json:
   /// a suite continued with other options is refused.
@@ -87,8 +105,8 @@ struct SuiteOptions {
 };
 
 /// Runs every (task, method, seed) not already in out_dir/runs.csv, appending each finished
-/// run, then writes out_dir/table.md (median and IQR per budget) and one SVG convergence
-/// plot per task. Returns the number of runs executed in this call. When `stop` is set, the
+/// run, then writes the report (write_report()). A runs.csv from before held-out scores were
+/// kept (no heldout column) is refused. Returns the number of runs executed in this call. When `stop` is set, the
 /// runs in progress end within an evaluation and are not recorded; out_dir/.lock is removed.
 /// out_dir/settings.json records options.simulation (its trial_seed is --trial-seed S) and
 /// the trial-seed rule; when it exists and differs, run_suite throws std::invalid_argument
@@ -104,13 +122,15 @@ std::string settings_difference(const std::string& recorded, const SimulationOpt
 /// The text of out_dir/settings.json for `simulation`.
 std::string settings_json(const SimulationOptions& simulation);
 
-/// True for methods whose runs do not depend on the seed (NLopt's local methods start from
-/// the robot and draw no random numbers): the suite runs them once.
-bool is_deterministic(const std::string& method);
-
-/// Reads out_dir/runs.csv. Missing file: empty.
+/// Reads out_dir/runs.csv. Missing file: empty. Throws std::invalid_argument for a file
+/// from before held-out scores were kept (its header has no heldout column).
 std::vector<RunRecord> read_runs(const std::string& path);
-/// Writes table.md and the plots from the runs in out_dir/runs.csv.
+/// Writes, from the runs in out_dir/runs.csv (the first line of each task, method and seed
+/// whose curve reaches options.budget): table.md (held-out medians with bootstrap intervals,
+/// Mann-Whitney U against the peer and the best method, Holm-corrected over the table,
+/// Vargha-Delaney A12), stats.csv (the same numbers), one SVG per task of the training
+/// curves (TASK.svg) and of the held-out fixed-budget curves (TASK_fixed_budget.svg), the
+/// fixed-target ECDF over tasks (ecdf.svg) and report.html with them.
 void write_report(const SuiteOptions& options);
 
 }  // namespace adam::suite

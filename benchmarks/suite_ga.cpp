@@ -13,8 +13,8 @@ namespace adam::suite {
 constexpr int kPopulation = 20;
 constexpr double kMutationRate = 0.1;
 
-std::string run_restricted_ga(const RobotSpec& robot, const std::string& params, std::uint64_t seed, int budget,
-                              const SimulationOptions& simulation, std::vector<double>& best,
+std::string run_restricted_ga(const RobotSpec& robot, const std::string& params, std::uint64_t seed,
+                              const SimulationOptions& simulation, const GaRecord& record,
                               const std::atomic<bool>* stop) {
   GaSettings s;
   s.population_size = kPopulation;
@@ -23,9 +23,8 @@ std::string run_restricted_ga(const RobotSpec& robot, const std::string& params,
   s.seed_robot = robot;
   const TreeGA ga(s);
   const FitnessFunction& fitness = find_fitness("distance");
-  auto record = [&](double f) {
-    if (static_cast<int>(best.size()) < budget) best.push_back(best.empty() ? f : std::max(best.back(), f));
-  };
+  bool more = true;  // false once record() has the budget: the rest of a generation is not simulated
+  long simulated = 0;
   PlacementOptions popt;
   popt.cube_size_m = simulation.cube_size_m;
   ValidationOptions vopt;
@@ -36,24 +35,28 @@ std::string run_restricted_ga(const RobotSpec& robot, const std::string& params,
         std::vector<SimResult> out;
         out.reserve(robots.size());
         for (const RobotSpec& r : robots) {
-          if (stop && stop->load()) {  // interrupted: the rest of the batch is not simulated
+          if (!more || (stop && stop->load())) {  // budget spent or interrupted: not simulated
             SimResult none;
             none.valid = false;
-            none.reason = "interrupted";
+            none.reason = "not simulated";
             out.push_back(none);
             continue;
           }
           out.push_back(simulate(r, simulation));
-          record(out.back().valid ? score(fitness, out.back()) : -1.0);
+          ++simulated;
+          more = record(out.back().valid ? score(fitness, out.back()) : -1.0, r);
         }
         return out;
       },
       fitness);
   Population pop = ga.initial_population(problem, seed);
-  for (int g = 0; static_cast<int>(best.size()) < budget; ++g) {
+  // A generation whose every child the gate refuses simulates nothing: 100 in a row stall.
+  for (int idle = 0; more; ) {
     if (stop && stop->load()) return "INTERRUPTED";
-    if (g > 100 * budget) return "STALLED";
+    const long before = simulated;
     pop = ga.evolve(std::move(pop), problem);
+    idle = simulated == before ? idle + 1 : 0;
+    if (idle >= 100) return "STALLED";
   }
   return "BUDGET";
 }

@@ -172,14 +172,11 @@ SimResult simulate_trials(const RobotSpec& robot, const SimulationOptions& optio
   return aggregate_trials(std::move(trials), options.statistic);
 }
 
-RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
-                              const RefineOptions& o, std::optional<SimResult>* sim) {
+RefineEval evaluate_robot(const RobotSpec& robot, bool gate, const RefineOptions& o, std::optional<SimResult>* sim) {
   RefineEval e;
   if (sim) sim->reset();
-  const RobotSpec robot = map.decode(start, x);
-  e.x = map.encode(robot);
   bool ok = true;
-  if (map.moves_geometry()) {
+  if (gate) {
     PlacementOptions popt;
     popt.cube_size_m = o.simulation.cube_size_m;
     ValidationOptions vopt;
@@ -205,6 +202,14 @@ RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, c
   }
   e.valid = ok;
   if (!ok) e.fitness = o.penalty;
+  return e;
+}
+
+RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
+                              const RefineOptions& o, std::optional<SimResult>* sim) {
+  const RobotSpec robot = map.decode(start, x);
+  RefineEval e = evaluate_robot(robot, map.moves_geometry(), o, sim);
+  e.x = map.encode(robot);
   return e;
 }
 

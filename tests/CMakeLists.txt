@@ -41,6 +41,11 @@ add_test(NAME cli_long_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_long
 # URDFs when it is installed.
 add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_export_test.sh $<TARGET_FILE:adam>
                                  ${PROJECT_SOURCE_DIR}/data)
+# adam bench suite's held-out scores and statistics, recomputed by scipy from runs.csv
+# (benchmarks/suite_recompute.py; Debian's python3 with python3-scipy, installed by setup.sh).
+find_program(ADAM_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME cli_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_suite_test.sh $<TARGET_FILE:adam>
+                                ${PROJECT_SOURCE_DIR}/data ${ADAM_SCIPY_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/suite_recompute.py)
 # Every subcommand's --help: the shared options spelled and defaulted alike.
 add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 

@@ -78,6 +78,11 @@ wire::Bytes run_job(const wire::Bytes& in, const std::atomic<bool>* stop) {
   w.f64(rec.start_fitness);
   w.f64(rec.wall_s);
   w.str(rec.status);
+  w.u64(rec.heldout.size());
+  for (const auto& [budget, score] : rec.heldout) {
+    w.i32(budget);
+    w.f64(score);
+  }
   return w.take();
 }
 
@@ -93,6 +98,12 @@ suite::RunRecord decode_record(const wire::Bytes& in) {
   rec.start_fitness = r.f64();
   rec.wall_s = r.f64();
   rec.status = r.str();
+  const std::uint64_t h = r.u64();
+  if (h > in.size()) throw wire::FormatError("suite record: " + std::to_string(h) + " held-out scores in a short message");
+  for (std::uint64_t i = 0; i < h; ++i) {
+    const int budget = r.i32();
+    rec.heldout.emplace_back(budget, r.f64());
+  }
   r.expect_end();
   return rec;
 }
@@ -119,7 +130,7 @@ int run_bench_suite(int argc, char** argv) {
   CLI::App app{"Refinement suite: tasks x methods x seeds at equal evaluation budgets (docs/refinement.md).",
                "adam bench suite"};
   std::string out, data = "data", tasks, methods;
-  int seeds = 5, budget = 500, workers = 0;
+  int seeds = 15, budget = 200, workers = 0;
   SimulationOptions simulation = default_simulation_options();
   SimulationFlags sim_flags;
   bool quiet = false, report_only = false, list = false;
@@ -129,8 +140,12 @@ int run_bench_suite(int argc, char** argv) {
   app.add_option("--data", data, "folder of the task robots")->capture_default_str();
   app.add_option("--tasks", tasks, "comma-separated tasks (default: all; see --list)");
   app.add_option("--methods", methods, "comma-separated methods (default: all; see --list)");
-  app.add_option("--seeds", seeds, "seeds per task and method")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--evals,--budget", budget, "evaluations per run (--budget: alias)")
+  app.add_option("--seeds", seeds,
+                 "seeds per task and method (each draws its own training and held-out trials); 15 is the least for "
+                 "the tests of table.md to find a difference after Holm's correction")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--evals,--budget", budget,
+                 "evaluations per run (--budget: alias); each is --trials simulations, and the best-so-far solution "
+                 "is scored on 8 held-out trials at 1, 2, 5, 10, ... evaluations and at the budget")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   add_simulation_options(app, simulation, sim_flags);

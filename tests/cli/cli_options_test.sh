@@ -74,8 +74,8 @@ if [ "$HAVE_SUITE" = 1 ]; then
   has "bench suite" --threads 0
   has "bench suite" --workers 0
   has "bench suite" --time 10
-  has "bench suite" --evals 500
-  has "bench suite" --budget 500
+  has "bench suite" --evals 200
+  has "bench suite" --budget 200
   has "bench suite" -o
   no_issue_numbers "bench suite"
 fi

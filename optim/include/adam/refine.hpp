@@ -123,6 +123,12 @@ SimResult simulate_trials(const RobotSpec& robot, const SimulationOptions& optio
 /// receives the simulation's result (reset when nothing was simulated).
 RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, const std::vector<double>& x,
                               const RefineOptions& options, std::optional<SimResult>* sim = nullptr);
+/// Scores a whole robot as evaluate_candidate() scores a decoded one: the FCL gate when
+/// `gate`, simulate, objective; the penalty when invalid (x of the result left empty). For
+/// robots that come from elsewhere than a ParameterMap (the GA of the suite), and for
+/// re-scoring a refined robot on other trials. Thread safe.
+RefineEval evaluate_robot(const RobotSpec& robot, bool gate, const RefineOptions& options,
+                          std::optional<SimResult>* sim = nullptr);
 
 /// Refines `start`'s parameters in `map`. The start point is evaluated first (it counts
 /// against the budget). Throws std::invalid_argument for an unknown algorithm or a budget < 1.

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# adam bench suite's statistics (docs/suite.md): every method runs every seed (deterministic
+# ones too: each seed draws its own trials); runs.csv keeps each run's held-out scores at
+# 1, 2, 5, 10 evaluations; stats.csv has the issue's columns; benchmarks/suite_recompute.py
+# recomputes every p-value and A12 of table.md and stats.csv from runs.csv with scipy (9
+# seeds: the normal approximation, with ties from runs that never improve) and notices a
+# changed one; report.html has the fixed-budget and ECDF charts; a folder from before
+# held-out scores is refused with the file named. (~15 s: 1 s robots, one trial.)
+# usage: cli_suite_test.sh ADAM DATA_DIR PYTHON RECOMPUTE_SCRIPT
+set -u
+ADAM=$(realpath "$1")
+DATA=$(realpath "$2")
+PY=$3
+RECOMPUTE=$(realpath "$4")
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+. "$(dirname "$0")/assert.sh"
+ok() {  # ok NAME COMMAND...
+  local name=$1
+  shift
+  if "$@"; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name"
+  fi
+}
+
+if ! "$ADAM" bench suite --help >/dev/null 2>&1; then
+  echo "this adam has no suite (built without benchmarks): nothing to test"
+  echo "0 passed, 0 failed"
+  exit 0
+fi
+S="$T/suite"
+check "suite: 2 tasks, 4 methods, 9 seeds" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase \
+  --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L --seeds 9 --evals 10 --time 1 --settle 0 --trials 1 --quiet --out "$S"
+ok "runs.csv: every method ran every seed (4 x 2 x 9)" test "$(tail -n +2 "$S/runs.csv" | wc -l)" -eq 72
+ok "runs.csv: a deterministic method ran 9 seeds" test "$(grep -c '^quad_phase,LN_BOBYQA,' "$S/runs.csv")" -eq 9
+contains "runs.csv: the heldout column" "$S/runs.csv" "best_per_evaluation,heldout"
+ok "runs.csv: held-out scores at 1, 2, 5 and 10 evaluations" \
+  test "$(grep '^quad_phase,random,1,' "$S/runs.csv" | awk -F, '{print $8}' | sed 's/=[^;]*//g')" = "1;2;5;10"
+ok "stats.csv: the columns" test "$(head -1 "$S/stats.csv" | cut -d, -f1-10)" = \
+  "task,method,budget,n,median,ci_lo,ci_hi,p_vs_peer,p_holm,a12_vs_peer"
+ok "stats.csv: a row per task, method and budget" test "$(tail -n +2 "$S/stats.csv" | wc -l)" -eq 8
+check "scipy recomputes table.md and stats.csv from runs.csv" 0 "$PY" "$RECOMPUTE" "$S"
+contains "recomputation: all agree" "$T/out" "8 rows recomputed from runs.csv with scipy: all agree"
+# A changed p-value is noticed.
+cp -r "$S" "$T/tampered"
+awk -F'|' 'BEGIN{OFS="|"} /^\| LN_BOBYQA/ && !done {$7=" 0.5 "; done=1} {print}' "$S/table.md" >"$T/tampered/table.md"
+check "a changed p-value in table.md is found" 1 "$PY" "$RECOMPUTE" "$T/tampered"
+contains "the changed value is named" "$T/out" "LN_BOBYQA"
+contains "table.md: tests against the peer, Holm" "$S/table.md" "Holm p"
+contains "table.md: the best NLopt method against CMA-ES" "$S/table.md" "Best NLopt method:"
+for f in quad_phase_fixed_budget.svg worm_phase_fixed_budget.svg ecdf.svg quad_phase.svg; do
+  ok "plot $f" test -s "$S/$f"
+done
+contains "report.html: the fixed-budget chart" "$S/report.html" "quad_phase: held-out score, fixed budget"
+contains "report.html: the ECDF" "$S/report.html" "ECDF over tasks"
+# --report-only rewrites the same numbers.
+cp "$S/stats.csv" "$T/stats.before"
+check "suite --report-only" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase \
+  --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L --seeds 9 --evals 10 --report-only --out "$S"
+ok "--report-only: the same stats.csv" cmp -s "$S/stats.csv" "$T/stats.before"
+# A results folder of the old format (no heldout column) is refused, the file named.
+mkdir -p "$T/old"
+printf 'task,method,seed,start_fitness,wall_s,status,best_per_evaluation\nquad_phase,random,1,0,1,BUDGET,0;0\n' \
+  >"$T/old/runs.csv"
+check "a runs.csv without held-out scores is refused" 2 "$ADAM" bench suite --data "$DATA" --tasks quad_phase \
+  --methods random --seeds 1 --evals 2 --time 1 --quiet --out "$T/old"
+contains "refusal names the file and line" "$T/err" "$T/old/runs.csv:1:"
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
