@@ -38,3 +38,11 @@ lacks() {  # lacks NAME FILE TEXT
     sed 's/^/  | /' "$2" | head -20
   else pass=$((pass + 1)); fi
 }
+ok() {  # ok NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then pass=$((pass + 1)); else
+    fail=$((fail + 1))
+    echo "FAIL $name"
+  fi
+}

@@ -15,18 +15,10 @@ trap 'rm -rf "$T"' EXIT
 cd "$T" || exit 1
 pass=0
 fail=0
-# check, check_in, contains, lacks
+# check, check_in, contains, lacks, ok
 . "$(dirname "$0")/assert.sh"
 FAST=(--time 1 --trials 1)
 
-ok() {  # ok NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then pass=$((pass + 1)); else
-    fail=$((fail + 1))
-    echo "FAIL $name"
-  fi
-}
 # interrupt NAME SIGNAL WAIT_FOR_FILE COMMAND...: starts COMMAND (stdout $T/out, stderr
 # $T/err), waits until WAIT_FOR_FILE has 2 more lines (at most 20 s; "-": 1 s), sends SIGNAL,
 # and sets rc and took_ms (from the signal to the exit).

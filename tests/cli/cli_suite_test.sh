@@ -17,14 +17,6 @@ trap 'rm -rf "$T"' EXIT
 pass=0
 fail=0
 . "$(dirname "$0")/assert.sh"
-ok() {  # ok NAME COMMAND...
-  local name=$1
-  shift
-  if "$@"; then pass=$((pass + 1)); else
-    fail=$((fail + 1))
-    echo "FAIL $name"
-  fi
-}
 
 if ! "$ADAM" bench suite --help >/dev/null 2>&1; then
   echo "this adam has no suite (built without benchmarks): nothing to test"
