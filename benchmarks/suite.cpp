@@ -250,6 +250,7 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
   if (curve.best.empty()) curve.add(rec.start_fitness, [&] { return robot; });
   curve.pad();
   rec.best = std::move(curve.best);
+  rec.robot = write_robot(curve.best_robot);
   // Held-out scores of the best-so-far robot at each held-out budget: trials no training
   // evaluation of this seed saw (the same for every method of the seed), their median.
   if (rec.status != kInterrupted) {
@@ -291,6 +292,21 @@ std::string record_line(const RunRecord& r) {
 }
 
 constexpr const char* kRunsHeader = "task,method,seed,start_fitness,wall_s,status,best_per_evaluation,heldout";
+
+/// Writes a finished run's final robot to OUT/robots/TASK_METHOD_SEED.adam, before its line
+/// goes to runs.csv (a run in runs.csv always has its robot), with a comment saying what it is.
+void save_robot(const std::string& out_dir, const RunRecord& r) {
+  if (r.robot.empty()) return;
+  std::filesystem::create_directories(out_dir + "/robots");
+  std::ostringstream text;
+  text.precision(6);
+  text << "// adam bench suite: task " << r.task << ", method " << r.method << ", seed " << r.seed
+       << "; best-so-far robot after " << r.best.size() << " evaluations, training score " << r.best.back() << " m";
+  if (!r.heldout.empty()) text << ", held-out score " << r.heldout.back().second << " m";
+  text << "\n" << r.robot;
+  write_file_atomically(out_dir + "/robots/" + r.task + "_" + r.method + "_" + std::to_string(r.seed) + ".adam",
+                        text.str());
+}
 
 std::string key(const std::string& task, const std::string& method, std::uint64_t seed) {
   return task + "|" + method + "|" + std::to_string(seed);
@@ -428,6 +444,7 @@ int run_suite(const SuiteOptions& opt) {
         const RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget, opt.simulation, opt.stop);
         if (r.status == kInterrupted) return;
         std::lock_guard<std::mutex> lock(mu);
+        save_robot(opt.out_dir, r);
         out << record_line(r) << "\n" << std::flush;
         const int n = ++finished;
         if (opt.progress) {
@@ -449,6 +466,7 @@ int run_suite(const SuiteOptions& opt) {
     for (const Job& j : jobs) remote.push_back({*j.task, j.method, j.seed, opt.budget, opt.simulation});
     opt.runner(remote, [&](std::size_t, const RunRecord& r) {
       if (r.status == kInterrupted) return;  // a run cancelled by the stop: not a result
+      save_robot(opt.out_dir, r);
       out << record_line(r) << "\n" << std::flush;
       const int n = ++finished;
       if (opt.progress)
@@ -586,7 +604,7 @@ std::string svg_chart(const std::string& title, const std::string& y_label, cons
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
       << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << L << "' y='24' font-size='15'>" << xml_escape(title) << "</text>\n"
+      << "<text x='" << L << "' y='18' font-size='15'>" << xml_escape(title) << "</text>\n"
       << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
       << "' fill='none' stroke='#444'/>\n";
   for (double e = 1; e <= x1 * 1.0001; e *= 10)
@@ -602,7 +620,7 @@ std::string svg_chart(const std::string& title, const std::string& y_label, cons
         << "' stroke='#eee'/><text x='8' y='" << Y(y) + 4 << "'>" << fmt(y, 2) << "</text>\n";
   }
   svg << "<text x='" << (L + W - R) / 2 - 60 << "' y='" << H - 12 << "'>" << xml_escape(x_label)
-      << (log_x ? " (log scale)" : "") << "</text>\n<text x='8' y='" << T - 8 << "'>" << xml_escape(y_label)
+      << (log_x ? " (log scale)" : "") << "</text>\n<text x='8' y='" << T - 4 << "'>" << xml_escape(y_label)
       << "</text>\n";
   for (std::size_t c = 0; c < series.size(); ++c) {
     const ChartSeries& s = series[c];

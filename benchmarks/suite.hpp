@@ -54,6 +54,9 @@ struct RunRecord {
   std::vector<double> best;  ///< [budget] best training score after evaluation 1..budget
   /// (budget, held-out score of the best-so-far solution), at heldout_budgets(best.size())
   std::vector<std::pair<int, double>> heldout;
+  /// The script of the best-so-far robot at the budget (write_robot()), written to
+  /// OUT/robots/TASK_METHOD_SEED.adam so that `adam fidelity` can check any cell
+  std::string robot;
   double start_fitness = 0;  ///< score of the unrefined robot
   double wall_s = 0;
   std::string status;
@@ -105,7 +108,7 @@ struct SuiteOptions {
 };
 
 /// Runs every (task, method, seed) not already in out_dir/runs.csv, appending each finished
-/// run, then writes the report (write_report()). A runs.csv from before held-out scores were
+/// run and writing its final robot to out_dir/robots/, then writes the report (write_report()). A runs.csv from before held-out scores were
 /// kept (no heldout column) is refused. Returns the number of runs executed in this call. When `stop` is set, the
 /// runs in progress end within an evaluation and are not recorded; out_dir/.lock is removed.
 /// out_dir/settings.json records options.simulation (its trial_seed is --trial-seed S) and

@@ -78,6 +78,7 @@ wire::Bytes run_job(const wire::Bytes& in, const std::atomic<bool>* stop) {
   w.f64(rec.start_fitness);
   w.f64(rec.wall_s);
   w.str(rec.status);
+  w.str(rec.robot);
   w.u64(rec.heldout.size());
   for (const auto& [budget, score] : rec.heldout) {
     w.i32(budget);
@@ -98,6 +99,7 @@ suite::RunRecord decode_record(const wire::Bytes& in) {
   rec.start_fitness = r.f64();
   rec.wall_s = r.f64();
   rec.status = r.str();
+  rec.robot = r.str();
   const std::uint64_t h = r.u64();
   if (h > in.size()) throw wire::FormatError("suite record: " + std::to_string(h) + " held-out scores in a short message");
   for (std::uint64_t i = 0; i < h; ++i) {

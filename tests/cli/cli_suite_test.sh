@@ -4,8 +4,9 @@
 # 1, 2, 5, 10 evaluations; stats.csv has the issue's columns; benchmarks/suite_recompute.py
 # recomputes every p-value and A12 of table.md and stats.csv from runs.csv with scipy (9
 # seeds: the normal approximation, with ties from runs that never improve) and notices a
-# changed one; report.html has the fixed-budget and ECDF charts; a folder from before
-# held-out scores is refused with the file named. (~15 s: 1 s robots, one trial.)
+# changed one; each run's robot is kept and adam fidelity reproduces its held-out score;
+# report.html has the fixed-budget and ECDF charts; a folder from before held-out scores is
+# refused with the file named. (~15 s: 1 s robots, one trial.)
 # usage: cli_suite_test.sh ADAM DATA_DIR PYTHON RECOMPUTE_SCRIPT
 set -u
 ADAM=$(realpath "$1")
@@ -41,6 +42,16 @@ cp -r "$S" "$T/tampered"
 awk -F'|' 'BEGIN{OFS="|"} /^\| LN_BOBYQA/ && !done {$7=" 0.5 "; done=1} {print}' "$S/table.md" >"$T/tampered/table.md"
 check "a changed p-value in table.md is found" 1 "$PY" "$RECOMPUTE" "$T/tampered"
 contains "the changed value is named" "$T/out" "LN_BOBYQA"
+# Each run's final robot is kept, and adam fidelity's held-out median of it (same trials:
+# trial seed k for run seed k) is the suite's held-out score at the budget.
+ok "robots/: one robot per run" test "$(ls "$S/robots" | wc -l)" -eq 72
+check "adam fidelity on a suite robot" 0 "$ADAM" fidelity "$S/robots/quad_phase_GN_DIRECT_L_3.adam" --time 1 --settle 0 \
+  --protocol-trials 1 --trial-seed 3 --json
+WANT=$(grep '^quad_phase,GN_DIRECT_L,3,' "$S/runs.csv" | awk -F, '{print $8}' | tr ';' '\n' | grep '^10=' | cut -d= -f2)
+ok "fidelity's held-out median is the suite's held-out score" "$PY" -c "
+import json, sys
+got = json.load(open('$T/out'))['variants'][0]['median_m']
+sys.exit(0 if abs(got - float('$WANT')) < 1e-9 else 1)"
 contains "table.md: tests against the peer, Holm" "$S/table.md" "Holm p"
 contains "table.md: the best NLopt method against CMA-ES" "$S/table.md" "Best NLopt method:"
 for f in quad_phase_fixed_budget.svg worm_phase_fixed_budget.svg ecdf.svg quad_phase.svg; do
