@@ -30,6 +30,7 @@
 #include "adam/evolution_run.hpp"
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
+#include "adam/splitmix.hpp"
 #include "adam/viewer.hpp"
 #include "suite_ga.hpp"
 #include "suite_stats.hpp"
@@ -37,18 +38,6 @@
 
 namespace adam::suite {
 namespace {
-
-/// splitmix64: a small, portable generator for random search.
-struct SplitMix {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
 
 /// The best-so-far curve of a run, stopping at the budget, with a copy of the best-so-far
 /// robot at each held-out budget.
@@ -197,12 +186,12 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
   rec.start_fitness = evaluate_candidate(robot, map, map.encode(robot), o).fitness;
 
   if (method == "random") {
-    SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 1};
+    SplitMix64 rng(seed * 0x2545F4914F6CDD1Dull + 1);
     const auto lo = map.lower(), hi = map.upper();
     curve.add(rec.start_fitness, [&] { return robot; });  // the start point is the first sample, as for every method
     while (!curve.full() && !stopped()) {
       std::vector<double> x(map.dimension());
-      for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
+      for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + unit_interval(rng.next()) * (hi[k] - lo[k]);
       curve.add(evaluate_candidate(robot, map, x, o).fitness, decoded(x));
     }
     rec.status = "BUDGET";
@@ -215,11 +204,11 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
       // The start point is the first individual, the others are uniform in the bounds.
       pagmo::population pop(prob, 0u, static_cast<unsigned>(seed));
       pop.push_back(map.encode(robot));
-      SplitMix rng{seed * 0x9E3779B97F4A7C15ull + 7};
+      SplitMix64 rng(seed * 0x9E3779B97F4A7C15ull + 7);
       const auto lo = map.lower(), hi = map.upper();
       for (unsigned i = 1; i < size; ++i) {
         pagmo::vector_double x(map.dimension());
-        for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + rng.uniform() * (hi[k] - lo[k]);
+        for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + unit_interval(rng.next()) * (hi[k] - lo[k]);
         pop.push_back(x);
       }
       pagmo::algorithm algo = pagmo_algorithm(method, static_cast<unsigned>(budget), static_cast<unsigned>(seed));

@@ -9,6 +9,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "adam/splitmix.hpp"
+
 namespace adam::suite::stats {
 namespace {
 
@@ -107,25 +109,17 @@ double median_in_place(std::vector<double>& v) {
   return (lower + upper) / 2;  // np.mean of the two middle values
 }
 
-/// splitmix64 (Steele, Lea and Flood 2014; Vigna's reference code).
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// An index in [0, n): the high word of the 128-bit product r * n (bias below n / 2^64).
-  std::size_t index(std::size_t n) { return static_cast<std::size_t>(mul_high(next(), n)); }
-  /// (a * b) >> 64 without a 128-bit type, from 32-bit halves.
-  static std::uint64_t mul_high(std::uint64_t a, std::uint64_t b) {
-    const std::uint64_t a_lo = a & 0xffffffffULL, a_hi = a >> 32, b_lo = b & 0xffffffffULL, b_hi = b >> 32;
-    const std::uint64_t lo_lo = a_lo * b_lo, hi_lo = a_hi * b_lo, lo_hi = a_lo * b_hi, hi_hi = a_hi * b_hi;
-    const std::uint64_t middle = (lo_lo >> 32) + (hi_lo & 0xffffffffULL) + lo_hi;  // cannot overflow
-    return hi_hi + (hi_lo >> 32) + (middle >> 32);
-  }
-};
+/// (a * b) >> 64 without a 128-bit type, from 32-bit halves.
+std::uint64_t mul_high(std::uint64_t a, std::uint64_t b) {
+  const std::uint64_t a_lo = a & 0xffffffffULL, a_hi = a >> 32, b_lo = b & 0xffffffffULL, b_hi = b >> 32;
+  const std::uint64_t lo_lo = a_lo * b_lo, hi_lo = a_hi * b_lo, lo_hi = a_lo * b_hi, hi_hi = a_hi * b_hi;
+  const std::uint64_t middle = (lo_lo >> 32) + (hi_lo & 0xffffffffULL) + lo_hi;  // cannot overflow
+  return hi_hi + (hi_lo >> 32) + (middle >> 32);
+}
+
+/// An index in [0, n) from Adam's SplitMix64 (adam/splitmix.hpp): the high word of the
+/// 128-bit product r * n (bias below n / 2^64).
+std::size_t draw_index(SplitMix64& rng, std::size_t n) { return static_cast<std::size_t>(mul_high(rng.next(), n)); }
 
 }  // namespace
 
@@ -189,12 +183,12 @@ Interval bootstrap_median_ci(const std::vector<double>& v, std::uint64_t seed, i
   if (!(level > 0 && level < 1))
     throw std::invalid_argument("bootstrap_median_ci: expected level in (0, 1), got " + std::to_string(level));
   if (v.size() == 1) return {v[0], v[0]};
-  SplitMix64 rng{seed};
+  SplitMix64 rng(seed);
   const std::size_t n = v.size();
   std::vector<double> medians(static_cast<std::size_t>(resamples));
   std::vector<double> draw(n);
   for (double& m : medians) {
-    for (double& d : draw) d = v[rng.index(n)];
+    for (double& d : draw) d = v[draw_index(rng, n)];
     m = median_in_place(draw);
   }
   std::sort(medians.begin(), medians.end());
