@@ -122,6 +122,14 @@ unsigned pagmo_population(const std::string& method, std::size_t dimension) {
   return 10u;
 }
 
+/// A point drawn uniformly in the map's bounds.
+std::vector<double> uniform_point(const ParameterMap& map, SplitMix64& rng) {
+  const std::vector<double> lo = map.lower(), hi = map.upper();
+  std::vector<double> x(map.dimension());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = rng.uniform(lo[k], hi[k]);
+  return x;
+}
+
 RefineOptions base_options(const Task& task, std::uint64_t seed, const SimulationOptions& simulation) {
   RefineOptions o;
   o.seed = seed;
@@ -187,11 +195,9 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
 
   if (method == "random") {
     SplitMix64 rng(seed * 0x2545F4914F6CDD1Dull + 1);
-    const auto lo = map.lower(), hi = map.upper();
     curve.add(rec.start_fitness, [&] { return robot; });  // the start point is the first sample, as for every method
     while (!curve.full() && !stopped()) {
-      std::vector<double> x(map.dimension());
-      for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + unit_interval(rng.next()) * (hi[k] - lo[k]);
+      const std::vector<double> x = uniform_point(map, rng);
       curve.add(evaluate_candidate(robot, map, x, o).fitness, decoded(x));
     }
     rec.status = "BUDGET";
@@ -205,12 +211,7 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
       pagmo::population pop(prob, 0u, static_cast<unsigned>(seed));
       pop.push_back(map.encode(robot));
       SplitMix64 rng(seed * 0x9E3779B97F4A7C15ull + 7);
-      const auto lo = map.lower(), hi = map.upper();
-      for (unsigned i = 1; i < size; ++i) {
-        pagmo::vector_double x(map.dimension());
-        for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + unit_interval(rng.next()) * (hi[k] - lo[k]);
-        pop.push_back(x);
-      }
+      for (unsigned i = 1; i < size; ++i) pop.push_back(uniform_point(map, rng));
       pagmo::algorithm algo = pagmo_algorithm(method, static_cast<unsigned>(budget), static_cast<unsigned>(seed));
       algo.evolve(pop);
       rec.status = curve.full() ? "BUDGET" : "CONVERGED";
@@ -244,8 +245,7 @@ RunRecord run_one(const Task& task, const std::string& method, std::uint64_t see
   // evaluation of this seed saw (the same for every method of the seed), their median.
   if (rec.status != kInterrupted) {
     RefineOptions h = o;
-    h.simulation = held_out(o.simulation, kHeldOutTrials);
-    h.simulation.statistic = TrialStatistic::Median;
+    h.simulation = held_out_median(o.simulation);
     int scored_id = -2;
     double score = 0;
     for (std::size_t i = 0; i < curve.snapshots.size(); ++i) {

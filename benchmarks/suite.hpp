@@ -41,8 +41,6 @@ std::vector<std::string> default_methods();
 /// The method every other is tested against: pagmo2's CMA-ES.
 inline constexpr const char* kPeer = "pagmo_cmaes";
 
-/// Held-out trials per held-out score (adam fidelity's count).
-inline constexpr int kHeldOutTrials = 8;
 /// The budgets at which a run of `budget` evaluations is scored on held-out trials:
 /// 1, 2, 5, 10, 20, 50, ... up to the budget, and the budget itself.
 std::vector<int> heldout_budgets(int budget);

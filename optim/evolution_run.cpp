@@ -35,7 +35,6 @@ constexpr const char* kCheckpointFile = "checkpoint.json";
 constexpr const char* kBestFile = "best.adam";
 constexpr const char* kRefineFile = "refine.csv";
 constexpr const char* kPopulationDir = "population";
-constexpr int kHeldOutTrials = 8;
 constexpr const char* kLogHeader =
     "generation,evaluations,best,mean,median,worst,invalid_intersection,invalid_too_large,invalid_simulation,"
     "diversity,mean_modules,evaluated,best_held_out,sim_wall_s,wall_s";
@@ -383,9 +382,8 @@ class Driver {
   /// Re-checks the best robot on held-out trials (their median), so that log.csv shows its
   /// training score next to what it does on trials it was never selected on.
   void update_held_out(const Individual& best) {
-    SimulationOptions o = held_out(m_s.simulation, kHeldOutTrials);
-    o.statistic = TrialStatistic::Median;
-    m_best_held_out = best.valid ? score(find_fitness(m_s.fitness), simulate(best.robot, o)) : 0.0;
+    m_best_held_out =
+        best.valid ? score(find_fitness(m_s.fitness), simulate(best.robot, held_out_median(m_s.simulation))) : 0.0;
     m_held_known = true;
   }
 

@@ -315,9 +315,7 @@ int run_optimize(int argc, char** argv) {
     }
     // The training score is the best of many chaotic evaluations: report what the tuned robot
     // does on trials it was never selected on next to it.
-    SimulationOptions held = held_out(ro.simulation, 8);
-    held.statistic = TrialStatistic::Median;
-    const double held_median = simulate_trials(r.best_robot, held, cores).fitness;
+    const double held_median = simulate_trials(r.best_robot, held_out_median(ro.simulation), cores).fitness;
     const bool interrupted = g_stop.load();
     if (json) {
       nlohmann::json j = {{"file", file},

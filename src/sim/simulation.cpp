@@ -951,4 +951,10 @@ SimulationOptions held_out(SimulationOptions options, int trials) {
   return options;
 }
 
+SimulationOptions held_out_median(SimulationOptions options, int trials) {
+  options = held_out(std::move(options), trials);
+  options.statistic = TrialStatistic::Median;
+  return options;
+}
+
 }  // namespace adam

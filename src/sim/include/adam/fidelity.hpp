@@ -64,7 +64,7 @@ struct FidelityReport {
 
 /// Runs the fidelity check: `options` is the protocol (its trial_seed the training one),
 /// `held_out_trials` the trials per variant, `threads` workers (<= 0: one per core).
-FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials = 8,
+FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials = kHeldOutTrials,
                               int threads = 0, const FidelityCriteria& criteria = {});
 
 /// The report as one JSON object: score_m, variants (name, dt_s, stepper, iterations, valid,

@@ -280,9 +280,16 @@ SimResult simulate(const RobotSpec& robot, const SimulationOptions& options = de
 /// maxima as maxima, steps and wall time summed, head positions of trial 0.
 SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statistic);
 
+/// Held-out trials per held-out figure (evolve's log, optimize's summary, adam fidelity, the
+/// suite's scores).
+inline constexpr int kHeldOutTrials = 8;
+
 /// `options` with the trial seed of held-out trials: seeds no training evaluation with the
 /// same trial_seed uses (docs/simulation.md, "Held-out trials").
-SimulationOptions held_out(SimulationOptions options, int trials = 8);
+SimulationOptions held_out(SimulationOptions options, int trials = kHeldOutTrials);
+/// held_out() scored by the median of the trials: the held-out figure Adam reports beside a
+/// training score (a typical trial, where training takes the worst).
+SimulationOptions held_out_median(SimulationOptions options, int trials = kHeldOutTrials);
 
 /// The statistic of values (empty: 0).
 double apply_statistic(TrialStatistic s, std::vector<double> values);
