@@ -450,6 +450,11 @@ bool Farm::shutdown() {
   }
   m_shut_down = true;
   for (auto& w : m_workers) start_send(w->rank, kTagStop, Bytes{0});
+  // A lost rank on this host may merely be stopped (SIGSTOP, Ctrl-Z of its process): resumed,
+  // it reads the stop after its job and says goodbye, so the job ends with MPI_Finalize.
+  // Open MPI 4.1.4's mpirun once in about ten CI runs never ended after MPI_Abort with a
+  // stopped rank even when it was resumed just before; a clean goodbye leaves it no race.
+  if (!m_lost_text.empty()) signal_silent_local_ranks(SIGCONT);
   // Goodbyes: a few seconds for the live ones; a lost rank that is merely slow may still
   // answer (it reads the stop after its job), a dead or hung one never does.
   const auto t0 = Clock::now();

@@ -13,8 +13,10 @@
 #   worker_killed_recovery  the same under mpirun --enable-recovery: rank 0 moves the dead
 #                           rank's work and the run finishes (equal result) without a resume
 #   worker_hung             SIGSTOP of rank 2: rank 0's deadline (--mpi-timeout 2) marks it lost,
-#                           the run finishes with the equal result and the job ends (MPI_Abort)
-#   worker_hung_recovery    the same under --enable-recovery (rank 0 kills the hung local rank)
+#                           the run finishes with the equal result and the job ends (rank 0
+#                           resumes the stopped rank, which says goodbye; MPI_Abort if it did not)
+#   worker_hung_recovery    the same under --enable-recovery (rank 0 kills the local rank if it
+#                           stays silent)
 #   interrupt_resume        Ctrl-C (SIGINT to mpirun) mid-run, then --resume under mpirun: equal
 #   suite                   adam bench suite --mpi equals the local suite (runs.csv sorted,
 #                           wall_s removed)
