@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
@@ -573,63 +574,125 @@ double heldout_at(const RunRecord& r, int budget) {
   return NAN;
 }
 
-/// A line chart as SVG text: one polyline per series, its band (lo, hi) filled under it,
-/// x logarithmic when `log_x`. NaN points leave gaps.
-std::string svg_chart(const std::string& title, const std::string& y_label, const std::vector<double>& x,
-                      const std::vector<ChartSeries>& series, bool log_x, const std::string& x_label) {
-  const int W = 900, H = 520, L = 70, R = 190, T = 40, B = 50;
-  double ymin = 1e300, ymax = -1e300;
+/// The family a method is drawn with: 17 lines on one chart cannot be told apart.
+std::string method_family(const std::string& m) {
+  if (m.rfind("LN_", 0) == 0) return "NLopt local";
+  if (m.rfind("GN_", 0) == 0 || m.rfind("G_", 0) == 0) return "NLopt global";
+  if (m.rfind("pagmo_", 0) == 0) return "pagmo2";
+  return "GA and random search";
+}
+
+/// One panel of a figure: the series of one method family, and the peer's series drawn with
+/// them for reference when the peer is of another family.
+struct Panel {
+  std::string name;
+  std::vector<ChartSeries> series;
+  std::optional<ChartSeries> reference;
+};
+
+/// Splits `series` (named by method, in the suite's method order) into one panel per family.
+std::vector<Panel> family_panels(const std::vector<ChartSeries>& series) {
+  std::vector<Panel> panels;
+  const ChartSeries* peer = nullptr;
   for (const ChartSeries& s : series)
-    for (const std::vector<double>* v : {&s.y, &s.lo, &s.hi})
-      for (double y : *v)
-        if (std::isfinite(y)) ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+    if (s.name == kPeer) peer = &s;
+  for (const char* family : {"NLopt global", "NLopt local", "pagmo2", "GA and random search"}) {
+    Panel p;
+    p.name = family;
+    for (const ChartSeries& s : series)
+      if (method_family(s.name) == family) p.series.push_back(s);
+    if (p.series.empty()) continue;
+    if (peer && method_family(kPeer) != family) {
+      p.reference = *peer;
+      p.reference->name = std::string(kPeer) + " (peer)";
+    }
+    panels.push_back(std::move(p));
+  }
+  return panels;
+}
+
+/// Line charts as SVG text: the panels two to a row on one shared y range (fixed to
+/// [y_lo, y_hi] when both are finite), each series' band (lo, hi) filled under its line, the
+/// reference dashed in black; x logarithmic when `log_x`. NaN points leave gaps.
+std::string svg_figure(const std::string& title, const std::string& axes, const std::vector<double>& x,
+                       const std::vector<Panel>& panels, bool log_x, double y_lo = NAN, double y_hi = NAN) {
+  const int PW = 540, PH = 360, L = 56, R = 160, T = 30, B = 30, HEAD = 46;
+  const int cols = panels.size() > 1 ? 2 : 1;
+  const int rows = std::max<int>(1, static_cast<int>((panels.size() + 1) / 2));
+  const int W = cols * PW, H = HEAD + rows * PH;
+  double ymin = 1e300, ymax = -1e300;
+  for (const Panel& p : panels) {
+    std::vector<const ChartSeries*> all;
+    for (const ChartSeries& s : p.series) all.push_back(&s);
+    if (p.reference) all.push_back(&*p.reference);
+    for (const ChartSeries* s : all)
+      for (const std::vector<double>* v : {&s->y, &s->lo, &s->hi})
+        for (double y : *v)
+          if (std::isfinite(y)) ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+  }
+  if (std::isfinite(y_lo) && std::isfinite(y_hi)) ymin = y_lo, ymax = y_hi;
   if (ymin > ymax) ymin = 0, ymax = 1;
   if (ymax <= ymin) ymax = ymin + 1;
   const double x0 = x.empty() ? 1 : x.front(), x1 = x.empty() ? 2 : std::max(x.back(), x0 + 1);
-  auto X = [&](double e) {
-    return log_x ? L + (W - L - R) * std::log10(e / x0) / std::log10(x1 / x0) : L + (W - L - R) * (e - x0) / (x1 - x0);
-  };
-  auto Y = [&](double y) { return H - B - (H - T - B) * (y - ymin) / (ymax - ymin); };
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
       << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << L << "' y='18' font-size='15'>" << xml_escape(title) << "</text>\n"
-      << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
-      << "' fill='none' stroke='#444'/>\n";
-  for (double e = 1; e <= x1 * 1.0001; e *= 10)
-    for (double step : {1.0, 2.0, 5.0}) {
-      const double t = e * step;
-      if (t < x0 || t > x1 * 1.0001) continue;
-      svg << "<line x1='" << X(t) << "' x2='" << X(t) << "' y1='" << T << "' y2='" << H - B
-          << "' stroke='#ddd'/><text x='" << X(t) - 10 << "' y='" << H - B + 18 << "'>" << t << "</text>\n";
+      << "<text x='" << L << "' y='18' font-size='15'>" << xml_escape(title) << "</text>\n<text x='" << L
+      << "' y='36' fill='#444'>" << xml_escape(axes) << (log_x ? " (log scale)" : "") << "</text>\n";
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const Panel& p = panels[k];
+    const int ox = static_cast<int>(k % 2) * PW, oy = HEAD + static_cast<int>(k / 2) * PH;
+    auto X = [&](double e) {
+      const double f = log_x ? std::log10(e / x0) / std::log10(x1 / x0) : (e - x0) / (x1 - x0);
+      return ox + L + (PW - L - R) * f;
+    };
+    auto Y = [&](double y) { return oy + PH - B - (PH - T - B) * (y - ymin) / (ymax - ymin); };
+    svg << "<text x='" << ox + L << "' y='" << oy + T - 8 << "' font-weight='bold'>" << xml_escape(p.name)
+        << "</text>\n<rect x='" << ox + L << "' y='" << oy + T << "' width='" << PW - L - R << "' height='"
+        << PH - T - B << "' fill='none' stroke='#444'/>\n";
+    for (double e = 1; e <= x1 * 1.0001; e *= 10)
+      for (double step : {1.0, 2.0, 5.0}) {
+        const double t = e * step;
+        if (t < x0 || t > x1 * 1.0001) continue;
+        svg << "<line x1='" << X(t) << "' x2='" << X(t) << "' y1='" << oy + T << "' y2='" << oy + PH - B
+            << "' stroke='#ddd'/><text x='" << X(t) - 8 << "' y='" << oy + PH - B + 16 << "'>" << t << "</text>\n";
+      }
+    for (int j = 0; j <= 5; ++j) {
+      const double y = ymin + (ymax - ymin) * j / 5;
+      svg << "<line x1='" << ox + L << "' x2='" << ox + PW - R << "' y1='" << Y(y) << "' y2='" << Y(y)
+          << "' stroke='#eee'/><text x='" << ox + 8 << "' y='" << Y(y) + 4 << "'>" << fmt(y, 2) << "</text>\n";
     }
-  for (int k = 0; k <= 5; ++k) {
-    const double y = ymin + (ymax - ymin) * k / 5;
-    svg << "<line x1='" << L << "' x2='" << W - R << "' y1='" << Y(y) << "' y2='" << Y(y)
-        << "' stroke='#eee'/><text x='8' y='" << Y(y) + 4 << "'>" << fmt(y, 2) << "</text>\n";
-  }
-  svg << "<text x='" << (L + W - R) / 2 - 60 << "' y='" << H - 12 << "'>" << xml_escape(x_label)
-      << (log_x ? " (log scale)" : "") << "</text>\n<text x='8' y='" << T - 4 << "'>" << xml_escape(y_label)
-      << "</text>\n";
-  for (std::size_t c = 0; c < series.size(); ++c) {
-    const ChartSeries& s = series[c];
-    const char* col = kColors[c % kColorCount];
-    if (s.lo.size() == x.size() && s.hi.size() == x.size()) {
-      svg << "<polygon fill='" << col << "' fill-opacity='0.15' stroke='none' points='";
-      for (std::size_t i = 0; i < x.size(); ++i)
-        if (std::isfinite(s.hi[i])) svg << X(x[i]) << "," << Y(s.hi[i]) << " ";
-      for (std::size_t i = x.size(); i-- > 0;)
-        if (std::isfinite(s.lo[i])) svg << X(x[i]) << "," << Y(s.lo[i]) << " ";
-      svg << "'/>\n";
-    }
-    svg << "<polyline fill='none' stroke='" << col << "' stroke-width='1.6' points='";
-    for (std::size_t i = 0; i < x.size() && i < s.y.size(); ++i)
-      if (std::isfinite(s.y[i])) svg << X(x[i]) << "," << Y(s.y[i]) << " ";
-    svg << "'/>\n<text x='" << W - R + 10 << "' y='" << T + 14 + 16 * static_cast<int>(c) << "' fill='" << col << "'>"
-        << xml_escape(s.name) << "</text>\n";
+    auto draw = [&](const ChartSeries& s, const char* col, const char* dash, int slot) {
+      if (s.lo.size() == x.size() && s.hi.size() == x.size()) {
+        svg << "<polygon fill='" << col << "' fill-opacity='0.12' stroke='none' points='";
+        for (std::size_t i = 0; i < x.size(); ++i)
+          if (std::isfinite(s.hi[i])) svg << X(x[i]) << "," << Y(s.hi[i]) << " ";
+        for (std::size_t i = x.size(); i-- > 0;)
+          if (std::isfinite(s.lo[i])) svg << X(x[i]) << "," << Y(s.lo[i]) << " ";
+        svg << "'/>\n";
+      }
+      svg << "<polyline fill='none' stroke='" << col << "' stroke-width='1.6'" << dash << " points='";
+      for (std::size_t i = 0; i < x.size() && i < s.y.size(); ++i)
+        if (std::isfinite(s.y[i])) svg << X(x[i]) << "," << Y(s.y[i]) << " ";
+      svg << "'/>\n<text x='" << ox + PW - R + 8 << "' y='" << oy + T + 12 + 16 * slot << "' fill='" << col << "'>"
+          << xml_escape(s.name) << "</text>\n";
+    };
+    if (p.reference) draw(*p.reference, "#000000", " stroke-dasharray='5,3'", static_cast<int>(p.series.size()));
+    for (std::size_t c = 0; c < p.series.size(); ++c) draw(p.series[c], kColors[c % kColorCount], "", static_cast<int>(c));
   }
   svg << "</svg>\n";
   return svg.str();
+}
+
+/// The report page's charts of one figure: one per panel, the reference last among its series.
+void add_panel_charts(ReportPage& page, const Chart& base, const std::vector<Panel>& panels) {
+  for (const Panel& p : panels) {
+    Chart c = base;
+    c.title = base.title + " (" + p.name + ")";
+    c.series = p.series;
+    if (p.reference) c.series.push_back(*p.reference);
+    page.charts.push_back(std::move(c));
+  }
 }
 
 /// One (task, method, budget) of the table.
@@ -799,7 +862,7 @@ void write_report(const SuiteOptions& opt) {
   // is at least the target.
   std::map<std::string, std::vector<double>> reached;  // method -> [checkpoint] pairs reached
   std::map<std::string, double> pairs;                 // method -> pairs
-  std::vector<Chart> training_charts;
+  ReportPage training_page;  // the training charts, drawn after the held-out ones
   for (const Task& t : opt.tasks) {
     auto it = by.find(t.name);
     if (it == by.end()) continue;
@@ -827,17 +890,17 @@ void write_report(const SuiteOptions& opt) {
     }
     if (fixed.empty()) continue;
     const std::string fixed_title = t.name + ": held-out score, fixed budget";
+    const std::vector<Panel> fixed_panels = family_panels(fixed);
     write_file_atomically(opt.out_dir + "/" + t.name + "_fixed_budget.svg",
-               svg_chart(fixed_title + " (median and interquartile band)", "held-out score (m)", cx, fixed, true,
-                         "evaluations"));
+                          svg_figure(fixed_title + " (median and interquartile band)",
+                                     "y: held-out score (m); x: evaluations", cx, fixed_panels, true));
     Chart chart;
     chart.title = fixed_title;
     chart.x_label = "evaluations";
     chart.y_label = "held-out score (m), median and IQR";
     chart.x = cx;
     chart.x_log = true;
-    chart.series = fixed;
-    page.charts.push_back(std::move(chart));
+    add_panel_charts(page, chart, fixed_panels);
     // Targets and pairs reached.
     if (!firsts.empty() && top > quantile(firsts, 0.5)) {
       const double lo = quantile(firsts, 0.5);
@@ -883,10 +946,12 @@ void write_report(const SuiteOptions& opt) {
       }
       train.series.push_back(std::move(s));
     }
+    const std::vector<Panel> train_panels = family_panels(train.series);
     write_file_atomically(opt.out_dir + "/" + t.name + ".svg",
-               svg_chart(t.name + ": median best training score (m), the luckiest evaluation", "training score (m)",
-                         train.x, train.series, true, "evaluations"));
-    training_charts.push_back(std::move(train));
+                          svg_figure(t.name + ": median best training score (m), the luckiest evaluation",
+                                     "y: training score (m); x: evaluations", train.x, train_panels, true));
+    train.series.clear();
+    add_panel_charts(training_page, train, train_panels);
   }
   {
     Chart ecdf;
@@ -895,7 +960,8 @@ void write_report(const SuiteOptions& opt) {
     ecdf.y_label = "share of (run, target) pairs";
     ecdf.x = cx;
     ecdf.x_log = true;
-    ecdf.y_from_zero = true;
+    ecdf.y_min = 0;
+    ecdf.y_max = 1;
     for (const std::string& m : opt.methods) {
       auto rt = reached.find(m);
       if (rt == reached.end() || pairs[m] <= 0) continue;
@@ -904,12 +970,15 @@ void write_report(const SuiteOptions& opt) {
       for (double c : rt->second) s.y.push_back(c / pairs[m]);
       ecdf.series.push_back(std::move(s));
     }
+    const std::vector<Panel> ecdf_panels = family_panels(ecdf.series);
     write_file_atomically(opt.out_dir + "/ecdf.svg",
-               svg_chart("Fixed-target ECDF over tasks (10 targets per task, held-out scores)",
-                         "share of (run, target) pairs reached", cx, ecdf.series, true, "evaluations"));
-    page.charts.push_back(std::move(ecdf));
+                          svg_figure("Fixed-target ECDF over tasks (10 targets per task, held-out scores)",
+                                     "y: share of (run, target) pairs reached; x: evaluations", cx, ecdf_panels, true,
+                                     0.0, 1.0));
+    ecdf.series.clear();
+    add_panel_charts(page, ecdf, ecdf_panels);
   }
-  for (Chart& c : training_charts) page.charts.push_back(std::move(c));
+  for (Chart& c : training_page.charts) page.charts.push_back(std::move(c));
   write_report_html(opt.out_dir + "/report.html", page);
 }
 

@@ -156,8 +156,15 @@ std::string report_html(const ReportPage& page) {
       }
       series.push_back(std::move(one));
     }
-    charts.push_back({{"title", c.title}, {"x_label", c.x_label}, {"y_label", c.y_label}, {"x", series_json(c.x, 6)},
-                      {"series", series}, {"y_from_zero", c.y_from_zero}, {"x_log", c.x_log}});
+    json chart = {{"title", c.title}, {"x_label", c.x_label}, {"y_label", c.y_label}, {"x", series_json(c.x, 6)},
+                  {"series", series}, {"y_from_zero", c.y_from_zero}, {"x_log", c.x_log}};
+    if (std::isfinite(c.y_min) && std::isfinite(c.y_max)) {
+      if (!(c.y_min < c.y_max))
+        throw std::invalid_argument("chart '" + c.title + "': expected y_min < y_max, got " + std::to_string(c.y_min) +
+                                    " and " + std::to_string(c.y_max));
+      chart["y_range"] = {c.y_min, c.y_max};
+    }
+    charts.push_back(std::move(chart));
   }
   json facts = json::array();
   for (const auto& [k, v] : page.facts) facts.push_back({k, v});

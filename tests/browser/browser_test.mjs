@@ -253,8 +253,10 @@ try {
             data.map(d => `${d.title} [${d.x_log ? 'log' : 'linear'}; ${d.banded}/${d.series} banded; ` +
                           `${d.drawn ? d.drawn.bands : 0} bands drawn; x ${d.drawn ? d.drawn.xTicks.join(' ') : ''}]`).join(', '));
       const ecdf = data.filter(d => d.title.includes('ECDF'));
-      check('suite: an "ECDF" chart on a log x axis', ecdf.length > 0 && ecdf.every(d => d.x_log === true && logLabels(d)),
-            data.map(d => d.title).join(', '));
+      check('suite: an "ECDF" chart on a log x axis, its y axis the share from 0 to 1',
+            ecdf.length > 0 && ecdf.every(d => d.x_log === true && logLabels(d) &&
+                                               d.drawn.yRange[0] === 0 && d.drawn.yRange[1] === 1),
+            data.map(d => `${d.title} [y ${d.drawn ? d.drawn.yRange.join('..') : ''}]`).join(', '));
       check('suite: no console errors', errors.length === 0, errors.join(' | '));
       await context.close();
     }

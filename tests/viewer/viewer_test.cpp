@@ -156,6 +156,18 @@ TEST(ReportPage, ChartsCarryTheLogAxisAndTheBands) {
   EXPECT_FALSE(c["series"][1].contains("hi"));
   EXPECT_EQ(d["charts"][1]["x_log"], false);
   EXPECT_EQ(d["charts"][1]["y_from_zero"], true);
+  EXPECT_FALSE(c.contains("y_range"));  // no fixed range: the data's
+}
+
+TEST(ReportPage, AFixedYRangeIsCarriedAndAnEmptyOneRefused) {
+  Chart share{"ECDF", "evaluations", "share", {1, 10}, {{"random", {0.1, 0.4}}}, false};
+  share.y_min = 0;
+  share.y_max = 1;
+  ReportPage page;
+  page.charts = {share};
+  EXPECT_EQ(page_data(report_html(page))["charts"][0]["y_range"], nlohmann::json::parse("[0.0, 1.0]"));
+  page.charts[0].y_max = 0;
+  EXPECT_THROW(report_html(page), std::invalid_argument);
 }
 
 TEST(ReportPage, RejectsABandOfAnotherLength) {

@@ -107,17 +107,18 @@ function range(values, pad) {
 }
 
 /// chart: {title, x_label, y_label, x: [..], series: [{name, y: [..], lo?: [..], hi?: [..]}],
-///         y_from_zero, x_log}. With x_log the x axis is log10 and points at x <= 0 are not
-/// drawn; lo/hi, when there, are a band filled under the lines. null (NaN) leaves a gap.
-/// Returns what was drawn, for tests: {xTicks: [label, ..], bands: polygons filled}.
+///         y_from_zero, x_log, y_range?}. With x_log the x axis is log10 and points at x <= 0 are
+/// not drawn; lo/hi, when there, are a band filled under the lines. null (NaN) leaves a gap.
+/// y_range [lo, hi], when there, fixes the y axis (a share on [0, 1]).
+/// Returns what was drawn, for tests: {xTicks: [label, ..], bands: polygons filled, yRange}.
 export function lineChart(canvas, chart) {
   const { g, w, h } = setup(canvas);
   // Positions along x in axis units (exponents on a log axis); NaN: the point is not drawn.
   const xs = chart.x_log ? chart.x.map(v => (v > 0 ? Math.log10(v) : NaN)) : chart.x;
   const shown = j => !chart.x_log || Number.isFinite(xs[j]);
   const all = chart.series.flatMap(s => [s.y, s.lo || [], s.hi || []].flatMap(a => a.filter((v, j) => shown(j))));
-  const yr = range(all, 0.06);
-  if (chart.y_from_zero && yr[0] > 0) yr[0] = 0;
+  const yr = chart.y_range ? chart.y_range.slice() : range(all, 0.06);
+  if (!chart.y_range && chart.y_from_zero && yr[0] > 0) yr[0] = 0;
   const xr = range(xs, 0);
   // Legend entries left to right, wrapped onto more rows when a name would be cut at the edge.
   const place = [];
@@ -175,7 +176,7 @@ export function lineChart(canvas, chart) {
     g.fillStyle = '#333';
     g.fillText(s.name, px + 18, 21 + 16 * pr);
   });
-  return { xTicks, bands };
+  return { xTicks, bands, yRange: yr };
 }
 
 /// points: [{...numbers}], axes chosen by key; colour by `colorKey` (blue low .. red high).

@@ -10,6 +10,7 @@
 // browser that reloads a report while a run rewrites it never sees half a page.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
@@ -85,6 +86,9 @@ struct Chart {
   std::vector<ChartSeries> series;
   bool y_from_zero = false;  ///< include 0 in the y range
   bool x_log = false;        ///< logarithmic x axis (base 10); points with x <= 0 are not drawn
+  /// A fixed y range [y_min, y_max] when both are finite (a share is drawn on [0, 1]);
+  /// NaN (the default): the range of the data.
+  double y_min = NAN, y_max = NAN;
 };
 
 /// Morphology descriptors of one robot of a population, for the scatter plot.
