@@ -630,9 +630,18 @@ std::string svg_figure(const std::string& title, const std::string& axes, const 
         for (double y : *v)
           if (std::isfinite(y)) ymin = std::min(ymin, y), ymax = std::max(ymax, y);
   }
-  if (std::isfinite(y_lo) && std::isfinite(y_hi)) ymin = y_lo, ymax = y_hi;
   if (ymin > ymax) ymin = 0, ymax = 1;
   if (ymax <= ymin) ymax = ymin + 1;
+  // Ticks at a round step (1, 2 or 5 times a power of ten), the range widened to them.
+  double step = std::pow(10.0, std::floor(std::log10((ymax - ymin) / 5)));
+  for (double f : {1.0, 2.0, 5.0, 10.0})
+    if ((ymax - ymin) / (f * step) <= 6) {
+      step *= f;
+      break;
+    }
+  ymin = std::floor(ymin / step + 1e-9) * step;
+  ymax = std::ceil(ymax / step - 1e-9) * step;
+  if (std::isfinite(y_lo) && std::isfinite(y_hi)) ymin = y_lo, ymax = y_hi, step = (y_hi - y_lo) / 5;
   const double x0 = x.empty() ? 1 : x.front(), x1 = x.empty() ? 2 : std::max(x.back(), x0 + 1);
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
@@ -657,8 +666,8 @@ std::string svg_figure(const std::string& title, const std::string& axes, const 
         svg << "<line x1='" << X(t) << "' x2='" << X(t) << "' y1='" << oy + T << "' y2='" << oy + PH - B
             << "' stroke='#ddd'/><text x='" << X(t) - 8 << "' y='" << oy + PH - B + 16 << "'>" << t << "</text>\n";
       }
-    for (int j = 0; j <= 5; ++j) {
-      const double y = ymin + (ymax - ymin) * j / 5;
+    for (int j = 0; ymin + step * j <= ymax + step * 1e-6; ++j) {
+      const double y = ymin + step * j;
       svg << "<line x1='" << ox + L << "' x2='" << ox + PW - R << "' y1='" << Y(y) << "' y2='" << Y(y)
           << "' stroke='#eee'/><text x='" << ox + 8 << "' y='" << Y(y) + 4 << "'>" << fmt(y, 2) << "</text>\n";
     }
