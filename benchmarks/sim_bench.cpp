@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "adam/controller.hpp"
 #include "sim_measure.hpp"
 
 namespace {
@@ -37,11 +38,36 @@ struct AdamWorld {
   adam::Simulation sim;
 };
 
+/// The robot with a closed-loop controller (docs/controllers.md): every neuron weight and
+/// coupling non-zero, so no input is skipped. Goal of issue 17: the controller costs at most
+/// 10 % of a step on the quadruped; compare controller/quadruped_{cpg,neural} with _sine.
+adam::RobotSpec with_controller(adam::RobotSpec r, adam::ControllerKind kind) {
+  r.set_controller(kind);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    adam::HingeParams& p = r.params(i);
+    p.cpg_coupling = 1;
+    p.cpg_phase_bias_deg = 90;
+    p.cpg_feedback = 0.5;
+    p.neuron_tau_s = 0.1;
+    p.neuron_bias = 0.1;
+    for (std::size_t k = 0; k < p.neuron_weights.size(); ++k) p.neuron_weights[k] = 0.1 * static_cast<double>(k % 5) - 0.2;
+    p.neuron_weights[adam::kInOscillator] = 2;
+  }
+  return r;
+}
+
 const int kRegistered = [] {
   for (const auto& [name, robot] : benchmark_robots()) {
     benchmark::RegisterBenchmark(("adam/" + name).c_str(), run<AdamWorld>, robot);
     benchmark::RegisterBenchmark(("raw_ode/" + name).c_str(), run<adam::bench::RawOdeWorld>, robot);
     benchmark::RegisterBenchmark(("mujoco/" + name).c_str(), run<adam::bench::MujocoWorld>, robot);
+    if (name == "quadruped" || name == "worm10") {
+      benchmark::RegisterBenchmark(("controller/" + name + "_sine").c_str(), run<AdamWorld>, robot);
+      benchmark::RegisterBenchmark(("controller/" + name + "_cpg").c_str(), run<AdamWorld>,
+                                   with_controller(robot, adam::ControllerKind::Cpg));
+      benchmark::RegisterBenchmark(("controller/" + name + "_neural").c_str(), run<AdamWorld>,
+                                   with_controller(robot, adam::ControllerKind::Neural));
+    }
   }
   return 0;
 }();

@@ -526,7 +526,11 @@ std::string settings_difference(const std::string& recorded, const SimulationOpt
         now["trial_seeds"].get<std::string>() + "'");
   const nlohmann::json& a = was["simulation"];
   const nlohmann::json& b = now["simulation"];
+  // An option newer than the recorded suite, at its default, is the physics the suite ran
+  // with (an option is added with a default that keeps every old result).
+  const nlohmann::json defaults = nlohmann::json::parse(settings_json(default_simulation_options()))["simulation"];
   for (auto it = b.begin(); it != b.end(); ++it) {
+    if (!a.contains(it.key()) && defaults.contains(it.key()) && defaults[it.key()] == it.value()) continue;
     const std::string recorded_value = a.contains(it.key()) ? a[it.key()].dump() : "(none)";
     if (!a.contains(it.key()) || a[it.key()] != it.value())
       add(option_of(it.key()) + ": recorded " + recorded_value + ", given " + it.value().dump());

@@ -294,7 +294,8 @@ bool same_section(const BodyPartSpec& a, const BodyPartSpec& b) {
 
 /// parse(write_script(s)) is s up to the canonical order of siblings.
 bool same_script(const ScriptSpec& a, const ScriptSpec& b) {
-  if (a.head_orientation_deg != b.head_orientation_deg || a.parts.size() != b.parts.size()) return false;
+  if (a.head_orientation_deg != b.head_orientation_deg || a.controller != b.controller || a.parts.size() != b.parts.size())
+    return false;
   for (std::size_t i = 0; i < a.parts.size(); ++i)
     if (!same_section(a.parts[i], b.parts[i])) return false;
   return same_section(a.main, b.main);

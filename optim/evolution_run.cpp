@@ -64,6 +64,7 @@ json sim_json(const SimulationOptions& o) {
           {"world_erp", o.world_erp},
           {"world_cfm", o.world_cfm},
           {"motor_gain_per_s", o.motor_gain_per_s},
+          {"control_hz", o.control_hz},
           {"friction", o.friction},
           {"contact_erp", o.contact_erp},
           {"contact_cfm", o.contact_cfm},
@@ -106,6 +107,8 @@ SimulationOptions sim_from(const json& j) {
   o.world_erp = j.at("world_erp").get<double>();
   o.world_cfm = j.at("world_cfm").get<double>();
   o.motor_gain_per_s = j.at("motor_gain_per_s").get<double>();
+  // Runs made before closed-loop controllers had open-loop robots only, which it does not touch.
+  o.control_hz = j.value("control_hz", default_simulation_options().control_hz);
   o.friction = j.at("friction").get<double>();
   o.contact_erp = j.at("contact_erp").get<double>();
   o.contact_cfm = j.at("contact_cfm").get<double>();

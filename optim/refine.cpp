@@ -30,7 +30,16 @@ const ParamInfo kParams[] = {
     {TunedParam::LoStop, "loStop", 0, 150},
     {TunedParam::HiStop, "hiStop", 0, 150},
     {TunedParam::Fmax, "fmax", 0, 10000},
+    // Closed-loop genes: search bounds inside the script's ranges (docs/refinement.md).
+    {TunedParam::Coupling, "coupling", 0, 10},
+    {TunedParam::PhaseBias, "phase_bias", -180, 180},
+    {TunedParam::Feedback, "feedback", -10, 10},
+    {TunedParam::Tau, "tau", 0.02, 2},
+    {TunedParam::Bias, "bias", -3, 3},
+    {TunedParam::Weight, "weights", -5, 5},
 };
+
+bool periodic(TunedParam p) { return p == TunedParam::Phase || p == TunedParam::PhaseBias; }
 
 const ParamInfo& info(TunedParam p) {
   for (const auto& i : kParams)
@@ -38,8 +47,14 @@ const ParamInfo& info(TunedParam p) {
   throw std::invalid_argument("unknown tuned parameter");
 }
 
-double& field(HingeParams& h, TunedParam p) {
+double& field(HingeParams& h, TunedParam p, int index) {
   switch (p) {
+    case TunedParam::Coupling: return h.cpg_coupling;
+    case TunedParam::PhaseBias: return h.cpg_phase_bias_deg;
+    case TunedParam::Feedback: return h.cpg_feedback;
+    case TunedParam::Tau: return h.neuron_tau_s;
+    case TunedParam::Bias: return h.neuron_bias;
+    case TunedParam::Weight: return h.neuron_weights.at(static_cast<std::size_t>(index));
     case TunedParam::Phase: return h.phase_deg;
     case TunedParam::Amplitude: return h.amplitude_deg;
     case TunedParam::Frequency: return h.frequency_hz;
@@ -70,15 +85,20 @@ std::vector<TunedParam> parse_tuned_params(const std::string& list) {
     if (item == "init_angle") item = "initAngle";
     else if (item == "lo_stop") item = "loStop";
     else if (item == "hi_stop") item = "hiStop";
+    std::vector<std::string> names = {item};
+    if (item == "couplings") names = {"coupling", "phase_bias"};
+    if (item == "weights") names = {"bias", "weights"};
     bool found = false;
+    for (const std::string& name : names)
     for (const auto& i : kParams)
-      if (item == i.name) {
+      if (name == i.name) {
         if (std::find(out.begin(), out.end(), i.param) == out.end()) out.push_back(i.param);
         found = true;
       }
     if (!found)
       throw std::invalid_argument("unknown parameter '" + item +
-                                  "': expected phase, amplitude, frequency, init_angle, lo_stop, hi_stop or fmax");
+                                  "': expected phase, amplitude, frequency, init_angle, lo_stop, hi_stop, fmax, "
+                                  "coupling, phase_bias, couplings, feedback, tau, bias or weights");
   }
   if (out.empty()) throw std::invalid_argument("expected at least one parameter to tune, got '" + list + "'");
   return out;
@@ -103,10 +123,21 @@ ParameterMap::ParameterMap(const RobotSpec& robot, const std::vector<TunedParam>
   }
   const bool phases = std::find(params.begin(), params.end(), TunedParam::Phase) != params.end();
   if (phases) m_reference = chosen.front();
+  // A CPG edge belongs to the hinge below it: a hinge with no powered ancestor has none.
+  auto has_powered_ancestor = [&robot](int m) {
+    for (int up = robot[static_cast<std::size_t>(m)].parent; up >= 0; up = robot[static_cast<std::size_t>(up)].parent)
+      if (robot[static_cast<std::size_t>(up)].params.powered) return true;
+    return false;
+  };
   for (int m : chosen)
     for (TunedParam p : params) {
       if (p == TunedParam::Phase && m == m_reference) continue;
-      m_slots.push_back({m, p, info(p).lower, info(p).upper});
+      if ((p == TunedParam::Coupling || p == TunedParam::PhaseBias) && !has_powered_ancestor(m)) continue;
+      if (p == TunedParam::Weight) {
+        for (int k = 0; k < kNeuronInputs; ++k) m_slots.push_back({m, p, k, info(p).lower, info(p).upper});
+        continue;
+      }
+      m_slots.push_back({m, p, 0, info(p).lower, info(p).upper});
     }
   if (m_slots.empty())
     throw std::invalid_argument("nothing to tune: one powered hinge keeps the reference phase; tune more hinges or "
@@ -133,8 +164,8 @@ std::vector<double> ParameterMap::encode(const RobotSpec& robot) const {
   std::vector<double> x;
   for (const auto& s : m_slots) {
     HingeParams p = robot[s.module].params;
-    double v = field(p, s.param);
-    if (s.param == TunedParam::Phase) v = wrap_phase(v);
+    double v = field(p, s.param, s.index);
+    if (periodic(s.param)) v = wrap_phase(v);
     x.push_back(std::clamp(v, s.lower, s.upper));
   }
   return x;
@@ -148,8 +179,8 @@ RobotSpec ParameterMap::decode(const RobotSpec& base, const std::vector<double>&
   for (std::size_t k = 0; k < x.size(); ++k) {
     const ParamSlot& s = m_slots[k];
     if (std::isnan(x[k])) throw std::invalid_argument("decode: expected a number, got NaN at coordinate " + std::to_string(k));
-    double v = s.param == TunedParam::Phase ? wrap_phase(x[k]) : x[k];
-    field(out.params(static_cast<std::size_t>(s.module)), s.param) = std::clamp(v, s.lower, s.upper);
+    double v = periodic(s.param) ? wrap_phase(x[k]) : x[k];
+    field(out.params(static_cast<std::size_t>(s.module)), s.param, s.index) = std::clamp(v, s.lower, s.upper);
   }
   return out;
 }

@@ -7,6 +7,7 @@ add_executable(adam_core_tests
   src/parser_test.cpp
   src/expand_test.cpp
   src/writer_test.cpp
+  src/controller_script_test.cpp
   src/limits_test.cpp
   src/data_files_test.cpp
 )
@@ -56,6 +57,7 @@ add_executable(adam_sim_tests
   sim/fidelity_test.cpp
   sim/export_test.cpp
   sim/engine_test.cpp
+  sim/controller_test.cpp
 )
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -10,7 +10,7 @@ namespace adam::wire {
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
 static_assert(sizeof(SimResult) == 240, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 264,
+static_assert(sizeof(SimulationOptions) == 272,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
@@ -102,6 +102,7 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.world_erp);
   w.f64(o.world_cfm);
   w.f64(o.motor_gain_per_s);
+  w.f64(o.control_hz);
   w.f64(o.friction);
   w.f64(o.contact_erp);
   w.f64(o.contact_cfm);
@@ -159,6 +160,7 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.world_erp = r.f64();
   o.world_cfm = r.f64();
   o.motor_gain_per_s = r.f64();
+  o.control_hz = r.f64();
   o.friction = r.f64();
   o.contact_erp = r.f64();
   o.contact_cfm = r.f64();

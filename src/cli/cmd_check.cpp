@@ -37,6 +37,11 @@ nlohmann::json module_json(const RobotSpec& robot, std::size_t i) {
     j["powered"] = {{"lo_stop_deg", p.lo_stop_deg}, {"hi_stop_deg", p.hi_stop_deg}, {"fmax_nm", p.fmax},
                     {"amplitude_deg", p.amplitude_deg}, {"frequency_hz", p.frequency_hz}, {"phase_deg", p.phase_deg}};
   if (p.soft) j["soft"] = {{"spring", p.spring}, {"damping", p.damping}};
+  if (p.powered && robot.controller() == ControllerKind::Cpg)
+    j["cpg"] = {{"coupling_per_s", p.cpg_coupling}, {"phase_bias_deg", p.cpg_phase_bias_deg},
+                {"feedback_rad_per_s", p.cpg_feedback}};
+  if (p.powered && robot.controller() == ControllerKind::Neural)
+    j["neuron"] = {{"tau_s", p.neuron_tau_s}, {"bias", p.neuron_bias}, {"weights", p.neuron_weights}};
   if (m.loc.known()) j["line"] = m.loc.line, j["column"] = m.loc.column;
   return j;
 }
@@ -139,6 +144,7 @@ int run_check(int argc, char** argv) {
       }
       if (!warnings.empty()) out["warnings"] = warnings;
       out["body_parts"] = script.parts.size();
+      out["controller"] = controller_name(robot.controller());
       if (model) {
         out["bodies"] = model->bodies.size();
         out["joints"] = model->joints.size();
@@ -163,6 +169,8 @@ int run_check(int argc, char** argv) {
               << " modules (" << powered << " powered, " << elastic << " elastic, "
               << robot.size() - powered - elastic << " rigid), " << script.parts.size() << " body parts";
     if (model) std::cout << ", " << model->bodies.size() << " rigid bodies as simulated and exported";
+    if (robot.controller() != ControllerKind::Sine)
+      std::cout << ", controller " << controller_name(robot.controller()) << " (docs/controllers.md)";
     std::cout << "\n";
     if (!geo.validation.valid) std::cout << "  " << validation_message(robot, geo.validation) << "\n";
     std::cout << "  tree depth " << d.tree_depth << ", " << d.limbs << " limbs, mass " << human(d.total_mass_kg)

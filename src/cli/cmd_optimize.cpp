@@ -58,6 +58,7 @@ ScriptSpec patched_script(const ScriptSpec& script, const RobotSpec& before, con
 }
 
 std::string slot_name(const RobotSpec& robot, const ParamSlot& s) {
+  if (s.param == TunedParam::Weight) return robot[s.module].name + ".w" + std::to_string(s.index);
   return robot[s.module].name + "." + tuned_param_name(s.param);
 }
 
@@ -66,6 +67,11 @@ const char* param_unit(TunedParam p) {
   switch (p) {
     case TunedParam::Frequency: return "hz";
     case TunedParam::Fmax: return "nm";
+    case TunedParam::Coupling: return "per_s";
+    case TunedParam::Feedback: return "rad_per_s";
+    case TunedParam::Tau: return "s";
+    case TunedParam::Bias:
+    case TunedParam::Weight: return "1";
     default: return "deg";
   }
 }
@@ -97,7 +103,8 @@ int run_optimize(int argc, char** argv) {
   app.add_option("FILE", file, "Adam script of the robot to refine");
   app.add_option("--params", params,
                  "parameters to tune, comma-separated: phase, amplitude (deg), frequency (Hz), init_angle, lo_stop, "
-                 "hi_stop (deg), fmax (N m); initAngle, loStop, hiStop: aliases")
+                 "hi_stop (deg), fmax (N m); initAngle, loStop, hiStop: aliases; closed loop (docs/controllers.md): "
+                 "couplings (coupling, phase_bias), feedback, tau, weights (bias and the 14 weights)")
       ->capture_default_str();
   app.add_option("--modules", modules, "comma-separated powered hinges to tune (default: all powered hinges)");
   app.add_option("--algorithm", ro.algorithm, "NLopt algorithm (see --list-algorithms)")->capture_default_str();

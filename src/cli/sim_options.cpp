@@ -100,6 +100,11 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
   app.add_option("--max-speed", o.max_motor_speed_rps, "servo no-load speed (rad/s; inf: none)")
       ->check(limit_or_inf(true))
       ->capture_default_str();
+  app.add_option("--control-hz", o.control_hz,
+                 "how often a closed-loop controller (CONTROLLER(cpg|neural)) senses and updates (Hz; "
+                 "docs/controllers.md); the open-loop sine is evaluated every step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--max-energy-gain", o.max_energy_gain,
                  "energy guard: a trial is invalid once the robot has more energy than its motors gave it, by this "
                  "share of their positive work (plus 0.05 M g s); inf: off")

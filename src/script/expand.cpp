@@ -42,6 +42,16 @@ void apply(HingeParams& p, const ParamCall& c) {
       p.spring = c.args.at(1);
       p.damping = c.args.at(2);
       break;
+    case ParamCall::Function::Cpg:
+      p.cpg_coupling = c.args.at(0);
+      p.cpg_phase_bias_deg = c.args.at(1);
+      p.cpg_feedback = c.args.at(2);
+      break;
+    case ParamCall::Function::Neuron:
+      p.neuron_tau_s = c.args.at(0);
+      p.neuron_bias = c.args.at(1);
+      for (int k = 0; k < kNeuronInputs; ++k) p.neuron_weights[static_cast<std::size_t>(k)] = c.args.at(2 + k);
+      break;
   }
 }
 
@@ -50,6 +60,8 @@ std::size_t arity(ParamCall::Function f) {
     case ParamCall::Function::InitAngle: return 1;
     case ParamCall::Function::Powered: return 7;
     case ParamCall::Function::Soft: return 3;
+    case ParamCall::Function::Cpg: return 3;
+    case ParamCall::Function::Neuron: return 2 + kNeuronInputs;
   }
   return 0;
 }
@@ -80,8 +92,14 @@ std::string check_params(const HingeParams& p) {
                                out("maximal force", p.fmax, 0, 10000), out("amplitude", p.amplitude_deg, 0, 180),
                                out("frequency", p.frequency_hz, 0, 100), out("phase", p.phase_deg, -360, 360),
                                out("spring constant", p.spring, 0, 100000),
-                               out("damping constant", p.damping, 0, 100000)})
+                               out("damping constant", p.damping, 0, 100000),
+                               out("coupling", p.cpg_coupling, 0, 100),
+                               out("phase bias", p.cpg_phase_bias_deg, -360, 360),
+                               out("feedback gain", p.cpg_feedback, -100, 100),
+                               out("time constant", p.neuron_tau_s, 0.01, 10), out("bias", p.neuron_bias, -10, 10)})
     if (!m.empty()) return m;
+  for (double w : p.neuron_weights)
+    if (const std::string m = out("weight", w, -10, 10); !m.empty()) return m;
   return {};
 }
 
@@ -270,7 +288,9 @@ RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
 
   std::array<double, 3> orientation{0, 0, 0};
   if (script.head_orientation_deg) orientation = *script.head_orientation_deg;
-  return RobotSpec::from_modules(std::move(modules), orientation);
+  RobotSpec robot = RobotSpec::from_modules(std::move(modules), orientation);
+  if (script.controller) robot.set_controller(*script.controller);
+  return robot;
 }
 
 std::string ScriptWarning::str() const {

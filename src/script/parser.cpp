@@ -18,10 +18,16 @@ using detail::TokenKind;
 bool is_orientation(const std::string& s) { return s == "N" || s == "E" || s == "S" || s == "W"; }
 bool is_position(const std::string& s) { return s.size() == 2 && s[0] == 'P' && s[1] >= '0' && s[1] <= '9'; }
 bool is_keyword(const std::string& s) {
-  return s == "STRUCTURE" || s == "PARAMETERS" || s == "ORIENTATION" || s == "true" || s == "false" ||
+  return s == "STRUCTURE" || s == "PARAMETERS" || s == "ORIENTATION" || s == "CONTROLLER" || s == "true" || s == "false" ||
          is_orientation(s) || is_position(s) || s == "H";
 }
 bool is_module_name(const std::string& s) { return s.size() > 1 && s[0] == 'H'; }
+std::optional<ControllerKind> controller_of(const std::string& s) {
+  if (s == "sine") return ControllerKind::Sine;
+  if (s == "cpg") return ControllerKind::Cpg;
+  if (s == "neural") return ControllerKind::Neural;
+  return std::nullopt;
+}
 
 Orientation orientation_of(const std::string& s) {
   switch (s[0]) {
@@ -32,8 +38,8 @@ Orientation orientation_of(const std::string& s) {
   }
 }
 
-/// Argument kinds of the three parameter functions.
-enum class Arg { Bool, Angle, Stop, Fmax, Amplitude, Frequency, Phase, Spring, Damping };
+/// Argument kinds of the parameter functions.
+enum class Arg { Bool, Angle, Stop, Fmax, Amplitude, Frequency, Phase, Spring, Damping, Coupling, Feedback, Tau, Bias, Weight };
 
 struct FunctionInfo {
   const char* name;
@@ -48,6 +54,12 @@ const std::vector<FunctionInfo>& functions() {
        ParamCall::Function::Powered,
        {Arg::Bool, Arg::Stop, Arg::Stop, Arg::Fmax, Arg::Amplitude, Arg::Frequency, Arg::Phase}},
       {"soft", ParamCall::Function::Soft, {Arg::Bool, Arg::Spring, Arg::Damping}},
+      {"cpg", ParamCall::Function::Cpg, {Arg::Coupling, Arg::Phase, Arg::Feedback}},
+      {"neuron", ParamCall::Function::Neuron, [] {
+         std::vector<Arg> a = {Arg::Tau, Arg::Bias};
+         a.insert(a.end(), kNeuronInputs, Arg::Weight);
+         return a;
+       }()},
   };
   return kFunctions;
 }
@@ -66,6 +78,11 @@ Range range_of(Arg a) {
     case Arg::Phase: return {-360, 360, "phase"};
     case Arg::Spring: return {0, 100000, "spring constant"};
     case Arg::Damping: return {0, 100000, "damping constant"};
+    case Arg::Coupling: return {0, 100, "coupling"};
+    case Arg::Feedback: return {-100, 100, "feedback gain"};
+    case Arg::Tau: return {0.01, 10, "time constant"};
+    case Arg::Bias: return {-10, 10, "bias"};
+    case Arg::Weight: return {-10, 10, "weight"};
     case Arg::Bool: break;
   }
   return {0, 1, "boolean"};
@@ -115,6 +132,19 @@ class Parser {
       }
       expect(TokenKind::RParen, "')'");
       script.head_orientation_deg = r;
+    }
+    if (peek().kind == TokenKind::Ident && peek().text == "CONTROLLER") {
+      rule("controller");
+      script.controller_loc = loc(peek());
+      advance();
+      script.controller_comments = take_comments();
+      expect(TokenKind::LParen, "'('");
+      const Token& kind = peek();
+      if (kind.kind != TokenKind::Ident || !controller_of(kind.text))
+        fail(kind, "expected sine, cpg or neural found " + detail::describe(kind));
+      script.controller = controller_of(kind.text);
+      advance();
+      expect(TokenKind::RParen, "')'");
     }
     script.main.loc = loc(peek());
     parse_bodypart(script.main, /*in_part=*/false);
@@ -252,7 +282,7 @@ class Parser {
         continue;
       }
       if (t.kind == TokenKind::Ident && t.text != "PARAMETERS" && t.text != "STRUCTURE" && t.text != "ORIENTATION" &&
-          t.text != "true" && t.text != "false" && t.text != "H") {
+          t.text != "CONTROLLER" && t.text != "true" && t.text != "false" && t.text != "H") {
         current = parse_node(part, current, kDefaultAtFace, /*is_limb=*/false, /*allow_attach=*/true);
         continue;
       }
@@ -287,7 +317,7 @@ class Parser {
     }
     const Token& name = peek();
     if (name.kind != TokenKind::Ident || is_keyword(name.text) || name.text == "STRUCTURE" ||
-        name.text == "PARAMETERS" || name.text == "ORIENTATION")
+        name.text == "PARAMETERS" || name.text == "ORIENTATION" || name.text == "CONTROLLER")
       fail(name, "expected a module or body part found " + detail::describe(name));
     node.name = name.text;
     node.is_part = !is_module_name(name.text);
@@ -324,7 +354,7 @@ class Parser {
       const FunctionInfo* info = nullptr;
       for (const auto& f : functions())
         if (fn.text == f.name) info = &f;
-      if (!info) fail(fn, "unknown function '" + fn.text + "': expected initAngle, powered or soft");
+      if (!info) fail(fn, "unknown function '" + fn.text + "': expected initAngle, powered, soft, cpg or neuron");
       call.function = info->function;
       advance();
       expect(TokenKind::LParen, "'('");

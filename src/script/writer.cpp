@@ -106,11 +106,26 @@ void write_structure(std::string& out, const std::vector<WriteNode>& nodes, cons
   out += "\n";
 }
 
+}  // namespace
+
+const char* controller_name(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::Sine: return "sine";
+    case ControllerKind::Cpg: return "cpg";
+    case ControllerKind::Neural: return "neural";
+  }
+  return "?";
+}
+
+namespace {
+
 const char* function_name(ParamCall::Function f) {
   switch (f) {
     case ParamCall::Function::InitAngle: return "initAngle";
     case ParamCall::Function::Powered: return "powered";
     case ParamCall::Function::Soft: return "soft";
+    case ParamCall::Function::Cpg: return "cpg";
+    case ParamCall::Function::Neuron: return "neuron";
   }
   return "?";
 }
@@ -119,7 +134,7 @@ std::string call_text(const std::string& target, ParamCall::Function f, const st
   std::string s = target + "." + function_name(f) + "(";
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (i > 0) s += ", ";
-    const bool is_bool = i == 0 && f != ParamCall::Function::InitAngle;
+    const bool is_bool = i == 0 && (f == ParamCall::Function::Powered || f == ParamCall::Function::Soft);
     s += is_bool ? (args[i] != 0 ? "true" : "false") : format_number(args[i]);
   }
   return s + ")";
@@ -216,6 +231,8 @@ std::string write_script(const ScriptSpec& script) {
     const auto& r = *script.head_orientation_deg;
     out += "ORIENTATION(" + format_number(r[0]) + ", " + format_number(r[1]) + ", " + format_number(r[2]) + ")\n";
   }
+  write_comments(out, &script.controller_comments, "");
+  if (script.controller) out += std::string("CONTROLLER(") + controller_name(*script.controller) + ")\n";
   write_comments(out, &script.main.comments, "");
   write_section(out, script.main, "", /*is_part=*/false);
   return out;
@@ -226,6 +243,8 @@ std::string write_robot(const RobotSpec& robot) {
   const auto& r = robot.head_orientation_deg();
   if (r[0] != 0 || r[1] != 0 || r[2] != 0)
     out += "ORIENTATION(" + format_number(r[0]) + ", " + format_number(r[1]) + ", " + format_number(r[2]) + ")\n";
+  if (robot.controller() != ControllerKind::Sine)
+    out += std::string("CONTROLLER(") + controller_name(robot.controller()) + ")\n";
   std::vector<WriteNode> nodes(robot.size());
   for (std::size_t i = 0; i < robot.size(); ++i) {
     const Module& m = robot[i];
@@ -260,6 +279,16 @@ std::string write_robot(const RobotSpec& robot) {
     if (p.soft != d.soft || p.spring != d.spring || p.damping != d.damping)
       out += std::string(kIndent) +
              call_text(m.name, ParamCall::Function::Soft, {p.soft ? 1.0 : 0.0, p.spring, p.damping}) + "\n";
+    if (p.cpg_coupling != d.cpg_coupling || p.cpg_phase_bias_deg != d.cpg_phase_bias_deg ||
+        p.cpg_feedback != d.cpg_feedback)
+      out += std::string(kIndent) +
+             call_text(m.name, ParamCall::Function::Cpg, {p.cpg_coupling, p.cpg_phase_bias_deg, p.cpg_feedback}) +
+             "\n";
+    if (p.neuron_tau_s != d.neuron_tau_s || p.neuron_bias != d.neuron_bias || p.neuron_weights != d.neuron_weights) {
+      std::vector<double> args = {p.neuron_tau_s, p.neuron_bias};
+      args.insert(args.end(), p.neuron_weights.begin(), p.neuron_weights.end());
+      out += std::string(kIndent) + call_text(m.name, ParamCall::Function::Neuron, args) + "\n";
+    }
   }
   return out;
 }

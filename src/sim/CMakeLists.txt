@@ -2,6 +2,7 @@
 add_library(adam_sim
   simulation.cpp
   sim_model.cpp
+  controller.cpp
   mjcf.cpp
   urdf.cpp
   mujoco_engine.cpp

@@ -1,4 +1,5 @@
 #include "adam/mujoco_engine.hpp"
+#include "adam/controller.hpp"
 
 #include <mujoco/mujoco.h>
 
@@ -104,6 +105,16 @@ struct MujocoSimulation::Impl {
   Trajectory traj;
   double next_record_s = 0;
 
+  // Closed loop (docs/controllers.md), as in the ODE engine; nullptr for the open-loop sine.
+  std::unique_ptr<Controller> controller;
+  Sensors sensors;
+  std::vector<int> joint_qadr, joint_dadr;  // [SimModel joints]
+  std::vector<int> geom_cube;               // [MuJoCo geoms] cube index, -1 for the floor
+  std::int64_t control_period = 1;
+  Eigen::Matrix3d imu_mount = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d head_velocity_prev = Eigen::Vector3d::Zero();
+  void sense();
+
   ~Impl() {
     if (d) mj_deleteData(d);
     if (mm) mj_deleteModel(mm);
@@ -174,6 +185,20 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     if (j.kind == JointKind::Powered)
       motors.push_back({&j, mm->jnt_qposadr[jid], mm->jnt_dofadr[jid], mj_name2id(mm, mjOBJ_ACTUATOR, j.name.c_str())});
   }
+  controller = Controller::make(robot, model);
+  if (controller) {
+    sensors = Sensors::for_model(model);
+    for (const SimJoint& j : model.joints) {
+      const int jid = mj_name2id(mm, mjOBJ_JOINT, j.name.c_str());
+      joint_qadr.push_back(mm->jnt_qposadr[jid]);
+      joint_dadr.push_back(mm->jnt_dofadr[jid]);
+    }
+    geom_cube.assign(static_cast<std::size_t>(mm->ngeom), -1);
+    for (std::size_t c = 0; c < model.cube_names.size(); ++c)
+      if (const int g = mj_name2id(mm, mjOBJ_GEOM, model.cube_names[c].c_str()); g >= 0)
+        geom_cube[static_cast<std::size_t>(g)] = static_cast<int>(c);
+    control_period = std::max<std::int64_t>(1, std::llround(1.0 / (opt.control_hz * opt.dt_s)));
+  }
   mj_forward(mm, d);
   warnings_at_start = warnings();
   traj.cube_size_m = model.cube_size_m;
@@ -190,14 +215,54 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
   guard_slack_j = std::max(1e-6, opt.energy_gain_slack * model.total_mass_kg * opt.gravity_mps2 * model.cube_size_m);
 }
 
+void MujocoSimulation::Impl::sense() {
+  Sensors& s = sensors;
+  s.t_s = time();
+  for (std::size_t j = 0; j < joint_qadr.size(); ++j) {
+    s.angle_rad[j] = d->qpos[joint_qadr[j]];
+    s.rate_rps[j] = d->qvel[joint_dadr[j]];
+  }
+  std::fill(s.touch.begin(), s.touch.end(), std::uint8_t{0});
+  for (int i = 0; i < d->ncon; ++i)
+    for (int g : {d->contact[i].geom1, d->contact[i].geom2})
+      if (const int c = geom_cube[static_cast<std::size_t>(g)]; c >= 0) s.touch[static_cast<std::size_t>(c)] = 1;
+  const int id = body_id[static_cast<std::size_t>(model.head_body)];
+  const Pose head = body_pose(model.head_body);
+  if (steps == 0) {  // level, facing the head's heading, as in ODE
+    const double yaw0 = std::atan2(head.rotation(1, 0), head.rotation(0, 0));
+    imu_mount = head.rotation.transpose() * Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  const Eigen::Matrix3d imu = head.rotation * imu_mount;
+  s.roll_rad = std::atan2(imu(2, 1), imu(2, 2));
+  s.pitch_rad = std::asin(std::clamp(-imu(2, 0), -1.0, 1.0));
+  mjtNum v6[6];
+  mj_objectVelocity(mm, d, mjOBJ_BODY, id, v6, 0);  // world frame: angular, then linear at the body origin
+  const Eigen::Vector3d w(v6[0], v6[1], v6[2]), v0(v6[3], v6[4], v6[5]);
+  s.yaw_rate_rps = w.z();
+  const Eigen::Vector3d velocity = v0 + w.cross(head.rotation * model.head_local);
+  const double period = static_cast<double>(control_period) * opt.dt_s;
+  s.accel_mps2 = steps == 0 ? Eigen::Vector3d::Zero()
+                            : Eigen::Vector3d(imu.transpose() * (velocity - head_velocity_prev) / period);
+  head_velocity_prev = velocity;
+  s.bearing_rad = 0;  // no target yet
+  s.distance_m = 0;
+}
+
 void MujocoSimulation::Impl::control() {
   // Adam's servo (docs/simulation.md, "The MuJoCo engine"): MuJoCo's velocity actuator, a
   // damper of gain kv toward the commanded speed u, its torque clamped to the stall torque.
   const double t = time();
   const double vmax = opt.max_motor_speed_rps;
+  const bool closed = controller && !holding;
+  if (closed && steps % control_period == 0) {
+    sense();
+    controller->step(sensors);
+  }
   for (Motor& mo : motors) {
     if (mo.actuator < 0) continue;
-    const double target = holding ? 0.0 : mo.joint->target_rad(t);
+    const double target = holding ? 0.0
+                          : closed ? controller->target_rad(static_cast<int>(mo.joint - model.joints.data()), t)
+                                   : mo.joint->target_rad(t);
     d->ctrl[mo.actuator] = std::clamp(opt.motor_gain_per_s * (target - d->qpos[mo.qadr]), -vmax, vmax);
   }
 }
@@ -401,6 +466,8 @@ const SimModel& MujocoSimulation::model() const { return m->model; }
 Eigen::Vector3d MujocoSimulation::head_position() const {
   return m->body_pose(m->model.head_body).apply(m->model.head_local);
 }
+
+const Sensors* MujocoSimulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
 
 double MujocoSimulation::hinge_angle_rad(std::size_t module) const {
   const int a = m->module_qadr.at(module);

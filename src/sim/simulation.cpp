@@ -1,4 +1,5 @@
 #include "adam/simulation.hpp"
+#include "adam/controller.hpp"
 #include "adam/sim_model.hpp"
 #include "adam/mujoco_engine.hpp"
 #include "adam/splitmix.hpp"
@@ -159,6 +160,7 @@ std::string check_options(const SimulationOptions& o) {
   if (!(o.max_energy_gain >= 0)) return bad("max_energy_gain", ">= 0 (infinity: no energy guard)", o.max_energy_gain);
   if (!(o.energy_gain_slack >= 0 && std::isfinite(o.energy_gain_slack)))
     return bad("energy_gain_slack", "a finite share >= 0", o.energy_gain_slack);
+  if (!(o.control_hz > 0 && std::isfinite(o.control_hz))) return bad("control_hz", "a finite rate > 0", o.control_hz);
   if (!(o.record_rate_hz >= 0 && std::isfinite(o.record_rate_hz)))
     return bad("record_rate_hz", "a finite rate >= 0", o.record_rate_hz);
   if (!(o.max_motor_torque_nm >= 0)) return bad("max_motor_torque_nm", ">= 0 (infinity: no limit)", o.max_motor_torque_nm);
@@ -240,6 +242,19 @@ struct Simulation::Impl {
 
   bool ode_broken = false;  // an internal error of ODE left its space locked mid-collision
 
+  // Closed loop (docs/controllers.md); controller is nullptr for the open-loop sine, and
+  // then nothing below is read or written.
+  std::unique_ptr<Controller> controller;
+  Sensors sensors;
+  std::vector<int> joint_module;          // [joints] module of each SimModel joint
+  std::vector<int> module_joint;          // [modules] SimModel joint, -1 for a rigid hinge
+  std::vector<std::uint8_t> touch_now;    // [cubes] in contact in the last collision pass
+  std::int64_t control_period = 1;        // steps per control step
+  int imu_body = 0;                       // the head module's cube 0 body
+  Eigen::Matrix3d imu_mount = Eigen::Matrix3d::Identity();  // head body -> level IMU frame at t = 0
+  Eigen::Vector3d head_velocity_prev = Eigen::Vector3d::Zero();
+  void sense();
+
   ~Impl() {
     // After an internal error ODE's space stays locked and destroying it would assert again:
     // the world is leaked (a few kB, once per such rare run) rather than the process aborted.
@@ -262,6 +277,11 @@ struct Simulation::Impl {
     dContact* c = self->contact_buf;
     const int n = dCollide(a, b, self->opt.max_contacts, &c[0].geom, sizeof(dContact));
     const bool ground = b == self->plane;
+    if (n > 0 && self->controller) {  // touch: the cubes of both geoms (geom data: cube + 1)
+      for (dGeomID g : {a, b})
+        if (const auto cube = reinterpret_cast<std::intptr_t>(dGeomGetData(g)); cube > 0)
+          self->touch_now[static_cast<std::size_t>(cube - 1)] = 1;
+    }
     for (int i = 0; i < n; ++i) {
       c[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       c[i].surface.mu = self->opt.friction;
@@ -362,7 +382,10 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
       cube_in_body[mb.cubes[k]] = mb.cube_local[k];
       traj.cube_local[mb.cubes[k]] = pose7(mb.cube_local[k]);
     }
-    bodies[b] = detail::create_ode_body(world, space, mb, s);
+    std::vector<dGeomID> geoms;
+    bodies[b] = detail::create_ode_body(world, space, mb, s, &geoms);
+    for (std::size_t k = 0; k < geoms.size(); ++k)
+      dGeomSetData(geoms[k], reinterpret_cast<void*>(static_cast<std::intptr_t>(mb.cubes[k] + 1)));
     dBodySetData(bodies[b], reinterpret_cast<void*>(static_cast<std::intptr_t>(b)));
     body_mass[b] = mb.mass_kg;
     body_inertia[b] = mb.inertia;
@@ -453,6 +476,17 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   energy_start = mechanical_energy();
   // A microjoule at least: without gravity the slack would be 0 and round-off alone would trip it.
   guard_slack_j = std::max(1e-6, opt.energy_gain_slack * total_mass * opt.gravity_mps2 * cube_size);
+
+  controller = Controller::make(robot, model);
+  if (controller) {
+    sensors = Sensors::for_model(model);
+    joint_module.clear();
+    for (const SimJoint& j : model.joints) joint_module.push_back(j.module);
+    module_joint = model.module_joint;
+    touch_now.assign(2 * n, 0);
+    control_period = std::max<std::int64_t>(1, std::llround(1.0 / (opt.control_hz * opt.dt_s)));
+    imu_body = model.head_body;
+  }
 }
 
 double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& axis) const {
@@ -466,6 +500,36 @@ double Simulation::Impl::inertia_about(int body, const Eigen::Vector3d& point, c
   return a.dot(inertia * a) + mass.mass * d2;
 }
 
+void Simulation::Impl::sense() {
+  Sensors& s = sensors;
+  s.t_s = time();
+  for (std::size_t j = 0; j < joint_module.size(); ++j) {
+    const Hinge& h = hinges[static_cast<std::size_t>(joint_module[j])];
+    s.angle_rad[j] = h.angle_rad;
+    s.rate_rps[j] = dJointGetHingeAngleRate(h.joint);  // dq/dt (the sign of the angle, see after_step)
+  }
+  s.touch = touch_now;
+  const dBodyID head = bodies[static_cast<std::size_t>(imu_body)];
+  const Eigen::Matrix3d r = from_ode(dBodyGetRotation(head));
+  if (steps == 0) {  // the measured run starts: the IMU is mounted level, facing the head's heading
+    const double yaw0 = std::atan2(r(1, 0), r(0, 0));
+    imu_mount = r.transpose() * Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  const Eigen::Matrix3d imu = r * imu_mount;  // IMU axes in world coordinates
+  s.roll_rad = std::atan2(imu(2, 1), imu(2, 2));
+  s.pitch_rad = std::asin(std::clamp(-imu(2, 0), -1.0, 1.0));
+  s.yaw_rate_rps = dBodyGetAngularVel(head)[2];
+  dVector3 v;
+  dBodyGetRelPointVel(head, head_local.x(), head_local.y(), head_local.z(), v);
+  const Eigen::Vector3d velocity = vec(v);
+  const double period = static_cast<double>(control_period) * opt.dt_s;
+  s.accel_mps2 = steps == 0 ? Eigen::Vector3d::Zero()
+                            : Eigen::Vector3d(imu.transpose() * (velocity - head_velocity_prev) / period);
+  head_velocity_prev = velocity;
+  s.bearing_rad = 0;  // no target yet: docs/controllers.md
+  s.distance_m = 0;
+}
+
 void Simulation::Impl::control() {
   for (int i : elastic) {
     const Hinge& h = hinges[i];
@@ -473,10 +537,16 @@ void Simulation::Impl::control() {
   }
   const double t = time();
   const double vmax = opt.max_motor_speed_rps;
+  const bool closed = controller && !holding;
+  if (closed && steps % control_period == 0) {
+    sense();
+    controller->step(sensors);
+  }
   for (int i : powered) {
     Hinge& h = hinges[i];
-    const double target =
-        holding ? 0.0 : h.spec.target_rad(t);
+    const double target = holding ? 0.0
+                          : closed ? controller->target_rad(module_joint[static_cast<std::size_t>(i)], t)
+                                   : h.spec.target_rad(t);
     dJointSetHingeParam(h.joint, dParamVel, std::clamp(opt.motor_gain_per_s * (target - h.angle_rad), -vmax, vmax));
   }
 }
@@ -672,6 +742,7 @@ bool Simulation::Impl::step_once() {
   }
   bool stepped = false;
   try {
+    if (controller) std::fill(touch_now.begin(), touch_now.end(), std::uint8_t{0});
     dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
     if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
     stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)
@@ -801,8 +872,11 @@ double Simulation::hinge_angle_rad(std::size_t module) const { return m->hinges.
 double Simulation::hinge_target_rad(std::size_t module) const {
   const Hinge& h = m->hinges.at(module);
   if (h.kind != HingeKind::Powered) return 0.0;
+  if (m->controller && !m->holding) return m->controller->target_rad(m->module_joint.at(module), m->time());
   return h.spec.target_rad(m->time());
 }
+
+const Sensors* Simulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
 
 std::uint64_t Simulation::state_hash() const {
   std::uint64_t h = 14695981039346656037ull;

@@ -78,6 +78,7 @@ SimulationOptions simulation_from_settings(const fs::path& file, SimulationOptio
     get("world_erp", base.world_erp);
     get("world_cfm", base.world_cfm);
     get("motor_gain_per_s", base.motor_gain_per_s);
+    get("control_hz", base.control_hz);
     get("friction", base.friction);
     get("contact_erp", base.contact_erp);
     get("contact_cfm", base.contact_cfm);

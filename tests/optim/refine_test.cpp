@@ -225,5 +225,29 @@ TEST(Refine, StopFlagKeepsTheBest) {
   EXPECT_EQ(r.best_robot, map.decode(q, r.best_x));
 }
 
+TEST(ParameterMap, ClosedLoopGenes) {
+  // The quadruped's four legs hang from rigid or elastic modules of the body, never from
+  // one another: no leg has a powered ancestor, so there is no CPG edge to tune.
+  const RobotSpec q = load_robot(kQuadruped);
+  EXPECT_THROW(ParameterMap(q, parse_tuned_params("couplings")), std::invalid_argument);
+  // A worm of three powered hinges: edges above Hb and Hc; every hinge has a neuron.
+  RobotSpec w = parse_robot("CONTROLLER(cpg) STRUCTURE Ha Hb Hc PARAMETERS H.powered(true, 60, 60, 100, 30, 1, 0)");
+  const ParameterMap edges(w, parse_tuned_params("couplings,feedback"));
+  EXPECT_EQ(edges.dimension(), 2u * 2u + 3u);
+  const ParameterMap neurons(w, parse_tuned_params("weights"));
+  ASSERT_EQ(neurons.dimension(), 3u * (1u + kNeuronInputs));
+  std::vector<double> x(neurons.dimension());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = 0.25 * static_cast<double>(k % 7) - 0.5;
+  const RobotSpec back = neurons.decode(w, x);
+  EXPECT_EQ(neurons.encode(back), x);
+  EXPECT_EQ(back[0].params.neuron_bias, x[0]);
+  EXPECT_EQ(back[0].params.neuron_weights[13], x[14]);
+  // Phase biases wrap like phases.
+  std::vector<double> y = edges.encode(w);
+  y[2] = 190;  // Ha.feedback, Hb.coupling, Hb.phase_bias, ...
+  EXPECT_EQ(edges.decode(w, y)[1].params.cpg_phase_bias_deg, -170);
+  EXPECT_THROW(parse_tuned_params("synapses"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace adam

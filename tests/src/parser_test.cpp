@@ -101,7 +101,7 @@ TEST(ParserErrors, ExactLocations) {
   EXPECT_EQ(error_of("STRUCTURE Ha Hb"), "1:16: expected PARAMETERS found end of file");
   EXPECT_EQ(error_of("STRUCTURE Ha P5(Hb PARAMETERS"), "1:20: expected ')' found 'PARAMETERS'");
   EXPECT_EQ(error_of("STRUCTURE Ha P5() PARAMETERS"), "1:17: expected a module or body part found ')'");
-  EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha.fly(1)"), "1:28: unknown function 'fly': expected initAngle, powered or soft");
+  EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha.fly(1)"), "1:28: unknown function 'fly': expected initAngle, powered, soft, cpg or neuron");
   EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha initAngle(1)"), "1:28: expected '.' found 'initAngle'");
   EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha.initAngle(1, 2)"), "1:39: expected ')' found ',' (initAngle takes 1 arguments)");
   EXPECT_EQ(error_of("STRUCTURE Ha PARAMETERS Ha.soft(1, 2, 3)"), "1:33: expected true or false found '1'");

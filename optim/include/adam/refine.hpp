@@ -21,10 +21,16 @@
 namespace adam {
 
 /// A continuous hinge parameter that refinement can tune.
-enum class TunedParam { Phase, Amplitude, Frequency, InitAngle, LoStop, HiStop, Fmax };
+/// The closed-loop genes (docs/controllers.md): Coupling and PhaseBias of a CPG edge (tuned
+/// only on hinges with a powered ancestor), Feedback, and a neuron's Tau, Bias and Weight k.
+enum class TunedParam {
+  Phase, Amplitude, Frequency, InitAngle, LoStop, HiStop, Fmax, Coupling, PhaseBias, Feedback, Tau, Bias, Weight
+};
 
 /// Parses "phase,amplitude,..." (names: phase, amplitude, frequency, init_angle, lo_stop,
-/// hi_stop, fmax; initAngle, loStop, hiStop are aliases). Throws std::invalid_argument naming the unknown entry.
+/// hi_stop, fmax, coupling, phase_bias, feedback, tau, bias, weights; initAngle, loStop,
+/// hiStop are aliases; couplings = coupling,phase_bias; weights = bias and the 14 weights).
+/// Throws std::invalid_argument naming the unknown entry.
 std::vector<TunedParam> parse_tuned_params(const std::string& list);
 /// The script's name of a parameter ("phase", "initAngle", ...).
 const char* tuned_param_name(TunedParam p);
@@ -33,6 +39,7 @@ const char* tuned_param_name(TunedParam p);
 struct ParamSlot {
   int module = 0;       ///< index into the robot
   TunedParam param = TunedParam::Phase;
+  int index = 0;        ///< which weight (TunedParam::Weight)
   double lower = 0, upper = 0;  ///< bounds in script units (degrees, Hz, N·m)
 };
 

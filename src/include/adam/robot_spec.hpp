@@ -32,6 +32,16 @@ enum class Orientation : std::uint8_t { N = 0, E = 1, S = 2, W = 3 };
 /// The cube (0 or 1) that owns a face.
 constexpr int cube_of_face(Face f) { return f < 5 ? 0 : 1; }
 
+/// How the robot's powered hinges choose their targets (docs/controllers.md).
+enum class ControllerKind : std::uint8_t {
+  Sine,    ///< open loop: each hinge follows its own sine (the seed's; the default)
+  Cpg,     ///< coupled phase oscillators along the tree, with touch feedback
+  Neural,  ///< one CTRNN neuron per powered hinge, fed by sensors, neighbours and an oscillator
+};
+
+/// Inputs of a neuron, in the order of its weights (docs/controllers.md has the scales).
+inline constexpr int kNeuronInputs = 14;
+
 /// Parameters of one hinge, in the units of the script (degrees, N·m, Hz).
 /// Stops are stored as magnitudes: a stop written -60 is kept as 60.
 struct HingeParams {
@@ -48,6 +58,14 @@ struct HingeParams {
   bool soft = false;
   double spring = 0.0;          ///< spring constant (N·m/rad), [0, 100000]
   double damping = 0.0;         ///< damping constant (N·m·s/rad), [0, 100000]
+
+  // Closed loop: read only by the controller the robot names (ControllerKind).
+  double cpg_coupling = 0.0;        ///< coupling to the nearest powered ancestor (1/s), [0, 100]
+  double cpg_phase_bias_deg = 0.0;  ///< phase kept behind that ancestor (degrees), [-360, 360]
+  double cpg_feedback = 0.0;        ///< touch feedback gain (rad/s), [-100, 100]
+  double neuron_tau_s = 0.1;        ///< time constant (s), [0.01, 10]
+  double neuron_bias = 0.0;         ///< [-10, 10]
+  std::array<double, kNeuronInputs> neuron_weights{};  ///< each in [-10, 10]
 
   /// True when the hinge becomes an ODE joint (powered, or elastic and not powered).
   bool is_jointed() const { return powered || soft; }
@@ -96,6 +114,10 @@ class RobotSpec {
   const std::array<double, 3>& head_orientation_deg() const { return m_head_orientation_deg; }
   void set_head_orientation_deg(const std::array<double, 3>& r) { m_head_orientation_deg = r; }
 
+  /// How the powered hinges choose their targets (the script's CONTROLLER; Sine by default).
+  ControllerKind controller() const { return m_controller; }
+  void set_controller(ControllerKind k) { m_controller = k; }
+
   /// Index of the module called `name` (the look-up table of the seed, chapter 5.1), or -1.
   int find(const std::string& name) const;
 
@@ -114,7 +136,8 @@ class RobotSpec {
   int tree_depth() const;
 
   friend bool operator==(const RobotSpec& a, const RobotSpec& b) {
-    return a.m_modules == b.m_modules && a.m_head_orientation_deg == b.m_head_orientation_deg;
+    return a.m_modules == b.m_modules && a.m_head_orientation_deg == b.m_head_orientation_deg &&
+           a.m_controller == b.m_controller;
   }
   friend bool operator!=(const RobotSpec& a, const RobotSpec& b) { return !(a == b); }
 
@@ -123,6 +146,7 @@ class RobotSpec {
 
   std::vector<Module> m_modules;
   std::array<double, 3> m_head_orientation_deg{0, 0, 0};
+  ControllerKind m_controller = ControllerKind::Sine;
   std::unordered_map<std::string, int> m_lookup;
 };
 

@@ -31,7 +31,7 @@ struct ScriptLimits {
 
 /// One parameter-setting call: `Ha.powered(true, 60, 60, 100, 30, 1, 0)` or `H.soft(...)`.
 struct ParamCall {
-  enum class Function { InitAngle, Powered, Soft };
+  enum class Function { InitAngle, Powered, Soft, Cpg, Neuron };
   std::string target;               ///< module name, or "H" for the hinge defaults
   Function function = Function::InitAngle;
   std::vector<double> args;         ///< booleans as 0/1, stops as written (sign kept)
@@ -86,10 +86,14 @@ struct ScriptSpec {
   std::optional<std::array<double, 3>> head_orientation_deg;  ///< ORIENTATION(rx, ry, rz)
   SourceLocation orientation_loc;
   std::vector<std::string> orientation_comments;  ///< before ORIENTATION
+  std::optional<ControllerKind> controller;       ///< CONTROLLER(sine | cpg | neural)
+  SourceLocation controller_loc;
+  std::vector<std::string> controller_comments;   ///< before CONTROLLER
   BodyPartSpec main;
 
   bool operator==(const ScriptSpec& o) const {
-    return parts == o.parts && head_orientation_deg == o.head_orientation_deg && main == o.main;
+    return parts == o.parts && head_orientation_deg == o.head_orientation_deg && controller == o.controller &&
+           main == o.main;
   }
 };
 
@@ -118,6 +122,9 @@ RobotSpec parse_robot(std::string_view text, const std::string& file = "<input>"
 RobotSpec load_robot(const std::string& path, const ParseOptions& options = {});
 /// Reads a file into a string, refusing files over `max_bytes`. Throws ParseError.
 std::string read_script_file(const std::string& path, std::size_t max_bytes);
+
+/// The script's name of a controller kind: "sine", "cpg" or "neural".
+const char* controller_name(ControllerKind kind);
 
 /// Canonical text of a script, body parts kept (what `adam fmt` prints).
 std::string write_script(const ScriptSpec& script);

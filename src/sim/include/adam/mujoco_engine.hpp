@@ -41,6 +41,8 @@ class MujocoSimulation {
   double hinge_angle_rad(std::size_t module) const;
   /// World pose of cube k of module i (after run() or settle()).
   Pose cube_pose(std::size_t module, int k) const;
+  /// A closed-loop controller's last sensed values (nullptr for the open-loop sine).
+  const Sensors* sensors() const;
 
   /// What MuJoCo compiled (for the tests that ODE and MuJoCo agree on the robot).
   struct BodyInfo {

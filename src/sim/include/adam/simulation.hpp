@@ -66,6 +66,8 @@ TrialStatistic parse_trial_statistic(const std::string& name);
 
 /// Everything that sets up one evaluation. Get the documented defaults from
 /// default_simulation_options() (the same values as a value-initialised struct).
+struct Sensors;  // adam/controller.hpp
+
 struct SimulationOptions {
   // Run.
   double time_s = 10.0;             ///< simulated duration of run() (s)
@@ -86,6 +88,9 @@ struct SimulationOptions {
 
   // Control (seed chapter 5.2): motor velocity = motor_gain_per_s * (target - actual).
   double motor_gain_per_s = 10.0;   ///< alpha (1/s)
+  /// How often a closed-loop controller (CONTROLLER(cpg|neural), docs/controllers.md) senses
+  /// and updates (Hz); the open-loop sine is evaluated at every step regardless.
+  double control_hz = 50.0;
 
   // Contacts with the plane and between the robot's bodies.
   double friction = 1.0;            ///< Coulomb friction coefficient mu (pyramid approximation)
@@ -238,7 +243,11 @@ class Simulation {
   double hinge_angle_rad(std::size_t module) const;
   /// Target angle of a powered hinge at the current time, relative to the initial angle,
   /// clamped to the stops (rad). 0 for other hinges.
-  double hinge_target_rad(std::size_t module) const;
+  double hinge_target_rad(std::size_t module) const;  // the controller's target when there is one
+
+  /// What a closed-loop controller sensed at its last control step (adam/controller.hpp);
+  /// nullptr for the open-loop sine, which senses nothing.
+  const Sensors* sensors() const;
 
   /// FNV-1a hash over the bits of each body's position, quaternion, linear and angular velocity.
   std::uint64_t state_hash() const;

@@ -1,0 +1,87 @@
+// Closed-loop controllers (docs/controllers.md): how a robot whose script says
+// CONTROLLER(cpg) or CONTROLLER(neural) sets its powered hinges' targets.
+//
+// Engine-independent: an engine fills Sensors at the control rate and calls step(); between
+// two control steps it asks target_rad(joint, t) at every physics step. The open-loop sine
+// (the default) never builds a Controller: its engines keep evaluating SimJoint::target_rad,
+// so its results are bit for bit what they were before controllers existed.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "adam/robot_spec.hpp"
+#include "adam/sim_model.hpp"
+
+namespace adam {
+
+/// What a robot senses at one control step (docs/controllers.md, "Sensors"). Angles and
+/// rates are indexed like SimModel::joints, touch like the cubes (2 * module + k).
+struct Sensors {
+  double t_s = 0;                           ///< time since the measured run started
+  std::vector<double> angle_rad;            ///< [joints] hinge angle q from the initial angle
+  std::vector<double> rate_rps;             ///< [joints] dq/dt
+  std::vector<std::uint8_t> touch;          ///< [cubes] 1: the cube touches the ground or another body
+  double roll_rad = 0, pitch_rad = 0;       ///< the head's roll (about its x axis) and pitch (about y)
+  double yaw_rate_rps = 0;                  ///< the head's angular velocity about world z
+  Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  ///< the head's linear acceleration, head axes
+  double bearing_rad = 0;                   ///< direction of the target from the head's heading, (-pi, pi]
+  double distance_m = 0;                    ///< ground distance of the head to the target (0: no target)
+
+  /// Sized for `model`, every value zero.
+  static Sensors for_model(const SimModel& model);
+};
+
+/// The index of each neuron input (its weight's place in `neuron(tau, bias, w0, ...)`).
+enum NeuronInput : int {
+  kInAngle = 0,     ///< q / (pi/2)
+  kInRate,          ///< dq/dt / (2 pi)
+  kInTouch,         ///< share of the module's two cubes in touch: 0, 0.5, 1
+  kInRoll,          ///< roll / (pi/2)
+  kInPitch,         ///< pitch / (pi/2)
+  kInYawRate,       ///< yaw rate / (2 pi)
+  kInAccel,         ///< tanh(forward acceleration / g)
+  kInBearingSin,    ///< sin(bearing)
+  kInBearingCos,    ///< cos(bearing)
+  kInDistance,      ///< tanh(distance / (10 cubes))
+  kInOscillator,    ///< sin(2 pi f t + phase) of the module's powered() frequency and phase
+  kInParent,        ///< output of the nearest powered ancestor's neuron (0 for none)
+  kInChildren,      ///< mean output of the neurons whose nearest powered ancestor this is (0 for none)
+  kInSelf,          ///< this neuron's own output (recurrence)
+};
+static_assert(kInSelf + 1 == kNeuronInputs, "one weight per input");
+
+class Controller {
+ public:
+  /// The controller the robot names, for its compiled model; nullptr for the open-loop sine.
+  static std::unique_ptr<Controller> make(const RobotSpec& robot, const SimModel& model);
+  virtual ~Controller() = default;
+
+  /// Advances the controller to `s.t_s` (the first call starts it there) from the sensors.
+  virtual void step(const Sensors& s) = 0;
+  /// Target angle of powered joint `joint` at time t >= the last step's (rad, within the stops).
+  virtual double target_rad(int joint, double t_s) const = 0;
+
+  /// The powered joints' indices in SimModel::joints, and for each the index (into that list)
+  /// of its nearest powered ancestor's joint, -1 for none: the edges of the CPG and the
+  /// neighbours of a neuron.
+  const std::vector<int>& powered() const { return m_powered; }
+  const std::vector<int>& powered_parent() const { return m_parent; }
+
+ protected:
+  Controller(const RobotSpec& robot, const SimModel& model);
+  /// Clamps a target of powered joint k (index into powered()) to its stops.
+  double clamp_to_stops(std::size_t k, double q) const;
+  /// The index into powered() of SimModel joint `joint`; throws std::out_of_range if not powered.
+  std::size_t slot(int joint) const;
+
+  std::vector<int> m_powered, m_parent;
+  std::vector<HingeParams> m_params;  ///< [powered] the module's parameters
+  std::vector<int> m_module;          ///< [powered] the module of each joint
+  std::vector<double> m_lo, m_hi;     ///< [powered] stops (rad): targets stay in [-lo, hi]
+  std::vector<int> m_slot;            ///< [joints] index into powered(), -1 for an elastic joint
+};
+
+}  // namespace adam
