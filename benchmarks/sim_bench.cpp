@@ -56,6 +56,29 @@ adam::RobotSpec with_controller(adam::RobotSpec r, adam::ControllerKind kind) {
   return r;
 }
 
+/// The controller's own work per physics step, without the world: a control update every
+/// second step (50 Hz at dt 0.01 s, fed the sensors of a resting robot) and every powered
+/// hinge's target at every step. Set against adam/ROBOT's step time, this is the share of a
+/// step the controller costs apart from the sensing (a few ODE getters per hinge).
+void controller_only(benchmark::State& state, const adam::RobotSpec& robot) {
+  const adam::SimulationOptions opt = adam::default_simulation_options();
+  const adam::SimModel model = adam::compile(robot, adam::place(robot), opt);
+  auto c = adam::Controller::make(robot, model);
+  adam::Sensors s = adam::Sensors::for_model(model);
+  std::int64_t k = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const double t = 0.01 * static_cast<double>(k);
+    if (k % 2 == 0) {
+      s.t_s = t;
+      c->step(s);
+    }
+    for (int j : c->powered()) sum += c->target_rad(j, t);
+    ++k;
+  }
+  benchmark::DoNotOptimize(sum);
+}
+
 const int kRegistered = [] {
   for (const auto& [name, robot] : benchmark_robots()) {
     benchmark::RegisterBenchmark(("adam/" + name).c_str(), run<AdamWorld>, robot);
@@ -66,6 +89,10 @@ const int kRegistered = [] {
       benchmark::RegisterBenchmark(("controller/" + name + "_cpg").c_str(), run<AdamWorld>,
                                    with_controller(robot, adam::ControllerKind::Cpg));
       benchmark::RegisterBenchmark(("controller/" + name + "_neural").c_str(), run<AdamWorld>,
+                                   with_controller(robot, adam::ControllerKind::Neural));
+      benchmark::RegisterBenchmark(("controller_only/" + name + "_cpg").c_str(), controller_only,
+                                   with_controller(robot, adam::ControllerKind::Cpg));
+      benchmark::RegisterBenchmark(("controller_only/" + name + "_neural").c_str(), controller_only,
                                    with_controller(robot, adam::ControllerKind::Neural));
     }
   }
