@@ -1,5 +1,6 @@
 #include "adam/controller.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -133,6 +134,20 @@ class NeuralController final : public Controller {
 };
 
 }  // namespace
+
+void Imu::read(Sensors& s, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& angular_velocity,
+               const Eigen::Vector3d& velocity, double period_s, bool first) {
+  if (first) {
+    const double yaw0 = std::atan2(rotation(1, 0), rotation(0, 0));
+    m_mount = rotation.transpose() * Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  const Eigen::Matrix3d imu = rotation * m_mount;  // IMU axes in world coordinates
+  s.roll_rad = std::atan2(imu(2, 1), imu(2, 2));
+  s.pitch_rad = std::asin(std::clamp(-imu(2, 0), -1.0, 1.0));
+  s.yaw_rate_rps = angular_velocity.z();
+  s.accel_mps2 = first ? Eigen::Vector3d::Zero() : Eigen::Vector3d(imu.transpose() * (velocity - m_velocity) / period_s);
+  m_velocity = velocity;
+}
 
 Sensors Sensors::for_model(const SimModel& model) {
   Sensors s;

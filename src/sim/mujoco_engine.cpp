@@ -111,8 +111,7 @@ struct MujocoSimulation::Impl {
   std::vector<int> joint_qadr, joint_dadr;  // [SimModel joints]
   std::vector<int> geom_cube;               // [MuJoCo geoms] cube index, -1 for the floor
   std::int64_t control_period = 1;
-  Eigen::Matrix3d imu_mount = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d head_velocity_prev = Eigen::Vector3d::Zero();
+  Imu imu;
   void sense();
 
   ~Impl() {
@@ -228,22 +227,11 @@ void MujocoSimulation::Impl::sense() {
       if (const int c = geom_cube[static_cast<std::size_t>(g)]; c >= 0) s.touch[static_cast<std::size_t>(c)] = 1;
   const int id = body_id[static_cast<std::size_t>(model.head_body)];
   const Pose head = body_pose(model.head_body);
-  if (steps == 0) {  // level, facing the head's heading, as in ODE
-    const double yaw0 = std::atan2(head.rotation(1, 0), head.rotation(0, 0));
-    imu_mount = head.rotation.transpose() * Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  }
-  const Eigen::Matrix3d imu = head.rotation * imu_mount;
-  s.roll_rad = std::atan2(imu(2, 1), imu(2, 2));
-  s.pitch_rad = std::asin(std::clamp(-imu(2, 0), -1.0, 1.0));
   mjtNum v6[6];
   mj_objectVelocity(mm, d, mjOBJ_BODY, id, v6, 0);  // world frame: angular, then linear at the body origin
   const Eigen::Vector3d w(v6[0], v6[1], v6[2]), v0(v6[3], v6[4], v6[5]);
-  s.yaw_rate_rps = w.z();
-  const Eigen::Vector3d velocity = v0 + w.cross(head.rotation * model.head_local);
-  const double period = static_cast<double>(control_period) * opt.dt_s;
-  s.accel_mps2 = steps == 0 ? Eigen::Vector3d::Zero()
-                            : Eigen::Vector3d(imu.transpose() * (velocity - head_velocity_prev) / period);
-  head_velocity_prev = velocity;
+  imu.read(s, head.rotation, w, v0 + w.cross(head.rotation * model.head_local),
+           static_cast<double>(control_period) * opt.dt_s, steps == 0);
   s.bearing_rad = 0;  // no target yet
   s.distance_m = 0;
 }

@@ -251,8 +251,7 @@ struct Simulation::Impl {
   std::vector<std::uint8_t> touch_now;    // [cubes] in contact in the last collision pass
   std::int64_t control_period = 1;        // steps per control step
   int imu_body = 0;                       // the head module's cube 0 body
-  Eigen::Matrix3d imu_mount = Eigen::Matrix3d::Identity();  // head body -> level IMU frame at t = 0
-  Eigen::Vector3d head_velocity_prev = Eigen::Vector3d::Zero();
+  Imu imu;
   void sense();
 
   ~Impl() {
@@ -510,22 +509,10 @@ void Simulation::Impl::sense() {
   }
   s.touch = touch_now;
   const dBodyID head = bodies[static_cast<std::size_t>(imu_body)];
-  const Eigen::Matrix3d r = from_ode(dBodyGetRotation(head));
-  if (steps == 0) {  // the measured run starts: the IMU is mounted level, facing the head's heading
-    const double yaw0 = std::atan2(r(1, 0), r(0, 0));
-    imu_mount = r.transpose() * Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  }
-  const Eigen::Matrix3d imu = r * imu_mount;  // IMU axes in world coordinates
-  s.roll_rad = std::atan2(imu(2, 1), imu(2, 2));
-  s.pitch_rad = std::asin(std::clamp(-imu(2, 0), -1.0, 1.0));
-  s.yaw_rate_rps = dBodyGetAngularVel(head)[2];
   dVector3 v;
   dBodyGetRelPointVel(head, head_local.x(), head_local.y(), head_local.z(), v);
-  const Eigen::Vector3d velocity = vec(v);
-  const double period = static_cast<double>(control_period) * opt.dt_s;
-  s.accel_mps2 = steps == 0 ? Eigen::Vector3d::Zero()
-                            : Eigen::Vector3d(imu.transpose() * (velocity - head_velocity_prev) / period);
-  head_velocity_prev = velocity;
+  imu.read(s, from_ode(dBodyGetRotation(head)), vec(dBodyGetAngularVel(head)), vec(v),
+           static_cast<double>(control_period) * opt.dt_s, steps == 0);
   s.bearing_rad = 0;  // no target yet: docs/controllers.md
   s.distance_m = 0;
 }

@@ -145,6 +145,20 @@ TEST(Controller, NeuronReadsItsParentAndItsChildren) {
   EXPECT_NEAR(c->target_rad(c->powered()[1], 0.04), 40 * kDeg * std::tanh(yb2), 1e-12);
 }
 
+/// A worm lying on the ground, 3 steps after settling: every cube touches it; level, not turning.
+template <class World>
+void expect_resting_worm_senses(World& sim) {
+  ASSERT_TRUE(sim.settle(1.0));
+  for (int k = 0; k < 3; ++k) ASSERT_TRUE(sim.step());
+  const Sensors* s = sim.sensors();
+  ASSERT_NE(s, nullptr);
+  for (std::uint8_t t : s->touch) EXPECT_EQ(t, 1);
+  EXPECT_NEAR(s->roll_rad, 0.0, 0.05);
+  EXPECT_NEAR(s->pitch_rad, 0.0, 0.05);
+  EXPECT_NEAR(s->yaw_rate_rps, 0.0, 0.05);
+  EXPECT_EQ(s->angle_rad.size(), 3u);
+}
+
 TEST(ControllerOde, TheSineRobotIsUnchangedByTheControllerMachinery) {
   // The sine path never builds a controller: the result of a script without CONTROLLER and
   // one with CONTROLLER(sine) are bit for bit the same, and no sensors are kept.
@@ -174,16 +188,7 @@ TEST(ControllerOde, SensorsSeeTheWorld) {
   SimulationOptions o = default_simulation_options();
   const RobotSpec r = worm("neural");
   Simulation sim(r, place(r), o);
-  ASSERT_TRUE(sim.settle(1.0));
-  for (int k = 0; k < 3; ++k) ASSERT_TRUE(sim.step());
-  const Sensors* s = sim.sensors();
-  ASSERT_NE(s, nullptr);
-  // A worm lying on the ground: every cube touches it; level, not turning.
-  for (std::uint8_t t : s->touch) EXPECT_EQ(t, 1);
-  EXPECT_NEAR(s->roll_rad, 0.0, 0.05);
-  EXPECT_NEAR(s->pitch_rad, 0.0, 0.05);
-  EXPECT_NEAR(s->yaw_rate_rps, 0.0, 0.05);
-  EXPECT_EQ(s->angle_rad.size(), 3u);
+  expect_resting_worm_senses(sim);
   // Lifted 2 m and dropped: nothing touches, and the head falls at g.
   Placement high = place(r);
   for (Pose& p : high.module_frames) p.position.z() += 2.0;
@@ -212,13 +217,7 @@ TEST(ControllerMujoco, SensorsAndTheUncoupledCpgAgreeWithTheSine) {
   o.engine = Engine::Mujoco;
   const RobotSpec r = worm("neural");
   MujocoSimulation sim(r, place(r), o);
-  ASSERT_TRUE(sim.settle(1.0));
-  for (int k = 0; k < 3; ++k) ASSERT_TRUE(sim.step());
-  const Sensors* s = sim.sensors();
-  ASSERT_NE(s, nullptr);
-  for (std::uint8_t t : s->touch) EXPECT_EQ(t, 1);
-  EXPECT_NEAR(s->roll_rad, 0.0, 0.05);
-  EXPECT_NEAR(s->pitch_rad, 0.0, 0.05);
+  expect_resting_worm_senses(sim);
   o.time_s = 5;
   o.trials = 1;
   const SimResult sine = simulate(worm("sine"), o), cpg = simulate(worm("cpg"), o);

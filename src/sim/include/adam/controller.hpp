@@ -34,6 +34,21 @@ struct Sensors {
   static Sensors for_model(const SimModel& model);
 };
 
+/// The head's IMU, the same in every engine: mounted on the head body at its first reading
+/// (the start of the measured run), level and facing the head's heading then.
+class Imu {
+ public:
+  /// Fills roll, pitch, yaw rate and acceleration of `s` from the head body's rotation and
+  /// angular velocity and the head point's velocity (world), `period_s` after the last
+  /// reading; `first` mounts it (and reads no acceleration).
+  void read(Sensors& s, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& angular_velocity,
+            const Eigen::Vector3d& velocity, double period_s, bool first);
+
+ private:
+  Eigen::Matrix3d m_mount = Eigen::Matrix3d::Identity();  ///< head body axes -> IMU axes
+  Eigen::Vector3d m_velocity = Eigen::Vector3d::Zero();   ///< at the last reading
+};
+
 /// The index of each neuron input (its weight's place in `neuron(tau, bias, w0, ...)`).
 enum NeuronInput : int {
   kInAngle = 0,     ///< q / (pi/2)
