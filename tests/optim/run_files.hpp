@@ -1,6 +1,8 @@
 // Helpers for tests that look at an evolution run's output folder (tests/optim, tests/crash).
 #pragma once
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,7 +14,10 @@ namespace adam::test {
 
 /// An empty folder TempDir()/adam_<name> (removed first if a previous run left it).
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const std::filesystem::path p = std::filesystem::path(testing::TempDir()) / ("adam_" + name);
+  // The process id keeps two test runs on one machine (two build folders) out of each other's
+  // folders: with the name alone, one run's remove_all emptied the other's run mid-test.
+  const std::filesystem::path p =
+      std::filesystem::path(testing::TempDir()) / ("adam_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   return p;
 }
