@@ -490,7 +490,7 @@ std::string option_of(const std::string& key) {
       {"trials", "--trials"},         {"trial_seed", "--trial-seed"},
       {"statistic", "--statistic"},   {"settle_s", "--settle"},
       {"max_motor_torque_nm", "--max-torque"}, {"max_motor_speed_rps", "--max-speed"},
-      {"max_energy_gain", "--max-energy-gain"},
+      {"max_energy_gain", "--max-energy-gain"}, {"control_hz", "--control-hz"},
   };
   const auto it = kOptions.find(key);
   return it != kOptions.end() ? it->second : key + " (--legacy-physics)";

@@ -64,6 +64,19 @@ cp "$S/stats.csv" "$T/stats.before"
 check "suite --report-only" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase \
   --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L --seeds 9 --evals 10 --report-only --out "$S"
 ok "--report-only: the same stats.csv" cmp -s "$S/stats.csv" "$T/stats.before"
+# A folder recorded before a newer simulation option (control_hz here) continues while the
+# option is at its default, and is refused when it is given another value.
+/usr/bin/python3 - "$S/settings.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+del j["simulation"]["control_hz"]
+open(sys.argv[1], "w").write(json.dumps(j, indent=2) + "\n")
+PY
+SUITE=("$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L
+       --seeds 9 --evals 10 --time 1 --settle 0 --trials 1 --quiet --out "$S")
+check "an option newer than the folder, at its default, continues it" 0 "${SUITE[@]}"
+check "the same option at another value is refused" 2 "${SUITE[@]}" --control-hz 25
+contains "the refusal names the option" "$T/err" "--control-hz: recorded (none), given 25"
 # A results folder of the old format (no heldout column) is refused, the file named.
 mkdir -p "$T/old"
 printf 'task,method,seed,start_fitness,wall_s,status,best_per_evaluation\nquad_phase,random,1,0,1,BUDGET,0;0\n' \
