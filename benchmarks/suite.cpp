@@ -840,7 +840,7 @@ void write_report(const SuiteOptions& opt) {
            << fmt_stat(r.p_peer_holm) << " | " << fmt_stat(r.a12_peer) << " | " << fmt_stat(r.p_best) << " | "
            << fmt_stat(r.p_best_holm) << " | " << fmt_stat(r.a12_best) << " |\n";
         if (r.method == kPeer) peer = &r;
-        if (r.method.rfind("LN_", 0) == 0 || r.method.rfind("GN_", 0) == 0 || r.method.rfind("G_", 0) == 0)
+        if (method_family(r.method).rfind("NLopt", 0) == 0)
           if (!best_nlopt || r.median > best_nlopt->median) best_nlopt = &r;
       }
       if (best_nlopt && peer) {

@@ -87,7 +87,8 @@ class NeuralController final : public Controller {
     m_t = s.t_s;
     const std::size_t n = m_powered.size();
     std::array<double, kNeuronInputs> x{};
-    std::vector<double> u(n);
+    std::vector<double>& u = m_input;
+    u.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const HingeParams& p = m_params[k];
       const auto j = static_cast<std::size_t>(m_powered[k]);
@@ -128,6 +129,7 @@ class NeuralController final : public Controller {
  private:
   double m_cube, m_g;
   std::vector<double> m_y, m_out;
+  std::vector<double> m_input;  ///< [powered] scratch: each neuron's summed input, kept to spare an allocation per step
   std::vector<std::vector<std::size_t>> m_children;
   double m_t = 0;
   bool m_started = false;
@@ -147,6 +149,10 @@ void Imu::read(Sensors& s, const Eigen::Matrix3d& rotation, const Eigen::Vector3
   s.yaw_rate_rps = angular_velocity.z();
   s.accel_mps2 = first ? Eigen::Vector3d::Zero() : Eigen::Vector3d(imu.transpose() * (velocity - m_velocity) / period_s);
   m_velocity = velocity;
+}
+
+std::int64_t control_period_steps(const SimulationOptions& options) {
+  return std::max<std::int64_t>(1, std::llround(1.0 / (options.control_hz * options.dt_s)));
 }
 
 Sensors Sensors::for_model(const SimModel& model) {

@@ -196,7 +196,7 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     for (std::size_t c = 0; c < model.cube_names.size(); ++c)
       if (const int g = mj_name2id(mm, mjOBJ_GEOM, model.cube_names[c].c_str()); g >= 0)
         geom_cube[static_cast<std::size_t>(g)] = static_cast<int>(c);
-    control_period = std::max<std::int64_t>(1, std::llround(1.0 / (opt.control_hz * opt.dt_s)));
+    control_period = control_period_steps(opt);
   }
   mj_forward(mm, d);
   warnings_at_start = warnings();

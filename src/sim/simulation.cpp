@@ -483,7 +483,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     for (const SimJoint& j : model.joints) joint_module.push_back(j.module);
     module_joint = model.module_joint;
     touch_now.assign(2 * n, 0);
-    control_period = std::max<std::int64_t>(1, std::llround(1.0 / (opt.control_hz * opt.dt_s)));
+    control_period = control_period_steps(opt);
     imu_body = model.head_body;
   }
 }

@@ -49,6 +49,9 @@ class Imu {
   Eigen::Vector3d m_velocity = Eigen::Vector3d::Zero();   ///< at the last reading
 };
 
+/// Physics steps per control step: control_hz as a time, so a finer dt keeps the timing.
+std::int64_t control_period_steps(const SimulationOptions& options);
+
 /// The index of each neuron input (its weight's place in `neuron(tau, bias, w0, ...)`).
 enum NeuronInput : int {
   kInAngle = 0,     ///< q / (pi/2)
