@@ -491,6 +491,8 @@ std::string option_of(const std::string& key) {
       {"statistic", "--statistic"},   {"settle_s", "--settle"},
       {"max_motor_torque_nm", "--max-torque"}, {"max_motor_speed_rps", "--max-speed"},
       {"max_energy_gain", "--max-energy-gain"}, {"control_hz", "--control-hz"},
+      {"sensor_noise", "--sensor-noise"},     {"motor_noise_deg", "--motor-noise"},
+      {"target_distance_m", "--target"},      {"target_bearing_deg", "--target-bearing"},
   };
   const auto it = kOptions.find(key);
   return it != kOptions.end() ? it->second : key + " (--legacy-physics)";

@@ -65,6 +65,8 @@ json sim_json(const SimulationOptions& o) {
           {"world_cfm", o.world_cfm},
           {"motor_gain_per_s", o.motor_gain_per_s},
           {"control_hz", o.control_hz},
+          {"sensor_noise", o.sensor_noise},
+          {"motor_noise_deg", o.motor_noise_deg},
           {"friction", o.friction},
           {"contact_erp", o.contact_erp},
           {"contact_cfm", o.contact_cfm},
@@ -84,7 +86,9 @@ json sim_json(const SimulationOptions& o) {
           {"statistic", to_string(o.statistic)},
           {"trial_yaw_deg", o.trial_yaw_deg},
           {"trial_drop_m", o.trial_drop_m},
-          {"trial_friction", o.trial_friction}};
+          {"trial_friction", o.trial_friction},
+          {"target_distance_m", o.target_distance_m},
+          {"target_bearing_deg", o.target_bearing_deg}};
 }
 
 SimulationOptions sim_from(const json& j) {
@@ -130,6 +134,11 @@ SimulationOptions sim_from(const json& j) {
   o.trial_yaw_deg = j.value("trial_yaw_deg", 0.0);
   o.trial_drop_m = j.value("trial_drop_m", 0.0);
   o.trial_friction = j.value("trial_friction", 1.0);
+  // Runs made before targets and noise had neither.
+  o.target_distance_m = j.value("target_distance_m", 0.0);
+  o.target_bearing_deg = j.value("target_bearing_deg", default_simulation_options().target_bearing_deg);
+  o.sensor_noise = j.value("sensor_noise", 0.0);
+  o.motor_noise_deg = j.value("motor_noise_deg", 0.0);
   // Runs made before the energy guard resume without it.
   o.max_energy_gain = j.contains("max_energy_gain") ? number_or_inf(j.at("max_energy_gain")) : inf;
   o.energy_gain_slack = j.value("energy_gain_slack", 0.05);

@@ -25,6 +25,8 @@ const std::vector<FitnessFunction>& fitness_functions() {
       {"distance", "m", "distance of the head from its start in the plane, sqrt(x^2+y^2) (seed chapter 6)", distance},
       {"forward", "m", "displacement of the head along +x (may be negative)", forward_x},
       {"efficiency", "m/J", "planar distance per joule of positive motor work; 0 below 1 J of work", efficiency},
+      {"progress", "m", "progress towards the trial's target (--target): its distance at the start minus at the end",
+       target_progress},
   };
   return kTable;
 }

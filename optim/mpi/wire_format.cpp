@@ -9,8 +9,8 @@ namespace adam::wire {
 // A field added to SimResult or SimulationOptions must travel too, or MPI runs would stop
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
-static_assert(sizeof(SimResult) == 240, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 272,
+static_assert(sizeof(SimResult) == 264, "SimResult changed: update put/get_sim_result in wire_format.cpp");
+static_assert(sizeof(SimulationOptions) == 304,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
@@ -103,6 +103,8 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.world_cfm);
   w.f64(o.motor_gain_per_s);
   w.f64(o.control_hz);
+  w.f64(o.sensor_noise);
+  w.f64(o.motor_noise_deg);
   w.f64(o.friction);
   w.f64(o.contact_erp);
   w.f64(o.contact_cfm);
@@ -125,6 +127,8 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.trial_yaw_deg);
   w.f64(o.trial_drop_m);
   w.f64(o.trial_friction);
+  w.f64(o.target_distance_m);
+  w.f64(o.target_bearing_deg);
   w.u8(o.audit ? 1 : 0);
 }
 
@@ -161,6 +165,8 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.world_cfm = r.f64();
   o.motor_gain_per_s = r.f64();
   o.control_hz = r.f64();
+  o.sensor_noise = r.f64();
+  o.motor_noise_deg = r.f64();
   o.friction = r.f64();
   o.contact_erp = r.f64();
   o.contact_cfm = r.f64();
@@ -183,6 +189,8 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.trial_yaw_deg = r.f64();
   o.trial_drop_m = r.f64();
   o.trial_friction = r.f64();
+  o.target_distance_m = r.f64();
+  o.target_bearing_deg = r.f64();
   const std::uint8_t audit = r.u8();
   if (audit > 1) throw FormatError("audit: expected 0 or 1, got " + std::to_string(audit));
   o.audit = audit == 1;
@@ -210,6 +218,8 @@ void put(Writer& w, const SimResult& s) {
   w.f64(s.airborne_fraction);
   w.f64(s.max_body_speed_mps);
   w.f64(s.max_excess_energy_j);
+  w.u8(s.has_target ? 1 : 0);
+  for (double v : s.target) w.f64(v);
   w.u8(static_cast<std::uint8_t>(s.statistic));
   w.u64(s.trials.size());
   for (const SimResult& t : s.trials) put(w, t);
@@ -239,6 +249,10 @@ SimResult get_sim_result(Reader& r) {
   s.airborne_fraction = r.f64();
   s.max_body_speed_mps = r.f64();
   s.max_excess_energy_j = r.f64();
+  const std::uint8_t has_target = r.u8();
+  if (has_target > 1) throw FormatError("has_target: expected 0 or 1, got " + std::to_string(has_target));
+  s.has_target = has_target == 1;
+  for (double& v : s.target) v = r.f64();
   s.statistic = get_statistic(r);
   const std::uint64_t n = r.u64();
   if (n > 1000) throw FormatError("trials: expected at most 1000, got " + std::to_string(n));

@@ -120,7 +120,8 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--invalid", invalid, "an invalid new robot is replaced by a random one (random, the seed's) or made again (retry)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
-  app.add_option("--fitness", s.fitness, fitness_help)->capture_default_str();
+  auto* fitness_opt = app.add_option("--fitness", s.fitness, fitness_help + "\n(with --target the default is progress)")
+                          ->capture_default_str();
   SimulationFlags sim_flags;
   add_simulation_options(app, s.simulation, sim_flags);
   sim_flags.time->check(CLI::PositiveNumber);
@@ -256,6 +257,11 @@ int run_evolve(int argc, char** argv) {
       s.threads = threads;
       s.ga.invalid = parse_invalid_policy(invalid);
       for (const std::string& r : ranges) set_gene_range(s.ga.operators.ranges, r);
+      // A directed task scores progress towards its targets unless told otherwise; progress
+      // without a target would score 0 for every robot.
+      if (s.simulation.target_distance_m > 0 && !fitness_opt->count()) s.fitness = "progress";
+      if (s.fitness == "progress" && !(s.simulation.target_distance_m > 0))
+        throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
       find_fitness(s.fitness);
       for (const CLI::Option* o : app.get_options())
         if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())

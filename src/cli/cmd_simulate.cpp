@@ -129,6 +129,12 @@ int run_simulate(int argc, char** argv) {
       out["fitness"] = r.fitness;
       out["trials"] = trial_fitness;
       out["energy"] = r.energy_j;
+      if (r.has_target) {
+        out["target_m"] = r.target;  // trial 0's, in the frame of head_start_m and head_end_m
+        out["fitness_kind"] = "progress";
+      } else {
+        out["fitness_kind"] = "distance";
+      }
       if (!r.valid) out["reason"] = r.reason;
       if (!record.empty()) out["record"] = record;
       std::cout << out.dump(2) << "\n";
@@ -139,12 +145,17 @@ int run_simulate(int argc, char** argv) {
       std::string trials;
       for (double f : trial_fitness) trials += (trials.empty() ? "" : " ") + sig(f, 4);
       std::cout << input_name(file) << ": " << (r.valid ? "valid" : "INVALID: " + r.reason) << "\n"
-                << "  fitness     " << sig(r.fitness, 4) << " m (" << to_string(opt.statistic) << " of "
+                << "  fitness     " << sig(r.fitness, 4) << " m " << (r.has_target ? "of progress towards the targets " : "")
+                << "(" << to_string(opt.statistic) << " of "
                 << opt.trials << " trial" << (opt.trials == 1 ? "" : "s") << ", trial seed " << opt.trial_seed << ")\n"
                 << "  trials      " << trials << " m\n";
       if (fitness != &fitness_functions().front())
         std::cout << "  score       " << sig(total_score, 4) << " " << fitness->unit << " (fitness " << fitness->name
                   << ", as evolve --fitness " << fitness->name << " scores it)\n";
+      if (r.has_target)
+        std::cout << "  target (trial 0) (" << sig(r.target[0], 4) << ", " << sig(r.target[1], 4) << ") m, "
+                  << sig(opt.target_distance_m * opt.cube_size_m, 4) << " m from the start, bearing drawn in +-"
+                  << sig(opt.target_bearing_deg, 4) << " degrees\n";
       std::cout
                 << "  head (trial 0) " << v(r.head_start) << " -> " << v(r.head_end) << " m\n"
                 << "  time        " << format_number(r.time_s) << " s after " << format_number(opt.settle_s)

@@ -105,6 +105,25 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
                  "docs/controllers.md); the open-loop sine is evaluated every step")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--sensor-noise", o.sensor_noise,
+                 "Gaussian noise on every reading of a closed-loop controller, as a share of the sensor's scale "
+                 "(docs/controllers.md, \"Noise\"); 0: none")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--motor-noise", o.motor_noise_deg,
+                 "Gaussian noise on every powered hinge's target (standard deviation, degrees), drawn anew at each "
+                 "control step, for every controller; 0: none")
+      ->check(CLI::Range(0.0, 360.0))
+      ->capture_default_str();
+  app.add_option("--target", o.target_distance_m,
+                 "directed task: each trial has a target this far from the head's start (m, times the cube size) "
+                 "and scores the progress towards it (docs/simulation.md, \"Targets\"); 0: no target")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--target-bearing", o.target_bearing_deg,
+                 "each trial's target bearing from the script's +x axis is drawn uniformly in [-B, B] degrees")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   app.add_option("--max-energy-gain", o.max_energy_gain,
                  "energy guard: a trial is invalid once the robot has more energy than its motors gave it, by this "
                  "share of their positive work (plus 0.05 M g s); inf: off")

@@ -1,4 +1,5 @@
 #include "adam/controller.hpp"
+#include "adam/splitmix.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -11,6 +12,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
+
+/// An angle in (-pi, pi].
+double wrap_angle(double a) {
+  a = std::remainder(a, 2 * kPi);
+  return a <= -kPi ? a + 2 * kPi : a;
+}
 
 /// Coupled phase oscillators (Kuramoto form, as Ijspeert's salamander CPG without amplitude
 /// dynamics), one per powered hinge, coupled along the tree's edges between powered hinges:
@@ -138,7 +145,7 @@ class NeuralController final : public Controller {
 }  // namespace
 
 void Imu::read(Sensors& s, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& angular_velocity,
-               const Eigen::Vector3d& velocity, double period_s, bool first) {
+               const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, double period_s, bool first) {
   if (first) {
     const double yaw0 = std::atan2(rotation(1, 0), rotation(0, 0));
     m_mount = rotation.transpose() * Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -149,6 +156,50 @@ void Imu::read(Sensors& s, const Eigen::Matrix3d& rotation, const Eigen::Vector3
   s.yaw_rate_rps = angular_velocity.z();
   s.accel_mps2 = first ? Eigen::Vector3d::Zero() : Eigen::Vector3d(imu.transpose() * (velocity - m_velocity) / period_s);
   m_velocity = velocity;
+  if (m_has_target) {
+    const Eigen::Vector2d to = m_target - position.head<2>();
+    const double heading = std::atan2(imu(1, 0), imu(0, 0));
+    s.bearing_rad = wrap_angle(std::atan2(to.y(), to.x()) - heading);
+    s.distance_m = to.norm();
+  } else {
+    s.bearing_rad = 0;
+    s.distance_m = 0;
+  }
+}
+
+bool Noise::wanted(const SimulationOptions& o) { return o.sensor_noise > 0 || o.motor_noise_deg > 0; }
+
+Noise::Noise(const SimulationOptions& o, std::size_t joints)
+    : m_state(splitmix64(o.rng_seed ^ 0x6e6f697365ull)),  // "noise"
+      m_sensor(o.sensor_noise),
+      m_motor_sd_rad(o.motor_noise_deg * kDegToRad),
+      m_motor_rad(joints, 0.0) {}
+
+double Noise::gauss() {
+  // Box-Muller from two SplitMix64 draws; 1 - u keeps the logarithm finite.
+  const double u1 = unit_interval(splitmix64(m_state += kSplitMixGamma));
+  const double u2 = unit_interval(splitmix64(m_state += kSplitMixGamma));
+  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2 * kPi * u2);
+}
+
+void Noise::perturb(Sensors& s, double cube_size_m) {
+  if (m_sensor <= 0) return;
+  const double e = m_sensor;
+  for (double& q : s.angle_rad) q += e * (kPi / 2) * gauss();
+  for (double& r : s.rate_rps) r += e * (2 * kPi) * gauss();
+  s.roll_rad += e * (kPi / 2) * gauss();
+  s.pitch_rad += e * (kPi / 2) * gauss();
+  s.yaw_rate_rps += e * (2 * kPi) * gauss();
+  for (int i = 0; i < 3; ++i) s.accel_mps2[i] += e * 9.81 * gauss();
+  if (s.distance_m > 0) {  // a target: its sensor is noisy too (without one it reads 0)
+    s.bearing_rad = wrap_angle(s.bearing_rad + e * kPi * gauss());
+    s.distance_m = std::max(0.0, s.distance_m + e * 10 * cube_size_m * gauss());
+  }
+}
+
+void Noise::draw_motors() {
+  if (m_motor_sd_rad <= 0) return;
+  for (double& m : m_motor_rad) m = m_motor_sd_rad * gauss();
 }
 
 std::int64_t control_period_steps(const SimulationOptions& options) {

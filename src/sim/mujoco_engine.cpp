@@ -112,6 +112,7 @@ struct MujocoSimulation::Impl {
   std::vector<int> geom_cube;               // [MuJoCo geoms] cube index, -1 for the floor
   std::int64_t control_period = 1;
   Imu imu;
+  std::unique_ptr<Noise> noise;              // sensor and motor noise; nullptr without (the default)
   void sense();
 
   ~Impl() {
@@ -185,6 +186,8 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
       motors.push_back({&j, mm->jnt_qposadr[jid], mm->jnt_dofadr[jid], mj_name2id(mm, mjOBJ_ACTUATOR, j.name.c_str())});
   }
   controller = Controller::make(robot, model);
+  control_period = control_period_steps(opt);
+  if (Noise::wanted(opt)) noise = std::make_unique<Noise>(opt, model.joints.size());
   if (controller) {
     sensors = Sensors::for_model(model);
     for (const SimJoint& j : model.joints) {
@@ -196,7 +199,6 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     for (std::size_t c = 0; c < model.cube_names.size(); ++c)
       if (const int g = mj_name2id(mm, mjOBJ_GEOM, model.cube_names[c].c_str()); g >= 0)
         geom_cube[static_cast<std::size_t>(g)] = static_cast<int>(c);
-    control_period = control_period_steps(opt);
   }
   mj_forward(mm, d);
   warnings_at_start = warnings();
@@ -230,10 +232,9 @@ void MujocoSimulation::Impl::sense() {
   mjtNum v6[6];
   mj_objectVelocity(mm, d, mjOBJ_BODY, id, v6, 0);  // world frame: angular, then linear at the body origin
   const Eigen::Vector3d w(v6[0], v6[1], v6[2]), v0(v6[3], v6[4], v6[5]);
-  imu.read(s, head.rotation, w, v0 + w.cross(head.rotation * model.head_local),
+  imu.read(s, head.rotation, w, head.apply(model.head_local), v0 + w.cross(head.rotation * model.head_local),
            static_cast<double>(control_period) * opt.dt_s, steps == 0);
-  s.bearing_rad = 0;  // no target yet
-  s.distance_m = 0;
+  if (noise) noise->perturb(s, model.cube_size_m);
 }
 
 void MujocoSimulation::Impl::control() {
@@ -242,15 +243,17 @@ void MujocoSimulation::Impl::control() {
   const double t = time();
   const double vmax = opt.max_motor_speed_rps;
   const bool closed = controller && !holding;
-  if (closed && steps % control_period == 0) {
+  const bool tick = !holding && steps % control_period == 0;  // a control step
+  if (closed && tick) {
     sense();
     controller->step(sensors);
   }
+  if (noise && tick) noise->draw_motors();
   for (Motor& mo : motors) {
     if (mo.actuator < 0) continue;
-    const double target = holding ? 0.0
-                          : closed ? controller->target_rad(static_cast<int>(mo.joint - model.joints.data()), t)
-                                   : mo.joint->target_rad(t);
+    const auto joint = static_cast<int>(mo.joint - model.joints.data());
+    double target = holding ? 0.0 : closed ? controller->target_rad(joint, t) : mo.joint->target_rad(t);
+    if (noise && !holding) target += noise->motor_rad(static_cast<std::size_t>(joint));
     d->ctrl[mo.actuator] = std::clamp(opt.motor_gain_per_s * (target - d->qpos[mo.qadr]), -vmax, vmax);
   }
 }
@@ -456,6 +459,8 @@ Eigen::Vector3d MujocoSimulation::head_position() const {
 }
 
 const Sensors* MujocoSimulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
+
+void MujocoSimulation::set_target(const Eigen::Vector2d& world_xy) { m->imu.set_target(world_xy); }
 
 double MujocoSimulation::hinge_angle_rad(std::size_t module) const {
   const int a = m->module_qadr.at(module);

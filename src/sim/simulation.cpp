@@ -177,6 +177,12 @@ std::string check_options(const SimulationOptions& o) {
   if (!(o.trial_yaw_deg >= 0 && o.trial_yaw_deg <= 180)) return bad("trial_yaw_deg", "a range in [0, 180] degrees", o.trial_yaw_deg);
   if (!(o.trial_drop_m >= 0 && std::isfinite(o.trial_drop_m))) return bad("trial_drop_m", "a finite height >= 0", o.trial_drop_m);
   if (!(o.trial_friction >= 1 && o.trial_friction <= 100)) return bad("trial_friction", "a factor in [1, 100]", o.trial_friction);
+  if (!(o.target_distance_m >= 0 && std::isfinite(o.target_distance_m)))
+    return bad("target_distance_m", "a finite distance >= 0 (0: no target)", o.target_distance_m);
+  if (!(o.target_bearing_deg >= 0 && o.target_bearing_deg <= 180))
+    return bad("target_bearing_deg", "a range in [0, 180] degrees", o.target_bearing_deg);
+  if (!(o.sensor_noise >= 0 && o.sensor_noise <= 10)) return bad("sensor_noise", "a share of each sensor's scale in [0, 10]", o.sensor_noise);
+  if (!(o.motor_noise_deg >= 0 && o.motor_noise_deg <= 360)) return bad("motor_noise_deg", "a deviation in [0, 360] degrees", o.motor_noise_deg);
   // A run is a count of steps: refuse what no machine could step (and what overflows the count).
   if (o.time_s / o.dt_s > kMaxSteps || o.settle_s / o.dt_s > kMaxSteps)
     return "time_s / dt_s: expected at most " + num(kMaxSteps) + " steps, got " + num(std::max(o.time_s, o.settle_s) / o.dt_s);
@@ -252,6 +258,7 @@ struct Simulation::Impl {
   std::int64_t control_period = 1;        // steps per control step
   int imu_body = 0;                       // the head module's cube 0 body
   Imu imu;
+  std::unique_ptr<Noise> noise;           // sensor and motor noise; nullptr without (the default)
   void sense();
 
   ~Impl() {
@@ -477,13 +484,14 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   guard_slack_j = std::max(1e-6, opt.energy_gain_slack * total_mass * opt.gravity_mps2 * cube_size);
 
   controller = Controller::make(robot, model);
+  module_joint = model.module_joint;
+  control_period = control_period_steps(opt);
+  if (Noise::wanted(opt)) noise = std::make_unique<Noise>(opt, model.joints.size());
   if (controller) {
     sensors = Sensors::for_model(model);
     joint_module.clear();
     for (const SimJoint& j : model.joints) joint_module.push_back(j.module);
-    module_joint = model.module_joint;
     touch_now.assign(2 * n, 0);
-    control_period = control_period_steps(opt);
     imu_body = model.head_body;
   }
 }
@@ -509,12 +517,12 @@ void Simulation::Impl::sense() {
   }
   s.touch = touch_now;
   const dBodyID head = bodies[static_cast<std::size_t>(imu_body)];
-  dVector3 v;
+  dVector3 v, p;
   dBodyGetRelPointVel(head, head_local.x(), head_local.y(), head_local.z(), v);
-  imu.read(s, from_ode(dBodyGetRotation(head)), vec(dBodyGetAngularVel(head)), vec(v),
+  dBodyGetRelPointPos(head, head_local.x(), head_local.y(), head_local.z(), p);
+  imu.read(s, from_ode(dBodyGetRotation(head)), vec(dBodyGetAngularVel(head)), vec(p), vec(v),
            static_cast<double>(control_period) * opt.dt_s, steps == 0);
-  s.bearing_rad = 0;  // no target yet: docs/controllers.md
-  s.distance_m = 0;
+  if (noise) noise->perturb(s, cube_size);
 }
 
 void Simulation::Impl::control() {
@@ -525,15 +533,18 @@ void Simulation::Impl::control() {
   const double t = time();
   const double vmax = opt.max_motor_speed_rps;
   const bool closed = controller && !holding;
-  if (closed && steps % control_period == 0) {
+  const bool tick = !holding && steps % control_period == 0;  // a control step
+  if (closed && tick) {
     sense();
     controller->step(sensors);
   }
+  if (noise && tick) noise->draw_motors();
   for (int i : powered) {
     Hinge& h = hinges[i];
-    const double target = holding ? 0.0
-                          : closed ? controller->target_rad(module_joint[static_cast<std::size_t>(i)], t)
-                                   : h.spec.target_rad(t);
+    double target = holding ? 0.0
+                    : closed ? controller->target_rad(module_joint[static_cast<std::size_t>(i)], t)
+                             : h.spec.target_rad(t);
+    if (noise && !holding) target += noise->motor_rad(static_cast<std::size_t>(module_joint[static_cast<std::size_t>(i)]));
     dJointSetHingeParam(h.joint, dParamVel, std::clamp(opt.motor_gain_per_s * (target - h.angle_rad), -vmax, vmax));
   }
 }
@@ -865,6 +876,8 @@ double Simulation::hinge_target_rad(std::size_t module) const {
 
 const Sensors* Simulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
 
+void Simulation::set_target(const Eigen::Vector2d& world_xy) { m->imu.set_target(world_xy); }
+
 std::uint64_t Simulation::state_hash() const {
   std::uint64_t h = 14695981039346656037ull;
   for (dBodyID b : m->bodies) {
@@ -900,6 +913,12 @@ std::array<double, 3> unturn(const std::array<double, 3>& p, double yaw_rad) {
 
 }  // namespace
 
+double target_progress(const SimResult& r) {
+  if (!r.has_target) return 0.0;
+  const auto gap = [&r](const std::array<double, 3>& p) { return std::hypot(r.target[0] - p[0], r.target[1] - p[1]); };
+  return gap(r.head_start) - gap(r.head_end);
+}
+
 TrialSetup trial_setup(const SimulationOptions& o, int k) {
   const std::uint64_t base = splitmix64(splitmix64(o.trial_seed) ^ static_cast<std::uint64_t>(k));
   TrialSetup t;
@@ -909,14 +928,17 @@ TrialSetup trial_setup(const SimulationOptions& o, int k) {
   // A draw of its own, so that the other perturbations are those of runs without it.
   if (o.trial_friction > 1)
     t.friction_scale = std::exp((2 * unit_interval(splitmix64(base ^ 4)) - 1) * std::log(o.trial_friction));
+  if (o.target_distance_m > 0) t.target_bearing_deg = (2 * unit_interval(splitmix64(base ^ 5)) - 1) * o.target_bearing_deg;
   return t;
 }
 
 namespace {
 
 template <class Engine>
-SimResult run_trial(const RobotSpec& robot, const Placement& pl, const SimulationOptions& o, Trajectory* trajectory) {
+SimResult run_trial(const RobotSpec& robot, const Placement& pl, const SimulationOptions& o, const Eigen::Vector2d* target,
+                    Trajectory* trajectory) {
   Engine sim(robot, pl, o);
+  if (target) sim.set_target(*target);
   SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
   if (trajectory) *trajectory = sim.trajectory();
   return r;
@@ -935,13 +957,22 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     SimulationOptions o = options;
     o.rng_seed = setup.rng_seed;
     o.friction = options.friction * setup.friction_scale;
-    SimResult r = o.engine == Engine::Mujoco ? run_trial<MujocoSimulation>(robot, pl, o, trajectory)
-                                             : run_trial<Simulation>(robot, pl, o, trajectory);
+    // The target in the trial's frame, from the head's start (the origin's vertical), and in
+    // the world, turned with the robot.
+    const bool has_target = options.target_distance_m > 0;
+    const double bearing = setup.target_bearing_deg * kDegToRad, reach = options.target_distance_m * options.cube_size_m;
+    const Eigen::Vector2d target(reach * std::cos(bearing), reach * std::sin(bearing));
+    const Eigen::Vector2d world_target = Eigen::Rotation2Dd(yaw) * target;
+    const Eigen::Vector2d* t = has_target ? &world_target : nullptr;
+    SimResult r = o.engine == Engine::Mujoco ? run_trial<MujocoSimulation>(robot, pl, o, t, trajectory)
+                                             : run_trial<Simulation>(robot, pl, o, t, trajectory);
     // Positions in the trial's own frame (turned back by its yaw), so that directional
     // fitness functions mean the same in every trial.
     r.head_start = unturn(r.head_start, yaw);
     r.head_end = unturn(r.head_end, yaw);
-    if (r.valid) r.fitness = std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
+    r.has_target = has_target;
+    if (has_target) r.target = {target.x(), target.y()};
+    if (r.valid) r.fitness = has_target ? target_progress(r) : std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
     return r;
   } catch (const std::exception& e) {
     SimResult r;
@@ -963,6 +994,8 @@ SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statist
   out.valid = true;
   out.head_start = first.head_start;
   out.head_end = first.head_end;
+  out.has_target = first.has_target;
+  out.target = first.target;
   out.time_s = first.time_s;
   out.bodies = first.bodies;
   out.joints = first.joints;

@@ -79,6 +79,10 @@ SimulationOptions simulation_from_settings(const fs::path& file, SimulationOptio
     get("world_cfm", base.world_cfm);
     get("motor_gain_per_s", base.motor_gain_per_s);
     get("control_hz", base.control_hz);
+    get("sensor_noise", base.sensor_noise);
+    get("motor_noise_deg", base.motor_noise_deg);
+    get("target_distance_m", base.target_distance_m);
+    get("target_bearing_deg", base.target_bearing_deg);
     get("friction", base.friction);
     get("contact_erp", base.contact_erp);
     get("contact_cfm", base.contact_cfm);

@@ -88,5 +88,19 @@ contains "range recorded" "$T/ranges/settings.json" '"fmax": ['
 check "evolve --range outside the script" 2 "$ADAM" evolve --range fmax=0:20000 --generations 1 --quiet
 contains "range message" "$T/err" "inside the script's range [0, 10000]"
 
+# Directed task and noise (docs/simulation.md "Targets", docs/controllers.md "Noise").
+check "simulate --target" 0 "$ADAM" simulate "$DATA/cpg_worm.adam" --target 10 --time 2 --trials 2
+contains "the fitness is progress" "$T/out" "of progress towards the targets"
+contains "the target is named" "$T/out" "target (trial 0)"
+check "simulate --target --json" 0 "$ADAM" simulate --json "$DATA/cpg_worm.adam" --target 10 --time 2 --trials 1
+contains "json says progress" "$T/out" '"fitness_kind": "progress"'
+contains "json has the target" "$T/out" '"target_m"'
+check "simulate with noise" 0 "$ADAM" simulate "$DATA/cpg_worm.adam" --sensor-noise 0.05 --motor-noise 2 --time 2 --trials 1
+check "negative target distance" 2 "$ADAM" simulate "$DATA/worm.adam" --target -1
+check "target bearing out of range" 2 "$ADAM" simulate "$DATA/worm.adam" --target 5 --target-bearing 200
+check "sensor noise out of range" 2 "$ADAM" simulate "$DATA/worm.adam" --sensor-noise 11
+check "progress without a target" 2 "$ADAM" evolve --fitness progress --generations 1 --quiet
+contains "progress message" "$T/err" "--fitness progress needs targets"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -58,6 +58,10 @@ TEST(WireFormat, SimulationOptionsRoundTrip) {
   o.friction = 0.7;
   o.max_contacts = 9;
   o.record_rate_hz = 30;
+  o.sensor_noise = 0.03;
+  o.motor_noise_deg = 2.5;
+  o.target_distance_m = 7;
+  o.target_bearing_deg = 45;
   wire::Writer w;
   wire::put(w, o);
   const wire::Bytes b = w.take();
@@ -70,6 +74,10 @@ TEST(WireFormat, SimulationOptionsRoundTrip) {
   EXPECT_EQ(w1.data(), w2.data());
   EXPECT_EQ(back.stepper, Stepper::Quick);
   EXPECT_EQ(back.rng_seed, o.rng_seed);
+  EXPECT_EQ(back.sensor_noise, 0.03);
+  EXPECT_EQ(back.motor_noise_deg, 2.5);
+  EXPECT_EQ(back.target_distance_m, 7.0);
+  EXPECT_EQ(back.target_bearing_deg, 45.0);
 }
 
 TEST(WireFormat, ResultsRoundTripBitForBit) {
@@ -86,6 +94,8 @@ TEST(WireFormat, ResultsRoundTripBitForBit) {
   a.bodies = 3;
   a.joints = 2;
   a.ode_messages = 1;
+  a.has_target = true;
+  a.target = {1.5, -2.25};
   SimResult b;
   b.valid = false;
   b.reason = "speed 1.2e3 m/s > 100";
@@ -96,6 +106,8 @@ TEST(WireFormat, ResultsRoundTripBitForBit) {
   EXPECT_TRUE(wire::identical(back[1], b));
   EXPECT_EQ(back[1].reason, b.reason);
   EXPECT_EQ(bits(back[0].head_start[1]), bits(-0.0));
+  EXPECT_TRUE(back[0].has_target);
+  EXPECT_EQ(back[0].target[1], -2.25);
 }
 
 /// Random robots as the GA makes them, plus every example robot.

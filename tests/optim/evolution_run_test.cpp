@@ -36,11 +36,19 @@ TEST(EvolutionRun, SettingsRoundTripThroughJson) {
   s.ga.seed_robot = parse_robot("STRUCTURE Ha Hb PARAMETERS Hb.powered(true, 60, 60, 100, 30, 1, 0)");
   s.ga.operators.mask = GeneMask::parameters_only("phase,fmax");
   s.simulation.dt_s = 0.005;
+  s.simulation.target_distance_m = 8;
+  s.simulation.target_bearing_deg = 90;
+  s.simulation.sensor_noise = 0.02;
+  s.simulation.motor_noise_deg = 3;
   const RunSettings back = settings_from_json(settings_to_json(s));
   EXPECT_EQ(settings_to_json(back), settings_to_json(s));
   EXPECT_EQ(*back.ga.seed_robot, *s.ga.seed_robot);
   EXPECT_EQ(back.ga.operators.mask, s.ga.operators.mask);
   EXPECT_EQ(back.simulation.dt_s, 0.005);
+  EXPECT_EQ(back.simulation.target_distance_m, 8.0);
+  EXPECT_EQ(back.simulation.target_bearing_deg, 90.0);
+  EXPECT_EQ(back.simulation.sensor_noise, 0.02);
+  EXPECT_EQ(back.simulation.motor_noise_deg, 3.0);
 }
 
 TEST(EvolutionRun, ResumedRunIsBitIdenticalToAnUninterruptedOne) {

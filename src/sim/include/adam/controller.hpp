@@ -39,14 +39,45 @@ struct Sensors {
 class Imu {
  public:
   /// Fills roll, pitch, yaw rate and acceleration of `s` from the head body's rotation and
-  /// angular velocity and the head point's velocity (world), `period_s` after the last
-  /// reading; `first` mounts it (and reads no acceleration).
+  /// angular velocity and the head point's position and velocity (world), `period_s` after
+  /// the last reading; `first` mounts it (and reads no acceleration). With a target, also
+  /// its bearing from the IMU's heading and its ground distance from the head point.
   void read(Sensors& s, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& angular_velocity,
-            const Eigen::Vector3d& velocity, double period_s, bool first);
+            const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, double period_s, bool first);
+  /// The target (world x, y) the bearing and distance sensor reads.
+  void set_target(const Eigen::Vector2d& world_xy) {
+    m_target = world_xy;
+    m_has_target = true;
+  }
 
  private:
   Eigen::Matrix3d m_mount = Eigen::Matrix3d::Identity();  ///< head body axes -> IMU axes
   Eigen::Vector3d m_velocity = Eigen::Vector3d::Zero();   ///< at the last reading
+  Eigen::Vector2d m_target = Eigen::Vector2d::Zero();
+  bool m_has_target = false;
+};
+
+/// Seeded sensor and motor noise of one run (docs/controllers.md, "Noise"), the same in
+/// every engine: one SplitMix64 stream from the run's rng_seed (a trial's own), drawn at
+/// each control step in a fixed order (sensors, then motors).
+class Noise {
+ public:
+  /// Noise of options.sensor_noise and options.motor_noise_deg for `joints` SimModel joints.
+  Noise(const SimulationOptions& options, std::size_t joints);
+  /// Whether `options` ask for any noise (an engine builds a Noise only then).
+  static bool wanted(const SimulationOptions& options);
+  /// Adds sensor noise to a reading: s times each sensor's scale (touch is left exact).
+  void perturb(Sensors& s, double cube_size_m);
+  /// Draws every joint's motor noise for the next control period.
+  void draw_motors();
+  /// Joint j's motor noise (rad) of this control period.
+  double motor_rad(std::size_t joint) const { return m_motor_rad[joint]; }
+
+ private:
+  double gauss();
+  std::uint64_t m_state;
+  double m_sensor, m_motor_sd_rad;
+  std::vector<double> m_motor_rad;
 };
 
 /// Physics steps per control step: control_hz as a time, so a finer dt keeps the timing.

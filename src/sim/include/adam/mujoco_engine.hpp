@@ -43,6 +43,8 @@ class MujocoSimulation {
   Pose cube_pose(std::size_t module, int k) const;
   /// A closed-loop controller's last sensed values (nullptr for the open-loop sine).
   const Sensors* sensors() const;
+  /// A target on the ground (world x, y) for the bearing and distance sensor.
+  void set_target(const Eigen::Vector2d& world_xy);
 
   /// What MuJoCo compiled (for the tests that ODE and MuJoCo agree on the robot).
   struct BodyInfo {

@@ -91,6 +91,12 @@ struct SimulationOptions {
   /// How often a closed-loop controller (CONTROLLER(cpg|neural), docs/controllers.md) senses
   /// and updates (Hz); the open-loop sine is evaluated at every step regardless.
   double control_hz = 50.0;
+  /// Sensor noise (docs/controllers.md, "Noise"): every reading a closed-loop controller
+  /// senses gets Gaussian noise of this many times the sensor's scale (0: none).
+  double sensor_noise = 0.0;
+  /// Motor noise: Gaussian noise of this standard deviation (degrees) on every powered
+  /// hinge's target, drawn anew at each control step, for every controller (0: none).
+  double motor_noise_deg = 0.0;
 
   // Contacts with the plane and between the robot's bodies.
   double friction = 1.0;            ///< Coulomb friction coefficient mu (pyramid approximation)
@@ -130,6 +136,10 @@ struct SimulationOptions {
   double trial_yaw_deg = 180.0;     ///< start yaw drawn uniformly in [-this, this] (degrees)
   double trial_drop_m = 0.02;       ///< start height above resting drawn uniformly in [0, this] (m, times cube size)
   double trial_friction = 1.0;      ///< friction of each trial: mu times a factor drawn log-uniformly in [1/this, this] (1: off)
+  /// Directed task (docs/simulation.md, "Targets"): each trial has a target this far from the
+  /// head's start (m, times cube size) and its fitness is the progress towards it; 0: no target.
+  double target_distance_m = 0.0;
+  double target_bearing_deg = 180.0;  ///< the target's bearing from the script's +x axis, drawn uniformly in [-this, this] per trial
 
   // Energy audit (costs a contact feedback per ground contact): work of the ground on the robot.
   bool audit = false;
@@ -145,7 +155,7 @@ std::string check_options(const SimulationOptions& options);
 struct SimResult {
   bool valid = false;
   std::string reason;                    ///< why the run is invalid; empty when valid
-  double fitness = 0.0;                  ///< sqrt(x^2 + y^2) of the head at the end (m); 0 when invalid
+  double fitness = 0.0;                  ///< a trial's: planar distance of the head from its start, or with a target the progress towards it (m); 0 when invalid
   std::array<double, 3> head_start{};    ///< head module origin at t = 0 (m)
   std::array<double, 3> head_end{};      ///< head module origin at the end (m)
   double time_s = 0.0;                   ///< simulated time reached
@@ -165,6 +175,8 @@ struct SimResult {
   double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge; audit only)
   double max_body_speed_mps = 0.0;       ///< fastest centre of mass seen (m/s)
   double max_excess_energy_j = 0.0;      ///< most energy the robot had beyond what its motors gave it since the start (J; >= 0)
+  bool has_target = false;               ///< the trial had a target (options.target_distance_m > 0)
+  std::array<double, 2> target{};        ///< the target's ground position, in the frame of head_start and head_end (m)
 
   // Trials (simulate() with options.trials >= 1): the fields above aggregate them (fitness
   // by the statistic, energies and audit figures as means, maxima as maxima, steps and wall
@@ -248,6 +260,9 @@ class Simulation {
   /// What a closed-loop controller sensed at its last control step (adam/controller.hpp);
   /// nullptr for the open-loop sine, which senses nothing.
   const Sensors* sensors() const;
+  /// Gives the run a target on the ground (world x, y in m): the controller's bearing and
+  /// distance sensor reads it. Without one both read 0.
+  void set_target(const Eigen::Vector2d& world_xy);
 
   /// FNV-1a hash over the bits of each body's position, quaternion, linear and angular velocity.
   std::uint64_t state_hash() const;
@@ -269,8 +284,13 @@ struct TrialSetup {
   double yaw_deg = 0.0;        ///< start rotation about the vertical through the head's origin
   double drop_m = 0.0;         ///< start height above resting on the ground
   double friction_scale = 1.0; ///< the trial's friction over options.friction
+  double target_bearing_deg = 0.0;  ///< the target's bearing from the script's +x axis (with a target)
 };
 TrialSetup trial_setup(const SimulationOptions& options, int k);
+
+/// Progress of a trial towards its target: the head's ground distance from the target at
+/// the start minus at the end (m; negative when it went away). 0 without a target.
+double target_progress(const SimResult& r);
 
 /// One trial: places `robot`, applies the perturbation, settles for options.settle_s and
 /// simulates options.time_s. Never throws for a bad robot or options (invalid result).
