@@ -508,7 +508,13 @@ std::string settings_to_json(const RunSettings& s) {
         {"frequency_hz", interval_json(r.frequency_hz)},
         {"phase_deg", interval_json(r.phase_deg)},
         {"spring", interval_json(r.spring)},
-        {"damping", interval_json(r.damping)}}},
+        {"damping", interval_json(r.damping)},
+        {"coupling", interval_json(r.coupling)},
+        {"phase_bias_deg", interval_json(r.phase_bias_deg)},
+        {"feedback", interval_json(r.feedback)},
+        {"tau_s", interval_json(r.tau_s)},
+        {"bias", interval_json(r.bias)},
+        {"weight", interval_json(r.weight)}}},
       {"init",
        {{"max_depth", in.max_depth},
         {"max_limbs", in.max_limbs},
@@ -520,7 +526,8 @@ std::string settings_to_json(const RunSettings& s) {
         {"p_rigid", in.p_rigid},
         {"p_powered", in.p_powered},
         {"frequency_hz", in.frequency_hz},
-        {"phase_step_deg", in.phase_step_deg}}},
+        {"phase_step_deg", in.phase_step_deg},
+        {"controller", controller_name(in.controller)}}},
       {"simulation", sim_json(s.simulation)},
       {"from_file", s.from_file},
       {"from_robot", s.ga.seed_robot ? write_robot(*s.ga.seed_robot) : std::string()},
@@ -562,6 +569,15 @@ RunSettings settings_from_json(const std::string& text) {
     op.ranges.phase_deg = interval_from(r.at("phase_deg"));
     op.ranges.spring = interval_from(r.at("spring"));
     op.ranges.damping = interval_from(r.at("damping"));
+    // Runs made before closed-loop genes evolved sine robots, which read none of these.
+    const GeneRanges defaults;
+    auto range_or = [&r](const char* key, const Interval& d) { return r.contains(key) ? interval_from(r.at(key)) : d; };
+    op.ranges.coupling = range_or("coupling", defaults.coupling);
+    op.ranges.phase_bias_deg = range_or("phase_bias_deg", defaults.phase_bias_deg);
+    op.ranges.feedback = range_or("feedback", defaults.feedback);
+    op.ranges.tau_s = range_or("tau_s", defaults.tau_s);
+    op.ranges.bias = range_or("bias", defaults.bias);
+    op.ranges.weight = range_or("weight", defaults.weight);
     const json& in = j.at("init");
     op.init.max_depth = in.at("max_depth").get<int>();
     op.init.max_limbs = in.at("max_limbs").get<int>();
@@ -574,6 +590,7 @@ RunSettings settings_from_json(const std::string& text) {
     op.init.p_powered = in.at("p_powered").get<double>();
     op.init.frequency_hz = in.at("frequency_hz").get<double>();
     op.init.phase_step_deg = in.at("phase_step_deg").get<int>();
+    op.init.controller = parse_controller_name(in.value("controller", std::string("sine")));
     s.simulation = sim_from(j.at("simulation"));
     s.from_file = j.at("from_file").get<std::string>();
     const std::string from = j.at("from_robot").get<std::string>();

@@ -25,8 +25,22 @@ std::string fresh_name(const NameSet& names, std::uint64_t& counter) {
 
 double draw(Rng& rng, const Interval& r) { return rng.uniform(r.lo, r.hi); }
 
+/// Draws the closed-loop genes `controller` reads (none for the sine, which draws nothing).
+void draw_controller_genes(HingeParams& p, Rng& rng, const OperatorOptions& o, ControllerKind controller) {
+  const GeneRanges& r = o.ranges;
+  if (controller == ControllerKind::Cpg) {
+    p.cpg_coupling = draw(rng, r.coupling);
+    p.cpg_phase_bias_deg = draw(rng, r.phase_bias_deg);
+    p.cpg_feedback = draw(rng, r.feedback);
+  } else if (controller == ControllerKind::Neural) {
+    p.neuron_tau_s = draw(rng, r.tau_s);
+    p.neuron_bias = draw(rng, r.bias);
+    for (double& w : p.neuron_weights) w = draw(rng, r.weight);
+  }
+}
+
 /// Draws the numbers of a powered hinge as at initialisation (and sets the flag).
-void draw_powered(HingeParams& p, Rng& rng, const OperatorOptions& o) {
+void draw_powered(HingeParams& p, Rng& rng, const OperatorOptions& o, ControllerKind controller) {
   p.powered = true;
   p.lo_stop_deg = draw(rng, o.ranges.stop_deg);
   p.hi_stop_deg = draw(rng, o.ranges.stop_deg);
@@ -35,6 +49,7 @@ void draw_powered(HingeParams& p, Rng& rng, const OperatorOptions& o) {
   p.frequency_hz = o.init.frequency_hz;
   const int step = std::max(1, o.init.phase_step_deg);
   p.phase_deg = static_cast<double>(step * rng.below(std::max(1, 360 / step)));
+  draw_controller_genes(p, rng, o, controller);
 }
 
 void reset_powered(HingeParams& p) {
@@ -46,6 +61,18 @@ void reset_powered(HingeParams& p) {
   p.amplitude_deg = d.amplitude_deg;
   p.frequency_hz = d.frequency_hz;
   p.phase_deg = d.phase_deg;
+  p.cpg_coupling = d.cpg_coupling;
+  p.cpg_phase_bias_deg = d.cpg_phase_bias_deg;
+  p.cpg_feedback = d.cpg_feedback;
+  p.neuron_tau_s = d.neuron_tau_s;
+  p.neuron_bias = d.neuron_bias;
+  p.neuron_weights = d.neuron_weights;
+}
+
+/// `r` with `controller`: every operator's child keeps its (mother's, base's) controller.
+RobotSpec with_controller(RobotSpec r, ControllerKind controller) {
+  r.set_controller(controller);
+  return r;
 }
 
 void draw_soft(HingeParams& p, Rng& rng, const OperatorOptions& o) {
@@ -64,8 +91,8 @@ double draw_init_angle(Rng& rng, const OperatorOptions& o) {
   return rng.bernoulli(o.init.p_zero_angle) ? 0.0 : draw(rng, o.ranges.init_angle_deg);
 }
 
-/// Mutates the parameters of one hinge; returns true when they changed.
-bool mutate_params(HingeParams& p, Rng& rng, const OperatorOptions& o) {
+/// Mutates the parameters of one hinge of a robot with `controller`; returns true when they changed.
+bool mutate_params(HingeParams& p, Rng& rng, const OperatorOptions& o, ControllerKind controller) {
   const GeneMask& m = o.mask;
   const double rate = o.mutation_rate;
   const HingeParams before = p;
@@ -75,7 +102,7 @@ bool mutate_params(HingeParams& p, Rng& rng, const OperatorOptions& o) {
   redraw(m.init_angle, p.init_angle_deg, o.ranges.init_angle_deg);
   if (m.powered && rng.bernoulli(rate)) {
     if (p.powered) reset_powered(p);
-    else draw_powered(p, rng, o);
+    else draw_powered(p, rng, o, controller);
   }
   if (p.powered) {
     redraw(m.stops, p.lo_stop_deg, o.ranges.stop_deg);
@@ -84,6 +111,16 @@ bool mutate_params(HingeParams& p, Rng& rng, const OperatorOptions& o) {
     redraw(m.amplitude, p.amplitude_deg, o.ranges.amplitude_deg);
     redraw(m.frequency, p.frequency_hz, o.ranges.frequency_hz);
     redraw(m.phase, p.phase_deg, o.ranges.phase_deg);
+    // The genes the robot's controller reads (the sine reads none, and draws nothing here).
+    if (controller == ControllerKind::Cpg) {
+      redraw(m.coupling, p.cpg_coupling, o.ranges.coupling);
+      redraw(m.phase_bias, p.cpg_phase_bias_deg, o.ranges.phase_bias_deg);
+      redraw(m.feedback, p.cpg_feedback, o.ranges.feedback);
+    } else if (controller == ControllerKind::Neural) {
+      redraw(m.tau, p.neuron_tau_s, o.ranges.tau_s);
+      redraw(m.bias, p.neuron_bias, o.ranges.bias);
+      for (double& w : p.neuron_weights) redraw(m.weights, w, o.ranges.weight);
+    }
   }
   if (m.soft && !p.powered && rng.bernoulli(rate)) {  // elasticity acts only on unpowered hinges
     if (p.soft) reset_soft(p);
@@ -224,12 +261,13 @@ class EditTree {
   int m_count = 0;
 };
 
-Module new_module(Rng& rng, const OperatorOptions& o, const NameSet& names, std::uint64_t& counter) {
+Module new_module(Rng& rng, const OperatorOptions& o, const NameSet& names, std::uint64_t& counter,
+                  ControllerKind controller) {
   Module m;
   m.name = fresh_name(names, counter);
   m.with = random_with_face(rng, o);
   m.orient = random_orientation(rng, o);
-  m.params = random_hinge(rng, o);
+  m.params = random_hinge(rng, o, controller);
   return m;
 }
 
@@ -244,6 +282,12 @@ void copy_masked(HingeParams& to, const HingeParams& from, const GeneMask& m) {
     to.amplitude_deg = from.amplitude_deg;
     to.frequency_hz = from.frequency_hz;
     to.phase_deg = from.phase_deg;
+    to.cpg_coupling = from.cpg_coupling;
+    to.cpg_phase_bias_deg = from.cpg_phase_bias_deg;
+    to.cpg_feedback = from.cpg_feedback;
+    to.neuron_tau_s = from.neuron_tau_s;
+    to.neuron_bias = from.neuron_bias;
+    to.neuron_weights = from.neuron_weights;
   }
   if (m.stops) to.lo_stop_deg = from.lo_stop_deg, to.hi_stop_deg = from.hi_stop_deg;
   if (m.fmax) to.fmax = from.fmax;
@@ -253,14 +297,23 @@ void copy_masked(HingeParams& to, const HingeParams& from, const GeneMask& m) {
   if (m.soft) to.soft = from.soft, to.spring = from.spring, to.damping = from.damping;
   if (m.spring) to.spring = from.spring;
   if (m.damping) to.damping = from.damping;
+  if (m.coupling) to.cpg_coupling = from.cpg_coupling;
+  if (m.phase_bias) to.cpg_phase_bias_deg = from.cpg_phase_bias_deg;
+  if (m.feedback) to.cpg_feedback = from.cpg_feedback;
+  if (m.tau) to.neuron_tau_s = from.neuron_tau_s;
+  if (m.bias) to.neuron_bias = from.neuron_bias;
+  if (m.weights) to.neuron_weights = from.neuron_weights;
 }
 
-constexpr const char* kMaskNames[] = {"init_angle", "powered", "stops", "fmax", "amplitude",
-                                      "frequency", "phase", "soft", "spring", "damping"};
+constexpr int kMaskFields = 16;
+constexpr const char* kMaskNames[kMaskFields] = {"init_angle", "powered", "stops",    "fmax",       "amplitude", "frequency",
+                                                 "phase",      "soft",    "spring",   "damping",    "coupling",  "phase_bias",
+                                                 "feedback",   "tau",     "bias",     "weights"};
 
 bool* mask_field(GeneMask& m, int k) {
-  bool* fields[] = {&m.init_angle, &m.powered, &m.stops, &m.fmax, &m.amplitude,
-                    &m.frequency, &m.phase, &m.soft, &m.spring, &m.damping};
+  bool* fields[kMaskFields] = {&m.init_angle, &m.powered, &m.stops,  &m.fmax,     &m.amplitude, &m.frequency,
+                               &m.phase,      &m.soft,    &m.spring, &m.damping,  &m.coupling,  &m.phase_bias,
+                               &m.feedback,   &m.tau,     &m.bias,   &m.weights};
   return fields[k];
 }
 
@@ -269,7 +322,7 @@ bool* mask_field(GeneMask& m, int k) {
 GeneMask GeneMask::parameters_only(const std::string& list) {
   GeneMask m;
   m.structure = false;
-  for (int k = 0; k < 10; ++k) *mask_field(m, k) = false;
+  for (int k = 0; k < kMaskFields; ++k) *mask_field(m, k) = false;
   std::stringstream ss(list);
   std::string item;
   int n = 0;
@@ -278,11 +331,11 @@ GeneMask GeneMask::parameters_only(const std::string& list) {
     item.erase(item.find_last_not_of(" \t") + 1);
     if (item.empty()) continue;
     int found = -1;
-    for (int k = 0; k < 10; ++k)
+    for (int k = 0; k < kMaskFields; ++k)
       if (item == kMaskNames[k]) found = k;
     if (found < 0) {
       std::string all;
-      for (int k = 0; k < 10; ++k) all += (k ? ", " : "") + std::string(kMaskNames[k]);
+      for (int k = 0; k < kMaskFields; ++k) all += (k ? ", " : "") + std::string(kMaskNames[k]);
       throw std::invalid_argument("--evolve: unknown parameter '" + item + "', expected one of " + all);
     }
     *mask_field(m, found) = true;
@@ -296,7 +349,7 @@ std::string GeneMask::to_string() const {
   if (*this == GeneMask{}) return "all";
   GeneMask copy = *this;
   std::string out;
-  for (int k = 0; k < 10; ++k)
+  for (int k = 0; k < kMaskFields; ++k)
     if (*mask_field(copy, k)) out += (out.empty() ? "" : ",") + std::string(kMaskNames[k]);
   return out;
 }
@@ -308,14 +361,14 @@ std::string fresh_module_name(const RobotSpec& robot, std::uint64_t& counter) {
   }
 }
 
-HingeParams random_hinge(Rng& rng, const OperatorOptions& o) {
+HingeParams random_hinge(Rng& rng, const OperatorOptions& o, ControllerKind controller) {
   HingeParams p;
   p.init_angle_deg = draw_init_angle(rng, o);
   const double u = rng.uniform01();
   if (u < o.init.p_rigid) {
     // rigid
   } else if (u < o.init.p_rigid + o.init.p_powered) {
-    draw_powered(p, rng, o);
+    draw_powered(p, rng, o, controller);
   } else {
     draw_soft(p, rng, o);
   }
@@ -325,13 +378,14 @@ HingeParams random_hinge(Rng& rng, const OperatorOptions& o) {
 RobotSpec random_robot(Rng& rng, const OperatorOptions& o, std::uint64_t& counter) {
   EditTree t;
   std::vector<int> depth;
-  t.add(new_module(rng, o, t.names(), counter), -1, kDefaultAtFace);
+  const ControllerKind c = o.init.controller;
+  t.add(new_module(rng, o, t.names(), counter, c), -1, kDefaultAtFace);
   depth.push_back(0);
   for (int i = 0; i < t.size(); ++i) {  // breadth first: new modules are appended
     if (depth[static_cast<std::size_t>(i)] >= o.init.max_depth) continue;
     const int d = depth[static_cast<std::size_t>(i)] + 1;
     if (rng.bernoulli(o.init.p_chain) && t.face_free(i, kDefaultAtFace) && t.alive_count() < o.max_modules) {
-      t.add(new_module(rng, o, t.names(), counter), i, kDefaultAtFace);
+      t.add(new_module(rng, o, t.names(), counter, c), i, kDefaultAtFace);
       depth.push_back(d);
     }
     for (int l = 0; l < o.init.max_limbs; ++l) {
@@ -339,11 +393,11 @@ RobotSpec random_robot(Rng& rng, const OperatorOptions& o, std::uint64_t& counte
       const std::vector<Face> free = t.free_faces(i, kDefaultAtFace);
       if (free.empty()) break;
       const Face f = free[static_cast<std::size_t>(rng.below(static_cast<int>(free.size())))];
-      t.add(new_module(rng, o, t.names(), counter), i, f);
+      t.add(new_module(rng, o, t.names(), counter, c), i, f);
       depth.push_back(d);
     }
   }
-  return t.build({0, 0, 0});
+  return with_controller(t.build({0, 0, 0}), c);
 }
 
 RobotSpec randomize_parameters(const RobotSpec& base, Rng& rng, const OperatorOptions& o) {
@@ -353,7 +407,7 @@ RobotSpec randomize_parameters(const RobotSpec& base, Rng& rng, const OperatorOp
     HingeParams& p = mod.params;
     if (m.init_angle) p.init_angle_deg = draw_init_angle(rng, o);
     if (m.powered) {
-      if (rng.bernoulli(o.init.p_powered)) draw_powered(p, rng, o);
+      if (rng.bernoulli(o.init.p_powered)) draw_powered(p, rng, o, base.controller());
       else reset_powered(p);
     }
     if (m.soft) {
@@ -370,12 +424,22 @@ RobotSpec randomize_parameters(const RobotSpec& base, Rng& rng, const OperatorOp
         p.phase_deg = static_cast<double>(step * rng.below(std::max(1, 360 / step)));
       }
     }
+    if (p.powered && !m.powered) {  // the genes the mask evolves, as draw_powered draws them
+      HingeParams g = p;
+      draw_controller_genes(g, rng, o, base.controller());
+      if (m.coupling) p.cpg_coupling = g.cpg_coupling;
+      if (m.phase_bias) p.cpg_phase_bias_deg = g.cpg_phase_bias_deg;
+      if (m.feedback) p.cpg_feedback = g.cpg_feedback;
+      if (m.tau) p.neuron_tau_s = g.neuron_tau_s;
+      if (m.bias) p.neuron_bias = g.neuron_bias;
+      if (m.weights) p.neuron_weights = g.neuron_weights;
+    }
     if (p.soft && !p.powered) {
       if (m.spring) p.spring = draw(rng, o.ranges.spring);
       if (m.damping) p.damping = draw(rng, o.ranges.damping);
     }
   }
-  return RobotSpec::from_modules(std::move(mods), base.head_orientation_deg());
+  return with_controller(RobotSpec::from_modules(std::move(mods), base.head_orientation_deg()), base.controller());
 }
 
 bool mutate(RobotSpec& robot, Rng& rng, const OperatorOptions& o, std::uint64_t& counter) {
@@ -383,7 +447,7 @@ bool mutate(RobotSpec& robot, Rng& rng, const OperatorOptions& o, std::uint64_t&
   const double rate = o.mutation_rate;
   if (!o.mask.structure) {
     bool changed = false;
-    for (std::size_t i = 0; i < robot.size(); ++i) changed |= mutate_params(robot.params(i), rng, o);
+    for (std::size_t i = 0; i < robot.size(); ++i) changed |= mutate_params(robot.params(i), rng, o, robot.controller());
     return changed;
   }
   EditTree t(robot);
@@ -391,7 +455,7 @@ bool mutate(RobotSpec& robot, Rng& rng, const OperatorOptions& o, std::uint64_t&
   const int n0 = t.size();
   for (int i = 0; i < n0; ++i) {
     if (!t.alive(i)) continue;
-    changed |= mutate_params(t.module(i).params, rng, o);
+    changed |= mutate_params(t.module(i).params, rng, o, robot.controller());
     if (i > 0) {
       if (rng.bernoulli(rate)) {  // AT face: another free face of the parent
         const Module& m = t.module(i);
@@ -422,12 +486,12 @@ bool mutate(RobotSpec& robot, Rng& rng, const OperatorOptions& o, std::uint64_t&
         t.remove_subtree(c);
         changed = true;
       } else if (t.alive_count() < o.max_modules) {
-        t.add(new_module(rng, o, t.names(), counter), i, f);
+        t.add(new_module(rng, o, t.names(), counter, robot.controller()), i, f);
         changed = true;
       }
     }
   }
-  if (changed) robot = t.build(robot.head_orientation_deg());
+  if (changed) robot = with_controller(t.build(robot.head_orientation_deg()), robot.controller());
   return changed;
 }
 
@@ -444,7 +508,7 @@ RobotSpec crossover(const RobotSpec& mother, const RobotSpec& father, Rng& rng, 
     const int end = i + mother[static_cast<std::size_t>(i)].subtree_size;
     for (int k = i; k < end; ++k)
       copy_masked(mods[static_cast<std::size_t>(k)].params, father[static_cast<std::size_t>(k)].params, o.mask);
-    return RobotSpec::from_modules(std::move(mods), mother.head_orientation_deg());
+    return with_controller(RobotSpec::from_modules(std::move(mods), mother.head_orientation_deg()), mother.controller());
   }
   const int j = rng.below(static_cast<int>(father.size()));
   const Module& fj = father[static_cast<std::size_t>(j)];
@@ -505,7 +569,9 @@ RobotSpec crossover(const RobotSpec& mother, const RobotSpec& father, Rng& rng, 
       all.insert(m.name);
     }
   }
-  return RobotSpec::from_modules(std::move(out), mother.head_orientation_deg());
+  // The child is the mother's robot and keeps her controller; a father's subtree brings its
+  // genes along (they are its modules' parameters).
+  return with_controller(RobotSpec::from_modules(std::move(out), mother.head_orientation_deg()), mother.controller());
 }
 
 std::uint64_t structure_hash(const RobotSpec& robot) {
@@ -544,6 +610,12 @@ const std::vector<GeneRangeInfo>& gene_range_table() {
       {"phase", &GeneRanges::phase_deg, -360, 360, "degrees"},
       {"spring", &GeneRanges::spring, 0, 100000, "N·m/rad"},
       {"damping", &GeneRanges::damping, 0, 100000, "N·m·s/rad"},
+      {"coupling", &GeneRanges::coupling, 0, 100, "1/s"},
+      {"phase_bias", &GeneRanges::phase_bias_deg, -360, 360, "degrees"},
+      {"feedback", &GeneRanges::feedback, -100, 100, "rad/s"},
+      {"tau", &GeneRanges::tau_s, 0.01, 10, "s"},
+      {"bias", &GeneRanges::bias, -10, 10, ""},
+      {"weight", &GeneRanges::weight, -10, 10, ""},
   };
   return kTable;
 }

@@ -127,6 +127,12 @@ int run_evolve(int argc, char** argv) {
   sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--max-modules", s.ga.operators.max_modules, "largest robot mutation and crossover may make")
       ->check(CLI::Range(1, 10000))->capture_default_str();
+  std::string controller;
+  app.add_option("--controller", controller,
+                 "controller of the random initial robots: sine (the seed's, the default), cpg or neural; their "
+                 "powered hinges draw the controller's genes, which mutate and cross over with them "
+                 "(docs/controllers.md). A --from robot keeps the CONTROLLER of its script")
+      ->check(CLI::IsMember({"sine", "cpg", "neural"}));
   app.add_option("--frequency", s.ga.operators.init.frequency_hz, "the one oscillation frequency of initial powered hinges (Hz)")
       ->check(CLI::Range(0.0, 100.0))->capture_default_str();
   std::vector<std::string> ranges;
@@ -270,9 +276,17 @@ int run_evolve(int argc, char** argv) {
         s.ga.operators.mask = GeneMask::parameters_only(evolve);
         if (from.empty()) throw std::invalid_argument("--evolve freezes the structure of a robot: give it with --from FILE");
       }
+      if (!controller.empty()) {
+        if (!from.empty())
+          throw std::invalid_argument("--controller sets the controller of random robots; the --from robot names its "
+                                      "own (CONTROLLER in its script)");
+        s.ga.operators.init.controller = parse_controller_name(controller);
+      }
       if (!from.empty()) {
         s.ga.seed_robot = expand(load_script(from, false));
         s.from_file = from;
+        // Random robots of the run (--invalid random) get the seed's controller too.
+        s.ga.operators.init.controller = s.ga.seed_robot->controller();
       }
       if (!out_given) std::cerr << "adam evolve: no --out given; the run goes to " << out << "\n";
       r = run_evolution(s, control);

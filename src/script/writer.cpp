@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "adam/script.hpp"
 
@@ -115,6 +116,12 @@ const char* controller_name(ControllerKind k) {
     case ControllerKind::Neural: return "neural";
   }
   return "?";
+}
+
+ControllerKind parse_controller_name(const std::string& name) {
+  for (ControllerKind k : {ControllerKind::Sine, ControllerKind::Cpg, ControllerKind::Neural})
+    if (name == controller_name(k)) return k;
+  throw std::invalid_argument("controller: expected sine, cpg or neural, got '" + name + "'");
 }
 
 namespace {

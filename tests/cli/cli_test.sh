@@ -101,6 +101,17 @@ check "target bearing out of range" 2 "$ADAM" simulate "$DATA/worm.adam" --targe
 check "sensor noise out of range" 2 "$ADAM" simulate "$DATA/worm.adam" --sensor-noise 11
 check "progress without a target" 2 "$ADAM" evolve --fitness progress --generations 1 --quiet
 contains "progress message" "$T/err" "--fitness progress needs targets"
+check "evolve --controller neural --target" 0 "$ADAM" evolve --controller neural --target 8 --pop 4 --generations 1 \
+  --time 1 --trials 1 --out "$T/neural" --quiet
+contains "the champion is neural" "$T/neural/best.adam" "CONTROLLER(neural)"
+contains "the run scores progress" "$T/neural/settings.json" '"fitness": "progress"'
+contains "the run records the controller" "$T/neural/settings.json" '"controller": "neural"'
+check "evolve --controller with --from" 2 "$ADAM" evolve --controller cpg --from "$DATA/worm.adam" --generations 1 --quiet
+contains "controller message" "$T/err" "names its own (CONTROLLER in its script)"
+check "evolve --controller unknown" 2 "$ADAM" evolve --controller fuzzy --generations 1 --quiet
+check "memetic refinement of weights" 0 "$ADAM" evolve --controller neural --refine LN_BOBYQA --refine-params weights \
+  --refine-evals 4 --refine-top 1 --refine-every 1 --pop 4 --generations 1 --time 1 --trials 1 --out "$T/memetic" --quiet
+contains "the weights were refined" "$T/memetic/refine.csv" "MAXEVAL_REACHED"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -17,7 +17,9 @@ namespace {
 /// subtree sizes, unique names, one module per face, parameters in range, script round trip.
 void expect_consistent(const RobotSpec& r) {
   ASSERT_FALSE(r.empty());
-  EXPECT_EQ(RobotSpec::from_modules(r.modules(), r.head_orientation_deg()), r) << write_robot(r);
+  RobotSpec rebuilt = RobotSpec::from_modules(r.modules(), r.head_orientation_deg());
+  rebuilt.set_controller(r.controller());
+  EXPECT_EQ(rebuilt, r) << write_robot(r);
   std::set<std::string> names;
   for (std::size_t i = 0; i < r.size(); ++i) {
     const Module& m = r[i];
@@ -307,6 +309,158 @@ TEST(ValidRandomRobots, AreValidDeterministicAndAsMany) {
   EXPECT_EQ(a, b);
   EXPECT_NE(valid_random_robots(12, 5), a);
   for (const RobotSpec& r : a) EXPECT_TRUE(validate(r).valid);
+}
+
+}  // namespace
+}  // namespace adam
+
+// Closed-loop genes (docs/controllers.md, docs/evolution.md): drawn, mutated and crossed over
+// only in robots whose controller reads them, and every operator keeps the controller.
+namespace adam {
+namespace {
+
+const HingeParams kDefaults{};
+
+bool has_controller_genes(const HingeParams& p) {
+  return p.cpg_coupling != kDefaults.cpg_coupling || p.cpg_phase_bias_deg != kDefaults.cpg_phase_bias_deg ||
+         p.cpg_feedback != kDefaults.cpg_feedback || p.neuron_tau_s != kDefaults.neuron_tau_s ||
+         p.neuron_bias != kDefaults.neuron_bias || p.neuron_weights != kDefaults.neuron_weights;
+}
+
+TEST(ControllerGenes, RandomRobotsOfAControllerDrawItsGenesInTheirRanges) {
+  OperatorOptions o;
+  o.init.controller = ControllerKind::Neural;
+  Rng rng(21);
+  std::uint64_t counter = 0;
+  int powered = 0;
+  for (int k = 0; k < 50; ++k) {
+    const RobotSpec r = random_robot(rng, o, counter);
+    EXPECT_EQ(r.controller(), ControllerKind::Neural);
+    expect_consistent(r);
+    for (const Module& m : r.modules()) {
+      if (!m.params.powered) {
+        EXPECT_FALSE(has_controller_genes(m.params));
+        continue;
+      }
+      ++powered;
+      EXPECT_GE(m.params.neuron_tau_s, o.ranges.tau_s.lo);
+      EXPECT_LE(m.params.neuron_tau_s, o.ranges.tau_s.hi);
+      for (double w : m.params.neuron_weights) {
+        EXPECT_GE(w, o.ranges.weight.lo);
+        EXPECT_LE(w, o.ranges.weight.hi);
+      }
+      EXPECT_EQ(m.params.cpg_coupling, 0.0);  // the CPG's genes are not the neural robot's
+    }
+  }
+  EXPECT_GT(powered, 20);
+}
+
+TEST(ControllerGenes, SineRobotsDrawAsBefore) {
+  // The sine reads no genes, so its random robots and mutants are those of before: no gene
+  // is drawn (the random streams are the same), none is set.
+  OperatorOptions o;
+  Rng a(22);
+  std::uint64_t ca = 0;
+  for (int k = 0; k < 30; ++k) {
+    RobotSpec r = random_robot(a, o, ca);
+    EXPECT_EQ(r.controller(), ControllerKind::Sine);
+    for (const Module& m : r.modules()) EXPECT_FALSE(has_controller_genes(m.params));
+    o.mutation_rate = 0.3;
+    mutate(r, a, o, ca);
+    for (const Module& m : r.modules()) EXPECT_FALSE(has_controller_genes(m.params));
+    o.mutation_rate = 0.01;
+  }
+  // A controller's genes are drawn from the same stream after the hinge's own numbers: the
+  // first random CPG robot has the first sine robot's modules, faces and hinge kinds.
+  OperatorOptions c;
+  c.init.controller = ControllerKind::Cpg;
+  Rng s(25), t(25);
+  std::uint64_t cs = 0, ct = 0;
+  const RobotSpec sine = random_robot(s, OperatorOptions{}, cs), cpg = random_robot(t, c, ct);
+  EXPECT_EQ(cpg.controller(), ControllerKind::Cpg);
+  ASSERT_GE(sine.size(), 1u);
+  EXPECT_EQ(sine[0].params.powered, cpg[0].params.powered);
+}
+
+TEST(ControllerGenes, MutationChangesTheGenesOfTheRobotsControllerOnly) {
+  const RobotSpec cpg = parse_robot(R"(CONTROLLER(cpg) STRUCTURE Ha Hb Hc PARAMETERS
+    H.powered(true, 60, 60, 100, 30, 1, 0))");
+  OperatorOptions o;
+  o.mask = GeneMask::parameters_only("coupling,phase_bias,feedback,weights");
+  o.mutation_rate = 1.0;
+  Rng rng(23);
+  std::uint64_t counter = 0;
+  RobotSpec r = cpg;
+  ASSERT_TRUE(mutate(r, rng, o, counter));
+  EXPECT_EQ(r.controller(), ControllerKind::Cpg);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const HingeParams& p = r[i].params;
+    EXPECT_NE(p.cpg_coupling, 0.0);
+    EXPECT_NE(p.cpg_phase_bias_deg, 0.0);
+    EXPECT_NE(p.cpg_feedback, 0.0);
+    EXPECT_EQ(p.neuron_weights, kDefaults.neuron_weights);  // a CPG robot's weights act on nothing
+    HingeParams rest = p;
+    rest.cpg_coupling = rest.cpg_phase_bias_deg = rest.cpg_feedback = 0;
+    EXPECT_EQ(rest, cpg[i].params);
+  }
+  // The same mask on a neural robot changes the weights and leaves the CPG's genes.
+  RobotSpec n = cpg;
+  n.set_controller(ControllerKind::Neural);
+  ASSERT_TRUE(mutate(n, rng, o, counter));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    EXPECT_NE(n[i].params.neuron_weights, kDefaults.neuron_weights);
+    EXPECT_EQ(n[i].params.cpg_coupling, 0.0);
+  }
+}
+
+TEST(ControllerGenes, EveryOperatorKeepsTheController) {
+  OperatorOptions o;
+  o.init.controller = ControllerKind::Cpg;
+  o.mutation_rate = 0.2;
+  Rng rng(24);
+  std::uint64_t counter = 0;
+  for (int k = 0; k < 100; ++k) {
+    RobotSpec mother = random_robot(rng, o, counter);
+    RobotSpec father = random_robot(rng, o, counter);
+    father.set_controller(ControllerKind::Neural);
+    const RobotSpec child = crossover(mother, father, rng, o, counter);
+    EXPECT_EQ(child.controller(), ControllerKind::Cpg);  // the mother's
+    // A father's subtree brings its modules' genes along.
+    for (const Module& m : child.modules()) {
+      bool found = false;
+      for (const Module& x : mother.modules()) found |= x.params == m.params;
+      for (const Module& x : father.modules()) found |= x.params == m.params;
+      EXPECT_TRUE(found);
+    }
+    mutate(mother, rng, o, counter);
+    EXPECT_EQ(mother.controller(), ControllerKind::Cpg);
+    expect_consistent(mother);
+  }
+  const RobotSpec neural = parse_robot(R"(CONTROLLER(neural) STRUCTURE Ha Hb PARAMETERS
+    H.powered(true, 60, 60, 100, 30, 1, 0))");
+  OperatorOptions frozen;
+  frozen.mask = GeneMask::parameters_only("weights");
+  const RobotSpec r = randomize_parameters(neural, rng, frozen);
+  EXPECT_EQ(r.controller(), ControllerKind::Neural);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    EXPECT_NE(r[i].params.neuron_weights, kDefaults.neuron_weights);
+    HingeParams rest = r[i].params;
+    rest.neuron_weights = kDefaults.neuron_weights;
+    EXPECT_EQ(rest, neural[i].params);  // nothing else is drawn
+  }
+}
+
+TEST(ControllerGenes, MaskNamesAndRanges) {
+  const GeneMask m = GeneMask::parameters_only("weights,tau,coupling");
+  EXPECT_TRUE(m.weights && m.tau && m.coupling);
+  EXPECT_FALSE(m.bias || m.feedback || m.phase || m.phase_bias);
+  EXPECT_EQ(GeneMask::parameters_only(m.to_string()), m);
+  GeneRanges r;
+  set_gene_range(r, "weight=-5:5");
+  EXPECT_EQ(r.weight.lo, -5.0);
+  EXPECT_THROW(set_gene_range(r, "weight=-20:5"), std::invalid_argument);  // outside the script's [-10, 10]
+  set_gene_range(r, "tau=0.05:0.5");
+  EXPECT_EQ(r.tau_s.hi, 0.5);
 }
 
 }  // namespace

@@ -50,6 +50,14 @@ struct GeneRanges {
   Interval phase_deg{0.0, 360.0};
   Interval spring{0.0, 1000.0};         ///< N·m/rad (script range [0, 100000])
   Interval damping{0.0, 100.0};         ///< N·m·s/rad (script range [0, 100000])
+  // Closed-loop genes (docs/controllers.md), drawn and mutated only in robots whose
+  // controller reads them: the CPG's three, the neuron's tau, bias and weights.
+  Interval coupling{0.0, 10.0};         ///< 1/s (script range [0, 100])
+  Interval phase_bias_deg{-180.0, 180.0};  ///< (script range [-360, 360])
+  Interval feedback{-10.0, 10.0};       ///< rad/s (script range [-100, 100])
+  Interval tau_s{0.02, 1.0};            ///< s (script range [0.01, 10])
+  Interval bias{-2.0, 2.0};             ///< (script range [-10, 10])
+  Interval weight{-3.0, 3.0};           ///< each of the 14 (script range [-10, 10])
 };
 
 /// One row of the table of gene ranges: its name (for --range NAME=LO:HI and messages), the
@@ -60,7 +68,8 @@ struct GeneRangeInfo {
   double script_lo, script_hi;
   const char* unit;
 };
-/// init_angle, stop, fmax, amplitude, frequency, phase, spring, damping.
+/// init_angle, stop, fmax, amplitude, frequency, phase, spring, damping, coupling,
+/// phase_bias, feedback, tau, bias, weight.
 const std::vector<GeneRangeInfo>& gene_range_table();
 /// Applies "NAME=LO:HI" to `ranges`. Throws std::invalid_argument naming what is wrong.
 void set_gene_range(GeneRanges& ranges, const std::string& assignment);
@@ -78,9 +87,16 @@ struct GeneMask {
   bool soft = true;       ///< the elastic flag
   bool spring = true;
   bool damping = true;
+  bool coupling = true;   ///< CPG genes (CONTROLLER(cpg) robots only)
+  bool phase_bias = true;
+  bool feedback = true;
+  bool tau = true;        ///< neuron genes (CONTROLLER(neural) robots only)
+  bool bias = true;
+  bool weights = true;
 
   /// A frozen structure with only the listed parameters evolving: a comma-separated list of
-  /// init_angle, powered, stops, fmax, amplitude, frequency, phase, soft, spring, damping.
+  /// init_angle, powered, stops, fmax, amplitude, frequency, phase, soft, spring, damping,
+  /// coupling, phase_bias, feedback, tau, bias, weights.
   /// Throws std::invalid_argument naming an unknown entry (expected one of ...).
   static GeneMask parameters_only(const std::string& list);
   /// "all" for the default mask, otherwise the comma-separated list parameters_only() reads.
@@ -102,6 +118,7 @@ struct InitOptions {
   double p_powered = 0.45;
   double frequency_hz = 1.0;         ///< the one frequency of every initial powered hinge
   int phase_step_deg = 30;           ///< initial phases are multiples of this, in [0, 360)
+  ControllerKind controller = ControllerKind::Sine;  ///< the controller of random robots (a seed robot keeps its own)
 };
 
 /// Everything the operators need.
@@ -116,8 +133,9 @@ struct OperatorOptions {
 /// Fresh module name "H<counter>" not used in `robot`; advances the counter.
 std::string fresh_module_name(const RobotSpec& robot, std::uint64_t& counter);
 
-/// Random hinge parameters as at initialisation.
-HingeParams random_hinge(Rng& rng, const OperatorOptions& options);
+/// Random hinge parameters as at initialisation, with the genes `controller` reads when the
+/// hinge is powered (none for the sine: its random draws are those of before controllers).
+HingeParams random_hinge(Rng& rng, const OperatorOptions& options, ControllerKind controller = ControllerKind::Sine);
 
 /// A random robot (seed 4.4) of at most options.max_modules modules. Not validated. Names
 /// come from `counter`.

@@ -125,6 +125,8 @@ std::string read_script_file(const std::string& path, std::size_t max_bytes);
 
 /// The script's name of a controller kind: "sine", "cpg" or "neural".
 const char* controller_name(ControllerKind kind);
+/// The kind a controller name names; throws std::invalid_argument listing the names.
+ControllerKind parse_controller_name(const std::string& name);
 
 /// Canonical text of a script, body parts kept (what `adam fmt` prints).
 std::string write_script(const ScriptSpec& script);
