@@ -110,8 +110,8 @@ check "evolve --controller with --from" 2 "$ADAM" evolve --controller cpg --from
 contains "controller message" "$T/err" "names its own (CONTROLLER in its script)"
 check "evolve --controller unknown" 2 "$ADAM" evolve --controller fuzzy --generations 1 --quiet
 check "memetic refinement of weights" 0 "$ADAM" evolve --controller neural --refine LN_BOBYQA --refine-params weights \
-  --refine-evals 4 --refine-top 1 --refine-every 1 --pop 4 --generations 1 --time 1 --trials 1 --out "$T/memetic" --quiet
-contains "the weights were refined" "$T/memetic/refine.csv" "MAXEVAL_REACHED"
+  --refine-evals 4 --refine-top 1 --refine-every 1 --pop 4 --generations 1 --time 1 --trials 1 --out "$T/memetic_weights" --quiet
+contains "the weights were refined" "$T/memetic_weights/refine.csv" "MAXEVAL_REACHED"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
