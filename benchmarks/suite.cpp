@@ -493,6 +493,7 @@ std::string option_of(const std::string& key) {
       {"max_energy_gain", "--max-energy-gain"}, {"control_hz", "--control-hz"},
       {"sensor_noise", "--sensor-noise"},     {"motor_noise_deg", "--motor-noise"},
       {"target_distance_m", "--target"},      {"target_bearing_deg", "--target-bearing"},
+      {"terrain", "--terrain"},
   };
   const auto it = kOptions.find(key);
   return it != kOptions.end() ? it->second : key + " (--legacy-physics)";

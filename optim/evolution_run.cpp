@@ -1,4 +1,5 @@
 #include "adam/evolution_run.hpp"
+#include "adam/terrain.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -88,7 +89,8 @@ json sim_json(const SimulationOptions& o) {
           {"trial_drop_m", o.trial_drop_m},
           {"trial_friction", o.trial_friction},
           {"target_distance_m", o.target_distance_m},
-          {"target_bearing_deg", o.target_bearing_deg}};
+          {"target_bearing_deg", o.target_bearing_deg},
+          {"terrain", terrain_name(o.terrain, o.terrain_height_m)}};
 }
 
 SimulationOptions sim_from(const json& j) {
@@ -139,6 +141,7 @@ SimulationOptions sim_from(const json& j) {
   o.target_bearing_deg = j.value("target_bearing_deg", default_simulation_options().target_bearing_deg);
   o.sensor_noise = j.value("sensor_noise", 0.0);
   o.motor_noise_deg = j.value("motor_noise_deg", 0.0);
+  parse_terrain(j.value("terrain", std::string("flat")), o.terrain, o.terrain_height_m);
   // Runs made before the energy guard resume without it.
   o.max_energy_gain = j.contains("max_energy_gain") ? number_or_inf(j.at("max_energy_gain")) : inf;
   o.energy_gain_slack = j.value("energy_gain_slack", 0.05);

@@ -10,7 +10,7 @@ namespace adam::wire {
 // being bit-identical to local ones: these fire so that put()/get() below get updated.
 #if defined(__x86_64__) && defined(__linux__)
 static_assert(sizeof(SimResult) == 264, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 304,
+static_assert(sizeof(SimulationOptions) == 320,
               "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
@@ -129,6 +129,8 @@ void put(Writer& w, const SimulationOptions& o) {
   w.f64(o.trial_friction);
   w.f64(o.target_distance_m);
   w.f64(o.target_bearing_deg);
+  w.u8(static_cast<std::uint8_t>(o.terrain));
+  w.f64(o.terrain_height_m);
   w.u8(o.audit ? 1 : 0);
 }
 
@@ -191,6 +193,10 @@ SimulationOptions get_simulation_options(Reader& r) {
   o.trial_friction = r.f64();
   o.target_distance_m = r.f64();
   o.target_bearing_deg = r.f64();
+  const std::uint8_t terrain = r.u8();
+  if (terrain > static_cast<std::uint8_t>(TerrainKind::Steps)) throw FormatError("terrain: expected 0..2, got " + std::to_string(terrain));
+  o.terrain = static_cast<TerrainKind>(terrain);
+  o.terrain_height_m = r.f64();
   const std::uint8_t audit = r.u8();
   if (audit > 1) throw FormatError("audit: expected 0 or 1, got " + std::to_string(audit));
   o.audit = audit == 1;

@@ -1,4 +1,5 @@
 #include "cli/sim_options.hpp"
+#include "adam/terrain.hpp"
 
 #include "adam/placement.hpp"
 #include "adam/validation.hpp"
@@ -124,6 +125,10 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
                  "each trial's target bearing from the script's +x axis is drawn uniformly in [-B, B] degrees")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
+  app.add_option("--terrain", f.terrain,
+                 "the ground: flat (the default), rough:H (random bumps a cube across) or steps:H (terraces two "
+                 "cubes across), H in cube sizes below z = 0; each trial draws its own (docs/simulation.md, "
+                 "\"Terrains\")");
   app.add_option("--max-energy-gain", o.max_energy_gain,
                  "energy guard: a trial is invalid once the robot has more energy than its motors gave it, by this "
                  "share of their positive work (plus 0.05 M g s); inf: off")
@@ -152,6 +157,7 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
   if (f.quick) o.stepper = Stepper::Quick;
   if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
   if (!f.engine.empty()) o.engine = parse_engine(f.engine);
+  if (!f.terrain.empty()) parse_terrain(f.terrain, o.terrain, o.terrain_height_m);
   if (!f.integrator.empty()) o.mujoco_integrator = parse_mujoco_integrator(f.integrator);
   if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);
   if (o.dt_s > kMaxStudiedDt * (1 + 1e-9))

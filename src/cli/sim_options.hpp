@@ -19,6 +19,7 @@ struct SimulationFlags {
   std::string statistic;        ///< --statistic (empty: keep)
   std::string engine;           ///< --engine (empty: keep)
   std::string integrator;       ///< --mujoco-integrator (empty: keep)
+  std::string terrain;          ///< --terrain (empty: keep)
   CLI::Option* time = nullptr;  ///< --time, for commands that need to know whether it was given
 };
 

@@ -3,6 +3,7 @@ add_library(adam_sim
   simulation.cpp
   sim_model.cpp
   controller.cpp
+  terrain.cpp
   mjcf.cpp
   urdf.cpp
   mujoco_engine.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "adam/export.hpp"
+#include "adam/terrain.hpp"
 #include "adam/xml_escape.hpp"
 #include "mujoco_settings.hpp"
 
@@ -36,7 +37,8 @@ std::string quat(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
-std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std::string& model_name) {
+std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std::string& model_name,
+                 const Terrain* terrain) {
   const detail::MujocoSettings ms = detail::mujoco_settings(opt);
   const double h = model.cube_size_m / 2;
   // The bodies form a tree over the hinges (the module tree with rigid joins contracted);
@@ -61,8 +63,9 @@ std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std:
       << "\"/>\n"
       // MuJoCo 2.2 preallocates contacts and constraint rows (its default of 100 overflows for
       // worms of 20 modules): 8 contacts per cube, 6 rows per contact and the joints' limits.
-      << "  <size nconmax=\"" << 16 * model.module_count() + 8 << "\" njmax=\"" << 100 * model.module_count() + 50
-      << "\"/>\n"
+      // An hfield gives up to 50 contacts per geom (MuJoCo's mjMAXCONPAIR): more room on a terrain.
+      << "  <size nconmax=\"" << (terrain && !terrain->flat() ? 100 : 16) * model.module_count() + 8 << "\" njmax=\""
+      << (terrain && !terrain->flat() ? 600 : 100) * model.module_count() + 50 << "\"/>\n"
       << "  <default>\n"
       << "    <geom condim=\"3\" friction=\"" << Num{ms.friction} << " 0 0\" solref=\"" << Num{ms.solref_timeconst_s}
       << ' ' << Num{ms.solref_dampratio} << "\"/>\n"
@@ -73,8 +76,21 @@ std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std:
     if (j.kind == JointKind::Powered)
       xml << "    <numeric name=\"adam." << xml_escape(j.name) << "\" data=\"" << Num{j.amplitude_rad} << ' '
           << Num{j.omega_rps} << ' ' << Num{j.phase_rad} << "\"/>\n";
-  xml << "  </custom>\n  <worldbody>\n"
-      << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\"/>\n";
+  xml << "  </custom>\n";
+  if (terrain && !terrain->flat()) {
+    // MuJoCo's hfield: size = (x radius, y radius, elevation of data 1, base depth); the geom
+    // sits at z = -depth so that data in [0, 1] spans [-depth, 0].
+    xml << "  <asset>\n    <hfield name=\"terrain\" nrow=\"" << terrain->samples << "\" ncol=\"" << terrain->samples
+        << "\" size=\"" << Num{terrain->half_extent_m} << ' ' << Num{terrain->half_extent_m} << ' '
+        << Num{terrain->depth_m} << ' ' << Num{model.cube_size_m} << "\"/>\n  </asset>\n"
+        << "  <worldbody>\n"
+        << "    <geom name=\"floor\" type=\"hfield\" hfield=\"terrain\" pos=\"0 0 " << Num{-terrain->depth_m} << "\"/>\n"
+        << "    <geom name=\"floor_below\" type=\"plane\" size=\"0 0 1\" pos=\"0 0 "
+        << Num{-(terrain->depth_m + model.cube_size_m)} << "\"/>\n";
+  } else {
+    xml << "  <worldbody>\n"
+        << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\"/>\n";
+  }
   std::ostringstream act;
   // Iterative depth-first writing of the nested bodies.
   struct Item {

@@ -1,4 +1,5 @@
 #include "adam/mujoco_engine.hpp"
+#include "adam/terrain.hpp"
 #include "adam/controller.hpp"
 
 #include <mujoco/mujoco.h>
@@ -89,6 +90,8 @@ struct MujocoSimulation::Impl {
   std::vector<Motor> motors;    // powered hinges
   std::vector<int> module_qadr;  // [modules] qpos address of the module's hinge, -1 rigid
   int floor_geom = 0;
+  int floor_below_geom = -1;    // with a terrain: the fallback plane below its grid
+  Terrain terrain;
   int root_dof = 0;             // dof address of the free joint (linear part first)
 
   std::int64_t steps = 0;
@@ -149,7 +152,8 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
   }
   install_handlers();
-  const std::string xml = mjcf(model, opt);
+  terrain = make_terrain(opt);
+  const std::string xml = mjcf(model, opt, "adam", &terrain);
   {
     // The XML parser keeps global state in MuJoCo 2.2: one load at a time.
     std::lock_guard<std::mutex> lock(loader_mutex());
@@ -167,6 +171,15 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     // robot the tests build also proves that its MJCF loads without warnings).
     if (err[0] != '\0') throw std::runtime_error(std::string("MuJoCo warned when loading the model Adam wrote: ") + err);
   }
+  if (!terrain.flat()) {
+    // MuJoCo's hfield data: row r at y = -radius + r * spacing, column c at x likewise,
+    // normalised to [0, 1] of the elevation (tested against ODE: tests/sim/terrain_test.cpp).
+    const int id = mj_name2id(mm, mjOBJ_HFIELD, "terrain");
+    float* data = mm->hfield_data + mm->hfield_adr[id];
+    for (int r = 0; r < terrain.samples; ++r)
+      for (int c = 0; c < terrain.samples; ++c)
+        data[r * terrain.samples + c] = static_cast<float>((terrain.sample(c, r) + terrain.depth_m) / terrain.depth_m);
+  }
   mm->opt.enableflags |= mjENBL_ENERGY;
   kv = detail::mujoco_settings(opt).servo_kv;
   h = opt.dt_s / opt.mujoco_substeps;
@@ -176,6 +189,7 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
   for (std::size_t b = 0; b < model.bodies.size(); ++b)
     body_id[b] = mj_name2id(mm, mjOBJ_BODY, model.bodies[b].name.c_str());
   floor_geom = mj_name2id(mm, mjOBJ_GEOM, "floor");
+  floor_below_geom = mj_name2id(mm, mjOBJ_GEOM, "floor_below");
   root_dof = mm->jnt_dofadr[mj_name2id(mm, mjOBJ_JOINT, "root")];
   module_qadr.assign(model.module_count(), -1);
   for (const SimJoint& j : model.joints) {
@@ -337,7 +351,7 @@ void MujocoSimulation::Impl::after_substep() {
   prev_root_v = v;
   max_speed2 = std::max(max_speed2, speed * speed);
   for (int b = 1; b < mm->nbody; ++b)
-    if (d->xipos[3 * b + 2] <= -model.cube_size_m) {
+    if (d->xipos[3 * b + 2] <= -(model.cube_size_m + terrain.depth_m)) {
       reason = "body " + std::to_string(b - 1) + " sank through the ground (centre at z = " + num(d->xipos[3 * b + 2]) +
                " m) at t = " + num(time()) + " s";
       valid = false;

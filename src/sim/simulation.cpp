@@ -3,6 +3,7 @@
 #include "adam/sim_model.hpp"
 #include "adam/mujoco_engine.hpp"
 #include "adam/splitmix.hpp"
+#include "adam/terrain.hpp"
 
 #include <ode/ode.h>
 
@@ -181,6 +182,10 @@ std::string check_options(const SimulationOptions& o) {
     return bad("target_distance_m", "a finite distance >= 0 (0: no target)", o.target_distance_m);
   if (!(o.target_bearing_deg >= 0 && o.target_bearing_deg <= 180))
     return bad("target_bearing_deg", "a range in [0, 180] degrees", o.target_bearing_deg);
+  if (static_cast<int>(o.terrain) > static_cast<int>(TerrainKind::Steps))
+    return bad("terrain", "flat, rough or steps", static_cast<int>(o.terrain));
+  if (o.terrain != TerrainKind::Flat && !(o.terrain_height_m > 0 && o.terrain_height_m <= 10))
+    return bad("terrain_height_m", "a height in (0, 10] cube sizes for rough and steps", o.terrain_height_m);
   if (!(o.sensor_noise >= 0 && o.sensor_noise <= 10)) return bad("sensor_noise", "a share of each sensor's scale in [0, 10]", o.sensor_noise);
   if (!(o.motor_noise_deg >= 0 && o.motor_noise_deg <= 360)) return bad("motor_noise_deg", "a deviation in [0, 360] degrees", o.motor_noise_deg);
   // A run is a count of steps: refuse what no machine could step (and what overflows the count).
@@ -194,7 +199,11 @@ struct Simulation::Impl {
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contacts = nullptr;
-  dGeomID plane = nullptr;
+  dGeomID plane = nullptr;          // the ground; with a terrain, the fallback floor below its grid
+  Terrain terrain;                   // the trial's terrain (flat: no heightfield)
+  dHeightfieldDataID hfield_data = nullptr;
+  dGeomID hfield = nullptr;          // the terrain's heightfield, in no space like the plane
+  double sink_z = -1.0;              // a body's centre below this sank through the ground
   dThreadingImplementationID threading = nullptr;
 
   std::vector<dBodyID> bodies;
@@ -267,6 +276,8 @@ struct Simulation::Impl {
     if (ode_broken) return;
     if (contacts) dJointGroupDestroy(contacts);
     if (plane) dGeomDestroy(plane);   // in no space
+    if (hfield) dGeomDestroy(hfield);
+    if (hfield_data) dGeomHeightfieldDataDestroy(hfield_data);
     if (space) dSpaceDestroy(space);  // destroys the robot's geoms (cleanup mode on)
     if (world) dWorldDestroy(world);  // destroys bodies and joints
     if (threading) dThreadingFreeImplementation(threading);
@@ -276,13 +287,13 @@ struct Simulation::Impl {
 
   static void near_callback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
-    if (a == self->plane) std::swap(a, b);  // ground contacts: the robot's geom first, so f1 is on the robot
+    if (a == self->plane || a == self->hfield) std::swap(a, b);  // ground contacts: the robot's geom first, so f1 is on the robot
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
     // Geoms of one body are never paired by ODE; bodies joined by a hinge are not tested.
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
     dContact* c = self->contact_buf;
     const int n = dCollide(a, b, self->opt.max_contacts, &c[0].geom, sizeof(dContact));
-    const bool ground = b == self->plane;
+    const bool ground = b == self->plane || b == self->hfield;
     if (n > 0 && self->controller) {  // touch: the cubes of both geoms (geom data: cube + 1)
       for (dGeomID g : {a, b})
         if (const auto cube = reinterpret_cast<std::intptr_t>(dGeomGetData(g)); cube > 0)
@@ -369,7 +380,29 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   // for its O(n) to beat the simple space's n^2/2 bounding-box tests.
   space = dSimpleSpaceCreate(nullptr);
   contacts = dJointGroupCreate(0);
-  plane = dCreatePlane(nullptr, 0, 0, 1, 0);
+  terrain = make_terrain(opt);
+  sink_z = -(cube_size + terrain.depth_m);
+  plane = dCreatePlane(nullptr, 0, 0, 1, terrain.flat() ? 0.0 : -(terrain.depth_m + cube_size));
+  if (!terrain.flat()) {
+    // ODE's heightfield has its height along its local y and its samples in local x and z;
+    // turned so that local y is world z (and local z is world -y), sample (x, z) of the
+    // heightfield is the terrain's (ix, samples - 1 - iz). Tested: a box rests on the
+    // terrace under it (tests/sim/terrain_test.cpp).
+    hfield_data = dGeomHeightfieldDataCreate();
+    const double side = 2 * terrain.half_extent_m;
+    dGeomHeightfieldDataBuildCallback(
+        hfield_data, &terrain,
+        [](void* data, int x, int z) -> dReal {
+          const auto* t = static_cast<const Terrain*>(data);
+          return t->sample(x, t->samples - 1 - z);
+        },
+        side, side, terrain.samples, terrain.samples, 1.0, 0.0, cube_size, 0);
+    dGeomHeightfieldDataSetBounds(hfield_data, -terrain.depth_m, 0.0);
+    hfield = dCreateHeightfield(nullptr, hfield_data, 1);
+    dMatrix3 r = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0};
+    dGeomSetRotation(hfield, r);
+    dGeomSetPosition(hfield, 0, 0, 0);
+  }
   rng_state = static_cast<std::uint32_t>(opt.rng_seed ^ (opt.rng_seed >> 32));
 
   // One ODE body per model body, one box geom per cube.
@@ -582,7 +615,7 @@ void Simulation::Impl::after_step() {
   // body at the velocities the step produced (the constraint forces act on those).
   // Airborne: no ground contact and every geom's box clear of the ground by 1 % of a cube
   // (a resting body leaves contact for a step now and then as contacts push it out).
-  if (opt.audit && plane_contacts == 0) {
+  if (opt.audit && plane_contacts == 0 && terrain.flat()) {  // (measured above the plane only)
     double lowest = std::numeric_limits<double>::infinity();
     for (int g = 0, n = dSpaceGetNumGeoms(space); g < n; ++g) {
       dReal aabb[6];
@@ -631,7 +664,7 @@ void Simulation::Impl::after_step() {
     const double sum = pp[0] + pp[1] + pp[2] + pv[0] + pv[1] + pv[2] + pw[0] + pw[1] + pw[2] + q[0] + q[1] + q[2] + q[3];
     const double v2 = v.squaredNorm();
     if (std::isfinite(sum) && v2 < max_v2 && vec(pw).squaredNorm() < max_w2 &&
-        (v - prev_velocity[b]).squaredNorm() < max_dv2 && pp[2] > -cube_size) {
+        (v - prev_velocity[b]).squaredNorm() < max_dv2 && pp[2] > sink_z) {
       prev_velocity[b] = v;
       max_speed2 = std::max(max_speed2, v2);
       continue;
@@ -655,7 +688,7 @@ void Simulation::Impl::after_step() {
       valid = false;
       return;
     }
-    if (p.z() <= -cube_size) {
+    if (p.z() <= sink_z) {
       // A huge step lets bodies tunnel through the plane; whatever it scores is no physics.
       reason = "body " + std::to_string(b) + " sank through the ground (centre at z = " + num(p.z()) + " m) at t = " +
                num(time()) + " s";
@@ -742,6 +775,7 @@ bool Simulation::Impl::step_once() {
   try {
     if (controller) std::fill(touch_now.begin(), touch_now.end(), std::uint8_t{0});
     dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
+    if (hfield) dSpaceCollide2(reinterpret_cast<dGeomID>(space), hfield, this, &Impl::near_callback);
     if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
     stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)
                                             : dWorldStep(world, opt.dt_s) != 0;

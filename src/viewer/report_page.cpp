@@ -14,6 +14,7 @@
 #include "adam/placement.hpp"
 #include "adam/script.hpp"
 #include "adam/viewer.hpp"
+#include "adam/terrain.hpp"
 #include "detail/page_writer.hpp"
 #include "detail/viewer_data.hpp"
 
@@ -83,6 +84,7 @@ SimulationOptions simulation_from_settings(const fs::path& file, SimulationOptio
     get("motor_noise_deg", base.motor_noise_deg);
     get("target_distance_m", base.target_distance_m);
     get("target_bearing_deg", base.target_bearing_deg);
+    if (s.contains("terrain") && s["terrain"].is_string()) parse_terrain(s["terrain"].get<std::string>(), base.terrain, base.terrain_height_m);
     get("friction", base.friction);
     get("contact_erp", base.contact_erp);
     get("contact_cfm", base.contact_cfm);

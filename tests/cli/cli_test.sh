@@ -113,5 +113,19 @@ check "memetic refinement of weights" 0 "$ADAM" evolve --controller neural --ref
   --refine-evals 4 --refine-top 1 --refine-every 1 --pop 4 --generations 1 --time 1 --trials 1 --out "$T/memetic_weights" --quiet
 contains "the weights were refined" "$T/memetic_weights/refine.csv" "MAXEVAL_REACHED"
 
+# Terrains (docs/simulation.md, "Terrains").
+for terrain in rough:0.2 steps:0.3; do
+  for engine in ode mujoco; do
+    check "simulate --terrain $terrain --engine $engine" 0 "$ADAM" simulate "$DATA/worm.adam" --terrain $terrain \
+      --engine $engine --time 2 --trials 2
+  done
+done
+check "unknown terrain" 2 "$ADAM" simulate "$DATA/worm.adam" --terrain hills:1
+contains "terrain message" "$T/err" "expected flat, rough:HEIGHT or steps:HEIGHT, got 'hills:1'"
+check "terrain without a height" 2 "$ADAM" simulate "$DATA/worm.adam" --terrain rough:
+check "evolve on a terrain" 0 "$ADAM" evolve --terrain rough:0.2 --pop 4 --generations 1 --time 1 --trials 1 \
+  --out "$T/rough" --quiet
+contains "the run records the terrain" "$T/rough/settings.json" '"terrain": "rough:0.2"'
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

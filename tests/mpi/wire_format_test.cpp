@@ -62,6 +62,8 @@ TEST(WireFormat, SimulationOptionsRoundTrip) {
   o.motor_noise_deg = 2.5;
   o.target_distance_m = 7;
   o.target_bearing_deg = 45;
+  o.terrain = TerrainKind::Steps;
+  o.terrain_height_m = 0.3;
   wire::Writer w;
   wire::put(w, o);
   const wire::Bytes b = w.take();
@@ -78,6 +80,8 @@ TEST(WireFormat, SimulationOptionsRoundTrip) {
   EXPECT_EQ(back.motor_noise_deg, 2.5);
   EXPECT_EQ(back.target_distance_m, 7.0);
   EXPECT_EQ(back.target_bearing_deg, 45.0);
+  EXPECT_EQ(back.terrain, TerrainKind::Steps);
+  EXPECT_EQ(back.terrain_height_m, 0.3);
 }
 
 TEST(WireFormat, ResultsRoundTripBitForBit) {

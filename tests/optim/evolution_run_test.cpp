@@ -40,6 +40,8 @@ TEST(EvolutionRun, SettingsRoundTripThroughJson) {
   s.simulation.target_bearing_deg = 90;
   s.simulation.sensor_noise = 0.02;
   s.simulation.motor_noise_deg = 3;
+  s.simulation.terrain = TerrainKind::Rough;
+  s.simulation.terrain_height_m = 0.1 + 0.2;  // not a short decimal: the JSON keeps it exactly
   const RunSettings back = settings_from_json(settings_to_json(s));
   EXPECT_EQ(settings_to_json(back), settings_to_json(s));
   EXPECT_EQ(*back.ga.seed_robot, *s.ga.seed_robot);
@@ -49,6 +51,8 @@ TEST(EvolutionRun, SettingsRoundTripThroughJson) {
   EXPECT_EQ(back.simulation.target_bearing_deg, 90.0);
   EXPECT_EQ(back.simulation.sensor_noise, 0.02);
   EXPECT_EQ(back.simulation.motor_noise_deg, 3.0);
+  EXPECT_EQ(back.simulation.terrain, TerrainKind::Rough);
+  EXPECT_EQ(back.simulation.terrain_height_m, 0.1 + 0.2);
 }
 
 TEST(EvolutionRun, ResumedRunIsBitIdenticalToAnUninterruptedOne) {

@@ -15,7 +15,12 @@ namespace adam {
 /// their stops, springs and dampers, and one velocity actuator per powered hinge that is
 /// Adam's servo (docs/simulation.md, "The MuJoCo engine"). Body `name`s are SimBody::name,
 /// joints and actuators are named after their module, geoms after their cube.
-std::string mjcf(const SimModel& model, const SimulationOptions& options, const std::string& model_name = "adam");
+/// With `terrain` (not flat) the floor is an hfield named "floor" of the terrain's grid
+/// (its heights are set in the compiled model, not in the document: MuJoCo 2.2's hfield has
+/// no inline data) above a fallback plane "floor_below".
+struct Terrain;
+std::string mjcf(const SimModel& model, const SimulationOptions& options, const std::string& model_name = "adam",
+                 const Terrain* terrain = nullptr);
 
 /// A URDF document: one link per rigid group (inertial, box visual and collision per cube),
 /// one revolute joint per powered hinge (limits with effort and velocity) and one continuous

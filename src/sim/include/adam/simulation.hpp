@@ -60,6 +60,13 @@ enum class TrialStatistic : std::uint8_t {
   Min,     ///< the worst trial (RoboGen's choice)
 };
 
+/// The ground of every trial (docs/simulation.md, "Terrains"; adam/terrain.hpp).
+enum class TerrainKind : std::uint8_t {
+  Flat,   ///< the plane z = 0 (the default)
+  Rough,  ///< smooth random bumps, one cube across, down to terrain_height_m below z = 0
+  Steps,  ///< square terraces two cubes across at 0, -H/2 or -H
+};
+
 /// "mean", "median", "min"; parse_trial_statistic throws std::invalid_argument for others.
 const char* to_string(TrialStatistic s);
 TrialStatistic parse_trial_statistic(const std::string& name);
@@ -140,6 +147,10 @@ struct SimulationOptions {
   /// head's start (m, times cube size) and its fitness is the progress towards it; 0: no target.
   double target_distance_m = 0.0;
   double target_bearing_deg = 180.0;  ///< the target's bearing from the script's +x axis, drawn uniformly in [-this, this] per trial
+  /// Terrain (docs/simulation.md, "Terrains"): each trial draws its own from its seed; the
+  /// height H (m, times cube size) is how far below z = 0 the terrain reaches.
+  TerrainKind terrain = TerrainKind::Flat;
+  double terrain_height_m = 0.0;
 
   // Energy audit (costs a contact feedback per ground contact): work of the ground on the robot.
   bool audit = false;
@@ -172,7 +183,7 @@ struct SimResult {
   double ground_work_j = 0.0;            ///< net work of the ground's contact forces on the robot (J; only with options.audit)
   double unexplained_work_j = 0.0;       ///< change of kinetic + potential energy minus the motors' and the ground's net work (J; audit)
   double max_penetration_m = 0.0;        ///< deepest contact with the ground (m)
-  double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge; audit only)
+  double airborne_fraction = 0.0;        ///< share of steps with every cube clear of the ground (by 1 % of an edge; audit only, flat ground only: 0 on a terrain)
   double max_body_speed_mps = 0.0;       ///< fastest centre of mass seen (m/s)
   double max_excess_energy_j = 0.0;      ///< most energy the robot had beyond what its motors gave it since the start (J; >= 0)
   bool has_target = false;               ///< the trial had a target (options.target_distance_m > 0)
