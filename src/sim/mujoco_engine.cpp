@@ -217,6 +217,9 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
   mj_forward(mm, d);
   warnings_at_start = warnings();
   traj.cube_size_m = model.cube_size_m;
+  traj.terrain_samples = terrain.samples;
+  traj.terrain_spacing_m = terrain.spacing_m;
+  traj.terrain_z = terrain.z;
   traj.cube_local.resize(model.cube_body.size());
   for (const SimBody& b : model.bodies) {
     traj.body_cubes.push_back(b.cubes);
@@ -474,7 +477,11 @@ Eigen::Vector3d MujocoSimulation::head_position() const {
 
 const Sensors* MujocoSimulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
 
-void MujocoSimulation::set_target(const Eigen::Vector2d& world_xy) { m->imu.set_target(world_xy); }
+void MujocoSimulation::set_target(const Eigen::Vector2d& world_xy) {
+  m->imu.set_target(world_xy);
+  m->traj.has_target = true;
+  m->traj.target_xy = {world_xy.x(), world_xy.y()};
+}
 
 double MujocoSimulation::hinge_angle_rad(std::size_t module) const {
   const int a = m->module_qadr.at(module);

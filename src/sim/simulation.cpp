@@ -383,6 +383,9 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   terrain = make_terrain(opt);
   sink_z = -(cube_size + terrain.depth_m);
   plane = dCreatePlane(nullptr, 0, 0, 1, terrain.flat() ? 0.0 : -(terrain.depth_m + cube_size));
+  traj.terrain_samples = terrain.samples;
+  traj.terrain_spacing_m = terrain.spacing_m;
+  traj.terrain_z = terrain.z;
   if (!terrain.flat()) {
     // ODE's heightfield has its height along its local y and its samples in local x and z;
     // turned so that local y is world z (and local z is world -y), sample (x, z) of the
@@ -910,7 +913,11 @@ double Simulation::hinge_target_rad(std::size_t module) const {
 
 const Sensors* Simulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
 
-void Simulation::set_target(const Eigen::Vector2d& world_xy) { m->imu.set_target(world_xy); }
+void Simulation::set_target(const Eigen::Vector2d& world_xy) {
+  m->imu.set_target(world_xy);
+  m->traj.has_target = true;
+  m->traj.target_xy = {world_xy.x(), world_xy.y()};
+}
 
 std::uint64_t Simulation::state_hash() const {
   std::uint64_t h = 14695981039346656037ull;

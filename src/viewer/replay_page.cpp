@@ -96,16 +96,26 @@ json replay_json(const Replay& r) {
                  {"time_s", s.time_s},        {"energy_j", detail::rounded(s.energy_j, 3)},
                  {"head_start", s.head_start}, {"head_end", s.head_end}, {"bodies", s.bodies},
                  {"joints", s.joints}};
-  return {{"page", "replay"},
-          {"title", r.options.title.empty() ? std::string("Adam replay") : r.options.title},
-          {"camera", r.options.camera},
-          {"start_time", r.options.start_time_s},
-          {"cube_size", t.cube_size_m},
-          {"modules", modules},
-          {"cubes", cube_list},
-          {"times", times},
-          {"poses", poses},
-          {"result", result}};
+  json out = {{"page", "replay"},
+              {"title", r.options.title.empty() ? std::string("Adam replay") : r.options.title},
+              {"camera", r.options.camera},
+              {"start_time", r.options.start_time_s},
+              {"cube_size", t.cube_size_m},
+              {"modules", modules},
+              {"cubes", cube_list},
+              {"times", times},
+              {"poses", poses},
+              {"result", result}};
+  if (t.terrain_samples > 0) {
+    if (t.terrain_z.size() != static_cast<std::size_t>(t.terrain_samples) * static_cast<std::size_t>(t.terrain_samples))
+      throw std::invalid_argument("replay: expected " + std::to_string(t.terrain_samples) + "^2 terrain heights, got " +
+                                  std::to_string(t.terrain_z.size()));
+    json z = json::array();
+    for (double v : t.terrain_z) z.push_back(detail::rounded(v, 3));  // mm
+    out["terrain"] = {{"samples", t.terrain_samples}, {"spacing", t.terrain_spacing_m}, {"z", z}};
+  }
+  if (t.has_target) out["target"] = {detail::rounded(t.target_xy[0], 4), detail::rounded(t.target_xy[1], 4)};
+  return out;
 }
 
 }  // namespace detail

@@ -179,6 +179,25 @@ try {
     check('replay: no console errors', errors.length === 0, errors.join(' | '));
     await context.close();
   }
+  // ---- Replay on a terrain, with a target (docs/simulation.md, "Terrains", "Targets") ----
+  {
+    const terrainPage = path.join(outDir, 'terrain.html');
+    adamRun(['view', path.join(dataDir, 'cpg_worm.adam'), '--out', terrainPage, '--time', '4', '--terrain', 'steps:0.5',
+             '--target', '6', '--force']);
+    const { page, errors, context } = await open(terrainPage, '#play=0&t=3');
+    const st = imageStats(await shot(page, 'terrain_t3.png'));
+    check('terrain replay: the picture is not blank', st.colors > 40 && st.stddev > 8, `${st.colors} colours`);
+    const info = await page.evaluate(() => ({ n: window.adam.data.terrain.samples, v: window.adam.replay.terrainVertices,
+                                             target: window.adam.replay.hasTarget, z: window.adam.data.terrain.z,
+                                             at: window.adam.replay.groundHeight(0.3, -0.2) }));
+    check('terrain replay: the terrain mesh has a vertex per sample', info.v === info.n * info.n && info.n > 100, `${info.v} vertices`);
+    check('terrain replay: the target is drawn', info.target);
+    const lo = Math.min(...info.z);
+    check('terrain replay: the ground is the terrain\'s (heights in [-0.5, 0])', lo >= -0.5 && lo < -0.4 && info.at <= 0 && info.at >= -0.5,
+          `lowest ${lo}, at (0.3, -0.2): ${info.at}`);
+    check('terrain replay: no console errors', errors.length === 0, errors.join(' | '));
+    await context.close();
+  }
   // ---- Evolution report ----
   {
     const { page, errors, context } = await open(reportPage, '#play=0&refresh=0', { width: 1100, height: 1600 });

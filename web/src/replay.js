@@ -2,9 +2,10 @@
 // hinge kind, the head marked, ground with a grid, shadows, the head's trail, and a camera
 // that follows the robot or orbits it. Adam's world is z-up, metres; so is this scene.
 //
-// Data (written by src/viewer/replay_data.cpp):
+// Data (written by src/viewer/replay_page.cpp):
 //   { cube_size, modules: [{name, kind}], cubes: [{module, k, body, local: [x,y,z,qw,qx,qy,qz]}],
-//     times: [frames], poses: [frames][bodies*7] (x y z qw qx qy qz per body), result: {...} }
+//     times: [frames], poses: [frames][bodies*7] (x y z qw qx qy qz per body), result: {...},
+//     terrain?: {samples, spacing, z: [iy * samples + ix]}, target?: [x, y] }
 // A cube's world pose is its body's pose composed with its local pose (src/sim/simulation.hpp).
 import * as THREE from 'three';
 
@@ -64,10 +65,60 @@ export function createReplay(container, data, options = {}) {
   gridTex.repeat.set(groundSize / (10 * s), groundSize / (10 * s));
   gridTex.colorSpace = THREE.SRGBColorSpace;
   gridTex.anisotropy = renderer.capabilities.getMaxAnisotropy();
-  const ground = new THREE.Mesh(new THREE.PlaneGeometry(groundSize, groundSize),
-                                new THREE.MeshStandardMaterial({ map: gridTex, roughness: 1 }));
+  const groundMat = new THREE.MeshStandardMaterial({ map: gridTex, roughness: 1 });
+  const ground = new THREE.Mesh(new THREE.PlaneGeometry(groundSize, groundSize), groundMat);
   ground.receiveShadow = true;
   scene.add(ground);
+
+  // A terrain (data.terrain: a square grid of heights centred on the origin, row iy at
+  // y = -half + iy * spacing): a mesh of the same samples over the plane, which then lies at
+  // the fallback floor's level below it (docs/simulation.md, "Terrains").
+  const terrain = data.terrain || null;
+  let terrainMesh = null;
+  function groundHeight(x, y) {
+    if (!terrain) return 0;
+    const n = terrain.samples, sp = terrain.spacing, half = 0.5 * (n - 1) * sp;
+    const u = (x + half) / sp, v = (y + half) / sp;
+    if (!(u >= 0 && v >= 0 && u <= n - 1 && v <= n - 1)) return ground.position.z;
+    const ix = Math.min(Math.floor(u), n - 2), iy = Math.min(Math.floor(v), n - 2), fu = u - ix, fv = v - iy;
+    const z = (i, j) => terrain.z[j * n + i];
+    return fu >= fv ? z(ix, iy) + fu * (z(ix + 1, iy) - z(ix, iy)) + fv * (z(ix + 1, iy + 1) - z(ix + 1, iy))
+                    : z(ix, iy) + fv * (z(ix, iy + 1) - z(ix, iy)) + fu * (z(ix + 1, iy + 1) - z(ix, iy + 1));
+  }
+  if (terrain) {
+    const n = terrain.samples, side = (n - 1) * terrain.spacing;
+    let lowest = 0;
+    for (const z of terrain.z) lowest = Math.min(lowest, z);
+    ground.position.z = lowest - s;
+    const geom = new THREE.PlaneGeometry(side, side, n - 1, n - 1);  // vertex row 0 at y = +side/2
+    const pos = geom.attributes.position;
+    for (let r = 0; r < n; ++r)
+      for (let c = 0; c < n; ++c) pos.setZ(r * n + c, terrain.z[(n - 1 - r) * n + c]);
+    geom.computeVertexNormals();
+    const tex = gridTex.clone();
+    tex.repeat.set(side / (10 * s), side / (10 * s));
+    tex.needsUpdate = true;
+    terrainMesh = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ map: tex, roughness: 1, color: 0xe8dcc0 }));
+    terrainMesh.receiveShadow = true;
+    scene.add(terrainMesh);
+  }
+
+  // The target of a directed task (data.target, world x y): a pole with a ball on top.
+  let targetMarker = null;
+  if (data.target) {
+    const [tx, ty] = data.target;
+    const tz = groundHeight(tx, ty);
+    const mat = new THREE.MeshStandardMaterial({ color: 0x2b6cb0, emissive: 0x0a1f44 });
+    const pole = new THREE.Mesh(new THREE.CylinderGeometry(0.05 * s, 0.05 * s, 2 * s, 12), mat);
+    pole.rotation.x = Math.PI / 2;  // the cylinder's axis is +y; stand it along z
+    pole.position.set(tx, ty, tz + s);
+    const ball = new THREE.Mesh(new THREE.SphereGeometry(0.25 * s, 20, 14), mat);
+    ball.position.set(tx, ty, tz + 2 * s);
+    pole.castShadow = ball.castShadow = true;
+    targetMarker = new THREE.Group();
+    targetMarker.add(pole, ball);
+    scene.add(targetMarker);
+  }
   const axes = new THREE.AxesHelper(2 * s);
   axes.position.z = 0.006 * s;
   scene.add(axes);
@@ -139,7 +190,7 @@ export function createReplay(container, data, options = {}) {
   }
   const trailGeom = new THREE.BufferGeometry().setFromPoints(headPath.length ? headPath : [new THREE.Vector3()]);
   const trail = new THREE.Line(trailGeom, new THREE.LineBasicMaterial({ color: 0xd62828 }));
-  const shadowPts = headPath.map(p => new THREE.Vector3(p.x, p.y, 0.008 * s));
+  const shadowPts = headPath.map(p => new THREE.Vector3(p.x, p.y, groundHeight(p.x, p.y) + 0.008 * s));
   const trailGround = new THREE.Line(new THREE.BufferGeometry().setFromPoints(shadowPts.length ? shadowPts : [new THREE.Vector3()]),
                                      new THREE.LineBasicMaterial({ color: 0xd62828, transparent: true, opacity: 0.35 }));
   scene.add(trail, trailGround);
@@ -264,6 +315,9 @@ export function createReplay(container, data, options = {}) {
   return {
     duration, frameCount: nFrames, state, renderer, camera, scene,
     headPath: headPath.map(p => [p.x, p.y, p.z]),
+    terrainVertices: terrainMesh ? terrainMesh.geometry.attributes.position.count : 0,
+    hasTarget: targetMarker !== null,
+    groundHeight,
     setTime(t) { state.t = Math.min(Math.max(t, 0), duration); draw(null); },
     play() { state.playing = true; last = null; requestRender(); },
     pause() { state.playing = false; },
