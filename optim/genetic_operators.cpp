@@ -271,6 +271,16 @@ Module new_module(Rng& rng, const OperatorOptions& o, const NameSet& names, std:
   return m;
 }
 
+/// Copies the closed-loop genes `mask` evolves from `from` to `to`.
+void copy_masked_controller_genes(HingeParams& to, const HingeParams& from, const GeneMask& m) {
+  if (m.coupling) to.cpg_coupling = from.cpg_coupling;
+  if (m.phase_bias) to.cpg_phase_bias_deg = from.cpg_phase_bias_deg;
+  if (m.feedback) to.cpg_feedback = from.cpg_feedback;
+  if (m.tau) to.neuron_tau_s = from.neuron_tau_s;
+  if (m.bias) to.neuron_bias = from.neuron_bias;
+  if (m.weights) to.neuron_weights = from.neuron_weights;
+}
+
 /// Copies the fields `mask` evolves from `from` to `to` (a flag carries its numbers along).
 void copy_masked(HingeParams& to, const HingeParams& from, const GeneMask& m) {
   if (m.init_angle) to.init_angle_deg = from.init_angle_deg;
@@ -297,12 +307,7 @@ void copy_masked(HingeParams& to, const HingeParams& from, const GeneMask& m) {
   if (m.soft) to.soft = from.soft, to.spring = from.spring, to.damping = from.damping;
   if (m.spring) to.spring = from.spring;
   if (m.damping) to.damping = from.damping;
-  if (m.coupling) to.cpg_coupling = from.cpg_coupling;
-  if (m.phase_bias) to.cpg_phase_bias_deg = from.cpg_phase_bias_deg;
-  if (m.feedback) to.cpg_feedback = from.cpg_feedback;
-  if (m.tau) to.neuron_tau_s = from.neuron_tau_s;
-  if (m.bias) to.neuron_bias = from.neuron_bias;
-  if (m.weights) to.neuron_weights = from.neuron_weights;
+  copy_masked_controller_genes(to, from, m);
 }
 
 constexpr int kMaskFields = 16;
@@ -427,12 +432,7 @@ RobotSpec randomize_parameters(const RobotSpec& base, Rng& rng, const OperatorOp
     if (p.powered && !m.powered) {  // the genes the mask evolves, as draw_powered draws them
       HingeParams g = p;
       draw_controller_genes(g, rng, o, base.controller());
-      if (m.coupling) p.cpg_coupling = g.cpg_coupling;
-      if (m.phase_bias) p.cpg_phase_bias_deg = g.cpg_phase_bias_deg;
-      if (m.feedback) p.cpg_feedback = g.cpg_feedback;
-      if (m.tau) p.neuron_tau_s = g.neuron_tau_s;
-      if (m.bias) p.neuron_bias = g.neuron_bias;
-      if (m.weights) p.neuron_weights = g.neuron_weights;
+      copy_masked_controller_genes(p, g, m);
     }
     if (p.soft && !p.powered) {
       if (m.spring) p.spring = draw(rng, o.ranges.spring);

@@ -11,6 +11,7 @@
 #include "adam/placement.hpp"
 #include "adam/script.hpp"
 #include "adam/simulation.hpp"
+#include "test_worm.hpp"
 
 namespace adam {
 namespace {
@@ -18,14 +19,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-RobotSpec worm(const std::string& controller, const std::string& extra = "") {
-  return parse_robot("CONTROLLER(" + controller +
-                     ")\nSTRUCTURE Ha Hb Hc\nPARAMETERS\n"
-                     "  H.powered(true, 60, 60, 100, 40, 1, 0)\n  Hb.powered(true, 60, 60, 100, 40, 1, 90)\n"
-                     "  Hc.powered(true, 60, 60, 100, 40, 1, 180)\n" +
-                         extra,
-                     "worm.adam");
-}
+using test::worm;
 
 SimModel compiled(const RobotSpec& r) { return compile(r, place(r), default_simulation_options()); }
 

@@ -14,20 +14,14 @@
 #include "adam/placement.hpp"
 #include "adam/script.hpp"
 #include "adam/simulation.hpp"
+#include "test_worm.hpp"
 
 namespace adam {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-RobotSpec worm(const std::string& controller, const std::string& extra = "") {
-  return parse_robot("CONTROLLER(" + controller +
-                         ")\nSTRUCTURE Ha Hb Hc\nPARAMETERS\n"
-                         "  H.powered(true, 60, 60, 100, 40, 1, 0)\n  Hb.powered(true, 60, 60, 100, 40, 1, 90)\n"
-                         "  Hc.powered(true, 60, 60, 100, 40, 1, 180)\n" +
-                         extra,
-                     "worm.adam");
-}
+using test::worm;
 
 // A neural worm that uses its sensors (angle, touch, IMU, oscillator, neighbours).
 RobotSpec sensing_worm() {
