@@ -1,4 +1,5 @@
 #include "suite.hpp"
+#include "adam/terrain.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -136,6 +137,8 @@ RefineOptions base_options(const Task& task, std::uint64_t seed, const Simulatio
   o.seed = seed;
   o.simulation = simulation;
   o.simulation.time_s = task.time_s;
+  if (task.target_distance_m > 0) o.simulation.target_distance_m = task.target_distance_m;
+  if (!task.terrain.empty()) parse_terrain(task.terrain, o.simulation.terrain, o.simulation.terrain_height_m);
   // Every seed of the suite draws its own trials (deterministic methods too).
   o.simulation.trial_seed = run_trial_seed(simulation.trial_seed, seed);
   return o;
@@ -152,6 +155,28 @@ std::vector<Task> default_tasks(const std::string& data_dir, double time_s) {
       {"champion_phase", data_dir + "/champion.adam", "phase", time_s},
       {"quad_full", data_dir + "/quadruped.adam", "phase,amplitude,frequency", time_s},
   };
+  return t;
+}
+
+std::vector<Task> closed_loop_tasks(const std::string& data_dir, double time_s) {
+  struct Controller {
+    const char* name;
+    const char* script;
+    const char* params;
+  };
+  // The sine tunes its oscillators, the CPG its couplings (with their phase biases) and touch
+  // feedback on top of the same oscillators, the CTRNN its biases and weights.
+  const Controller controllers[] = {{"sine", "snake.adam", "phase,amplitude"},
+                                    {"cpg", "cpg_snake.adam", "couplings,feedback"},
+                                    {"neural", "neural_snake.adam", "weights"}};
+  std::vector<Task> t;
+  for (const char* env : {"directed", "rough", "flat"})
+    for (const Controller& c : controllers) {
+      Task task{std::string(env) + "_" + c.name, data_dir + "/" + c.script, c.params, time_s};
+      if (std::string(env) == "directed") task.target_distance_m = 20;
+      if (std::string(env) == "rough") task.terrain = "rough:0.3";
+      t.push_back(task);
+    }
   return t;
 }
 

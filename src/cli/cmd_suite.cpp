@@ -47,6 +47,8 @@ wire::Bytes encode_job(const suite::SuiteJob& j) {
   w.str(j.task.script);
   w.str(j.task.params);
   w.f64(j.task.time_s);
+  w.f64(j.task.target_distance_m);
+  w.str(j.task.terrain);
   w.str(j.method);
   w.u64(j.seed);
   w.i32(j.budget);
@@ -63,6 +65,8 @@ wire::Bytes run_job(const wire::Bytes& in, const std::atomic<bool>* stop) {
   t.script = r.str();
   t.params = r.str();
   t.time_s = r.f64();
+  t.target_distance_m = r.f64();
+  t.terrain = r.str();
   const std::string method = r.str();
   const std::uint64_t seed = r.u64();
   const int budget = r.i32();
@@ -198,16 +202,24 @@ int run_bench_suite(int argc, char** argv) {
     }
     o.simulation = simulation;
     const auto all_tasks = suite::default_tasks(data, simulation.time_s);
+    const auto closed_loop = suite::closed_loop_tasks(data, simulation.time_s);
     const auto all_methods = suite::default_methods();
     if (list) {
       for (const auto& t : all_tasks) std::cout << "task   " << t.name << "  (" << t.script << ", " << t.params << ")\n";
+      for (const auto& t : closed_loop) {
+        std::cout << "task   " << t.name << "  (" << t.script << ", " << t.params;
+        if (t.target_distance_m > 0) std::cout << ", --target " << t.target_distance_m;
+        if (!t.terrain.empty()) std::cout << ", --terrain " << t.terrain;
+        std::cout << "; closed loop, only when named)\n";
+      }
       for (const auto& m : all_methods) std::cout << "method " << m << "\n";
       return kExitOk;
     }
     for (const std::string& name : tasks.empty() ? std::vector<std::string>{} : split(tasks)) {
       bool found = false;
-      for (const auto& t : all_tasks)
-        if (t.name == name) o.tasks.push_back(t), found = true;
+      for (const auto* list : {&all_tasks, &closed_loop})
+        for (const auto& t : *list)
+          if (t.name == name) o.tasks.push_back(t), found = true;
       if (!found) throw std::invalid_argument("unknown task '" + name + "' (see --list)");
     }
     if (o.tasks.empty()) o.tasks = all_tasks;

@@ -84,5 +84,23 @@ printf 'task,method,seed,start_fitness,wall_s,status,best_per_evaluation\nquad_p
 check "a runs.csv without held-out scores is refused" 2 "$ADAM" bench suite --data "$DATA" --tasks quad_phase \
   --methods random --seeds 1 --evals 2 --time 1 --quiet --out "$T/old"
 contains "refusal names the file and line" "$T/err" "$T/old/runs.csv:1:"
+# Closed-loop tasks (docs/suite.md): listed, run only when named, each in its environment; a
+# directed run's robot keeps its controller and adam fidelity with the task's --target
+# reproduces its held-out progress.
+check "suite --list" 0 "$ADAM" bench suite --data "$DATA" --list
+contains "the list names the closed-loop tasks" "$T/out" "directed_neural  ($DATA/neural_snake.adam, weights, --target 20"
+contains "the list names the rough tasks" "$T/out" "rough_cpg  ($DATA/cpg_snake.adam, couplings,feedback, --terrain rough:0.3"
+C="$T/closed"
+check "suite: closed-loop tasks" 0 "$ADAM" bench suite --data "$DATA" --tasks directed_neural,rough_sine --methods random \
+  --seeds 2 --evals 2 --time 1 --settle 0 --trials 1 --quiet --out "$C"
+ok "closed-loop runs.csv: 2 tasks x 2 seeds" test "$(tail -n +2 "$C/runs.csv" | wc -l)" -eq 4
+contains "the directed robot keeps its controller" "$C/robots/directed_neural_random_2.adam" "CONTROLLER(neural)"
+check "adam fidelity on a directed robot" 0 "$ADAM" fidelity "$C/robots/directed_neural_random_2.adam" --time 1 --settle 0 \
+  --protocol-trials 1 --trial-seed 2 --target 20 --json
+WANT=$(grep '^directed_neural,random,2,' "$C/runs.csv" | awk -F, '{print $8}' | tr ';' '\n' | grep '^2=' | cut -d= -f2)
+ok "fidelity's held-out progress is the suite's held-out score" "$PY" -c "
+import json, sys
+got = json.load(open('$T/out'))['variants'][0]['median_m']
+sys.exit(0 if abs(got - float('$WANT')) < 1e-9 else 1)"
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
