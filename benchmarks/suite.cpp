@@ -829,6 +829,53 @@ void write_report(const SuiteOptions& opt) {
     write_file_atomically(opt.out_dir + "/stats.csv", csv.str());
   }
 
+  // ---- Controllers compared (docs/suite.md, "Closed-loop tasks") ----
+  // For every closed-loop task ENV_cpg or ENV_neural whose ENV_sine is in the table: each
+  // method's held-out scores against the same method's on the sine, at each budget. Its own
+  // Holm family; controllers.csv has the numbers.
+  struct ControllerRow {
+    std::string env, controller;
+    const StatRow* row = nullptr;
+    const StatRow* sine = nullptr;
+    double p = NAN, p_holm = NAN, a12 = NAN, ratio = NAN;
+  };
+  std::vector<ControllerRow> controllers;
+  for (const StatRow& r : rows) {
+    const std::size_t cut = r.task.rfind('_');
+    if (cut == std::string::npos) continue;
+    const std::string env = r.task.substr(0, cut), controller = r.task.substr(cut + 1);
+    if (controller != "cpg" && controller != "neural") continue;
+    const StatRow* sine = nullptr;
+    for (const StatRow& q : rows)
+      if (q.task == env + "_sine" && q.method == r.method && q.budget == r.budget) sine = &q;
+    if (!sine || sine->heldout.empty() || r.heldout.empty()) continue;
+    ControllerRow c;
+    c.env = env;
+    c.controller = controller;
+    c.row = &r;
+    c.sine = sine;
+    c.p = stats::mann_whitney_u(r.heldout, sine->heldout).p;
+    c.a12 = stats::a12(r.heldout, sine->heldout);
+    c.ratio = sine->median > 0 ? r.median / sine->median : NAN;  // a ratio to a score <= 0 means nothing
+    controllers.push_back(c);
+  }
+  {
+    std::vector<double> p;
+    for (const ControllerRow& c : controllers) p.push_back(c.p);
+    p = stats::holm(p);
+    for (std::size_t i = 0; i < controllers.size(); ++i) controllers[i].p_holm = p[i];
+  }
+  if (!controllers.empty()) {
+    std::ostringstream csv;
+    csv << "environment,method,budget,controller,n,median,sine_n,sine_median,ratio,p_vs_sine,p_holm,a12_vs_sine\n";
+    for (const ControllerRow& c : controllers)
+      csv << c.env << "," << c.row->method << "," << c.row->budget << "," << c.controller << "," << c.row->heldout.size()
+          << "," << csv_number(c.row->median) << "," << c.sine->heldout.size() << "," << csv_number(c.sine->median) << ","
+          << csv_number(c.ratio) << "," << csv_number(c.p) << "," << csv_number(c.p_holm) << "," << csv_number(c.a12)
+          << "\n";
+    write_file_atomically(opt.out_dir + "/controllers.csv", csv.str());
+  }
+
   // ---- table.md ----
   std::ostringstream md;
   const int trials = opt.simulation.trials;
@@ -883,6 +930,20 @@ void write_report(const SuiteOptions& opt) {
     }
     md << "\n![held-out score, fixed budget](" << t.name << "_fixed_budget.svg)\n![training score](" << t.name
        << ".svg)\n";
+  }
+  if (!controllers.empty()) {
+    md << "\n## Controllers compared\n\n"
+       << "Each closed-loop controller's held-out scores against the open-loop sine's, the same method and\n"
+       << "budget (so at equal simulations) in the same environment: two-sided Mann-Whitney U, Holm over\n"
+       << "this table (its own family), A12 = P(controller > sine) + P(=)/2, ratio = median over the sine's\n"
+       << "median (- when the sine's is not positive). controllers.csv has every number.\n\n"
+       << "| environment | method | budget | controller | n | held-out median | sine median | ratio | p | Holm p | A12 |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const ControllerRow& c : controllers)
+      md << "| " << c.env << " | " << c.row->method << " | " << c.row->budget << " | " << c.controller << " | "
+         << c.row->heldout.size() << " | " << fmt(c.row->median) << " | " << fmt(c.sine->median) << " | "
+         << (std::isnan(c.ratio) ? std::string("-") : fmt(c.ratio)) << " | " << fmt_stat(c.p) << " | "
+         << fmt_stat(c.p_holm) << " | " << fmt_stat(c.a12) << " |\n";
   }
   md << "\n![fixed-target ECDF over tasks](ecdf.svg)\n";
   write_file_atomically(opt.out_dir + "/table.md", md.str());

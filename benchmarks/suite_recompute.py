@@ -10,9 +10,13 @@ recomputes per task and budget: n, the median (numpy), the two-sided Mann-Whitne
 (scipy.stats.mannwhitneyu, alternative='two-sided', its default method) and Vargha-Delaney
 A12 (U1 / (n1 n2)) of each method against pagmo_cmaes and against the method with the best
 median, and Holm's correction over each family (every test against the peer; every test
-against the best). Exit 0 when every figure of stats.csv and table.md agrees to the
-tolerance, 1 otherwise (each difference listed), 2 for bad input.
+against the best). When the suite ran closed-loop tasks it also recomputes the section
+"Controllers compared" of table.md and controllers.csv: each ENV_cpg and ENV_neural task's
+held-out scores against ENV_sine's, the same method and budget, Holm over that table. Exit 0
+when every figure agrees to the tolerance, 1 otherwise (each difference listed), 2 for bad
+input.
 """
+import os
 import csv
 import math
 import re
@@ -115,8 +119,18 @@ def main():
     # table.md: | method | n | median [ci] | training | mark | p | Holm p | A12 | p vs best | Holm p | A12 |
     task = budget = None
     checked = 0
+    controller_rows = []  # the cells of table.md's "Controllers compared"
+    in_controllers = False
     with open(folder + "/table.md") as f:
         for line in f:
+            if line.startswith("## Controllers compared"):
+                in_controllers = True
+                task = budget = None
+                continue
+            if in_controllers:
+                if line.startswith("| ") and not line.startswith("| environment"):
+                    controller_rows.append([c.strip() for c in line.strip().strip("|").split("|")])
+                continue
             if line.startswith("## "):
                 task = line[3:].split(" ")[0]
             elif line.startswith("### "):
@@ -132,9 +146,37 @@ def main():
                 checked += 1
     if checked != len(stats):
         bad.append(f"table.md has {checked} rows, stats.csv {len(stats)}")
+
+    # Controllers compared: recomputed from runs.csv in table order, Holm over the table.
+    def sample(task, method, budget):
+        return [v[budget] for (t, m, s), v in sorted(runs.items()) if t == task and m == method and budget in v]
+
+    figs = []
+    for cells in controller_rows:
+        env, method, budget, controller = cells[0], cells[1], int(cells[2]), cells[3]
+        x, y = sample(env + "_" + controller, method, budget), sample(env + "_sine", method, budget)
+        res = mannwhitneyu(x, y, alternative="two-sided")
+        figs.append({"p": float(res.pvalue), "a12": float(res.statistic) / (len(x) * len(y)), "n": len(x)})
+    for fig, adj in zip(figs, holm([f["p"] for f in figs])):
+        fig["holm"] = adj
+    for cells, fig in zip(controller_rows, figs):
+        where = f"table.md controllers {tuple(cells[:4])}"
+        compare(where + " n", cells[4], float(fig["n"]))
+        for text, name in zip(cells[8:11], ("p", "holm", "a12")):
+            compare(f"{where} {name}", text, fig[name])
+    csv_path = folder + "/controllers.csv"
+    if controller_rows or os.path.exists(csv_path):
+        with open(csv_path, newline="") as f:
+            ctrl = list(csv.DictReader(f))
+        if len(ctrl) != len(controller_rows):
+            bad.append(f"controllers.csv has {len(ctrl)} rows, table.md {len(controller_rows)}")
+        for r, fig in zip(ctrl, figs):
+            for col, name in (("p_vs_sine", "p"), ("p_holm", "holm"), ("a12_vs_sine", "a12")):
+                compare(f"controllers.csv {r['environment']},{r['method']},{r['budget']},{r['controller']} {col}", r[col], fig[name])
     for b in bad:
         print(b)
-    print(f"{len(stats)} rows recomputed from runs.csv with scipy: {'all agree' if not bad else str(len(bad)) + ' differ'}"
+    extra = f" and {len(controller_rows)} controller comparisons" if controller_rows else ""
+    print(f"{len(stats)} rows{extra} recomputed from runs.csv with scipy: {'all agree' if not bad else str(len(bad)) + ' differ'}"
           f" (tolerance {tol:g})")
     return 1 if bad else 0
 

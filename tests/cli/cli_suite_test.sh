@@ -91,9 +91,13 @@ check "suite --list" 0 "$ADAM" bench suite --data "$DATA" --list
 contains "the list names the closed-loop tasks" "$T/out" "directed_neural  ($DATA/neural_snake.adam, weights, --target 20"
 contains "the list names the rough tasks" "$T/out" "rough_cpg  ($DATA/cpg_snake.adam, couplings,feedback, --terrain rough:0.3"
 C="$T/closed"
-check "suite: closed-loop tasks" 0 "$ADAM" bench suite --data "$DATA" --tasks directed_neural,rough_sine --methods random \
-  --seeds 2 --evals 2 --time 1 --settle 0 --trials 1 --quiet --out "$C"
-ok "closed-loop runs.csv: 2 tasks x 2 seeds" test "$(tail -n +2 "$C/runs.csv" | wc -l)" -eq 4
+check "suite: closed-loop tasks" 0 "$ADAM" bench suite --data "$DATA" --tasks directed_neural,directed_sine,rough_sine \
+  --methods random --seeds 3 --evals 2 --time 1 --settle 0 --trials 1 --quiet --out "$C"
+ok "closed-loop runs.csv: 3 tasks x 3 seeds" test "$(tail -n +2 "$C/runs.csv" | wc -l)" -eq 9
+contains "table.md compares the controllers" "$C/table.md" "| directed | random | 2 | neural | 3 |"
+ok "controllers.csv: one comparison (directed, neural against sine)" test "$(tail -n +2 "$C/controllers.csv" | wc -l)" -eq 1
+check "scipy recomputes the controller comparison" 0 "$PY" "$RECOMPUTE" "$C"
+contains "recomputation: controllers agree" "$T/out" "3 rows and 1 controller comparisons recomputed from runs.csv with scipy: all agree"
 contains "the directed robot keeps its controller" "$C/robots/directed_neural_random_2.adam" "CONTROLLER(neural)"
 check "adam fidelity on a directed robot" 0 "$ADAM" fidelity "$C/robots/directed_neural_random_2.adam" --time 1 --settle 0 \
   --protocol-trials 1 --trial-seed 2 --target 20 --json
