@@ -446,19 +446,46 @@ void start_folder(const fs::path& dir, const RunSettings& s) {
 std::string simulate_command(const RunSettings& s, const std::string& file) {
   const SimulationOptions d = default_simulation_options();
   std::string c = "adam simulate " + file + " --time " + format_number(s.simulation.time_s);
-  if (s.simulation.dt_s != d.dt_s) c += " --dt " + format_number(s.simulation.dt_s);
-  if (s.simulation.rng_seed != d.rng_seed) c += " --seed " + std::to_string(s.simulation.rng_seed);
-  if (s.simulation.cube_size_m != d.cube_size_m) c += " --cube-size " + format_number(s.simulation.cube_size_m);
   if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
-  if (s.simulation.engine != d.engine) c += std::string(" --engine ") + to_string(s.simulation.engine);
-  // Settings `adam simulate` has no option for: name them, so that nobody expects equality.
+  // The settings `adam simulate` has an option for, by their settings.json keys.
+  static const std::pair<const char*, const char*> kOptions[] = {
+      {"dt_s", "--dt"},
+      {"cube_size_m", "--cube-size"},
+      {"engine", "--engine"},
+      {"mujoco_integrator", "--mujoco-integrator"},
+      {"mujoco_substeps", "--mujoco-substeps"},
+      {"quick_iterations", "--iterations"},
+      {"trials", "--trials"},
+      {"trial_seed", "--trial-seed"},
+      {"statistic", "--statistic"},
+      {"trial_friction", "--trial-friction"},
+      {"settle_s", "--settle"},
+      {"max_motor_torque_nm", "--max-torque"},
+      {"max_motor_speed_rps", "--max-speed"},
+      {"control_hz", "--control-hz"},
+      {"sensor_noise", "--sensor-noise"},
+      {"motor_noise_deg", "--motor-noise"},
+      {"target_distance_m", "--target"},
+      {"target_bearing_deg", "--target-bearing"},
+      {"terrain", "--terrain"},
+      {"max_energy_gain", "--max-energy-gain"},
+  };
   const json run = sim_json(s.simulation), def = sim_json(d);
+  auto text = [](const json& v) {
+    if (v.is_null()) return std::string("inf");  // the JSON of an unlimited bound
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_number_float()) return format_number(v.get<double>());
+    return v.dump();
+  };
+  for (const auto& [key, flag] : kOptions)
+    if (run.contains(key) && run.at(key) != def.at(key)) c += std::string(" ") + flag + " " + text(run.at(key));
+  // Settings `adam simulate` has no option for: name them, so that nobody expects equality.
   std::string other;
   for (const auto& [key, value] : run.items()) {
-    if (key == "time_s" || key == "dt_s" || key == "rng_seed" || key == "cube_size_m" || key == "stepper" ||
-        key == "engine")
-      continue;
-    if (value != def.at(key)) other += (other.empty() ? "" : ", ") + key + " " + value.dump();
+    if (key == "time_s" || key == "stepper") continue;
+    bool has_option = false;
+    for (const auto& [k, flag] : kOptions) has_option = has_option || key == k;
+    if (!has_option && value != def.at(key)) other += (other.empty() ? "" : ", ") + key + " " + value.dump();
   }
   if (!other.empty()) c += "  (differs from its defaults in: " + other + "; see settings.json)";
   return c;

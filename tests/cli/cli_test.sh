@@ -126,6 +126,15 @@ check "terrain without a height" 2 "$ADAM" simulate "$DATA/worm.adam" --terrain 
 check "evolve on a terrain" 0 "$ADAM" evolve --terrain rough:0.2 --pop 4 --generations 1 --time 1 --trials 1 \
   --out "$T/rough" --quiet
 contains "the run records the terrain" "$T/rough/settings.json" '"terrain": "rough:0.2"'
+# The champion's reproduce line names every option simulate has, so it gives the fitness again.
+check "evolve, directed on rough ground" 0 "$ADAM" evolve --controller neural --target 8 --terrain rough:0.2 --motor-noise 1 \
+  --trials 2 --pop 4 --generations 1 --time 1 --out "$T/repro" --quiet --no-report
+REPRO=$(grep '^// reproduce: ' "$T/repro/best.adam" | sed 's|^// reproduce: adam ||; s|FILE|'"$T/repro/best.adam"'|')
+contains "the reproduce line names the new options" "$T/repro/best.adam" "--trials 2 --motor-noise 1 --target 8 --terrain rough:0.2"
+WANT=$(sed -n 's|^// fitness (progress) \([^ ]*\) m.*|\1|p' "$T/repro/best.adam")
+# shellcheck disable=SC2086
+check "the reproduce line runs" 0 "$ADAM" $REPRO --json
+contains "it reproduces the fitness" "$T/out" "\"fitness_m\": $WANT,"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
