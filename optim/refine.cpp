@@ -232,7 +232,8 @@ RefineEval evaluate_robot(const RobotSpec& robot, bool gate, const RefineOptions
     }
   }
   e.valid = ok;
-  if (!ok) e.fitness = o.penalty;
+  // Below every valid score: with a target progress can be far below the penalty's -1.
+  if (!ok) e.fitness = std::min(o.penalty, invalid_fitness(o.simulation) - 1.0);
   return e;
 }
 

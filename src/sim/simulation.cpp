@@ -954,6 +954,12 @@ std::array<double, 3> unturn(const std::array<double, 3>& p, double yaw_rad) {
 
 }  // namespace
 
+double invalid_fitness(const SimulationOptions& o) {
+  if (!(o.target_distance_m > 0)) return 0.0;
+  const double speed = std::isfinite(o.max_speed_mps) ? o.max_speed_mps : 100.0;
+  return -speed * o.time_s;
+}
+
 double target_progress(const SimResult& r) {
   if (!r.has_target) return 0.0;
   const auto gap = [&r](const std::array<double, 3>& p) { return std::hypot(r.target[0] - p[0], r.target[1] - p[1]); };
@@ -1014,10 +1020,13 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     r.has_target = has_target;
     if (has_target) r.target = {target.x(), target.y()};
     if (r.valid) r.fitness = has_target ? target_progress(r) : std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
+    else r.fitness = invalid_fitness(options);
     return r;
   } catch (const std::exception& e) {
     SimResult r;
     r.reason = e.what();
+    r.has_target = options.target_distance_m > 0;
+    r.fitness = invalid_fitness(options);
     return r;
   }
 }
@@ -1048,7 +1057,7 @@ SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statist
       out.valid = false;
       out.reason = (out.trials.size() > 1 ? "trial " + std::to_string(i) + ": " : std::string()) + t.reason;
     }
-    fit.push_back(t.valid ? t.fitness : 0.0);
+    fit.push_back(t.fitness);  // an invalid trial's is invalid_fitness() (0 without a target)
     out.steps += t.steps;
     out.wall_time_s += t.wall_time_s;
     out.ode_messages += t.ode_messages;
@@ -1062,7 +1071,8 @@ SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statist
     out.max_excess_energy_j = std::max(out.max_excess_energy_j, t.max_excess_energy_j);
     hash_bytes(out.state_hash, &t.state_hash, sizeof t.state_hash);
   }
-  out.fitness = out.valid ? apply_statistic(statistic, fit) : 0.0;
+  // Invalid: the least a trial scored, which is invalid_fitness() (0 without a target).
+  out.fitness = out.valid ? apply_statistic(statistic, fit) : (out.has_target ? *std::min_element(fit.begin(), fit.end()) : 0.0);
   return out;
 }
 

@@ -251,3 +251,22 @@ TEST(ParameterMap, ClosedLoopGenes) {
 
 }  // namespace
 }  // namespace adam
+
+namespace adam {
+namespace {
+
+TEST(Refine, AnInvalidDirectedCandidateScoresBelowEveryValidProgress) {
+  RefineOptions o;
+  o.simulation.time_s = 1;
+  o.simulation.trials = 1;
+  o.simulation.max_speed_mps = 0.01;  // invalid at once
+  const RobotSpec q = load_robot(kQuadruped);
+  EXPECT_EQ(evaluate_robot(q, false, o).fitness, o.penalty);  // no target: the penalty, -1
+  o.simulation.target_distance_m = 10;
+  const RefineEval e = evaluate_robot(q, false, o);
+  EXPECT_FALSE(e.valid);
+  EXPECT_LT(e.fitness, invalid_fitness(o.simulation));
+}
+
+}  // namespace
+}  // namespace adam

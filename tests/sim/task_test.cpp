@@ -255,3 +255,32 @@ TEST(NoiseMujoco, SeededPerturbationsOfTheRun) { expect_noise_in_runs<Engine::Mu
 
 }  // namespace
 }  // namespace adam
+
+// An invalid directed run is never better than walking away (Karl Sims' law: a score of 0
+// for a failure would reward failing once progress can be negative).
+namespace adam {
+namespace {
+
+TEST(Targets, AnInvalidDirectedRunScoresBelowEveryValidOne) {
+  SimulationOptions o = default_simulation_options();
+  o.time_s = 2;
+  o.trials = 2;
+  o.target_distance_m = 10;
+  o.max_speed_mps = 0.01;  // the sanity guard trips at once
+  EXPECT_EQ(invalid_fitness(o), -0.01 * 2);
+  const SimResult r = simulate(test::worm("sine"), o);
+  ASSERT_FALSE(r.valid);
+  EXPECT_EQ(r.fitness, invalid_fitness(o));
+  for (const SimResult& t : r.trials) EXPECT_EQ(t.fitness, invalid_fitness(o));
+  // Without a target an invalid run still scores 0, the least distance.
+  o.target_distance_m = 0;
+  EXPECT_EQ(invalid_fitness(o), 0.0);
+  EXPECT_EQ(simulate(test::worm("sine"), o).fitness, 0.0);
+  // A valid trial's progress is at least minus the distance walked, which the speed bound caps.
+  o = default_simulation_options();
+  o.target_distance_m = 10;
+  EXPECT_EQ(invalid_fitness(o), -100.0 * 10);
+}
+
+}  // namespace
+}  // namespace adam

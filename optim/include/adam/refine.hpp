@@ -93,7 +93,7 @@ struct RefineOptions {
   int max_evals = 200;                        ///< evaluation budget, start point included
   std::uint64_t seed = 0;                     ///< NLopt's random generator (global methods)
   double initial_step_rel = 0.1;              ///< local methods: first step, share of each range
-  double penalty = -1.0;                      ///< score of an invalid or failed candidate
+  double penalty = -1.0;                      ///< score of an invalid or failed candidate (with a target: at most invalid_fitness() - 1, below every valid progress)
   SimulationOptions simulation = default_simulation_options();
   /// Score of a valid run; default: SimResult::fitness (head distance, seed chapter 6).
   std::function<double(const SimResult&)> objective;

@@ -166,7 +166,7 @@ std::string check_options(const SimulationOptions& options);
 struct SimResult {
   bool valid = false;
   std::string reason;                    ///< why the run is invalid; empty when valid
-  double fitness = 0.0;                  ///< a trial's: planar distance of the head from its start, or with a target the progress towards it (m); 0 when invalid
+  double fitness = 0.0;                  ///< a trial's: planar distance of the head from its start, or with a target the progress towards it (m); invalid_fitness() when invalid
   std::array<double, 3> head_start{};    ///< head module origin at t = 0 (m)
   std::array<double, 3> head_end{};      ///< head module origin at the end (m)
   double time_s = 0.0;                   ///< simulated time reached
@@ -304,6 +304,12 @@ struct TrialSetup {
   double target_bearing_deg = 0.0;  ///< the target's bearing from the script's +x axis (with a target)
 };
 TrialSetup trial_setup(const SimulationOptions& options, int k);
+
+/// The fitness of an invalid trial or evaluation: 0 without a target (no valid distance is
+/// lower); with one, progress can be negative, so it is the least any valid trial can score,
+/// -(speed bound x time) with the sanity guard's max_speed_mps (100 m/s when unbounded):
+/// an invalid run is never better than walking away (docs/simulation.md, "Targets").
+double invalid_fitness(const SimulationOptions& options);
 
 /// Progress of a trial towards its target: the head's ground distance from the target at
 /// the start minus at the end (m; negative when it went away). 0 without a target.
