@@ -217,9 +217,11 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
   mj_forward(mm, d);
   warnings_at_start = warnings();
   traj.cube_size_m = model.cube_size_m;
-  traj.terrain_samples = terrain.samples;
-  traj.terrain_spacing_m = terrain.spacing_m;
-  traj.terrain_z = terrain.z;
+  if (opt.record_rate_hz > 0) {  // the ground of a recording, for the replay page
+    traj.terrain_samples = terrain.samples;
+    traj.terrain_spacing_m = terrain.spacing_m;
+    traj.terrain_z = terrain.z;
+  }
   traj.cube_local.resize(model.cube_body.size());
   for (const SimBody& b : model.bodies) {
     traj.body_cubes.push_back(b.cubes);

@@ -383,9 +383,11 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   terrain = make_terrain(opt);
   sink_z = -(cube_size + terrain.depth_m);
   plane = dCreatePlane(nullptr, 0, 0, 1, terrain.flat() ? 0.0 : -(terrain.depth_m + cube_size));
-  traj.terrain_samples = terrain.samples;
-  traj.terrain_spacing_m = terrain.spacing_m;
-  traj.terrain_z = terrain.z;
+  if (opt.record_rate_hz > 0) {  // the ground of a recording, for the replay page
+    traj.terrain_samples = terrain.samples;
+    traj.terrain_spacing_m = terrain.spacing_m;
+    traj.terrain_z = terrain.z;
+  }
   if (!terrain.flat()) {
     // ODE's heightfield has its height along its local y and its samples in local x and z;
     // turned so that local y is world z (and local z is world -y), sample (x, z) of the

@@ -203,7 +203,7 @@ struct Trajectory {
   std::vector<std::array<double, 7>> cube_local; ///< [2*modules] cube pose in its body: x y z qw qx qy qz
   std::vector<double> times_s;                   ///< [frames]
   std::vector<std::vector<std::array<double, 7>>> frames;  ///< [frames][bodies] x y z qw qx qy qz
-  // The run's ground and target, in the world frame, for a viewer.
+  // The run's ground (when recording) and target, in the world frame, for a viewer.
   int terrain_samples = 0;                       ///< per side of the terrain's grid; 0: flat ground at z = 0
   double terrain_spacing_m = 0;                  ///< between samples; the grid is centred on the origin
   std::vector<double> terrain_z;                 ///< [iy * samples + ix] heights (adam/terrain.hpp)
