@@ -174,7 +174,7 @@ std::vector<Task> closed_loop_tasks(const std::string& data_dir, double time_s) 
     for (const Controller& c : controllers) {
       Task task{std::string(env) + "_" + c.name, data_dir + "/" + c.script, c.params, time_s};
       if (std::string(env) == "directed") task.target_distance_m = 20;
-      if (std::string(env) == "rough") task.terrain = "rough:0.3";
+      if (std::string(env) == "rough") task.terrain = "rough:0.6";
       t.push_back(task);
     }
   return t;

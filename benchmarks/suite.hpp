@@ -31,7 +31,7 @@ struct Task {
   // The task's environment (docs/suite.md, "Closed-loop tasks"): when set it replaces the
   // suite's --target and --terrain for this task's runs.
   double target_distance_m = 0;  ///< a directed task's target distance (0: the suite's)
-  std::string terrain;           ///< "rough:0.3" etc. (empty: the suite's)
+  std::string terrain;           ///< "rough:0.6" etc. (empty: the suite's)
 };
 
 /// The default tasks (scripts in the data folder): the quadruped's phases; its phases and
@@ -41,7 +41,7 @@ std::vector<Task> default_tasks(const std::string& data_dir, double time_s);
 /// The closed-loop tasks (not run by default; --tasks names them): the snake of snake.adam
 /// under the open-loop sine, a CPG and a CTRNN (snake.adam, cpg_snake.adam,
 /// neural_snake.adam), each in three environments: directed (a target 20 cubes away in any
-/// direction, progress), rough (rough:0.3, distance) and flat (distance):
+/// direction, progress), rough (rough:0.6, distance) and flat (distance):
 /// {directed,rough,flat}_{sine,cpg,neural}.
 std::vector<Task> closed_loop_tasks(const std::string& data_dir, double time_s);
 /// The default methods: each NLopt algorithm, the GA restricted to the parameters ("ga"),

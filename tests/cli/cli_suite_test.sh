@@ -89,7 +89,7 @@ contains "refusal names the file and line" "$T/err" "$T/old/runs.csv:1:"
 # reproduces its held-out progress.
 check "suite --list" 0 "$ADAM" bench suite --data "$DATA" --list
 contains "the list names the closed-loop tasks" "$T/out" "directed_neural  ($DATA/neural_snake.adam, weights, --target 20"
-contains "the list names the rough tasks" "$T/out" "rough_cpg  ($DATA/cpg_snake.adam, couplings,feedback, --terrain rough:0.3"
+contains "the list names the rough tasks" "$T/out" "rough_cpg  ($DATA/cpg_snake.adam, couplings,feedback, --terrain rough:0.6"
 C="$T/closed"
 check "suite: closed-loop tasks" 0 "$ADAM" bench suite --data "$DATA" --tasks directed_neural,directed_sine,rough_sine \
   --methods random --seeds 3 --evals 2 --time 1 --settle 0 --trials 1 --quiet --out "$C"
