@@ -509,19 +509,8 @@ constexpr const char* kHeldOutRule =
 
 /// The command-line option of a recorded field, for messages.
 std::string option_of(const std::string& key) {
-  static const std::map<std::string, std::string> kOptions = {
-      {"time_s", "--time"},           {"dt_s", "--dt"},
-      {"stepper", "--exact/--quick"}, {"quick_iterations", "--iterations"},
-      {"trials", "--trials"},         {"trial_seed", "--trial-seed"},
-      {"statistic", "--statistic"},   {"settle_s", "--settle"},
-      {"max_motor_torque_nm", "--max-torque"}, {"max_motor_speed_rps", "--max-speed"},
-      {"max_energy_gain", "--max-energy-gain"}, {"control_hz", "--control-hz"},
-      {"sensor_noise", "--sensor-noise"},     {"motor_noise_deg", "--motor-noise"},
-      {"target_distance_m", "--target"},      {"target_bearing_deg", "--target-bearing"},
-      {"terrain", "--terrain"},
-  };
-  const auto it = kOptions.find(key);
-  return it != kOptions.end() ? it->second : key + " (--legacy-physics)";
+  const char* flag = simulation_option_flag(key);
+  return flag ? flag : key + " (--legacy-physics)";
 }
 
 }  // namespace

@@ -443,12 +443,10 @@ void start_folder(const fs::path& dir, const RunSettings& s) {
 
 }  // namespace
 
-std::string simulate_command(const RunSettings& s, const std::string& file) {
-  const SimulationOptions d = default_simulation_options();
-  std::string c = "adam simulate " + file + " --time " + format_number(s.simulation.time_s);
-  if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
-  // The settings `adam simulate` has an option for, by their settings.json keys.
-  static const std::pair<const char*, const char*> kOptions[] = {
+const std::vector<std::pair<const char*, const char*>>& simulation_option_flags() {
+  static const std::vector<std::pair<const char*, const char*>> kFlags = {
+      {"time_s", "--time"},
+      {"stepper", "--exact/--quick"},
       {"dt_s", "--dt"},
       {"cube_size_m", "--cube-size"},
       {"engine", "--engine"},
@@ -470,6 +468,19 @@ std::string simulate_command(const RunSettings& s, const std::string& file) {
       {"terrain", "--terrain"},
       {"max_energy_gain", "--max-energy-gain"},
   };
+  return kFlags;
+}
+
+const char* simulation_option_flag(const std::string& key) {
+  for (const auto& [k, flag] : simulation_option_flags())
+    if (key == k) return flag;
+  return nullptr;
+}
+
+std::string simulate_command(const RunSettings& s, const std::string& file) {
+  const SimulationOptions d = default_simulation_options();
+  std::string c = "adam simulate " + file + " --time " + format_number(s.simulation.time_s);
+  if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
   const json run = sim_json(s.simulation), def = sim_json(d);
   auto text = [](const json& v) {
     if (v.is_null()) return std::string("inf");  // the JSON of an unlimited bound
@@ -477,15 +488,13 @@ std::string simulate_command(const RunSettings& s, const std::string& file) {
     if (v.is_number_float()) return format_number(v.get<double>());
     return v.dump();
   };
-  for (const auto& [key, flag] : kOptions)
-    if (run.contains(key) && run.at(key) != def.at(key)) c += std::string(" ") + flag + " " + text(run.at(key));
+  for (const auto& [key, flag] : simulation_option_flags())
+    if (std::string(key) != "time_s" && std::string(key) != "stepper" && run.contains(key) && run.at(key) != def.at(key))
+      c += std::string(" ") + flag + " " + text(run.at(key));
   // Settings `adam simulate` has no option for: name them, so that nobody expects equality.
   std::string other;
   for (const auto& [key, value] : run.items()) {
-    if (key == "time_s" || key == "stepper") continue;
-    bool has_option = false;
-    for (const auto& [k, flag] : kOptions) has_option = has_option || key == k;
-    if (!has_option && value != def.at(key)) other += (other.empty() ? "" : ", ") + key + " " + value.dump();
+    if (!simulation_option_flag(key) && value != def.at(key)) other += (other.empty() ? "" : ", ") + key + " " + value.dump();
   }
   if (!other.empty()) c += "  (differs from its defaults in: " + other + "; see settings.json)";
   return c;

@@ -32,13 +32,13 @@ const std::vector<FitnessFunction>& fitness_functions() {
 }
 
 double score(const FitnessFunction& f, const SimResult& r) {
-  // An invalid result with a target scores its fitness, the floor invalid_fitness() (progress
-  // may be negative: 0 would reward failing over walking away).
-  if (!r.valid) return r.has_target ? r.fitness : 0.0;
+  // An invalid result scores its fitness, which simulate() set to invalid_fitness(): 0, or
+  // with a target the floor below every valid progress.
+  if (!r.valid) return r.fitness;
   if (r.trials.empty()) return f.score(r);
   std::vector<double> v;
   v.reserve(r.trials.size());
-  for (const SimResult& t : r.trials) v.push_back(t.valid ? f.score(t) : (t.has_target ? t.fitness : 0.0));
+  for (const SimResult& t : r.trials) v.push_back(t.valid ? f.score(t) : t.fitness);
   return apply_statistic(r.statistic, std::move(v));
 }
 

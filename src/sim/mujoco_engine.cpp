@@ -90,8 +90,7 @@ struct MujocoSimulation::Impl {
   std::vector<Motor> motors;    // powered hinges
   std::vector<int> module_qadr;  // [modules] qpos address of the module's hinge, -1 rigid
   int floor_geom = 0;
-  int floor_below_geom = -1;    // with a terrain: the fallback plane below its grid
-  Terrain terrain;
+  double sink_z = -1.0;         // a body's centre below this sank through the ground
   int root_dof = 0;             // dof address of the free joint (linear part first)
 
   std::int64_t steps = 0;
@@ -152,7 +151,8 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
   }
   install_handlers();
-  terrain = make_terrain(opt);
+  const Terrain terrain = make_terrain(opt);
+  sink_z = -(model.cube_size_m + terrain.depth_m);
   const std::string xml = mjcf(model, opt, "adam", &terrain);
   {
     // The XML parser keeps global state in MuJoCo 2.2: one load at a time.
@@ -189,7 +189,6 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
   for (std::size_t b = 0; b < model.bodies.size(); ++b)
     body_id[b] = mj_name2id(mm, mjOBJ_BODY, model.bodies[b].name.c_str());
   floor_geom = mj_name2id(mm, mjOBJ_GEOM, "floor");
-  floor_below_geom = mj_name2id(mm, mjOBJ_GEOM, "floor_below");
   root_dof = mm->jnt_dofadr[mj_name2id(mm, mjOBJ_JOINT, "root")];
   module_qadr.assign(model.module_count(), -1);
   for (const SimJoint& j : model.joints) {
@@ -217,11 +216,7 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
   mj_forward(mm, d);
   warnings_at_start = warnings();
   traj.cube_size_m = model.cube_size_m;
-  if (opt.record_rate_hz > 0) {  // the ground of a recording, for the replay page
-    traj.terrain_samples = terrain.samples;
-    traj.terrain_spacing_m = terrain.spacing_m;
-    traj.terrain_z = terrain.z;
-  }
+  if (opt.record_rate_hz > 0) record_terrain(traj, terrain);  // the ground of a recording, for the replay page
   traj.cube_local.resize(model.cube_body.size());
   for (const SimBody& b : model.bodies) {
     traj.body_cubes.push_back(b.cubes);
@@ -356,7 +351,7 @@ void MujocoSimulation::Impl::after_substep() {
   prev_root_v = v;
   max_speed2 = std::max(max_speed2, speed * speed);
   for (int b = 1; b < mm->nbody; ++b)
-    if (d->xipos[3 * b + 2] <= -(model.cube_size_m + terrain.depth_m)) {
+    if (d->xipos[3 * b + 2] <= sink_z) {
       reason = "body " + std::to_string(b - 1) + " sank through the ground (centre at z = " + num(d->xipos[3 * b + 2]) +
                " m) at t = " + num(time()) + " s";
       valid = false;

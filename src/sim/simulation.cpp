@@ -383,11 +383,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   terrain = make_terrain(opt);
   sink_z = -(cube_size + terrain.depth_m);
   plane = dCreatePlane(nullptr, 0, 0, 1, terrain.flat() ? 0.0 : -(terrain.depth_m + cube_size));
-  if (opt.record_rate_hz > 0) {  // the ground of a recording, for the replay page
-    traj.terrain_samples = terrain.samples;
-    traj.terrain_spacing_m = terrain.spacing_m;
-    traj.terrain_z = terrain.z;
-  }
+  if (opt.record_rate_hz > 0) record_terrain(traj, terrain);  // the ground of a recording, for the replay page
   if (!terrain.flat()) {
     // ODE's heightfield has its height along its local y and its samples in local x and z;
     // turned so that local y is world z (and local z is world -y), sample (x, z) of the
@@ -1073,8 +1069,8 @@ SimResult aggregate_trials(std::vector<SimResult> trials, TrialStatistic statist
     out.max_excess_energy_j = std::max(out.max_excess_energy_j, t.max_excess_energy_j);
     hash_bytes(out.state_hash, &t.state_hash, sizeof t.state_hash);
   }
-  // Invalid: the least a trial scored, which is invalid_fitness() (0 without a target).
-  out.fitness = out.valid ? apply_statistic(statistic, fit) : (out.has_target ? *std::min_element(fit.begin(), fit.end()) : 0.0);
+  // Invalid: the least a trial scored, an invalid trial's invalid_fitness() (0 without a target).
+  out.fitness = out.valid ? apply_statistic(statistic, fit) : *std::min_element(fit.begin(), fit.end());
   return out;
 }
 

@@ -103,4 +103,10 @@ Terrain make_terrain(const SimulationOptions& o) {
   return t;
 }
 
+void record_terrain(Trajectory& trajectory, const Terrain& terrain) {
+  trajectory.terrain_samples = terrain.samples;
+  trajectory.terrain_spacing_m = terrain.spacing_m;
+  trajectory.terrain_z = terrain.z;
+}
+
 }  // namespace adam

@@ -57,6 +57,13 @@ RunSettings settings_from_json(const std::string& text);
 /// fields' names (time_s, dt_s, stepper, trials, trial_seed, ...; an actuator limit that is
 /// off is null). Also the record of `adam bench suite` (OUT/settings.json).
 std::string simulation_options_to_json(const SimulationOptions& options);
+/// The shared command-line options (src/cli/sim_options.cpp, `adam simulate`'s --cube-size)
+/// of the keys of simulation_options_to_json(), in the order commands print them: {key,
+/// option}. "stepper" is "--exact/--quick". Keys not listed have no option (--legacy-physics
+/// and the settings of the convergence study set them).
+const std::vector<std::pair<const char*, const char*>>& simulation_option_flags();
+/// The option of one key, nullptr when it has none.
+const char* simulation_option_flag(const std::string& key);
 
 /// Thrown when the output folder exists and --force was not given (a usage error, exit 2).
 class OutputFolderExists : public std::invalid_argument {

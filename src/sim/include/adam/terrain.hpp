@@ -39,4 +39,7 @@ struct Terrain {
 /// cubes across.
 Terrain make_terrain(const SimulationOptions& options);
 
+/// Copies the terrain's grid into a recording for the replay page (nothing for flat ground).
+void record_terrain(Trajectory& trajectory, const Terrain& terrain);
+
 }  // namespace adam
