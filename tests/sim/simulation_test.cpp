@@ -3,8 +3,10 @@
 #include "adam/simulation.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -392,11 +394,13 @@ TEST(Simulation, RecordsTrajectoryAtTheRequestedRate) {
   EXPECT_NEAR(tr.times_s[10], 0.5, 1e-9);
   EXPECT_EQ(tr.frames[0].size(), static_cast<std::size_t>(sim.body_count()));
   EXPECT_EQ(tr.body_cubes.size(), static_cast<std::size_t>(sim.body_count()));
-  const std::string path = testing::TempDir() + "/adam_traj.json";
+  const std::string path = testing::TempDir() + "/adam_traj_" + std::to_string(::getpid()) + ".json";
   write_trajectory_json(tr, path);
   std::FILE* f = std::fopen(path.c_str(), "r");
-  ASSERT_NE(f, nullptr);
-  std::fclose(f);
+  const bool written = f != nullptr;
+  if (f) std::fclose(f);
+  std::remove(path.c_str());
+  EXPECT_TRUE(written) << path;
 }
 
 }  // namespace
