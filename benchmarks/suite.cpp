@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "adam/evolution_run.hpp"
+#include "adam/fidelity.hpp"
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
 #include "adam/splitmix.hpp"
@@ -148,12 +149,12 @@ RefineOptions base_options(const Task& task, std::uint64_t seed, const Simulatio
 
 std::vector<Task> default_tasks(const std::string& data_dir, double time_s) {
   std::vector<Task> t = {
-      {"quad_phase", data_dir + "/quadruped.adam", "phase", time_s},
-      {"quad_phase_amp", data_dir + "/quadruped.adam", "phase,amplitude", time_s},
-      {"worm_phase", data_dir + "/worm.adam", "phase", time_s},
-      {"evolved_phase", data_dir + "/evolved.adam", "phase", time_s},
-      {"champion_phase", data_dir + "/champion.adam", "phase", time_s},
-      {"quad_full", data_dir + "/quadruped.adam", "phase,amplitude,frequency", time_s},
+      {"quad_phase", data_dir + "/quadruped.adam", "phase", time_s, 0, ""},
+      {"quad_phase_amp", data_dir + "/quadruped.adam", "phase,amplitude", time_s, 0, ""},
+      {"worm_phase", data_dir + "/worm.adam", "phase", time_s, 0, ""},
+      {"evolved_phase", data_dir + "/evolved.adam", "phase", time_s, 0, ""},
+      {"champion_phase", data_dir + "/champion.adam", "phase", time_s, 0, ""},
+      {"quad_full", data_dir + "/quadruped.adam", "phase,amplitude,frequency", time_s, 0, ""},
   };
   return t;
 }
@@ -172,7 +173,7 @@ std::vector<Task> closed_loop_tasks(const std::string& data_dir, double time_s) 
   std::vector<Task> t;
   for (const char* env : {"directed", "rough", "flat"})
     for (const Controller& c : controllers) {
-      Task task{std::string(env) + "_" + c.name, data_dir + "/" + c.script, c.params, time_s};
+      Task task{std::string(env) + "_" + c.name, data_dir + "/" + c.script, c.params, time_s, 0, ""};
       if (std::string(env) == "directed") task.target_distance_m = 20;
       if (std::string(env) == "rough") task.terrain = "rough:0.6";
       t.push_back(task);
@@ -327,6 +328,66 @@ std::string key(const std::string& task, const std::string& method, std::uint64_
   return task + "|" + method + "|" + std::to_string(seed);
 }
 
+/// An exclusive lock on a file of the results folder, held while alive; the file goes with it
+/// (removed while still held).
+class FolderLock {
+ public:
+  FolderLock(std::string path, const std::string& busy) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR, 0644);
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (fd_ >= 0) ::close(fd_);
+      throw std::runtime_error(busy);
+    }
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock() {
+    ::unlink(path_.c_str());
+    ::close(fd_);
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+/// Opens a results file to append lines to: a new or empty file gets `header`, and a file whose
+/// last line was cut by a kill gets its newline first, so the next line does not join it.
+std::ofstream open_lines(const std::string& path, const char* header) {
+  bool fresh = true, ends_with_newline = true;
+  {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (in && in.tellg() > 0) {
+      fresh = false;
+      in.seekg(-1, std::ios::end);
+      ends_with_newline = in.get() == '\n';
+    }
+  }
+  std::ofstream out(path, std::ios::app);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  if (fresh) out << header << "\n";
+  if (!ends_with_newline) out << "\n";
+  out << std::flush;
+  return out;
+}
+
+/// Throws unless settings_path (a suite's settings.json) records opt.simulation.
+void check_settings(const std::string& settings_path, const SuiteOptions& opt) {
+  std::ifstream in(settings_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string diff;
+  try {
+    diff = settings_difference(text.str(), opt.simulation);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(settings_path + ": " + e.what());
+  }
+  if (!diff.empty())
+    throw std::invalid_argument(opt.out_dir + " holds runs made with other simulation options (" + diff +
+                                "); continue it with its recorded options (" + settings_path +
+                                ") or give another --out");
+}
+
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   if (v.empty()) return NAN;
@@ -385,36 +446,13 @@ int run_suite(const SuiteOptions& opt) {
   namespace fs = std::filesystem;
   fs::create_directories(opt.out_dir);
   // One suite per folder at a time: a second one would run the same jobs twice.
-  const std::string lock_path = opt.out_dir + "/.lock";
-  const int lock_fd = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
-  if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
-    throw std::runtime_error("another adam bench suite is running on " + opt.out_dir);
-  struct Unlock {  // the lock file goes with the lock (removed while still held)
-    int fd;
-    std::string path;
-    ~Unlock() {
-      ::unlink(path.c_str());
-      ::close(fd);
-    }
-  } unlock{lock_fd, lock_path};
+  const FolderLock lock(opt.out_dir + "/.lock", "another adam bench suite is running on " + opt.out_dir);
   const std::string runs_path = opt.out_dir + "/runs.csv";
   // The physics of the runs already here must be the physics of the runs to come: one table
   // of runs made with two settings would compare nothing.
   const std::string settings_path = opt.out_dir + "/settings.json";
   if (fs::exists(settings_path)) {
-    std::ifstream in(settings_path);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string diff;
-    try {
-      diff = settings_difference(text.str(), opt.simulation);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(settings_path + ": " + e.what());
-    }
-    if (!diff.empty())
-      throw std::invalid_argument(opt.out_dir + " holds runs made with other simulation options (" + diff +
-                                  "); continue it with its recorded options (" + settings_path +
-                                  ") or give another --out");
+    check_settings(settings_path, opt);
   } else {
     if (!read_runs(runs_path).empty())
       std::fprintf(stderr,
@@ -439,10 +477,7 @@ int run_suite(const SuiteOptions& opt) {
       for (int s = 1; s <= opt.seeds; ++s)  // every seed: its trials differ, deterministic methods too
         if (!done.count(key(t.name, m, static_cast<std::uint64_t>(s)))) jobs.push_back({&t, m, static_cast<std::uint64_t>(s)});
   }
-  const bool fresh = !fs::exists(runs_path);
-  std::ofstream out(runs_path, std::ios::app);
-  if (!out) throw std::runtime_error("cannot write " + runs_path);
-  if (fresh) out << kRunsHeader << "\n" << std::flush;
+  std::ofstream out = open_lines(runs_path, kRunsHeader);
   std::mutex mu;
   std::atomic<std::size_t> next{0};
   std::atomic<int> finished{0};
@@ -493,6 +528,171 @@ int run_suite(const SuiteOptions& opt) {
     for (int w = 0; w < workers; ++w) pool.emplace_back(work);
     for (auto& t : pool) t.join();
   }
+  if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
+  out.close();
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+  write_report(opt);
+  return finished.load();
+}
+
+namespace {
+
+constexpr const char* kFidelityHeader =
+    "task,method,seed,trustworthy,score,heldout,dt2,dt4,other_engine,min_retention,reasons";
+
+std::string fidelity_number(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
+double fidelity_field(const std::string& f) { return f.empty() ? NAN : std::stod(f); }
+
+/// The fidelity.csv line of one check (the reasons last, commas in them made semicolons).
+FidelityRecord fidelity_record(const RunRecord& run, const FidelityReport& rep) {
+  FidelityRecord f;
+  f.task = run.task;
+  f.method = run.method;
+  f.seed = run.seed;
+  f.trustworthy = rep.trustworthy;
+  f.score = rep.score;
+  for (const FidelityVariant& v : rep.variants) {
+    if (v.name == "default") f.heldout = v.median;
+    else if (v.name == "dt/2") f.dt2 = v.median;
+    else if (v.name == "dt/4") f.dt4 = v.median;
+    else if (!v.in_verdict) f.other_engine = v.median;
+    if (v.in_verdict && !(v.retention >= f.min_retention)) f.min_retention = v.retention;
+  }
+  for (const std::string& r : rep.reasons) f.reasons += (f.reasons.empty() ? "" : "; ") + r;
+  std::replace(f.reasons.begin(), f.reasons.end(), ',', ';');
+  std::replace(f.reasons.begin(), f.reasons.end(), '\n', ' ');
+  return f;
+}
+
+std::string fidelity_line(const FidelityRecord& f) {
+  return f.task + "," + f.method + "," + std::to_string(f.seed) + "," + (f.trustworthy ? "1" : "0") + "," +
+         fidelity_number(f.score) + "," + fidelity_number(f.heldout) + "," + fidelity_number(f.dt2) + "," +
+         fidelity_number(f.dt4) + "," + fidelity_number(f.other_engine) + "," + fidelity_number(f.min_retention) + "," +
+         f.reasons;
+}
+
+}  // namespace
+
+std::vector<FidelityRecord> read_fidelity(const std::string& path) {
+  std::vector<FidelityRecord> out;
+  std::ifstream in(path);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (number == 1 && line != kFidelityHeader)
+      throw std::invalid_argument(path + ":1: not a fidelity.csv (header '" + line.substr(0, 80) + "', expected '" +
+                                  kFidelityHeader + "')");
+    if (number == 1 || line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; f.size() < 10 && std::getline(ss, x, ',');) f.push_back(x);
+    std::string reasons;
+    if (f.size() == 10 && !std::getline(ss, reasons)) reasons.clear();
+    if (f.size() != 10 || (f[3] != "0" && f[3] != "1")) continue;  // a line cut by a kill: checked again
+    try {
+      FidelityRecord r;
+      r.task = f[0];
+      r.method = f[1];
+      r.seed = std::stoull(f[2]);
+      r.trustworthy = f[3] == "1";
+      r.score = std::stod(f[4]);
+      r.heldout = std::stod(f[5]);
+      r.dt2 = fidelity_field(f[6]);
+      r.dt4 = fidelity_field(f[7]);
+      r.other_engine = fidelity_field(f[8]);
+      r.min_retention = fidelity_field(f[9]);
+      r.reasons = reasons;
+      out.push_back(std::move(r));
+    } catch (const std::exception&) {  // a number cut short: checked again
+    }
+  }
+  return out;
+}
+
+int run_fidelity(const SuiteOptions& opt) {
+  namespace fs = std::filesystem;
+  const std::string settings_path = opt.out_dir + "/settings.json";
+  if (!fs::exists(settings_path))
+    throw std::invalid_argument(opt.out_dir + ": no settings.json, so no suite to check (run adam bench suite first)");
+  const FolderLock lock(opt.out_dir + "/.fidelity.lock", "another fidelity check is running on " + opt.out_dir);
+  // The checks re-run each robot on its run's trials: the same physics as its runs.
+  check_settings(settings_path, opt);
+  const std::string path = opt.out_dir + "/fidelity.csv";
+  std::set<std::string> done;
+  for (const FidelityRecord& f : read_fidelity(path)) done.insert(key(f.task, f.method, f.seed));
+  const std::vector<RunRecord> runs = read_runs(opt.out_dir + "/runs.csv");
+  struct Job {
+    const Task* task;
+    const RunRecord* run;
+    std::string robot;
+  };
+  std::vector<Job> jobs;
+  std::set<std::string> queued;
+  int missing = 0;
+  for (const Task& t : opt.tasks)
+    for (const std::string& m : opt.methods)
+      for (const RunRecord& r : runs) {
+        if (r.task != t.name || r.method != m || r.seed < 1 || r.seed > static_cast<std::uint64_t>(opt.seeds) ||
+            static_cast<int>(r.best.size()) < opt.budget)
+          continue;
+        const std::string k = key(r.task, r.method, r.seed);
+        if (done.count(k) || !queued.insert(k).second) continue;  // the first line of a run counts, as in the table
+        const std::string robot = opt.out_dir + "/robots/" + r.task + "_" + r.method + "_" + std::to_string(r.seed) + ".adam";
+        if (!fs::exists(robot)) {
+          ++missing;
+          continue;
+        }
+        jobs.push_back({&t, &r, robot});
+      }
+  if (missing > 0)
+    std::fprintf(stderr, "adam bench suite: warning: %d run%s in %s/runs.csv ha%s no robot in robots/ (a suite from before "
+                         "robots were kept): not checked\n",
+                 missing, missing == 1 ? "" : "s", opt.out_dir.c_str(), missing == 1 ? "s" : "ve");
+  std::ofstream out = open_lines(path, kFidelityHeader);
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> finished{0};
+  std::string first_error;
+  const auto t0 = std::chrono::steady_clock::now();
+  int workers = opt.workers > 0 ? opt.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  workers = std::min<int>(workers, static_cast<int>(std::max<std::size_t>(1, jobs.size())));
+  auto work = [&] {
+    for (;;) {
+      if (opt.stop && opt.stop->load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= jobs.size()) return;
+      const Job& job = jobs[i];
+      try {
+        const RobotSpec robot = load_robot(job.robot);
+        const RefineOptions o = base_options(*job.task, job.run->seed, opt.simulation);
+        const FidelityRecord f = fidelity_record(*job.run, check_fidelity(robot, o.simulation, kHeldOutTrials, 1));
+        std::lock_guard<std::mutex> guard(mu);
+        out << fidelity_line(f) << "\n" << std::flush;
+        const int n = ++finished;
+        if (opt.progress) {
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::fprintf(stderr, "\rfidelity: %d/%zu robots  last %s/%s/%llu %s  ETA %.0f s    ", n, jobs.size(),
+                       f.task.c_str(), f.method.c_str(), static_cast<unsigned long long>(f.seed),
+                       f.trustworthy ? "trustworthy" : "NOT trustworthy",
+                       el / n * static_cast<double>(jobs.size() - static_cast<std::size_t>(n)));
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> guard(mu);
+        if (first_error.empty()) first_error = job.robot + ": " + e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
   if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
   out.close();
   if (!first_error.empty()) throw std::runtime_error(first_error);
@@ -933,6 +1133,50 @@ void write_report(const SuiteOptions& opt) {
          << c.row->heldout.size() << " | " << fmt(c.row->median) << " | " << fmt(c.sine->median) << " | "
          << (std::isnan(c.ratio) ? std::string("-") : fmt(c.ratio)) << " | " << fmt_stat(c.p) << " | "
          << fmt_stat(c.p_holm) << " | " << fmt_stat(c.a12) << " |\n";
+  }
+  // ---- Fidelity of the final robots (run_fidelity(), fidelity.csv) ----
+  {
+    std::map<std::string, std::map<std::string, std::vector<FidelityRecord>>> checked;  // task -> method
+    std::set<std::string> seen;
+    for (FidelityRecord& f : read_fidelity(opt.out_dir + "/fidelity.csv")) {
+      auto t = by.find(f.task);
+      if (t == by.end()) continue;
+      auto m = t->second.find(f.method);
+      if (m == t->second.end() || !m->second.count(f.seed) || !seen.insert(key(f.task, f.method, f.seed)).second) continue;
+      checked[f.task][f.method].push_back(std::move(f));
+    }
+    bool any = false;
+    for (const Task& t : opt.tasks) any = any || checked.count(t.name);
+    if (any) {
+      auto median_of = [](const std::vector<FidelityRecord>& v, double FidelityRecord::*field, bool trusted_only) {
+        std::vector<double> x;
+        for (const FidelityRecord& f : v)
+          if (!std::isnan(f.*field) && (!trusted_only || f.trustworthy)) x.push_back(f.*field);
+        return x.empty() ? std::string("-") : fmt(stats::median(x));
+      };
+      md << "\n## Fidelity of the final robots\n\n"
+         << "`adam bench suite --fidelity`: each run's robot at the budget, checked by `adam fidelity` on the\n"
+         << "run's own trials (its training trials, then the " << kHeldOutTrials
+         << " held-out ones at dt, dt/2 and dt/4, and in the other\n"
+         << "engine, which is reported and not part of the verdict). Medians over the checked runs of each\n"
+         << "method; fidelity.csv has every run's figures and the reasons of every failed check.\n\n"
+         << "| task | method | checked | trustworthy | held-out median | of the trustworthy | dt/4 median | other engine median |\n"
+         << "|---|---|---|---|---|---|---|---|\n";
+      for (const Task& t : opt.tasks) {
+        auto ct = checked.find(t.name);
+        if (ct == checked.end()) continue;
+        for (const std::string& m : opt.methods) {
+          auto cm = ct->second.find(m);
+          if (cm == ct->second.end()) continue;
+          const std::vector<FidelityRecord>& v = cm->second;
+          const auto trusted = std::count_if(v.begin(), v.end(), [](const FidelityRecord& f) { return f.trustworthy; });
+          md << "| " << t.name << " | " << m << " | " << v.size() << " | " << trusted << " | "
+             << median_of(v, &FidelityRecord::heldout, false) << " | " << median_of(v, &FidelityRecord::heldout, true)
+             << " | " << median_of(v, &FidelityRecord::dt4, false) << " | "
+             << median_of(v, &FidelityRecord::other_engine, false) << " |\n";
+        }
+      }
+    }
   }
   md << "\n![fixed-target ECDF over tasks](ecdf.svg)\n";
   write_file_atomically(opt.out_dir + "/table.md", md.str());

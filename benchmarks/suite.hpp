@@ -12,6 +12,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -125,6 +126,32 @@ struct SuiteOptions {
 /// settings.json (a suite from before they were recorded) is continued with a warning on
 /// stderr, and settings.json is written.
 int run_suite(const SuiteOptions& options);
+
+/// One line of out_dir/fidelity.csv: the fidelity check (check_fidelity()) of one run's final
+/// robot on that run's own trials, the training ones and the held-out ones the suite scored it
+/// on (so `heldout` is the suite's held-out score at the budget).
+struct FidelityRecord {
+  std::string task, method;
+  std::uint64_t seed = 0;
+  bool trustworthy = false;
+  double score = 0;          ///< the training score the check measured (worst of the trials)
+  double heldout = 0;        ///< held-out median at the suite's dt
+  double dt2 = NAN, dt4 = NAN;  ///< held-out medians at dt/2 and dt/4
+  double other_engine = NAN; ///< held-out median in the other engine (reported, not in the verdict)
+  double min_retention = NAN;  ///< lowest retention of the variants in the verdict
+  std::string reasons;       ///< why not trustworthy, joined by "; " (empty when it is)
+};
+
+/// Checks the final robot (out_dir/robots/) of every run of the options' tasks and methods,
+/// seeds 1 to options.seeds, whose curve in out_dir/runs.csv reaches options.budget, with
+/// check_fidelity() on that run's trials, `workers` checks at a time, and appends one line per
+/// run to out_dir/fidelity.csv (resumable: runs already there are skipped; a stop ends it
+/// between checks). out_dir/settings.json must describe options.simulation. Then rewrites the
+/// report (its section "Fidelity of the final robots"). Returns the number checked in this call.
+int run_fidelity(const SuiteOptions& options);
+
+/// Reads out_dir/fidelity.csv (missing: empty; a line cut by a kill is skipped).
+std::vector<FidelityRecord> read_fidelity(const std::string& path);
 
 /// Why `recorded` (the text of a settings.json) does not describe a suite with `simulation`,
 /// with the options' names ("--trials: recorded 4, given 2"), or empty when it does. Throws

@@ -139,7 +139,7 @@ int run_bench_suite(int argc, char** argv) {
   int seeds = 15, budget = 200, workers = 0;
   SimulationOptions simulation = default_simulation_options();
   SimulationFlags sim_flags;
-  bool quiet = false, report_only = false, list = false;
+  bool quiet = false, report_only = false, list = false, fidelity = false;
   app.add_option("--out,-o", out,
                  "results folder; runs.csv is appended, so the same --out continues an interrupted suite (default: a "
                  "new folder runs/suite-DATE-TIME)");
@@ -164,6 +164,10 @@ int run_bench_suite(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--report-only", report_only, "only rewrite table.md and the plots from runs.csv");
+  app.add_flag("--fidelity", fidelity,
+               "no new runs: check the final robot of every run in --out with adam fidelity (the run's own trials; "
+               "dt/2, dt/4, the other engine) into fidelity.csv and table.md's section on fidelity; resumable")
+      ->excludes("--report-only");
   app.add_flag("--list", list, "list tasks and methods and exit");
   app.add_flag("--quiet", quiet, "no progress line");
   MpiOptions mpi_options;
@@ -174,7 +178,7 @@ int run_bench_suite(int argc, char** argv) {
   mpi::Handlers handlers;
   // Rank 0 runs a job itself only when no worker is left: its stop is the suite's.
   handlers[mpi::kSuiteRunKind] = [](const wire::Bytes& in) { return run_job(in, &g_suite_stop); };
-  if (mpi_options.enabled && !list && !report_only) {
+  if (mpi_options.enabled && !list && !report_only && !fidelity) {
     mpi = std::make_unique<MpiCommand>("bench suite", mpi_options.timeout_s, 1);
     if (mpi->worker()) {
       handlers[mpi::kSuiteRunKind] = [](const wire::Bytes& in) { return run_job(in, mpi::job_stop()); };
@@ -184,6 +188,7 @@ int run_bench_suite(int argc, char** argv) {
   const int rc = guarded("bench suite", [&] {
     const bool out_given = !out.empty();
     if (!out_given && report_only) throw std::invalid_argument("--report-only rewrites the tables of a results folder: give it with --out");
+    if (!out_given && fidelity) throw std::invalid_argument("--fidelity checks the robots of a results folder: give it with --out");
     if (!out_given && !list) out = default_suite_folder();
     suite::SuiteOptions o;
     o.out_dir = out;
@@ -234,6 +239,23 @@ int run_bench_suite(int argc, char** argv) {
     }
     if (!out_given) std::cerr << "adam bench suite: no --out given; the results go to " << out << "\n";
     o.stop = &g_suite_stop;
+    if (fidelity) {
+      if (mpi_options.enabled) throw std::invalid_argument("--fidelity runs its checks on this machine (--workers): drop --mpi");
+      int n = 0;
+      {
+        StopOnSignals signals(g_suite_stop, "adam bench suite: stopping the fidelity checks (finished ones are kept); "
+                                            "signal again to abort");
+        n = suite::run_fidelity(o);
+      }
+      std::cout << n << " robot" << (n == 1 ? "" : "s") << " checked; results in " << out << "/fidelity.csv, table in "
+                << out << "/table.md\n";
+      if (g_suite_stop.load()) {
+        std::cerr << "adam bench suite: interrupted; the finished checks are in " << out
+                  << "/fidelity.csv; the same command continues them\n";
+        return kExitInterrupted;
+      }
+      return kExitOk;
+    }
     if (mpi) {
       mpi::Farm& farm = mpi->farm(handlers);
       o.runner = [&farm](const std::vector<suite::SuiteJob>& jobs,

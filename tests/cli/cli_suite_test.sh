@@ -106,5 +106,31 @@ ok "fidelity's held-out progress is the suite's held-out score" "$PY" -c "
 import json, sys
 got = json.load(open('$T/out'))['variants'][0]['median_m']
 sys.exit(0 if abs(got - float('$WANT')) < 1e-9 else 1)"
+# --fidelity checks every final robot on its run's trials into fidelity.csv (resumable) and
+# table.md; its held-out median is the suite's held-out score; other settings are refused.
+FID=("$ADAM" bench suite --data "$DATA" --tasks directed_neural,directed_sine,rough_sine --methods random --seeds 3
+     --evals 2 --time 1 --settle 0 --trials 1 --quiet --workers 2 --out "$C")
+check "suite --fidelity" 0 "${FID[@]}" --fidelity
+contains "--fidelity: the count" "$T/out" "9 robots checked"
+ok "fidelity.csv: one line per run" test "$(tail -n +2 "$C/fidelity.csv" | wc -l)" -eq 9
+ok "fidelity.csv: the columns" test "$(head -1 "$C/fidelity.csv")" = \
+  "task,method,seed,trustworthy,score,heldout,dt2,dt4,other_engine,min_retention,reasons"
+GOT=$(grep '^directed_neural,random,2,' "$C/fidelity.csv" | cut -d, -f6)
+ok "fidelity.csv: the held-out median is the suite's held-out score" "$PY" -c "
+import sys
+sys.exit(0 if abs(float('$GOT') - float('$WANT')) < 1e-9 else 1)"
+ok "fidelity.csv: dt/4 and the other engine are measured" test -n "$(grep '^rough_sine,random,1,' "$C/fidelity.csv" | cut -d, -f8-9 | tr -d ,)"
+contains "table.md: the fidelity section" "$C/table.md" "## Fidelity of the final robots"
+contains "table.md: a row per task and method" "$C/table.md" "| rough_sine | random | 3 |"
+check "suite --fidelity again checks nothing" 0 "${FID[@]}" --fidelity
+contains "--fidelity again: none" "$T/out" "0 robots checked"
+# A line cut by a kill is checked again.
+{ head -n -1 "$C/fidelity.csv"; tail -n 1 "$C/fidelity.csv" | cut -c1-30 | tr -d '\n'; } >"$T/cut"
+cp "$T/cut" "$C/fidelity.csv"
+check "suite --fidelity after a cut line" 0 "${FID[@]}" --fidelity
+contains "--fidelity after a cut line: that run again" "$T/out" "1 robot checked"
+ok "fidelity.csv: the cut line and the new one are apart" test "$(tail -n +2 "$C/fidelity.csv" | grep -c ',')" -eq 10
+check "--fidelity with other settings is refused" 2 "${FID[@]}" --fidelity --max-torque 100
+contains "the fidelity refusal names the option" "$T/err" "--max-torque: recorded 200"
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
