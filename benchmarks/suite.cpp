@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -371,6 +372,53 @@ std::ofstream open_lines(const std::string& path, const char* header) {
   return out;
 }
 
+/// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core), each index once;
+/// a thread stops taking jobs when `stop` is set or its job returns false. A job's result goes
+/// out through record(i), called under one lock with the number finished so far, which then
+/// prints the progress line `progress(n)` when `show` is set (with the ETA). The first
+/// exception, its message prefixed with name(i), is thrown after every thread has ended.
+template <typename Result>
+void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop, bool show,
+                  const std::function<std::optional<Result>(std::size_t)>& job,
+                  const std::function<void(const Result&)>& record,
+                  const std::function<std::string(const Result&, int)>& progress,
+                  const std::function<std::string(std::size_t)>& name) {
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  int finished = 0;
+  std::string first_error;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (workers <= 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  workers = std::min<int>(workers, static_cast<int>(std::max<std::size_t>(1, count)));
+  auto work = [&] {
+    for (;;) {
+      if (stop && stop->load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= count) return;
+      try {
+        const std::optional<Result> r = job(i);
+        if (!r) return;
+        std::lock_guard<std::mutex> lock(mu);
+        record(*r);
+        const int n = ++finished;
+        if (show) {
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::fprintf(stderr, "\r%s  ETA %.0f s    ", progress(*r, n).c_str(),
+                       el / n * static_cast<double>(count - static_cast<std::size_t>(n)));
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (first_error.empty()) first_error = name(i) + ": " + e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  if (show && count > 0) std::fprintf(stderr, "\n");
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+}
+
 /// Throws unless settings_path (a suite's settings.json) records opt.simulation.
 void check_settings(const std::string& settings_path, const SuiteOptions& opt) {
   std::ifstream in(settings_path);
@@ -478,37 +526,11 @@ int run_suite(const SuiteOptions& opt) {
         if (!done.count(key(t.name, m, static_cast<std::uint64_t>(s)))) jobs.push_back({&t, m, static_cast<std::uint64_t>(s)});
   }
   std::ofstream out = open_lines(runs_path, kRunsHeader);
-  std::mutex mu;
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> finished{0};
-  std::string first_error;
-  const auto t0 = std::chrono::steady_clock::now();
-  int workers = opt.workers > 0 ? opt.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  workers = std::min<int>(workers, static_cast<int>(std::max<std::size_t>(1, jobs.size())));
-  auto work = [&] {
-    for (;;) {
-      if (opt.stop && opt.stop->load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
-      try {
-        const RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget, opt.simulation, opt.stop);
-        if (r.status == kInterrupted) return;
-        std::lock_guard<std::mutex> lock(mu);
-        save_robot(opt.out_dir, r);
-        out << record_line(r) << "\n" << std::flush;
-        const int n = ++finished;
-        if (opt.progress) {
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::fprintf(stderr, "\rsuite: %d/%zu runs  last %s/%s/%llu best %.3f  ETA %.0f s    ", n, jobs.size(),
-                       r.task.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back(),
-                       el / n * static_cast<double>(jobs.size() - static_cast<std::size_t>(n)));
-        }
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (first_error.empty())
-          first_error = jobs[i].task->name + "/" + jobs[i].method + ": " + e.what();
-      }
-    }
+  int finished = 0;
+  auto save = [&](const RunRecord& r) {
+    save_robot(opt.out_dir, r);
+    out << record_line(r) << "\n" << std::flush;
+    ++finished;
   };
   if (opt.runner) {
     // Elsewhere (MPI ranks): the same jobs, the same records, appended as they arrive.
@@ -516,23 +538,32 @@ int run_suite(const SuiteOptions& opt) {
     for (const Job& j : jobs) remote.push_back({*j.task, j.method, j.seed, opt.budget, opt.simulation});
     opt.runner(remote, [&](std::size_t, const RunRecord& r) {
       if (r.status == kInterrupted) return;  // a run cancelled by the stop: not a result
-      save_robot(opt.out_dir, r);
-      out << record_line(r) << "\n" << std::flush;
-      const int n = ++finished;
+      save(r);
       if (opt.progress)
-        std::fprintf(stderr, "\rsuite: %d/%zu runs  last %s/%s/%llu best %.3f    ", n, jobs.size(), r.task.c_str(),
+        std::fprintf(stderr, "\rsuite: %d/%zu runs  last %s/%s/%llu best %.3f    ", finished, jobs.size(), r.task.c_str(),
                      r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back());
     });
+    if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
   } else {
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
+    run_parallel<RunRecord>(
+        jobs.size(), opt.workers, opt.stop, opt.progress,
+        [&](std::size_t i) -> std::optional<RunRecord> {
+          RunRecord r = run_one(*jobs[i].task, jobs[i].method, jobs[i].seed, opt.budget, opt.simulation, opt.stop);
+          if (r.status == kInterrupted) return std::nullopt;
+          return r;
+        },
+        save,
+        [&](const RunRecord& r, int n) {
+          char line[256];
+          std::snprintf(line, sizeof line, "suite: %d/%zu runs  last %s/%s/%llu best %.3f", n, jobs.size(), r.task.c_str(),
+                        r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back());
+          return std::string(line);
+        },
+        [&](std::size_t i) { return jobs[i].task->name + "/" + jobs[i].method; });
   }
-  if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
   out.close();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
   write_report(opt);
-  return finished.load();
+  return finished;
 }
 
 namespace {
@@ -657,47 +688,29 @@ int run_fidelity(const SuiteOptions& opt) {
                          "robots were kept): not checked\n",
                  missing, missing == 1 ? "" : "s", opt.out_dir.c_str(), missing == 1 ? "s" : "ve");
   std::ofstream out = open_lines(path, kFidelityHeader);
-  std::mutex mu;
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> finished{0};
-  std::string first_error;
-  const auto t0 = std::chrono::steady_clock::now();
-  int workers = opt.workers > 0 ? opt.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  workers = std::min<int>(workers, static_cast<int>(std::max<std::size_t>(1, jobs.size())));
-  auto work = [&] {
-    for (;;) {
-      if (opt.stop && opt.stop->load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
-      const Job& job = jobs[i];
-      try {
-        const RobotSpec robot = load_robot(job.robot);
-        const RefineOptions o = base_options(*job.task, job.run->seed, opt.simulation);
-        const FidelityRecord f = fidelity_record(*job.run, check_fidelity(robot, o.simulation, kHeldOutTrials, 1));
-        std::lock_guard<std::mutex> guard(mu);
+  int finished = 0;
+  run_parallel<FidelityRecord>(
+      jobs.size(), opt.workers, opt.stop, opt.progress,
+      [&](std::size_t i) -> std::optional<FidelityRecord> {
+        const RobotSpec robot = load_robot(jobs[i].robot);
+        const RefineOptions o = base_options(*jobs[i].task, jobs[i].run->seed, opt.simulation);
+        return fidelity_record(*jobs[i].run, check_fidelity(robot, o.simulation, kHeldOutTrials, 1));
+      },
+      [&](const FidelityRecord& f) {
         out << fidelity_line(f) << "\n" << std::flush;
-        const int n = ++finished;
-        if (opt.progress) {
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::fprintf(stderr, "\rfidelity: %d/%zu robots  last %s/%s/%llu %s  ETA %.0f s    ", n, jobs.size(),
-                       f.task.c_str(), f.method.c_str(), static_cast<unsigned long long>(f.seed),
-                       f.trustworthy ? "trustworthy" : "NOT trustworthy",
-                       el / n * static_cast<double>(jobs.size() - static_cast<std::size_t>(n)));
-        }
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> guard(mu);
-        if (first_error.empty()) first_error = job.robot + ": " + e.what();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
-  if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
+        ++finished;
+      },
+      [&](const FidelityRecord& f, int n) {
+        char line[256];
+        std::snprintf(line, sizeof line, "fidelity: %d/%zu robots  last %s/%s/%llu %s", n, jobs.size(), f.task.c_str(),
+                      f.method.c_str(), static_cast<unsigned long long>(f.seed),
+                      f.trustworthy ? "trustworthy" : "NOT trustworthy");
+        return std::string(line);
+      },
+      [&](std::size_t i) { return jobs[i].robot; });
   out.close();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
   write_report(opt);
-  return finished.load();
+  return finished;
 }
 
 namespace {
