@@ -1167,12 +1167,14 @@ void write_report(const SuiteOptions& opt) {
           if (!std::isnan(f.*field) && (!trusted_only || f.trustworthy)) x.push_back(f.*field);
         return x.empty() ? std::string("-") : fmt(stats::median(x));
       };
-      md << "\n## Fidelity of the final robots\n\n"
+      std::ostringstream fm;
+      fm << "# Fidelity of the final robots\n\n"
          << "`adam bench suite --fidelity`: each run's robot at the budget, checked by `adam fidelity` on the\n"
          << "run's own trials (its training trials, then the " << kHeldOutTrials
          << " held-out ones at dt, dt/2 and dt/4, and in the other\n"
          << "engine, which is reported and not part of the verdict). Medians over the checked runs of each\n"
-         << "method; fidelity.csv has every run's figures and the reasons of every failed check.\n\n"
+         << "method; fidelity.csv has every run's figures and the reasons of every failed check. The\n"
+         << "held-out scores and their tests are in table.md.\n\n"
          << "| task | method | checked | trustworthy | held-out median | of the trustworthy | dt/4 median | other engine median |\n"
          << "|---|---|---|---|---|---|---|---|\n";
       for (const Task& t : opt.tasks) {
@@ -1183,12 +1185,15 @@ void write_report(const SuiteOptions& opt) {
           if (cm == ct->second.end()) continue;
           const std::vector<FidelityRecord>& v = cm->second;
           const auto trusted = std::count_if(v.begin(), v.end(), [](const FidelityRecord& f) { return f.trustworthy; });
-          md << "| " << t.name << " | " << m << " | " << v.size() << " | " << trusted << " | "
+          fm << "| " << t.name << " | " << m << " | " << v.size() << " | " << trusted << " | "
              << median_of(v, &FidelityRecord::heldout, false) << " | " << median_of(v, &FidelityRecord::heldout, true)
              << " | " << median_of(v, &FidelityRecord::dt4, false) << " | "
              << median_of(v, &FidelityRecord::other_engine, false) << " |\n";
         }
       }
+      write_file_atomically(opt.out_dir + "/fidelity.md", fm.str());
+      // A line, not a table: table.md's tables are the statistics (suite_recompute.py reads them).
+      md << "\nFidelity of each run's final robot (adam bench suite --fidelity): fidelity.md.\n";
     }
   }
   md << "\n![fixed-target ECDF over tasks](ecdf.svg)\n";

@@ -147,7 +147,7 @@ struct FidelityRecord {
 /// check_fidelity() on that run's trials, `workers` checks at a time, and appends one line per
 /// run to out_dir/fidelity.csv (resumable: runs already there are skipped; a stop ends it
 /// between checks). out_dir/settings.json must describe options.simulation. Then rewrites the
-/// report (its section "Fidelity of the final robots"). Returns the number checked in this call.
+/// report (and out_dir/fidelity.md, a table per task and method). Returns the number checked in this call.
 int run_fidelity(const SuiteOptions& options);
 
 /// Reads out_dir/fidelity.csv (missing: empty; a line cut by a kill is skipped).

@@ -120,8 +120,10 @@ ok "fidelity.csv: the held-out median is the suite's held-out score" "$PY" -c "
 import sys
 sys.exit(0 if abs(float('$GOT') - float('$WANT')) < 1e-9 else 1)"
 ok "fidelity.csv: dt/4 and the other engine are measured" test -n "$(grep '^rough_sine,random,1,' "$C/fidelity.csv" | cut -d, -f8-9 | tr -d ,)"
-contains "table.md: the fidelity section" "$C/table.md" "## Fidelity of the final robots"
-contains "table.md: a row per task and method" "$C/table.md" "| rough_sine | random | 3 |"
+contains "fidelity.md: the table" "$C/fidelity.md" "# Fidelity of the final robots"
+contains "fidelity.md: a row per task and method" "$C/fidelity.md" "| rough_sine | random | 3 |"
+contains "table.md points at fidelity.md" "$C/table.md" "fidelity.md"
+check "scipy still recomputes table.md after --fidelity" 0 "$PY" "$RECOMPUTE" "$C"
 check "suite --fidelity again checks nothing" 0 "${FID[@]}" --fidelity
 contains "--fidelity again: none" "$T/out" "0 robots checked"
 # A line cut by a kill is checked again.
