@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""Prints the README's per-task tables (held-out medians at one budget, sorted, with the tests
+against the peer) from a suite folder's stats.csv and, when there, fidelity.csv.
+
+usage: readme_tables.py RESULTS_DIR [BUDGET]   (default budget 200)
+"""
+import csv
+import os
+import statistics
+import sys
+
+
+def num(x):
+    return float(x) if x not in ("", None) else None
+
+
+def p_text(p):
+    if p is None:
+        return "-"
+    return "%.3g" % p
+
+
+def main():
+    folder = sys.argv[1]
+    budget = sys.argv[2] if len(sys.argv) > 2 else "200"
+    stats = [r for r in csv.DictReader(open(os.path.join(folder, "stats.csv"))) if r["budget"] == budget]
+    fidelity = {}
+    fpath = os.path.join(folder, "fidelity.csv")
+    if os.path.exists(fpath):
+        with open(fpath) as f:
+            for r in csv.DictReader(f):
+                if r["trustworthy"] in ("0", "1") and r["heldout"]:
+                    fidelity.setdefault((r["task"], r["method"]), {})[r["seed"]] = r
+    tasks = []
+    for r in stats:
+        if r["task"] not in tasks:
+            tasks.append(r["task"])
+    for task in tasks:
+        rows = sorted((r for r in stats if r["task"] == task), key=lambda r: -float(r["median"]))
+        has_fid = any((task, r["method"]) in fidelity for r in rows)
+        print("### %s, %s evaluations\n" % (task, budget))
+        head = "| method | held-out median [95 % CI] | training median | A12 vs CMA-ES | p | Holm p |"
+        rule = "|---|---|---|---|---|---|"
+        if has_fid:
+            head += " trustworthy | dt/4 median |"
+            rule += "---|---|"
+        print(head)
+        print(rule)
+        for r in rows:
+            peer = r["method"] == "pagmo_cmaes"
+            line = "| %s%s | %.2f [%.2f, %.2f] m | %.2f m | %s | %s | %s |" % (
+                r["method"], " (peer)" if peer else "", float(r["median"]), float(r["ci_lo"]), float(r["ci_hi"]),
+                float(r["training_median"]), "-" if peer else "%.2f" % float(r["a12_vs_peer"]),
+                "-" if peer else p_text(num(r["p_vs_peer"])), "-" if peer else p_text(num(r["p_holm"])))
+            if has_fid:
+                checks = list(fidelity.get((task, r["method"]), {}).values())
+                if checks:
+                    trusted = sum(c["trustworthy"] == "1" for c in checks)
+                    dt4 = [float(c["dt4"]) for c in checks if c["dt4"]]
+                    line += " %d/%d | %s |" % (trusted, len(checks), "%.2f m" % statistics.median(dt4) if dt4 else "-")
+                else:
+                    line += " - | - |"
+            print(line)
+        print()
+
+
+if __name__ == "__main__":
+    main()
