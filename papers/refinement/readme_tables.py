@@ -15,9 +15,15 @@ def num(x):
 
 
 def p_text(p):
-    if p is None:
+    if p is None or p != p:  # no test (no peer in the table) or NaN
         return "-"
     return "%.3g" % p
+
+
+def a12_text(a):
+    if a is None or a != a:
+        return "-"
+    return "%.2f" % a
 
 
 def main():
@@ -50,7 +56,7 @@ def main():
             peer = r["method"] == "pagmo_cmaes"
             line = "| %s%s | %.2f [%.2f, %.2f] m | %.2f m | %s | %s | %s |" % (
                 r["method"], " (peer)" if peer else "", float(r["median"]), float(r["ci_lo"]), float(r["ci_hi"]),
-                float(r["training_median"]), "-" if peer else "%.2f" % float(r["a12_vs_peer"]),
+                float(r["training_median"]), "-" if peer else a12_text(num(r["a12_vs_peer"])),
                 "-" if peer else p_text(num(r["p_vs_peer"])), "-" if peer else p_text(num(r["p_holm"])))
             if has_fid:
                 checks = list(fidelity.get((task, r["method"]), {}).values())

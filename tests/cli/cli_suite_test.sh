@@ -124,6 +124,11 @@ contains "fidelity.md: the table" "$C/fidelity.md" "# Fidelity of the final robo
 contains "fidelity.md: a row per task and method" "$C/fidelity.md" "| rough_sine | random | 3 |"
 contains "table.md points at fidelity.md" "$C/table.md" "fidelity.md"
 check "scipy still recomputes table.md after --fidelity" 0 "$PY" "$RECOMPUTE" "$C"
+# papers/refinement/readme_tables.py (the README's tables) reads stats.csv and fidelity.csv.
+TABLES="$(dirname "$RECOMPUTE")/../papers/refinement/readme_tables.py"
+check "readme_tables.py" 0 "$PY" "$TABLES" "$C" 2
+contains "readme_tables.py: a task's table" "$T/out" "### rough_sine, 2 evaluations"
+contains "readme_tables.py: the fidelity columns" "$T/out" "| trustworthy | dt/4 median |"
 check "suite --fidelity again checks nothing" 0 "${FID[@]}" --fidelity
 contains "--fidelity again: none" "$T/out" "0 robots checked"
 # A line cut by a kill is checked again.
