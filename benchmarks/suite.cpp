@@ -373,10 +373,10 @@ std::ofstream open_lines(const std::string& path, const char* header) {
 }
 
 /// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core), each index once;
-/// a thread stops taking jobs when `stop` is set or its job returns false. A job's result goes
-/// out through record(i), called under one lock with the number finished so far, which then
-/// prints the progress line `progress(n)` when `show` is set (with the ETA). The first
-/// exception, its message prefixed with name(i), is thrown after every thread has ended.
+/// a thread stops taking jobs when `stop` is set or its job returns no result (interrupted).
+/// Each result goes to record(result) under one lock; then, when `show` is set, the progress
+/// line progress(result, finished so far) is printed with the ETA. The first exception, its
+/// message prefixed with name(i), is thrown after every thread has ended.
 template <typename Result>
 void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop, bool show,
                   const std::function<std::optional<Result>(std::size_t)>& job,
@@ -665,24 +665,26 @@ int run_fidelity(const SuiteOptions& opt) {
     const RunRecord* run;
     std::string robot;
   };
+  std::map<std::string, const Task*> tasks;
+  for (const Task& t : opt.tasks) tasks[t.name] = &t;
+  const std::set<std::string> methods(opt.methods.begin(), opt.methods.end());
   std::vector<Job> jobs;
   std::set<std::string> queued;
   int missing = 0;
-  for (const Task& t : opt.tasks)
-    for (const std::string& m : opt.methods)
-      for (const RunRecord& r : runs) {
-        if (r.task != t.name || r.method != m || r.seed < 1 || r.seed > static_cast<std::uint64_t>(opt.seeds) ||
-            static_cast<int>(r.best.size()) < opt.budget)
-          continue;
-        const std::string k = key(r.task, r.method, r.seed);
-        if (done.count(k) || !queued.insert(k).second) continue;  // the first line of a run counts, as in the table
-        const std::string robot = opt.out_dir + "/robots/" + r.task + "_" + r.method + "_" + std::to_string(r.seed) + ".adam";
-        if (!fs::exists(robot)) {
-          ++missing;
-          continue;
-        }
-        jobs.push_back({&t, &r, robot});
-      }
+  for (const RunRecord& r : runs) {
+    const auto t = tasks.find(r.task);
+    if (t == tasks.end() || !methods.count(r.method) || r.seed < 1 || r.seed > static_cast<std::uint64_t>(opt.seeds) ||
+        static_cast<int>(r.best.size()) < opt.budget)
+      continue;
+    const std::string k = key(r.task, r.method, r.seed);
+    if (done.count(k) || !queued.insert(k).second) continue;  // the first line of a run counts, as in the table
+    const std::string robot = opt.out_dir + "/robots/" + r.task + "_" + r.method + "_" + std::to_string(r.seed) + ".adam";
+    if (!fs::exists(robot)) {
+      ++missing;
+      continue;
+    }
+    jobs.push_back({t->second, &r, robot});
+  }
   if (missing > 0)
     std::fprintf(stderr, "adam bench suite: warning: %d run%s in %s/runs.csv ha%s no robot in robots/ (a suite from before "
                          "robots were kept): not checked\n",
@@ -956,9 +958,30 @@ void write_report(const SuiteOptions& opt) {
   // task -> method -> seed -> run; the first line of a (task, method, seed) counts (a run
   // appended twice, by two suites on one folder, counts once).
   std::map<std::string, std::map<std::string, std::map<std::uint64_t, const RunRecord*>>> by;
-  std::size_t run_count = 0;
   for (const RunRecord& r : runs)
-    if (static_cast<int>(r.best.size()) >= opt.budget && by[r.task][r.method].emplace(r.seed, &r).second) ++run_count;
+    if (static_cast<int>(r.best.size()) >= opt.budget) by[r.task][r.method].emplace(r.seed, &r);
+  // Only a complete task (every method, every seed) is tabled: statistics over part of its
+  // runs (an interrupted suite) would compare unequal samples and change Holm's family for the
+  // tasks that are complete. An incomplete one is named with its count instead.
+  std::vector<std::string> incomplete;
+  for (const Task& t : opt.tasks) {
+    auto it = by.find(t.name);
+    std::size_t have = 0;
+    for (const std::string& m : opt.methods) {
+      if (it == by.end()) break;
+      auto mt = it->second.find(m);
+      if (mt == it->second.end()) continue;
+      for (int seed = 1; seed <= opt.seeds; ++seed) have += mt->second.count(static_cast<std::uint64_t>(seed));
+    }
+    const std::size_t want = opt.methods.size() * static_cast<std::size_t>(opt.seeds);
+    if (have < want) {
+      incomplete.push_back(t.name + " (" + std::to_string(have) + " of " + std::to_string(want) + " runs)");
+      if (it != by.end()) by.erase(it);
+    }
+  }
+  std::size_t run_count = 0;
+  for (const auto& [task, methods] : by)
+    for (const auto& [method, seeds] : methods) run_count += seeds.size();
   const std::vector<int> checkpoints = heldout_budgets(opt.budget);
   std::vector<int> budgets;  // the report budgets that are held-out budgets
   for (int b : opt.report_budgets)
@@ -1097,6 +1120,11 @@ void write_report(const SuiteOptions& opt) {
      << "P(method > other) + P(=)/2 (Vargha-Delaney). Marks: + better than the peer, - worse,\n"
      << "Holm p < 0.05; none: no significant difference. stats.csv has every number, runs.csv every\n"
      << "run's held-out scores (column heldout) to recompute them. Produced by `adam bench suite`.\n";
+  if (!incomplete.empty()) {
+    md << "\nNot tabled until complete (the same command continues them):";
+    for (std::size_t i = 0; i < incomplete.size(); ++i) md << (i ? ", " : " ") << incomplete[i];
+    md << ".\n";
+  }
   for (const Task& t : opt.tasks) {
     bool any = false;
     for (const StatRow& r : rows) any = any || r.task == t.name;

@@ -164,7 +164,8 @@ std::string settings_json(const SimulationOptions& simulation);
 /// from before held-out scores were kept (its header has no heldout column).
 std::vector<RunRecord> read_runs(const std::string& path);
 /// Writes, from the runs in out_dir/runs.csv (the first line of each task, method and seed
-/// whose curve reaches options.budget): table.md (held-out medians with bootstrap intervals,
+/// whose curve reaches options.budget; only tasks with every method and seed, the others
+/// named in table.md with their counts): table.md (held-out medians with bootstrap intervals,
 /// Mann-Whitney U against the peer and the best method, Holm-corrected over the table,
 /// Vargha-Delaney A12), stats.csv (the same numbers), one SVG per task of the training
 /// curves (TASK.svg) and of the held-out fixed-budget curves (TASK_fixed_budget.svg), the

@@ -166,7 +166,7 @@ int run_bench_suite(int argc, char** argv) {
   app.add_flag("--report-only", report_only, "only rewrite table.md and the plots from runs.csv");
   app.add_flag("--fidelity", fidelity,
                "no new runs: check the final robot of every run in --out with adam fidelity (the run's own trials; "
-               "dt/2, dt/4, the other engine) into fidelity.csv and table.md's section on fidelity; resumable")
+               "dt/2, dt/4, the other engine) into fidelity.csv and fidelity.md; resumable")
       ->excludes("--report-only");
   app.add_flag("--list", list, "list tasks and methods and exit");
   app.add_flag("--quiet", quiet, "no progress line");
@@ -248,7 +248,7 @@ int run_bench_suite(int argc, char** argv) {
         n = suite::run_fidelity(o);
       }
       std::cout << n << " robot" << (n == 1 ? "" : "s") << " checked; results in " << out << "/fidelity.csv, table in "
-                << out << "/table.md\n";
+                << out << "/fidelity.md\n";
       if (g_suite_stop.load()) {
         std::cerr << "adam bench suite: interrupted; the finished checks are in " << out
                   << "/fidelity.csv; the same command continues them\n";

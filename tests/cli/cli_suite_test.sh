@@ -64,6 +64,16 @@ cp "$S/stats.csv" "$T/stats.before"
 check "suite --report-only" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase \
   --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L --seeds 9 --evals 10 --report-only --out "$S"
 ok "--report-only: the same stats.csv" cmp -s "$S/stats.csv" "$T/stats.before"
+# A task with a run missing (an interrupted suite) is not tabled: named with its count, and
+# the complete task's statistics stay what scipy recomputes.
+cp -r "$S" "$T/partial"
+grep -v '^worm_phase,random,9,' "$S/runs.csv" >"$T/partial/runs.csv"
+check "suite --report-only with a run missing" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase \
+  --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L --seeds 9 --evals 10 --report-only --out "$T/partial"
+contains "an incomplete task is named with its count" "$T/partial/table.md" "worm_phase (35 of 36 runs)"
+ok "an incomplete task has no statistics" test "$(grep -c '^worm_phase,' "$T/partial/stats.csv")" -eq 0
+ok "the complete task keeps its rows" test "$(grep -c '^quad_phase,' "$T/partial/stats.csv")" -eq 4
+check "scipy recomputes the complete task" 0 "$PY" "$RECOMPUTE" "$T/partial"
 # A folder recorded before a newer simulation option (control_hz here) continues while the
 # option is at its default, and is refused when it is given another value.
 /usr/bin/python3 - "$S/settings.json" <<'PY'
