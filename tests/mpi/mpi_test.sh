@@ -135,7 +135,7 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
     if [ "$(rows run)" -lt 42 ]; then
       [ "$rc" -ne 0 ] || fail "an interrupted job exited 0"
       grep -q "got SIGTERM" run.out || fail "rank 0 did not say why it stopped"
-      grep -q "evolve --resume run" run.out || fail "rank 0 did not say how to resume"
+      grep -q "evolve --resume run" run.out || fail "rank 0 did not say how to resume (mpirun exit $rc)"
       [ -f run/checkpoint.json ] || fail "no checkpoint after the kill"
       "$ADAM" evolve --resume run --quiet --no-report >resume.out 2>&1 || fail "the local --resume failed"
     fi
@@ -150,16 +150,22 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
   ;;
 interrupt_resume)
   reference
-  timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out run >run.out 2>&1 &
+  # Open MPI 4.1.4 answers Ctrl-C by waiting odls_base_sigkill_timeout (1 s by default),
+  # then SIGTERM to every rank, then SIGKILL after the same time again (measured; docs/mpi.md).
+  # With 1 s, rank 0 once failed to get its note out within that second on a loaded CI
+  # machine (parallel ctest beside Chromium) and run.out stayed empty. 3 s keep the test
+  # about our note, not the scheduler; interrupted at generation 5 the SIGTERM still comes
+  # well before the run's end (6.6 s for 40 generations when idle, longer when loaded).
+  timeout -k 10 120 "${MPIRUN[@]}" --mca odls_base_sigkill_timeout 3 -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out run >run.out 2>&1 &
   mpirun_pid=$!
-  wait_rows run 10
+  wait_rows run 5
   kill -INT "$(pgrep -P "$mpirun_pid" -x mpirun || echo "$mpirun_pid")"
   wait "$mpirun_pid"
   rc=$?
   [ "$rc" -eq 124 ] && fail "mpirun hung after Ctrl-C"
   [ "$(rows run)" -lt 42 ] || fail "the run finished before the interrupt; make it longer"
   [ -f run/checkpoint.json ] || fail "no checkpoint after Ctrl-C"
-  grep -q "evolve --resume run" run.out || fail "rank 0 did not say how to resume"
+  grep -q "evolve --resume run" run.out || fail "rank 0 did not say how to resume (mpirun exit $rc)"
   timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve --resume run --threads 1 --mpi --quiet --no-report >resume.out 2>&1 ||
     fail "--resume under mpirun failed"
   same_run ref run
