@@ -118,6 +118,8 @@ worker_killed | worker_killed_recovery | worker_hung | worker_hung_recovery)
   signal=KILL
   case "$CASE" in *_recovery) extra=(--enable-recovery) ;; esac
   case "$CASE" in worker_hung*) signal=STOP ;; esac
+  # The job's end after a death is mpirun's Ctrl-C path (interrupt_resume): 3 s for the note.
+  [ "$CASE" = worker_killed ] && extra=(--mca odls_base_sigkill_timeout 3)
   timeout -k 10 150 "${MPIRUN[@]}" "${extra[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --mpi-timeout 2 \
     --out run >run.out 2>&1 &
   mpirun_pid=$!
