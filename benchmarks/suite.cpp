@@ -372,6 +372,20 @@ std::ofstream open_lines(const std::string& path, const char* header) {
   return out;
 }
 
+/// One progress update: drawn over the last one on a terminal, a line of its own elsewhere
+/// (a log file of a suite run with --progress under nohup).
+bool stderr_is_tty() {
+  static const bool tty = ::isatty(STDERR_FILENO) != 0;
+  return tty;
+}
+void print_progress(const std::string& text) {
+  std::fprintf(stderr, stderr_is_tty() ? "\r%s    " : "%s\n", text.c_str());
+  std::fflush(stderr);
+}
+void end_progress() {
+  if (stderr_is_tty()) std::fprintf(stderr, "\n");
+}
+
 /// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core), each index once;
 /// a thread stops taking jobs when `stop` is set or its job returns no result (interrupted).
 /// Each result goes to record(result) under one lock; then, when `show` is set, the progress
@@ -403,8 +417,9 @@ void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop,
         const int n = ++finished;
         if (show) {
           const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::fprintf(stderr, "\r%s  ETA %.0f s    ", progress(*r, n).c_str(),
-                       el / n * static_cast<double>(count - static_cast<std::size_t>(n)));
+          char eta[64];
+          std::snprintf(eta, sizeof eta, "  ETA %.0f s", el / n * static_cast<double>(count - static_cast<std::size_t>(n)));
+          print_progress(progress(*r, n) + eta);
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mu);
@@ -415,7 +430,7 @@ void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop,
   std::vector<std::thread> pool;
   for (int w = 0; w < workers; ++w) pool.emplace_back(work);
   for (auto& t : pool) t.join();
-  if (show && count > 0) std::fprintf(stderr, "\n");
+  if (show && count > 0) end_progress();
   if (!first_error.empty()) throw std::runtime_error(first_error);
 }
 
@@ -539,11 +554,14 @@ int run_suite(const SuiteOptions& opt) {
     opt.runner(remote, [&](std::size_t, const RunRecord& r) {
       if (r.status == kInterrupted) return;  // a run cancelled by the stop: not a result
       save(r);
-      if (opt.progress)
-        std::fprintf(stderr, "\rsuite: %d/%zu runs  last %s/%s/%llu best %.3f    ", finished, jobs.size(), r.task.c_str(),
-                     r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back());
+      if (opt.progress) {
+        char line[256];
+        std::snprintf(line, sizeof line, "suite: %d/%zu runs  last %s/%s/%llu best %.3f", finished, jobs.size(),
+                      r.task.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back());
+        print_progress(line);
+      }
     });
-    if (opt.progress && !jobs.empty()) std::fprintf(stderr, "\n");
+    if (opt.progress && !jobs.empty()) end_progress();
   } else {
     run_parallel<RunRecord>(
         jobs.size(), opt.workers, opt.stop, opt.progress,

@@ -139,7 +139,7 @@ int run_bench_suite(int argc, char** argv) {
   int seeds = 15, budget = 200, workers = 0;
   SimulationOptions simulation = default_simulation_options();
   SimulationFlags sim_flags;
-  bool quiet = false, report_only = false, list = false, fidelity = false;
+  bool quiet = false, progress = false, report_only = false, list = false, fidelity = false;
   app.add_option("--out,-o", out,
                  "results folder; runs.csv is appended, so the same --out continues an interrupted suite (default: a "
                  "new folder runs/suite-DATE-TIME)");
@@ -169,7 +169,9 @@ int run_bench_suite(int argc, char** argv) {
                "dt/2, dt/4, the other engine) into fidelity.csv and fidelity.md; resumable")
       ->excludes("--report-only");
   app.add_flag("--list", list, "list tasks and methods and exit");
-  app.add_flag("--quiet", quiet, "no progress line");
+  auto* quiet_flag = app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--progress", progress, "progress even when stderr is not a terminal (a line per finished run)")
+      ->excludes(quiet_flag);
   MpiOptions mpi_options;
   mpi_options.add_to(app, "run the (task, method, seed) runs on the other MPI ranks", "its runs move");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
@@ -195,7 +197,7 @@ int run_bench_suite(int argc, char** argv) {
     o.seeds = seeds;
     o.budget = budget;
     o.workers = workers;
-    o.progress = !quiet && isatty(STDERR_FILENO);
+    o.progress = progress || (!quiet && isatty(STDERR_FILENO));
     o.report_budgets.clear();
     for (int b : {50, 100, 200, 500})
       if (b <= budget) o.report_budgets.push_back(b);

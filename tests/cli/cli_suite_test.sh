@@ -94,6 +94,16 @@ printf 'task,method,seed,start_fitness,wall_s,status,best_per_evaluation\nquad_p
 check "a runs.csv without held-out scores is refused" 2 "$ADAM" bench suite --data "$DATA" --tasks quad_phase \
   --methods random --seeds 1 --evals 2 --time 1 --quiet --out "$T/old"
 contains "refusal names the file and line" "$T/err" "$T/old/runs.csv:1:"
+# Progress into a file (nohup): --progress writes a line per finished run; without it a
+# non-terminal stderr gets none; --quiet and --progress together are refused.
+check "suite --progress into a file" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase --methods random \
+  --seeds 2 --evals 2 --time 1 --settle 0 --trials 1 --progress --out "$T/progress"
+ok "a line per finished run" test "$(grep -c '^suite: [12]/2 runs  last quad_phase/random/' "$T/err")" -eq 2
+ok "no carriage return in a file" test "$(tr -cd '\r' <"$T/err" | wc -c)" -eq 0
+check "suite without --progress into a file" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase --methods random \
+  --seeds 3 --evals 2 --time 1 --settle 0 --trials 1 --out "$T/progress"
+ok "no progress line" test "$(grep -c '^suite:' "$T/err")" -eq 0
+check "--quiet with --progress is refused" 2 "$ADAM" bench suite --quiet --progress --out "$T/progress"
 # Closed-loop tasks (docs/suite.md): listed, run only when named, each in its environment; a
 # directed run's robot keeps its controller and adam fidelity with the task's --target
 # reproduces its held-out progress.
