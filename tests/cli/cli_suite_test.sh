@@ -149,6 +149,11 @@ TABLES="$(dirname "$RECOMPUTE")/../papers/refinement/readme_tables.py"
 check "readme_tables.py" 0 "$PY" "$TABLES" "$C" 2
 contains "readme_tables.py: a task's table" "$T/out" "### rough_sine, 2 evaluations"
 contains "readme_tables.py: the fidelity columns" "$T/out" "| trustworthy | dt/4 median |"
+# papers/refinement/default_choice.py (optimize's default) compares two methods task by task.
+CHOICE="$(dirname "$RECOMPUTE")/../papers/refinement/default_choice.py"
+check "default_choice.py" 0 "$PY" "$CHOICE" "$S" GN_DIRECT_L LN_BOBYQA 10
+contains "default_choice.py: quad_phase compared" "$T/out" "| quad_phase | 9 |"
+contains "default_choice.py: worm_phase compared" "$T/out" "| worm_phase | 9 |"
 check "suite --fidelity again checks nothing" 0 "${FID[@]}" --fidelity
 contains "--fidelity again: none" "$T/out" "0 robots checked"
 # A line cut by a kill is checked again.
