@@ -971,8 +971,30 @@ struct StatRow {
 
 }  // namespace
 
-void write_report(const SuiteOptions& opt) {
-  const std::vector<RunRecord> runs = read_runs(opt.out_dir + "/runs.csv");
+namespace {
+
+/// The report's tasks and methods: the command's, then every other known one with runs in
+/// runs.csv, so that `--fidelity --tasks worm_phase` on a folder of six tasks rewrites all
+/// six tables, not only worm_phase's.
+SuiteOptions report_scope(const SuiteOptions& command, const std::vector<RunRecord>& runs) {
+  std::set<std::string> tasks_run, methods_run;
+  for (const RunRecord& r : runs) tasks_run.insert(r.task), methods_run.insert(r.method);
+  SuiteOptions opt = command;
+  for (const Task& t : command.known_tasks) {
+    const bool named = std::any_of(opt.tasks.begin(), opt.tasks.end(), [&](const Task& x) { return x.name == t.name; });
+    if (!named && tasks_run.count(t.name)) opt.tasks.push_back(t);
+  }
+  for (const std::string& m : command.known_methods)
+    if (std::find(opt.methods.begin(), opt.methods.end(), m) == opt.methods.end() && methods_run.count(m))
+      opt.methods.push_back(m);
+  return opt;
+}
+
+}  // namespace
+
+void write_report(const SuiteOptions& command) {
+  const std::vector<RunRecord> runs = read_runs(command.out_dir + "/runs.csv");
+  const SuiteOptions opt = report_scope(command, runs);
   // task -> method -> seed -> run; the first line of a (task, method, seed) counts (a run
   // appended twice, by two suites on one folder, counts once).
   std::map<std::string, std::map<std::string, std::map<std::uint64_t, const RunRecord*>>> by;
@@ -984,14 +1006,19 @@ void write_report(const SuiteOptions& opt) {
   std::vector<std::string> incomplete;
   for (const Task& t : opt.tasks) {
     auto it = by.find(t.name);
-    std::size_t have = 0;
+    // Its methods: the command's, and the others that have runs of this task.
+    std::size_t have = 0, methods = 0;
     for (const std::string& m : opt.methods) {
-      if (it == by.end()) break;
-      auto mt = it->second.find(m);
-      if (mt == it->second.end()) continue;
-      for (int seed = 1; seed <= opt.seeds; ++seed) have += mt->second.count(static_cast<std::uint64_t>(seed));
+      const bool named = std::find(command.methods.begin(), command.methods.end(), m) != command.methods.end();
+      const std::map<std::uint64_t, const RunRecord*>* seeds_run = nullptr;
+      if (it != by.end())
+        if (auto mt = it->second.find(m); mt != it->second.end()) seeds_run = &mt->second;
+      if (!named && !seeds_run) continue;  // a method of other tasks only
+      ++methods;
+      for (int seed = 1; seeds_run && seed <= opt.seeds; ++seed)
+        have += seeds_run->count(static_cast<std::uint64_t>(seed));
     }
-    const std::size_t want = opt.methods.size() * static_cast<std::size_t>(opt.seeds);
+    const std::size_t want = methods * static_cast<std::size_t>(opt.seeds);
     if (have < want) {
       incomplete.push_back(t.name + " (" + std::to_string(have) + " of " + std::to_string(want) + " runs)");
       if (it != by.end()) by.erase(it);

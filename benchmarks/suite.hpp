@@ -114,6 +114,11 @@ struct SuiteOptions {
   bool progress = false;        ///< a progress line on stderr
   const std::atomic<bool>* stop = nullptr;
   SuiteRunner runner;           ///< empty: `workers` threads of this process run the jobs
+  /// Every task and method the suite knows (cmd_suite fills them): the report is the folder's,
+  /// so a task or method with runs in runs.csv is tabled after the command's own even when
+  /// the command does not name it (empty: only the command's tasks and methods).
+  std::vector<Task> known_tasks;
+  std::vector<std::string> known_methods;
 };
 
 /// Runs every (task, method, seed) not already in out_dir/runs.csv, appending each finished

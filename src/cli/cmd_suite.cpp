@@ -234,6 +234,9 @@ int run_bench_suite(int argc, char** argv) {
     for (const auto& m : o.methods)
       if (std::find(all_methods.begin(), all_methods.end(), m) == all_methods.end())
         throw std::invalid_argument("unknown method '" + m + "' (see --list)");
+    o.known_tasks = all_tasks;
+    o.known_tasks.insert(o.known_tasks.end(), closed_loop.begin(), closed_loop.end());
+    o.known_methods = all_methods;
     if (report_only) {
       suite::write_report(o);
       std::cout << out << "/table.md\n";

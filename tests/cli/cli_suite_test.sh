@@ -64,6 +64,12 @@ cp "$S/stats.csv" "$T/stats.before"
 check "suite --report-only" 0 "$ADAM" bench suite --data "$DATA" --tasks quad_phase,worm_phase \
   --methods random,pagmo_cmaes,LN_BOBYQA,GN_DIRECT_L --seeds 9 --evals 10 --report-only --out "$S"
 ok "--report-only: the same stats.csv" cmp -s "$S/stats.csv" "$T/stats.before"
+# The report is the folder's: a command naming one task and one method (as --fidelity
+# --tasks X does) still tables every task and method with runs, with the same numbers.
+check "suite --report-only naming a subset" 0 "$ADAM" bench suite --data "$DATA" --tasks worm_phase \
+  --methods random --seeds 9 --evals 10 --report-only --out "$S"
+ok "a subset command keeps every row of stats.csv" cmp -s <(sort "$S/stats.csv") <(sort "$T/stats.before")
+contains "a subset command keeps the other task's table" "$S/table.md" "## quad_phase ("
 # A task with a run missing (an interrupted suite) is not tabled: named with its count, and
 # the complete task's statistics stay what scipy recomputes.
 cp -r "$S" "$T/partial"
