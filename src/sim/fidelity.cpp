@@ -56,6 +56,11 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+double retention(double held_out_median, double score) {
+  if (score == 0) return held_out_median >= 0 ? 1.0 : 0.0;
+  return 1.0 + (held_out_median - score) / std::fabs(score);
+}
+
 namespace {
 
 std::string fmt(double v) {
@@ -131,7 +136,7 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
     fv.q3 = quantile(fit, 0.75);
     fv.min = fit.empty() ? 0.0 : *std::min_element(fit.begin(), fit.end());
     agg.fitness = fv.median;
-    fv.retention = rep.score > 0 ? fv.median / rep.score : (fv.median == 0 ? 1.0 : 0.0);
+    fv.retention = retention(fv.median, rep.score);
     const double needed = fv.in_verdict ? c.min_retention : c.min_engine_retention;
     fv.passes = agg.valid && (fv.retention >= needed || std::fabs(fv.median - rep.score) <= slack);
     if (!fv.in_verdict) continue;

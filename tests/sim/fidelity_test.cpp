@@ -217,6 +217,16 @@ TEST(Fidelity, TheWormKeepsItsFitness) {
   EXPECT_TRUE(rep.trustworthy) << (rep.reasons.empty() ? "" : rep.reasons.front());
 }
 
+TEST(Fidelity, RetentionOfEitherSign) {
+  EXPECT_DOUBLE_EQ(retention(2.0, 4.0), 0.5);   // a positive score: median over score
+  EXPECT_DOUBLE_EQ(retention(5.0, 4.0), 1.25);
+  EXPECT_NEAR(retention(-0.9, -0.75), 0.8, 1e-12);  // 0.15 m below a -0.75 m score: 0.8 kept
+  EXPECT_GT(retention(-0.004, -0.712), 1.0);    // held out above a negative score: more than kept
+  EXPECT_DOUBLE_EQ(retention(0.0, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(retention(0.3, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(retention(-0.3, 0.0), 0.0);
+}
+
 TEST(Fidelity, AHugeStepIsFlagged) {
   const RobotSpec worm = data("worm.adam");
   SimulationOptions o = default_simulation_options();

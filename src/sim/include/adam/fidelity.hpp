@@ -38,10 +38,17 @@ struct FidelityVariant {
   SimulationOptions options;
   SimResult result;                  ///< aggregated over the held-out trials
   double median = 0, q1 = 0, q3 = 0, min = 0;  ///< of the trials' fitness (m)
-  double retention = 0;              ///< median / training score (1 when both are 0)
+  double retention = 0;              ///< retention(median, training score)
   bool passes = false;
   bool in_verdict = true;            ///< false for the other engine's row: reported beside the verdict
 };
+
+/// The share of the training score a held-out median keeps, for a score of either sign:
+/// 1 + (median - score) / |score|, which is median / score for a positive score. A negative
+/// score (a directed robot that loses ground in its worst training trial) is judged by how
+/// far the median falls below it, not failed outright: -0.9 m held out against -0.75 m is
+/// 0.8. For a score of 0: 1 when the median is not below it, else 0.
+double retention(double held_out_median, double score);
 
 struct FidelityReport {
   SimResult training;                ///< the protocol's own evaluation (training trial seed)
