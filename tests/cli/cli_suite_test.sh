@@ -155,6 +155,18 @@ TABLES="$(dirname "$RECOMPUTE")/../papers/refinement/readme_tables.py"
 check "readme_tables.py" 0 "$PY" "$TABLES" "$C" 2
 contains "readme_tables.py: a task's table" "$T/out" "### rough_sine, 2 evaluations"
 contains "readme_tables.py: the fidelity columns" "$T/out" "| trustworthy | dt/4 median |"
+# papers/closed-loop/champions.py: each task's best run checked in both engines, with the
+# suite's recorded physics (it refuses a check whose protocol differs from settings.json).
+CHAMPIONS="$(dirname "$RECOMPUTE")/../papers/closed-loop/champions.py"
+"$PY" "$CHAMPIONS" "$ADAM" "$C" >"$T/out" 2>"$T/err"
+ok "champions.py ran (0: all pass, 1: one fails)" test $? -le 1
+contains "champions.md: a row per task" "$C/champions.md" "| rough_sine | random seed "
+ok "champions.csv: three champions" test "$(tail -n +2 "$C/champions.csv" | wc -l)" -eq 3
+ok "champions.csv: the ODE held-out median is the suite's" "$PY" -c "
+import csv, sys
+rows = {r['task']: r for r in csv.DictReader(open('$C/champions.csv'))}
+r = rows['directed_neural']
+sys.exit(0 if abs(float(r['ode_heldout']) - float(r['heldout'])) < 1e-9 else 1)"
 # papers/refinement/default_choice.py (optimize's default) compares two methods task by task.
 CHOICE="$(dirname "$RECOMPUTE")/../papers/refinement/default_choice.py"
 check "default_choice.py" 0 "$PY" "$CHOICE" "$S" GN_DIRECT_L LN_BOBYQA 10

@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""Issue 17's goal "every champion passes adam fidelity in both engines", as a command.
+
+For each task of a suite folder, its champion is the run with the best held-out score at the
+budget (ties: the lower seed). The champion's robot (robots/TASK_METHOD_SEED.adam) is checked
+with `adam fidelity` in ODE and in MuJoCo, each engine's own verdict, on that run's trials
+(--trial-seed: the suite's rule, trial_seed + seed - 1) and in its task's environment
+(--target / --terrain, read from `adam bench suite --list`), with the suite's recorded
+simulation time and settling. Writes champions.csv and champions.md into the folder and
+prints the table; exit 1 when a champion fails in either engine.
+
+usage: champions.py ADAM RESULTS_DIR [BUDGET]   (default budget: the longest held-out budget)
+"""
+import csv
+import json
+import os
+import re
+import subprocess
+import sys
+
+
+def heldout(row):
+    return {int(b): float(v) for b, v in (p.split("=") for p in row["heldout"].split(";"))}
+
+
+def environments(adam, data_dir):
+    """task -> its environment's fidelity flags (--target, --terrain), from `adam bench suite --list`."""
+    cmd = [adam, "bench", "suite", "--list"] + (["--data", data_dir] if data_dir else [])
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    env = {}
+    for line in out.splitlines():
+        m = re.match(r"task\s+(\S+)\s+\((.*)\)$", line)
+        if not m:
+            continue
+        flags = []
+        for opt in ("--target", "--terrain"):
+            f = re.search(re.escape(opt) + r" ([^,;)\s]+)", m.group(2))
+            if f:
+                flags += [opt, f.group(1)]
+        env[m.group(1)] = flags
+    return env
+
+
+# The suite's recorded simulation options that adam fidelity takes as flags. After each check
+# the protocol fidelity reports is compared with the recorded one, so an option missing here
+# is an error, not a silently different physics.
+FLAGS = {"time_s": "--time", "settle_s": "--settle", "trials": "--protocol-trials", "dt_s": "--dt",
+         "control_hz": "--control-hz", "sensor_noise": "--sensor-noise", "motor_noise_deg": "--motor-noise",
+         "statistic": "--statistic", "trial_friction": "--trial-friction", "max_motor_torque_nm": "--max-torque",
+         "max_motor_speed_rps": "--max-speed"}
+# Set per task or per engine, not by the suite's record.
+OWN = {"engine", "trial_seed", "target_distance_m", "terrain"}
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    adam, folder = sys.argv[1], sys.argv[2]
+    settings = json.load(open(os.path.join(folder, "settings.json")))
+    sim = settings.get("simulation", settings)
+    trial_seed = int(sim.get("trial_seed", 1))
+    runs = list(csv.DictReader(open(os.path.join(folder, "runs.csv"))))
+    if not runs:
+        print(folder + "/runs.csv: no runs", file=sys.stderr)
+        return 2
+    budget = int(sys.argv[3]) if len(sys.argv) > 3 else max(heldout(runs[0]))
+    env = environments(adam, os.environ.get("ADAM_DATA"))
+    best = {}
+    for r in runs:
+        h = heldout(r).get(budget)
+        if h is None:
+            continue
+        key = (r["task"],)
+        if key not in best or h > best[key][0] or (h == best[key][0] and int(r["seed"]) < int(best[key][1]["seed"])):
+            best[key] = (h, r)
+    rows = []
+    failed = False
+    for (task,), (h, r) in sorted(best.items()):
+        robot = os.path.join(folder, "robots", "%s_%s_%s.adam" % (task, r["method"], r["seed"]))
+        seed = trial_seed + int(r["seed"]) - 1
+        row = {"task": task, "method": r["method"], "seed": r["seed"], "heldout": h}
+        for engine in ("ode", "mujoco"):
+            cmd = [adam, "fidelity", robot, "--engine", engine, "--trial-seed", str(seed), "--json"]
+            for key, flag in FLAGS.items():
+                if key in sim:
+                    cmd += [flag, repr(sim[key]) if isinstance(sim[key], float) else str(sim[key])]
+            cmd += env.get(task, [])
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            if p.returncode not in (0, 1):
+                print("%s: adam fidelity failed (exit %d): %s" % (robot, p.returncode, p.stderr.strip()), file=sys.stderr)
+                return 2
+            j = json.loads(p.stdout)
+            differ = sorted(k for k in sim if k not in OWN and k in j["protocol"] and j["protocol"][k] != sim[k])
+            if differ:
+                print("%s: the check's physics differs from the suite's in %s (add the flags to FLAGS)"
+                      % (robot, ", ".join("%s %r, recorded %r" % (k, j["protocol"][k], sim[k]) for k in differ)),
+                      file=sys.stderr)
+                return 2
+            default = next(v for v in j["variants"] if v["name"] == "default")
+            dt4 = [v for v in j["variants"] if "dt/4" in v["name"]]
+            row[engine + "_trustworthy"] = int(j["trustworthy"])
+            row[engine + "_heldout"] = default["median_m"]
+            row[engine + "_dt4"] = dt4[0]["median_m"] if dt4 else float("nan")
+            row[engine + "_reasons"] = "; ".join(j["reasons"])
+            failed = failed or not j["trustworthy"]
+        rows.append(row)
+    fields = ["task", "method", "seed", "heldout", "ode_trustworthy", "ode_heldout", "ode_dt4", "mujoco_trustworthy",
+              "mujoco_heldout", "mujoco_dt4", "ode_reasons", "mujoco_reasons"]
+    with open(os.path.join(folder, "champions.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    lines = ["# Champions in both engines", "",
+             "Each task's run with the best held-out score at %d evaluations, checked by `adam fidelity` in ODE" % budget,
+             "and in MuJoCo (each engine's own verdict) on that run's trials. Made by papers/closed-loop/champions.py.", "",
+             "| task | champion | suite held-out | ODE: trustworthy, held-out, dt/4 | MuJoCo: trustworthy, held-out, dt/4 |",
+             "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| %s | %s seed %s | %.3f m | %s, %.3f m, %.3f m | %s, %.3f m, %.3f m |" % (
+            r["task"], r["method"], r["seed"], r["heldout"], "yes" if r["ode_trustworthy"] else "no", r["ode_heldout"],
+            r["ode_dt4"], "yes" if r["mujoco_trustworthy"] else "no", r["mujoco_heldout"], r["mujoco_dt4"]))
+    reasons = [(r["task"], e, r[e + "_reasons"]) for r in rows for e in ("ode", "mujoco") if r[e + "_reasons"]]
+    if reasons:
+        lines += ["", "Reasons of the failed checks:", ""]
+        lines += ["- %s, %s: %s" % x for x in reasons]
+    text = "\n".join(lines) + "\n"
+    open(os.path.join(folder, "champions.md"), "w").write(text)
+    print(text, end="")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
