@@ -165,9 +165,9 @@ int run_evolve(int argc, char** argv) {
                  "folder runs/evolve-DATE-TIME");
   app.add_flag("--force", force, "replace the run in an existing --out folder");
   app.add_option("--resume", resume, "continue the run in this folder (bit-identical to an uninterrupted run)");
-  app.add_flag("--quiet", quiet, "no progress line");
+  auto* quiet_flag = app.add_flag("--quiet", quiet, "no progress line");
   app.add_flag("--no-report", no_report, "do not write OUT/report.html");
-  app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal");
+  app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal")->excludes(quiet_flag);
   app.add_flag("--json", json, "print the final summary as one JSON object on standard output");
   MpiOptions mpi_options;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
   mpi_options.add_to(app, "rank 0 runs the GA, the other MPI ranks evaluate", "its work moves");

@@ -125,8 +125,8 @@ int run_optimize(int argc, char** argv) {
   app.add_option("--trace", trace_path, "write every evaluation as CSV here");
   app.add_flag("--force", force, "overwrite existing --out/--trace files");
   app.add_flag("--list-algorithms", list, "list the NLopt algorithms and exit");
-  app.add_flag("--quiet", quiet, "no progress line");
-  app.add_flag("--progress", progress, "progress line even when standard error is not a terminal");
+  auto* quiet_flag = app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal")->excludes(quiet_flag);
   app.add_flag("--debug", debug, "print the parser's progress");
   bool json = false;
   app.add_flag("--json", json, "print the summary as one JSON object on standard output (needs --out)");

@@ -249,5 +249,10 @@ cp "$T/out" "$T/limbs.txt"
 check "fmt limbs 3 7" 0 "$ADAM" fmt "$T/limbs37.adam"
 same "limb order does not change the text" "$T/limbs.txt" "$T/out"
 
+# --quiet and --progress contradict each other: the long commands refuse the pair alike.
+check "evolve --quiet --progress" 2 "$ADAM" evolve --quiet --progress
+contains "evolve: the pair named" "$T/err" "--quiet excludes --progress"
+check "optimize --quiet --progress" 2 "$ADAM" optimize "$DATA/quadruped.adam" --quiet --progress
+contains "optimize: the pair named" "$T/err" "--quiet excludes --progress"
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
