@@ -18,9 +18,8 @@ import re
 import subprocess
 import sys
 
-
-def heldout(row):
-    return {int(b): float(v) for b, v in (p.split("=") for p in row["heldout"].split(";"))}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+from suite_recompute import read_runs  # noqa: E402  (the suite's runs.csv reader: the first line of a run counts)
 
 
 def environments(adam, data_dir):
@@ -60,28 +59,24 @@ def main():
     settings = json.load(open(os.path.join(folder, "settings.json")))
     sim = settings.get("simulation", settings)
     trial_seed = int(sim.get("trial_seed", 1))
-    runs = list(csv.DictReader(open(os.path.join(folder, "runs.csv"))))
+    runs = read_runs(os.path.join(folder, "runs.csv"))  # (task, method, seed) -> {budget: held-out}
     if not runs:
         print(folder + "/runs.csv: no runs", file=sys.stderr)
         return 2
-    budget = int(sys.argv[3]) if len(sys.argv) > 3 else max(heldout(runs[0]))
+    budget = int(sys.argv[3]) if len(sys.argv) > 3 else max(next(iter(runs.values())))
     env = environments(adam, os.environ.get("ADAM_DATA"))
-    best = {}
-    for r in runs:
-        h = heldout(r).get(budget)
-        if h is None:
-            continue
-        key = (r["task"],)
-        if key not in best or h > best[key][0] or (h == best[key][0] and int(r["seed"]) < int(best[key][1]["seed"])):
-            best[key] = (h, r)
+    best = {}  # task -> (held-out, method, seed): the highest score, then the lowest seed
+    for (task, method, seed), heldout in runs.items():
+        if budget in heldout and (task not in best or (heldout[budget], -seed) > (best[task][0], -best[task][2])):
+            best[task] = (heldout[budget], method, seed)
     rows = []
     failed = False
-    for (task,), (h, r) in sorted(best.items()):
-        robot = os.path.join(folder, "robots", "%s_%s_%s.adam" % (task, r["method"], r["seed"]))
-        seed = trial_seed + int(r["seed"]) - 1
-        row = {"task": task, "method": r["method"], "seed": r["seed"], "heldout": h}
+    for task, (h, method, seed) in sorted(best.items()):
+        robot = os.path.join(folder, "robots", "%s_%s_%d.adam" % (task, method, seed))
+        row = {"task": task, "method": method, "seed": seed, "heldout": h}
+        trials_seed = trial_seed + seed - 1  # the run's trials
         for engine in ("ode", "mujoco"):
-            cmd = [adam, "fidelity", robot, "--engine", engine, "--trial-seed", str(seed), "--json"]
+            cmd = [adam, "fidelity", robot, "--engine", engine, "--trial-seed", str(trials_seed), "--json"]
             for key, flag in FLAGS.items():
                 if key in sim:
                     cmd += [flag, repr(sim[key]) if isinstance(sim[key], float) else str(sim[key])]

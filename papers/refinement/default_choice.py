@@ -6,44 +6,19 @@ task by task on held-out scores (runs.csv) and on the fidelity of their final ro
 usage: default_choice.py RESULTS_DIR [A [B [BUDGET]]]
        (defaults: GN_DIRECT_L, the current default; GN_CRS2_LM, the candidate; 200)
 
-Only tasks on which both methods have every seed of the suite are compared (a stopped suite's
-half-run task is named and skipped). Needs scipy.
+Only complete tasks are compared, as table.md tables them (every method with every seed; a
+stopped suite's half-run task is named and skipped), so Holm's family is table.md's tasks.
+Needs scipy; reads runs.csv with benchmarks/suite_recompute.py's reader.
 """
 import csv
 import os
 import sys
 
+import numpy as np
 from scipy.stats import mannwhitneyu
 
-
-def heldout_at(row, budget):
-    for pair in row["heldout"].split(";"):
-        b, _, v = pair.partition("=")
-        if b == budget:
-            return float(v)
-    return None
-
-
-def a12(x, y):
-    """Vargha-Delaney A: the chance that a draw from x beats one from y (ties count half)."""
-    wins = sum((a > b) + 0.5 * (a == b) for a in x for b in y)
-    return wins / (len(x) * len(y))
-
-
-def median(v):
-    s = sorted(v)
-    n = len(s)
-    return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
-
-
-def holm(ps):
-    order = sorted(range(len(ps)), key=lambda i: ps[i])
-    out = [0.0] * len(ps)
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (len(ps) - rank) * ps[i]))
-        out[i] = running
-    return out
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+from suite_recompute import holm, read_runs  # noqa: E402  (the suite's own recomputation)
 
 
 def main():
@@ -51,15 +26,18 @@ def main():
     a = sys.argv[2] if len(sys.argv) > 2 else "GN_DIRECT_L"
     b = sys.argv[3] if len(sys.argv) > 3 else "GN_CRS2_LM"
     budget = sys.argv[4] if len(sys.argv) > 4 else "200"
+    runs = read_runs(os.path.join(folder, "runs.csv"))
     scores = {}  # (task, method) -> {seed: held-out}
-    seeds_of = {}  # task -> every seed of any method
-    with open(os.path.join(folder, "runs.csv")) as f:
-        for r in csv.DictReader(f):
-            seeds_of.setdefault(r["task"], set()).add(r["seed"])
-            if r["method"] in (a, b):
-                v = heldout_at(r, budget)
-                if v is not None:
-                    scores.setdefault((r["task"], r["method"]), {})[r["seed"]] = v
+    for (task, method, seed), heldout in runs.items():
+        if method in (a, b) and int(budget) in heldout:
+            scores.setdefault((task, method), {})[seed] = heldout[int(budget)]
+    # A task is compared when it is complete as the suite's table counts it: every method of
+    # the folder with every seed (so the Holm family here is over table.md's tasks).
+    methods = {m for (_, m, _) in runs}
+    seeds = {s for (_, _, s) in runs}
+    have = {}
+    for (task, method, seed) in runs:
+        have[task] = have.get(task, 0) + 1
     trusted = {}  # (task, method) -> (trustworthy, checked)
     fpath = os.path.join(folder, "fidelity.csv")
     if os.path.exists(fpath):
@@ -69,14 +47,15 @@ def main():
                     t, n = trusted.get((r["task"], r["method"]), (0, 0))
                     trusted[(r["task"], r["method"])] = (t + int(r["trustworthy"]), n + 1)
     rows, skipped = [], []
-    for task in seeds_of:
+    for task in have:
         x, y = scores.get((task, a), {}), scores.get((task, b), {})
-        if len(x) < len(seeds_of[task]) or len(y) < len(seeds_of[task]):
-            skipped.append("%s (%s %d, %s %d of %d seeds)" % (task, a, len(x), b, len(y), len(seeds_of[task])))
+        if have[task] < len(methods) * len(seeds) or not x or not y:
+            skipped.append("%s (%d of %d runs)" % (task, have[task], len(methods) * len(seeds)))
             continue
         xv, yv = list(x.values()), list(y.values())
-        p = mannwhitneyu(yv, xv, alternative="two-sided").pvalue
-        rows.append([task, len(xv), median(xv), median(yv), a12(yv, xv), p])
+        res = mannwhitneyu(yv, xv, alternative="two-sided")
+        a12 = float(res.statistic) / (len(yv) * len(xv))  # U1 / (n1 n2), as suite_recompute.py
+        rows.append([task, len(xv), float(np.median(xv)), float(np.median(yv)), a12, float(res.pvalue)])
     adjusted = holm([r[5] for r in rows]) if rows else []
     print("%s (default) against %s (candidate), held-out score at %s evaluations\n" % (a, b, budget))
     print("| task | n | %s median | %s median | A12 (%s beats %s) | p | Holm p | trustworthy %s | trustworthy %s |"
