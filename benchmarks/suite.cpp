@@ -32,6 +32,7 @@
 
 #include "adam/evolution_run.hpp"
 #include "adam/fidelity.hpp"
+#include "adam/progress_line.hpp"
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
 #include "adam/splitmix.hpp"
@@ -372,19 +373,14 @@ std::ofstream open_lines(const std::string& path, const char* header) {
   return out;
 }
 
-/// One progress update: drawn over the last one on a terminal, a line of its own elsewhere
-/// (a log file of a suite run with --progress under nohup).
-bool stderr_is_tty() {
-  static const bool tty = ::isatty(STDERR_FILENO) != 0;
-  return tty;
+/// The suite's progress line (adam/progress_line.hpp): drawn over on a terminal, a line per
+/// update in a log file of a run with --progress under nohup.
+ProgressLine& progress_line() {
+  static ProgressLine line;
+  return line;
 }
-void print_progress(const std::string& text) {
-  std::fprintf(stderr, stderr_is_tty() ? "\r%s    " : "%s\n", text.c_str());
-  std::fflush(stderr);
-}
-void end_progress() {
-  if (stderr_is_tty()) std::fprintf(stderr, "\n");
-}
+void print_progress(const std::string& text) { progress_line().update(text); }
+void end_progress() { progress_line().end(); }
 
 /// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core), each index once;
 /// a thread stops taking jobs when `stop` is set or its job returns no result (interrupted).

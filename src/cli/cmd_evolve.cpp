@@ -25,6 +25,7 @@
 
 #include "adam/evolution_run.hpp"
 #include "adam/fitness.hpp"
+#include "adam/progress_line.hpp"
 #include "adam/script.hpp"
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
@@ -207,8 +208,8 @@ int run_evolve(int argc, char** argv) {
   const bool out_given = !out.empty();
   if (resume.empty() && !out_given) out = default_run_folder();
   const int rc = guarded("evolve", [&] {
-    const bool tty = ::isatty(2) != 0;
-    const bool show = progress || (!quiet && tty);
+    ProgressLine progress_line;
+    const bool show = progress || (!quiet && progress_line.tty());
     RunControl control;
     control.out_dir = out;
     control.force = force;
@@ -220,14 +221,13 @@ int run_evolve(int argc, char** argv) {
     const std::string report_dir = resume.empty() ? out : resume;
     auto last_report = std::chrono::steady_clock::now() - std::chrono::hours(1);
     bool report_failed = false;
-    control.on_generation = [&, tty](const ProgressReport& p) {
+    control.on_generation = [&](const ProgressReport& p) {
       if (show) {
         std::ostringstream line;
         line << "gen " << p.stats.generation << "/" << p.target_generations << "  best " << std::setprecision(4)
              << p.stats.best << "  mean " << p.stats.mean << "  " << std::fixed << std::setprecision(1)
              << p.evals_per_s << " evals/s  ETA " << duration_text(p.eta_s) << (p.improved ? "  *" : "");
-        if (tty) std::cerr << "\r\033[K" << line.str() << std::flush;
-        else std::cerr << line.str() << "\n";
+        progress_line.update(line.str());
       }
       const bool last = p.stats.generation >= p.target_generations;
       const auto now = std::chrono::steady_clock::now();
@@ -241,7 +241,8 @@ int run_evolve(int argc, char** argv) {
         write_evolution_report(report_dir, ro);
       } catch (const std::exception& e) {
         report_failed = true;  // the run goes on; the report is a view, not data
-        std::cerr << "\nadam evolve: report.html not written (" << e.what() << "); the run goes on\n";
+        progress_line.end();
+        std::cerr << "adam evolve: report.html not written (" << e.what() << "); the run goes on\n";
       }
     };
     StopOnSignals signals(g_stop, "adam evolve: stopping after this generation (checkpoint follows); signal again to abort");
@@ -291,7 +292,7 @@ int run_evolve(int argc, char** argv) {
       if (!out_given) std::cerr << "adam evolve: no --out given; the run goes to " << out << "\n";
       r = run_evolution(s, control);
     }
-    if (show && tty) std::cerr << "\n";
+    progress_line.end();
     const Population& pop = r.population;
     if (r.complete_already) {
       std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "adam/parallel.hpp"
+#include "adam/progress_line.hpp"
 #include "adam/refine.hpp"
 #include "adam/refine_restarts.hpp"
 #include "cli/commands.hpp"
@@ -190,15 +191,17 @@ int run_optimize(int argc, char** argv) {
       throw std::invalid_argument(option_message(e.what()));
     }
 
-    const bool show = !quiet && (progress || isatty(STDERR_FILENO));
+    ProgressLine line;
+    const bool show = !quiet && (progress || line.tty());
     const auto t0 = std::chrono::steady_clock::now();
     ro.on_eval = [&](const RefineEval& e) {
       if (!show) return;
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = e.index / std::max(el, 1e-9);
-      std::fprintf(stderr, "\r%s: eval %d/%d  best %.4g m  %.2f evals/s  ETA %s   ", ro.algorithm.c_str(), e.index,
-                   ro.max_evals, e.best, rate, duration((ro.max_evals - e.index) / std::max(rate, 1e-9)).c_str());
-      std::fflush(stderr);
+      char text[256];
+      std::snprintf(text, sizeof text, "%s: eval %d/%d  best %.4g m  %.2f evals/s  ETA %s", ro.algorithm.c_str(), e.index,
+                    ro.max_evals, e.best, rate, duration((ro.max_evals - e.index) / std::max(rate, 1e-9)).c_str());
+      line.update(text);
     };
     ro.stop = &g_stop;
     std::optional<StopOnSignals> signals;
@@ -232,7 +235,7 @@ int run_optimize(int argc, char** argv) {
         const auto out = mpi->farm(handlers).run(
             mpi::kRefineKind, payloads, std::vector<double>(jobs.size(), ro.max_evals),
             [&](std::size_t, const wire::Bytes&) {
-              if (show) std::fprintf(stderr, "\r%s: %d/%d restarts done   ", ro.algorithm.c_str(), ++finished, restarts);
+              if (show) line.update(ro.algorithm + ": " + std::to_string(++finished) + "/" + std::to_string(restarts) + " restarts done");
             },
             &g_stop);
         for (std::size_t k = 0; k < out.size(); ++k)
@@ -251,9 +254,10 @@ int run_optimize(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(mu);
           ++evals;
           if (e.valid && (!any || e.fitness > best)) best = e.fitness, any = true;
-          std::fprintf(stderr, "\r%s: %d/%d evaluations, %d/%d restarts done, %d threads  best %.4g m   ",
-                       ro.algorithm.c_str(), evals, ro.max_evals * restarts, finished, restarts, restart_threads, best);
-          std::fflush(stderr);
+          char text[256];
+          std::snprintf(text, sizeof text, "%s: %d/%d evaluations, %d/%d restarts done, %d threads  best %.4g m",
+                        ro.algorithm.c_str(), evals, ro.max_evals * restarts, finished, restarts, restart_threads, best);
+          line.update(text);
         };
         parallel_for(
             jobs.size(), restart_threads,
@@ -270,7 +274,8 @@ int run_optimize(int argc, char** argv) {
         if (!results[k].trace.empty()) done.push_back(results[k]), index.push_back(static_cast<int>(k));
       if (done.empty()) {
         if (!g_stop.load()) throw std::runtime_error("no restart finished");
-        std::cerr << (show ? "\n" : "") << "adam optimize: interrupted before a restart finished; nothing written\n";
+        line.end();
+        std::cerr << "adam optimize: interrupted before a restart finished; nothing written\n";
         return kExitInterrupted;
       }
       r = done[best_restart(done)];
@@ -283,11 +288,12 @@ int run_optimize(int argc, char** argv) {
       r.start_fitness = done[0].start_fitness;  // restart 0 starts from the robot
       r.trace = std::move(trace);
       r.evaluations = total;
-      std::fprintf(stderr, "%sadam optimize: %zu restarts, the best is restart %d\n", show ? "\n" : "", done.size(),
+      line.end();
+      std::fprintf(stderr, "adam optimize: %zu restarts, the best is restart %d\n", done.size(),
                    index[best_restart(done)]);
     }
     signals.reset();
-    if (show) std::fprintf(stderr, "\n");
+    line.end();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     if (!trace_path.empty()) {

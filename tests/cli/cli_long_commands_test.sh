@@ -174,6 +174,20 @@ check "optimize --json" 0 "$ADAM" optimize "$DATA/quadruped.adam" --params phase
 if command -v python3 >/dev/null; then
   ok "optimize --json is one JSON object" python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["evaluations"] == 2' "$T/out"
 fi
+# --progress into a file (a log under nohup): a line per update, never carriage returns
+# (adam/progress_line.hpp; the terminal's line is drawn over instead).
+check "optimize --progress into a file" 0 "$ADAM" optimize "$DATA/quadruped.adam" --params phase --evals 3 \
+  "${FAST[@]}" --settle 0 --progress --out "$T/p.adam"
+ok "optimize: a line per evaluation" test "$(grep -c '^LN_\|^GN_' "$T/err")" -ge 3
+ok "optimize: no carriage return in a file" test "$(tr -cd '\r' <"$T/err" | wc -c)" -eq 0
+check "optimize --restarts --progress into a file" 0 "$ADAM" optimize "$DATA/quadruped.adam" --params phase \
+  --algorithm GN_CRS2_LM --evals 6 "${FAST[@]}" --settle 0 --restarts 2 --threads 2 --progress --out "$T/pr.adam"
+ok "optimize restarts: a line per evaluation" test "$(grep -c 'evaluations, [0-2]/2 restarts done' "$T/err")" -ge 12
+ok "optimize restarts: no carriage return" test "$(tr -cd '\r' <"$T/err" | wc -c)" -eq 0
+check "evolve --progress into a file" 0 "$ADAM" evolve --pop 4 --generations 2 "${FAST[@]}" --progress --no-report \
+  --out "$T/pe"
+ok "evolve: a line per generation" test "$(grep -c '^gen [0-2]/2  best' "$T/err")" -ge 2
+ok "evolve: no carriage return" test "$(tr -cd '\r' <"$T/err" | wc -c)" -eq 0
 check "evolve --refine-params init_angle" 0 "$ADAM" evolve --from "$DATA/quadruped.adam" --evolve phase --pop 4 \
   --generations 1 "${FAST[@]}" --refine LN_SBPLX --refine-evals 2 --refine-every 1 --refine-params init_angle,phase \
   --out "$T/mem" --quiet --no-report
