@@ -2,12 +2,25 @@
 """Prints the README's per-task tables (held-out medians at one budget, sorted, with the tests
 against the peer) from a suite folder's stats.csv and, when there, fidelity.csv.
 
+With fidelity.csv, each table also gives the share of trustworthy final robots, their median
+at dt/4, and the test of that claim at dt/4: the final robots' dt/4 medians of a method
+against CMA-ES's on the same task (two-sided Mann-Whitney U, A12, Holm over every such test
+of the folder: a family of its own). A lead that holds at dt and vanishes at dt/4 lives in the
+step, not in the physics.
+
 usage: readme_tables.py RESULTS_DIR [BUDGET]   (default budget 200)
 """
 import csv
 import os
 import statistics
 import sys
+
+from scipy.stats import mannwhitneyu
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+from suite_recompute import holm  # noqa: E402  (the suite's Holm)
+
+PEER = "pagmo_cmaes"
 
 
 def num(x):
@@ -41,6 +54,23 @@ def main():
     for r in stats:
         if r["task"] not in tasks:
             tasks.append(r["task"])
+
+    def dt4_of(task, method):
+        return [float(c["dt4"]) for c in fidelity.get((task, method), {}).values() if c["dt4"]]
+
+    # The dt/4 tests against the peer, every (task, method) with checks on both sides.
+    dt4_keys, dt4_p, dt4_a12 = [], [], {}
+    for task in tasks:
+        peer = dt4_of(task, PEER)
+        for r in stats:
+            x = dt4_of(task, r["method"])
+            if r["task"] != task or r["method"] == PEER or not x or not peer:
+                continue
+            res = mannwhitneyu(x, peer, alternative="two-sided")
+            dt4_keys.append((task, r["method"]))
+            dt4_p.append(float(res.pvalue))
+            dt4_a12[(task, r["method"])] = float(res.statistic) / (len(x) * len(peer))
+    dt4_holm = dict(zip(dt4_keys, holm(dt4_p)))
     for task in tasks:
         rows = sorted((r for r in stats if r["task"] == task), key=lambda r: -float(r["median"]))
         has_fid = any((task, r["method"]) in fidelity for r in rows)
@@ -48,8 +78,8 @@ def main():
         head = "| method | held-out median [95 % CI] | training median | A12 vs CMA-ES | p | Holm p |"
         rule = "|---|---|---|---|---|---|"
         if has_fid:
-            head += " trustworthy | dt/4 median |"
-            rule += "---|---|"
+            head += " trustworthy | dt/4 median | dt/4 A12 | dt/4 Holm p |"
+            rule += "---|---|---|---|"
         print(head)
         print(rule)
         for r in rows:
@@ -64,8 +94,10 @@ def main():
                     trusted = sum(c["trustworthy"] == "1" for c in checks)
                     dt4 = [float(c["dt4"]) for c in checks if c["dt4"]]
                     line += " %d/%d | %s |" % (trusted, len(checks), "%.2f m" % statistics.median(dt4) if dt4 else "-")
+                    k = (task, r["method"])
+                    line += " %s | %s |" % (a12_text(dt4_a12.get(k)), p_text(dt4_holm.get(k)))
                 else:
-                    line += " - | - |"
+                    line += " - | - | - | - |"
             print(line)
         print()
 

@@ -154,7 +154,19 @@ check "scipy still recomputes table.md after --fidelity" 0 "$PY" "$RECOMPUTE" "$
 TABLES="$(dirname "$RECOMPUTE")/../papers/refinement/readme_tables.py"
 check "readme_tables.py" 0 "$PY" "$TABLES" "$C" 2
 contains "readme_tables.py: a task's table" "$T/out" "### rough_sine, 2 evaluations"
-contains "readme_tables.py: the fidelity columns" "$T/out" "| trustworthy | dt/4 median |"
+contains "readme_tables.py: the fidelity columns" "$T/out" "| trustworthy | dt/4 median | dt/4 A12 | dt/4 Holm p |"
+# Its dt/4 test, on a folder made by hand: the peer's three robots keep 1, 2, 3 m at dt/4, the
+# other method's 4, 5, 6 m: exact two-sided Mann-Whitney p = 2/20, A12 = 1, one test (Holm = p).
+mkdir -p "$T/dt4"
+printf 'task,method,budget,n,median,ci_lo,ci_hi,p_vs_peer,p_holm,a12_vs_peer,training_median\n' >"$T/dt4/stats.csv"
+printf 'x,pagmo_cmaes,2,3,2,1,3,,,,2\nx,random,2,3,5,4,6,0.1,0.1,1,5\n' >>"$T/dt4/stats.csv"
+printf 'task,method,seed,trustworthy,score,heldout,dt2,dt4,other_engine,min_retention,reasons\n' >"$T/dt4/fidelity.csv"
+for s in 1 2 3; do
+  printf 'x,pagmo_cmaes,%d,1,%d,%d,%d,%d,,1,\nx,random,%d,1,%d,%d,%d,%d,,1,\n' $s $s $s $s $s $s $((s + 3)) $((s + 3)) \
+    $((s + 3)) $((s + 3)) >>"$T/dt4/fidelity.csv"
+done
+check "readme_tables.py: the dt/4 test" 0 "$PY" "$TABLES" "$T/dt4" 2
+contains "readme_tables.py: dt/4 A12 and Holm p" "$T/out" "| 3/3 | 5.00 m | 1.00 | 0.1 |"
 # papers/closed-loop/champions.py: each task's best run checked in both engines, with the
 # suite's recorded physics (it refuses a check whose protocol differs from settings.json).
 CHAMPIONS="$(dirname "$RECOMPUTE")/../papers/closed-loop/champions.py"
