@@ -379,8 +379,6 @@ ProgressLine& progress_line() {
   static ProgressLine line;
   return line;
 }
-void print_progress(const std::string& text) { progress_line().update(text); }
-void end_progress() { progress_line().end(); }
 
 /// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core), each index once;
 /// a thread stops taking jobs when `stop` is set or its job returns no result (interrupted).
@@ -415,7 +413,7 @@ void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop,
           const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           char eta[64];
           std::snprintf(eta, sizeof eta, "  ETA %.0f s", el / n * static_cast<double>(count - static_cast<std::size_t>(n)));
-          print_progress(progress(*r, n) + eta);
+          progress_line().update(progress(*r, n) + eta);
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mu);
@@ -426,7 +424,7 @@ void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop,
   std::vector<std::thread> pool;
   for (int w = 0; w < workers; ++w) pool.emplace_back(work);
   for (auto& t : pool) t.join();
-  if (show && count > 0) end_progress();
+  progress_line().end();
   if (!first_error.empty()) throw std::runtime_error(first_error);
 }
 
@@ -554,10 +552,10 @@ int run_suite(const SuiteOptions& opt) {
         char line[256];
         std::snprintf(line, sizeof line, "suite: %d/%zu runs  last %s/%s/%llu best %.3f", finished, jobs.size(),
                       r.task.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), r.best.back());
-        print_progress(line);
+        progress_line().update(line);
       }
     });
-    if (opt.progress && !jobs.empty()) end_progress();
+    progress_line().end();
   } else {
     run_parallel<RunRecord>(
         jobs.size(), opt.workers, opt.stop, opt.progress,

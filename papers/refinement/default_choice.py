@@ -10,6 +10,7 @@ Only complete tasks are compared, as table.md tables them (every method with eve
 stopped suite's half-run task is named and skipped), so Holm's family is table.md's tasks.
 Needs scipy; reads runs.csv with benchmarks/suite_recompute.py's reader.
 """
+import collections
 import csv
 import os
 import sys
@@ -35,9 +36,7 @@ def main():
     # the folder with every seed (so the Holm family here is over table.md's tasks).
     methods = {m for (_, m, _) in runs}
     seeds = {s for (_, _, s) in runs}
-    have = {}
-    for (task, method, seed) in runs:
-        have[task] = have.get(task, 0) + 1
+    have = collections.Counter(task for (task, _, _) in runs)  # task -> its runs
     trusted = {}  # (task, method) -> (trustworthy, checked)
     fpath = os.path.join(folder, "fidelity.csv")
     if os.path.exists(fpath):

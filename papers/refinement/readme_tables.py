@@ -60,16 +60,15 @@ def main():
 
     # The dt/4 tests against the peer, every (task, method) with checks on both sides.
     dt4_keys, dt4_p, dt4_a12 = [], [], {}
-    for task in tasks:
-        peer = dt4_of(task, PEER)
-        for r in stats:
-            x = dt4_of(task, r["method"])
-            if r["task"] != task or r["method"] == PEER or not x or not peer:
-                continue
-            res = mannwhitneyu(x, peer, alternative="two-sided")
-            dt4_keys.append((task, r["method"]))
-            dt4_p.append(float(res.pvalue))
-            dt4_a12[(task, r["method"])] = float(res.statistic) / (len(x) * len(peer))
+    for r in stats:
+        k = (r["task"], r["method"])
+        x, peer = dt4_of(*k), dt4_of(r["task"], PEER)
+        if r["method"] == PEER or not x or not peer:
+            continue
+        res = mannwhitneyu(x, peer, alternative="two-sided")
+        dt4_keys.append(k)
+        dt4_p.append(float(res.pvalue))
+        dt4_a12[k] = float(res.statistic) / (len(x) * len(peer))
     dt4_holm = dict(zip(dt4_keys, holm(dt4_p)))
     for task in tasks:
         rows = sorted((r for r in stats if r["task"] == task), key=lambda r: -float(r["median"]))
@@ -92,7 +91,7 @@ def main():
                 checks = list(fidelity.get((task, r["method"]), {}).values())
                 if checks:
                     trusted = sum(c["trustworthy"] == "1" for c in checks)
-                    dt4 = [float(c["dt4"]) for c in checks if c["dt4"]]
+                    dt4 = dt4_of(task, r["method"])
                     line += " %d/%d | %s |" % (trusted, len(checks), "%.2f m" % statistics.median(dt4) if dt4 else "-")
                     k = (task, r["method"])
                     line += " %s | %s |" % (a12_text(dt4_a12.get(k)), p_text(dt4_holm.get(k)))

@@ -6,7 +6,6 @@
 //               [--refine-top K] [--refine-params LIST]] [--out DIR [--force]] [--quiet | --progress]
 //   adam evolve --resume DIR [--generations G] [--threads T]
 // The seed's -pop N and -mut R work as aliases of --pop and --mut.
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>

@@ -1,5 +1,4 @@
 // adam optimize FILE --params phase[,amplitude,...]: NLopt refinement of a fixed morphology.
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
