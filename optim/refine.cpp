@@ -253,11 +253,19 @@ struct Context {
   const RefineOptions* options;
   RefineResult* result;
   bool budget_hit = false;
+  /// Set after the start has been scored: NLopt's first call, if it asks for the start again
+  /// (local methods begin at x0), gets that score without a second simulation.
+  bool start_pending = false;
+  std::vector<double> start_x;
 };
 
 double score(Context& c, const std::vector<double>& x_in) {
   RefineResult& r = *c.result;
   const RefineOptions& o = *c.options;
+  if (c.start_pending) {
+    c.start_pending = false;
+    if (x_in == c.start_x && !r.trace.empty()) return r.trace.front().fitness;
+  }
   if ((o.stop && o.stop->load()) || r.evaluations >= o.max_evals) {
     c.budget_hit = r.evaluations >= o.max_evals;
     throw nlopt::forced_stop();
@@ -305,7 +313,7 @@ RefineResult refine(const RobotSpec& start, const ParameterMap& map, const Refin
   const nlopt::algorithm algo = algorithm_of(options.algorithm);
   RefineResult result;
   result.best_robot = start;
-  Context ctx{&start, &map, &options, &result};
+  Context ctx{&start, &map, &options, &result, false, false, {}};
 
   const std::size_t n = map.dimension();
   nlopt::opt opt(algo, static_cast<unsigned>(n));
@@ -325,13 +333,17 @@ RefineResult refine(const RobotSpec& start, const ParameterMap& map, const Refin
   if (options.algorithm.rfind("LN_", 0) == 0) opt.set_initial_step(step);
 
   std::vector<double> x = map.encode(start);
-  // Global methods start from their own samples: evaluate the start point first so that
-  // "before" is always measured and refinement never returns something worse.
-  if (options.algorithm.rfind("LN_", 0) != 0) {
-    try {
-      score(ctx, x);
-    } catch (const nlopt::forced_stop&) {
-    }
+  // Score the start point first, whatever the method, so that "before" is always measured and
+  // refinement never returns something worse: global methods start from their own samples,
+  // and BOBYQA moves a start that lies within its first step of a bound before it evaluates
+  // anything (so its first evaluation was not the start). The local methods then begin at
+  // the start and get its score back (their runs are what they were); a global method that
+  // samples the start again pays for it, as it always did, so its seeded runs are unchanged.
+  try {
+    score(ctx, x);
+    ctx.start_pending = options.algorithm.rfind("LN_", 0) == 0;
+    ctx.start_x = x;
+  } catch (const nlopt::forced_stop&) {
   }
   double value = 0;
   try {

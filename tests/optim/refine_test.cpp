@@ -192,6 +192,32 @@ TEST(Refine, EveryAlgorithmRunsWithinItsBudget) {
   }
 }
 
+// The start is scored first by every method, also when it lies near a bound: BOBYQA moves a
+// start within its first step (10 % of the range) of a bound before evaluating anything, so
+// its first evaluation was not the start, the "before" figure was another robot's and the
+// result could be worse than the input. Local methods that do begin at the start get its
+// score without a second simulation: their runs are unchanged.
+TEST(Refine, EveryAlgorithmScoresTheStartFirstEvenNearABound) {
+  const RobotSpec q = load_robot(kQuadruped);
+  const ParameterMap map(q, {TunedParam::Phase});
+  std::vector<double> x0 = map.encode(q);
+  x0[0] = 170;  // 10 degrees below the upper bound 180, inside BOBYQA's first step of 36
+  const RobotSpec start = map.decode(q, x0);
+  for (const auto& algo : refine_algorithms()) {
+    const RefineResult r = refine(start, map, short_run(algo, 8));
+    ASSERT_FALSE(r.trace.empty()) << algo;
+    EXPECT_EQ(r.trace.front().x, map.encode(start)) << algo;
+    EXPECT_EQ(r.start_fitness, r.trace.front().fitness) << algo;
+    EXPECT_EQ(r.start_fitness, simulate(start, short_run(algo, 8).simulation).fitness) << algo;
+    EXPECT_GE(r.best_fitness, r.start_fitness) << algo;
+    EXPECT_LE(r.evaluations, 8) << algo;
+    // The start is simulated once: no later evaluation is the start again as NLopt's first call.
+    if (algo.rfind("LN_", 0) == 0 && r.trace.size() > 1) {
+      EXPECT_NE(r.trace[1].x, r.trace[0].x) << algo;
+    }
+  }
+}
+
 TEST(Refine, InvalidCandidatesScoreThePenalty) {
   // Tuning initial angles: a hinge folded into its neighbour fails the FCL gate.
   const RobotSpec worm = load_robot(ADAM_DATA_DIR "/worm.adam");
