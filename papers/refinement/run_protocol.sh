@@ -5,9 +5,12 @@
 #   papers/refinement/run_protocol.sh                 trial seeds 1 2 3 4 5
 #   ADAM=build/adam OUT=papers/refinement/results_protocol papers/refinement/run_protocol.sh 1 2
 #   TRIALS=8 OUT=papers/refinement/results_protocol_k8 papers/refinement/run_protocol.sh
+#   ALGORITHM=GN_CRS2_LM TRIALS=8 OUT=papers/refinement/results_protocol_k8_crs2 papers/refinement/run_protocol.sh
 #
 # For each trial seed S: `adam optimize data/quadruped.adam --params phase --evals 200
-# --trial-seed S` (GN_DIRECT_L, the default; the trial seed changes the four training trials,
+# --trial-seed S --algorithm ALGORITHM` (default GN_DIRECT_L, optimize's default when the
+# results_protocol* folders were made; optimize's default is GN_CRS2_LM now, seed 1, so
+# ALGORITHM=GN_CRS2_LM is the user's plain command; the trial seed changes the training trials,
 # so each run tunes against other perturbations), then `adam fidelity` of the tuned robot
 # (8 held-out trials at dt, dt/2, dt/4). The untuned quadruped (equal phases: push-ups) gets
 # the same check. OUT/summary.csv has one row per run.
@@ -16,6 +19,7 @@ cd "$(dirname "$0")/../.."
 ADAM=${ADAM:-build/adam}
 OUT=${OUT:-papers/refinement/results_protocol}
 THREADS=${THREADS:-2}
+ALGORITHM=${ALGORITHM:-GN_DIRECT_L}
 SEEDS=${*:-1 2 3 4 5}
 TRIALS=${TRIALS:-4}   # K of the tuning runs (and of the score fidelity checks them against)
 mkdir -p "$OUT"
@@ -24,7 +28,7 @@ for s in $SEEDS; do
   robot="$OUT/quad_phase_trialseed$s.adam"
   if [ ! -f "$OUT/quad_phase_trialseed$s.fidelity.json" ]; then
     t0=$(date +%s)
-    "$ADAM" optimize data/quadruped.adam --params phase --evals 200 --trial-seed "$s" --trials "$TRIALS" \
+    "$ADAM" optimize data/quadruped.adam --params phase --evals 200 --algorithm "$ALGORITHM" --trial-seed "$s" --trials "$TRIALS" \
       --threads "$THREADS" --out "$robot" --force --quiet --json > "$OUT/quad_phase_trialseed$s.json"
     t1=$(date +%s)
     echo "$((t1 - t0))" > "$OUT/quad_phase_trialseed$s.wall_s"
@@ -38,7 +42,7 @@ out, seeds = sys.argv[1], sys.argv[2:]
 def row(name, fid, training, wall):
     d = json.load(open(fid))
     v = {x["name"]: x for x in d["variants"]}
-    ret = min(x["retention"] for x in d["variants"])
+    ret = min(x["retention"] for x in d["variants"] if x.get("in_verdict", True))  # not MuJoCo's (reported beside)
     return [name, "%.4f" % training, "%.4f" % v["default"]["median_m"], "%.4f" % v["default"]["q1_m"],
             "%.4f" % v["default"]["min_m"], "%.4f" % v["dt/4"]["median_m"], "%.3f" % ret,
             "%.3f" % (d["audit"]["ground_work_j"] / max(d["audit"]["motor_work_j"], 1)), int(d["trustworthy"]), wall]

@@ -333,6 +333,7 @@ int run_optimize(int argc, char** argv) {
       nlohmann::json j = {{"file", file},
                           {"out", out_path},
                           {"algorithm", ro.algorithm},
+                          {"seed", ro.seed},
                           {"params", params},
                           {"values", map.dimension()},
                           {"evaluations", r.evaluations},
@@ -349,7 +350,7 @@ int run_optimize(int argc, char** argv) {
       if (map.reference_module() >= 0) j["reference_phase_module"] = robot[map.reference_module()].name;
       std::cout << j.dump(2) << "\n";
     }
-    std::cerr << "adam optimize: " << ro.algorithm << " tuned " << map.dimension() << " value"
+    std::cerr << "adam optimize: " << ro.algorithm << " (seed " << ro.seed << ") tuned " << map.dimension() << " value"
               << (map.dimension() == 1 ? "" : "s") << " (" << params << ") in " << r.evaluations << " evaluation"
               << (r.evaluations == 1 ? "" : "s") << " (" << static_cast<long long>(r.evaluations) * ro.simulation.trials
               << " simulation" << (r.evaluations * ro.simulation.trials == 1 ? "" : "s") << "), " << sig(wall, 3)

@@ -151,6 +151,17 @@ check "optimize --trials 3 --workers 3" 0 "$ADAM" optimize "${OPT[@]}" 3 --worke
 ok "trials in threads: the same robot" cmp -s "$T/k1.adam" "$T/k3.adam"
 ok "trials in threads: the same trace" cmp -s "$T/k1.csv" "$T/k3.csv"
 contains "optimize --json: threads" "$T/out" '"threads": 3'
+# The default algorithm (GN_CRS2_LM, docs/refinement.md) draws random numbers: the default
+# seed makes two runs one, another seed another run, and the summary and --json name both.
+DEF=("$DATA/quadruped.adam" --params phase --evals 8 --time 1 --settle 0 --trials 1 --quiet)
+check "optimize's default" 0 "$ADAM" optimize "${DEF[@]}" --out "$T/d1.adam" --trace "$T/d1.csv" --json
+contains "optimize's default: named" "$T/err" "GN_CRS2_LM (seed 1) tuned"
+contains "optimize --json: the algorithm" "$T/out" '"algorithm": "GN_CRS2_LM"'
+contains "optimize --json: the seed" "$T/out" '"seed": 1'
+check "optimize's default again" 0 "$ADAM" optimize "${DEF[@]}" --out "$T/d2.adam" --trace "$T/d2.csv"
+ok "optimize's default: the same trace twice" cmp -s "$T/d1.csv" "$T/d2.csv"
+check "optimize's default, --seed 2" 0 "$ADAM" optimize "${DEF[@]}" --seed 2 --out "$T/d3.adam" --trace "$T/d3.csv"
+ok "optimize --seed 2: another trace" test "$(cmp -s "$T/d1.csv" "$T/d3.csv"; echo $?)" -ne 0
 check "optimize --threads -1" 2 "$ADAM" optimize "${OPT[@]}" 2 --threads -1
 contains "optimize --threads -1: range" "$T/err" "--threads: -1 is out of range"
 

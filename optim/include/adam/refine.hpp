@@ -88,7 +88,7 @@ struct RefineEval {
 
 /// Options of refine(); defaults documented in docs/refinement.md.
 struct RefineOptions {
-  std::string algorithm = "GN_DIRECT_L";      ///< default chosen by measurement (docs/refinement.md)
+  std::string algorithm = "GN_CRS2_LM";       ///< default chosen by measurement (docs/refinement.md); seeded by `seed`
   std::string local_algorithm = "LN_BOBYQA";  ///< the local method of G_MLSL / G_MLSL_LDS
   int max_evals = 200;                        ///< evaluation budget, start point included
   std::uint64_t seed = 0;                     ///< NLopt's random generator (global methods)
