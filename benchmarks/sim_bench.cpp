@@ -56,6 +56,21 @@ adam::RobotSpec with_controller(adam::RobotSpec r, adam::ControllerKind kind) {
   return r;
 }
 
+/// The CPG with no coupling and no feedback drives each hinge along the sine's own path (to
+/// 1e-9 rad, tests/sim/controller_test.cpp), so the gait, its contacts and the solver's work
+/// are the sine's: set against controller/ROBOT_sine, the difference is what a closed-loop
+/// controller adds to a whole step, its sensing (ODE getters, contact flags, the IMU) included.
+adam::RobotSpec uncoupled_cpg(adam::RobotSpec r) {
+  r.set_controller(adam::ControllerKind::Cpg);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    adam::HingeParams& p = r.params(i);
+    p.cpg_coupling = 0;
+    p.cpg_phase_bias_deg = 0;
+    p.cpg_feedback = 0;
+  }
+  return r;
+}
+
 /// The controller's own work per physics step, without the world: a control update every
 /// second step (50 Hz at dt 0.01 s, fed the sensors of a resting robot) and every powered
 /// hinge's target at every step. Set against adam/ROBOT's step time, this is the share of a
@@ -90,6 +105,8 @@ const int kRegistered = [] {
                                    with_controller(robot, adam::ControllerKind::Cpg));
       benchmark::RegisterBenchmark(("controller/" + name + "_neural").c_str(), run<AdamWorld>,
                                    with_controller(robot, adam::ControllerKind::Neural));
+      benchmark::RegisterBenchmark(("controller/" + name + "_cpg_uncoupled").c_str(), run<AdamWorld>,
+                                   uncoupled_cpg(robot));
       benchmark::RegisterBenchmark(("controller_only/" + name + "_cpg").c_str(), controller_only,
                                    with_controller(robot, adam::ControllerKind::Cpg));
       benchmark::RegisterBenchmark(("controller_only/" + name + "_neural").c_str(), controller_only,
