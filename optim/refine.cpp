@@ -330,7 +330,8 @@ RefineResult refine(const RobotSpec& start, const ParameterMap& map, const Refin
   std::vector<double> step(n);
   const auto lo = map.lower(), hi = map.upper();
   for (std::size_t k = 0; k < n; ++k) step[k] = options.initial_step_rel * (hi[k] - lo[k]);
-  if (options.algorithm.rfind("LN_", 0) == 0) opt.set_initial_step(step);
+  const bool local = options.algorithm.rfind("LN_", 0) == 0;  // begins at the start point
+  if (local) opt.set_initial_step(step);
 
   std::vector<double> x = map.encode(start);
   // Score the start point first, whatever the method, so that "before" is always measured and
@@ -341,7 +342,7 @@ RefineResult refine(const RobotSpec& start, const ParameterMap& map, const Refin
   // samples the start again pays for it, as it always did, so its seeded runs are unchanged.
   try {
     score(ctx, x);
-    ctx.start_pending = options.algorithm.rfind("LN_", 0) == 0;
+    ctx.start_pending = local;
     ctx.start_x = x;
   } catch (const nlopt::forced_stop&) {
   }
