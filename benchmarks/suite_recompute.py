@@ -16,9 +16,10 @@ held-out scores against ENV_sine's, the same method and budget, Holm over that t
 when every figure agrees to the tolerance, 1 otherwise (each difference listed), 2 for bad
 input.
 """
-import os
+import collections
 import csv
 import math
+import os
 import re
 import sys
 
@@ -54,6 +55,16 @@ def read_runs(path):
             runs[key] = {int(b): float(v) for b, v in (pair.split("=") for pair in row["heldout"].split(";"))}
     return runs
 
+
+
+def task_runs(runs):
+    """task -> (its runs, the runs of a complete task), a task being complete as table.md
+    counts it: every method of the folder with every seed. A stopped suite's half-run task
+    is not compared or checked; papers/*'s scripts name it with its count instead."""
+    methods = {m for (_, m, _) in runs}
+    seeds = {s for (_, _, s) in runs}
+    have = collections.Counter(task for (task, _, _) in runs)
+    return {task: (n, len(methods) * len(seeds)) for task, n in have.items()}
 
 def main():
     args = sys.argv[1:]

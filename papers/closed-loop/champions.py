@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Issue 17's goal "every champion passes adam fidelity in both engines", as a command.
 
-For each task of a suite folder, its champion is the run with the best held-out score at the
+For each complete task of a suite folder (every method with every seed, as table.md counts
+it; the others are named), its champion is the run with the best held-out score at the
 budget (ties: the lower seed). The champion's robot (robots/TASK_METHOD_SEED.adam) is checked
 with `adam fidelity` in ODE and in MuJoCo, each engine's own verdict, on that run's trials
 (--trial-seed: the suite's rule, trial_seed + seed - 1) and in its task's environment
@@ -19,7 +20,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
-from suite_recompute import read_runs  # noqa: E402  (the suite's runs.csv reader: the first line of a run counts)
+from suite_recompute import read_runs, task_runs  # noqa: E402  (the suite's runs.csv reader: the first line of a run counts)
 
 
 def environments(adam, data_dir):
@@ -65,9 +66,11 @@ def main():
         return 2
     budget = int(sys.argv[3]) if len(sys.argv) > 3 else max(next(iter(runs.values())))
     env = environments(adam, os.environ.get("ADAM_DATA"))
+    counts = task_runs(runs)  # a task still running has no champion yet
+    skipped = ["%s (%d of %d runs)" % (t, n, full) for t, (n, full) in sorted(counts.items()) if n < full]
     best = {}  # task -> (held-out, method, seed): the highest score, then the lowest seed
     for (task, method, seed), heldout in runs.items():
-        if budget in heldout and (task not in best or (heldout[budget], -seed) > (best[task][0], -best[task][2])):
+        if counts[task][0] == counts[task][1] and budget in heldout and (task not in best or (heldout[budget], -seed) > (best[task][0], -best[task][2])):
             best[task] = (heldout[budget], method, seed)
     rows = []
     failed = False
@@ -119,6 +122,8 @@ def main():
     if reasons:
         lines += ["", "Reasons of the failed checks:", ""]
         lines += ["- %s, %s: %s" % x for x in reasons]
+    if skipped:
+        lines += ["", "Not checked (incomplete): " + ", ".join(skipped) + "."]
     text = "\n".join(lines) + "\n"
     open(os.path.join(folder, "champions.md"), "w").write(text)
     print(text, end="")

@@ -10,7 +10,6 @@ Only complete tasks are compared, as table.md tables them (every method with eve
 stopped suite's half-run task is named and skipped), so Holm's family is table.md's tasks.
 Needs scipy; reads runs.csv with benchmarks/suite_recompute.py's reader.
 """
-import collections
 import csv
 import os
 import sys
@@ -19,7 +18,7 @@ import numpy as np
 from scipy.stats import mannwhitneyu
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
-from suite_recompute import holm, read_runs  # noqa: E402  (the suite's own recomputation)
+from suite_recompute import holm, read_runs, task_runs  # noqa: E402  (the suite's own recomputation)
 
 
 def main():
@@ -32,11 +31,8 @@ def main():
     for (task, method, seed), heldout in runs.items():
         if method in (a, b) and int(budget) in heldout:
             scores.setdefault((task, method), {})[seed] = heldout[int(budget)]
-    # A task is compared when it is complete as the suite's table counts it: every method of
-    # the folder with every seed (so the Holm family here is over table.md's tasks).
-    methods = {m for (_, m, _) in runs}
-    seeds = {s for (_, _, s) in runs}
-    have = collections.Counter(task for (task, _, _) in runs)  # task -> its runs
+    # Only complete tasks are compared, so the Holm family here is over table.md's tasks.
+    counts = task_runs(runs)
     trusted = {}  # (task, method) -> (trustworthy, checked)
     fpath = os.path.join(folder, "fidelity.csv")
     if os.path.exists(fpath):
@@ -46,10 +42,10 @@ def main():
                     t, n = trusted.get((r["task"], r["method"]), (0, 0))
                     trusted[(r["task"], r["method"])] = (t + int(r["trustworthy"]), n + 1)
     rows, skipped = [], []
-    for task in have:
+    for task, (n, full) in counts.items():
         x, y = scores.get((task, a), {}), scores.get((task, b), {})
-        if have[task] < len(methods) * len(seeds) or not x or not y:
-            skipped.append("%s (%d of %d runs)" % (task, have[task], len(methods) * len(seeds)))
+        if n < full or not x or not y:
+            skipped.append("%s (%d of %d runs)" % (task, n, full))
             continue
         xv, yv = list(x.values()), list(y.values())
         res = mannwhitneyu(yv, xv, alternative="two-sided")

@@ -179,6 +179,13 @@ import csv, sys
 rows = {r['task']: r for r in csv.DictReader(open('$C/champions.csv'))}
 r = rows['directed_neural']
 sys.exit(0 if abs(float(r['ode_heldout']) - float(r['heldout'])) < 1e-9 else 1)"
+# A task still running has no champion: it is named, the complete ones are checked.
+cp -r "$C" "$T/cinc"
+grep -v '^rough_sine,random,3,' "$C/runs.csv" >"$T/cinc/runs.csv"
+"$PY" "$CHAMPIONS" "$ADAM" "$T/cinc" >"$T/out" 2>"$T/err"
+ok "champions.py on a folder with a task running" test $? -le 1
+contains "champions.md: the incomplete task named" "$T/cinc/champions.md" "Not checked (incomplete): rough_sine (2 of 3 runs)"
+ok "champions.csv: the two complete tasks" test "$(tail -n +2 "$T/cinc/champions.csv" | wc -l)" -eq 2
 # papers/refinement/default_choice.py (optimize's default) compares two methods task by task.
 CHOICE="$(dirname "$RECOMPUTE")/../papers/refinement/default_choice.py"
 check "default_choice.py" 0 "$PY" "$CHOICE" "$S" GN_DIRECT_L LN_BOBYQA 10
