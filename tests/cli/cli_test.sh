@@ -136,5 +136,31 @@ WANT=$(sed -n 's|^// fitness (progress) \([^ ]*\) m.*|\1|p' "$T/repro/best.adam"
 check "the reproduce line runs" 0 "$ADAM" $REPRO --json
 contains "it reproduces the fitness" "$T/out" "\"fitness_m\": $WANT,"
 
+
+# Each controller kind in a script written by hand (comments, odd spacing, genes off their
+# defaults): it parses, fmt is a fixed point, and the formatted script simulates exactly as
+# the hand-written one in ODE (issue 17's round trip), with a target and sensor noise so the
+# CTRNN's target inputs and the noise draws are part of what must agree.
+printf '// sine, said in so many words\nCONTROLLER( sine )\nSTRUCTURE Ha  Hb   Hc\nPARAMETERS H.powered( true,45,45,100,30,0.5,0 ) Hc.powered(true,45,45,100,30,0.5,120)\n' \
+  >"$T/hand_sine.adam"
+printf '// a CPG by hand\nCONTROLLER(cpg) STRUCTURE Ha Hb Hc\nPARAMETERS\n   H.powered(true,45,45,100,30,0.5,0)\n Hb.cpg( 2.5 , 45,0.3 )  Hc.cpg(1, -90, 0) // coupled\n' \
+  >"$T/hand_cpg.adam"
+printf '// a CTRNN by hand\nCONTROLLER(neural)\nSTRUCTURE Ha Hb Hc\nPARAMETERS H.powered(true,45,45,100,30,0.5,0)\n  H.neuron(0.05,0, 0,0,0,0,0,0,0,0,0,0,0,0,2,0)\n  Hc.neuron(0.2,-0.3, 1,0,0.5,0,0,0,0,0,0,0,1.5,-2,2,0.25)\n' \
+  >"$T/hand_neural.adam"
+for kind in sine cpg neural; do
+  check "$kind by hand parses" 0 "$ADAM" check "$T/hand_$kind.adam"
+  check "$kind by hand formats" 0 "$ADAM" fmt "$T/hand_$kind.adam"
+  cp "$T/out" "$T/fmt_$kind.adam"
+  contains "$kind keeps its controller" "$T/fmt_$kind.adam" "CONTROLLER($kind)"
+  check "$kind: fmt is a fixed point" 0 "$ADAM" fmt --check "$T/fmt_$kind.adam"
+  check "$kind by hand simulates" 0 "$ADAM" simulate "$T/hand_$kind.adam" --time 3 --target 5 --sensor-noise 0.05 --json
+  grep -v '"file"\|"wall_time_s"' "$T/out" >"$T/sim_hand_$kind.json"
+  check "$kind formatted simulates" 0 "$ADAM" simulate "$T/fmt_$kind.adam" --time 3 --target 5 --sensor-noise 0.05 --json
+  grep -v '"file"\|"wall_time_s"' "$T/out" >"$T/sim_fmt_$kind.json"
+  ok "$kind simulates the same after the round trip" cmp -s "$T/sim_hand_$kind.json" "$T/sim_fmt_$kind.json"
+done
+lacks "the CPG's genes are kept" "$T/fmt_cpg.adam" "Hb.cpg(0, 0, 0)"
+contains "the CTRNN's weights are kept" "$T/fmt_neural.adam" "1.5, -2, 2, 0.25)"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
