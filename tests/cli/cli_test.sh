@@ -136,7 +136,6 @@ WANT=$(sed -n 's|^// fitness (progress) \([^ ]*\) m.*|\1|p' "$T/repro/best.adam"
 check "the reproduce line runs" 0 "$ADAM" $REPRO --json
 contains "it reproduces the fitness" "$T/out" "\"fitness_m\": $WANT,"
 
-
 # Each controller kind in a script written by hand (comments, odd spacing, genes off their
 # defaults): it parses, fmt is a fixed point, and the formatted script simulates exactly as
 # the hand-written one in ODE (issue 17's round trip), with a target and sensor noise so the
