@@ -4,6 +4,7 @@ add_library(adam_geometry
   placement.cpp
   validation.cpp
   descriptors.cpp
+  morphology.cpp
   geometry_json.cpp
 )
 target_include_directories(adam_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

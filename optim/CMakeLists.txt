@@ -6,6 +6,11 @@ add_library(adam_optim
   genetic_operators.cpp
   population.cpp
   tree_ga.cpp
+  breeder.cpp
+  archive.cpp
+  search_algorithm.cpp
+  random_search.cpp
+  map_elites.cpp
   memetic.cpp
   evolution_run.cpp
 )

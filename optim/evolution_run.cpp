@@ -6,6 +6,7 @@
 
 #include <cerrno>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -38,7 +39,12 @@ constexpr const char* kRefineFile = "refine.csv";
 constexpr const char* kPopulationDir = "population";
 constexpr const char* kLogHeader =
     "generation,evaluations,best,mean,median,worst,invalid_intersection,invalid_too_large,invalid_simulation,"
-    "diversity,mean_modules,evaluated,best_held_out,sim_wall_s,wall_s";
+    "diversity,mean_modules,evaluated,best_held_out,qd_score,coverage,sim_wall_s,wall_s";
+constexpr const char* kArchiveFile = "archive.csv";
+constexpr const char* kEvaluationsFile = "evaluations.csv";
+constexpr const char* kEvaluationsHeader = "generation,evaluation,valid,fitness,distance_m,modules,cell";
+constexpr const char* kArchiveSummaryFile = "archive.json";
+constexpr const char* kArchiveDir = "archive";
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -154,7 +160,8 @@ std::string csv_row(const GenerationStats& s, double sim_wall_s, double wall_s, 
   o << s.generation << ',' << s.evaluations << ',' << format_number(s.best) << ',' << format_number(s.mean) << ','
     << format_number(s.median) << ',' << format_number(s.worst) << ',' << s.invalid.intersection << ','
     << s.invalid.too_large << ',' << s.invalid.simulation << ',' << format_number(s.diversity) << ','
-    << format_number(s.mean_modules) << ',' << evaluated << ',' << format_number(best_held_out) << ',' << std::fixed
+    << format_number(s.mean_modules) << ',' << evaluated << ',' << format_number(best_held_out) << ','
+    << format_number(s.qd_score) << ',' << format_number(s.coverage) << ',' << std::fixed
     << std::setprecision(3) << sim_wall_s << ',' << wall_s << '\n';
   return o.str();
 }
@@ -197,7 +204,10 @@ std::string robot_file_text(const Individual& ind, std::int64_t generation, cons
 /// The files Adam writes in an output folder (what --force replaces).
 void remove_run_files(const fs::path& dir) {
   std::error_code ec;
-  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile, "fidelity.json"}) fs::remove(dir / name, ec);
+  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile, "fidelity.json", kArchiveFile,
+                           kArchiveSummaryFile, kEvaluationsFile})
+    fs::remove(dir / name, ec);
+  fs::remove_all(dir / kArchiveDir, ec);
   if (fs::is_directory(dir, ec)) {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string n = e.path().filename().string();
@@ -212,7 +222,7 @@ void remove_run_files(const fs::path& dir) {
 /// still runs.
 void remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
-  for (const fs::path& d : {dir, dir / kPopulationDir}) {
+  for (const fs::path& d : {dir, dir / kPopulationDir, dir / kArchiveDir}) {
     if (!fs::is_directory(d, ec)) continue;
     std::vector<fs::path> stale;
     for (const auto& e : fs::directory_iterator(d, ec)) {
@@ -276,8 +286,9 @@ void write_final_population(const fs::path& dir, const Population& pop, const Ru
 class Driver {
  public:
   Driver(RunSettings settings, const RunControl& control, fs::path dir)
-      : m_s(std::move(settings)), m_c(control), m_dir(std::move(dir)), m_ga(m_s.ga),
-        m_problem(make_problem()) {}
+      : m_s(std::move(settings)), m_c(control), m_dir(std::move(dir)),
+        m_algorithm(make_search_algorithm(m_s.search, m_s.ga)), m_archive(m_s.archive, m_s.simulation.cube_size_m),
+        m_problem(make_problem()), m_ctx{m_problem, &m_archive, m_s.max_evaluations, m_dir.empty() ? nullptr : &m_records} {}
 
   RunResult run(std::optional<Population> start, double wall_before) {
     const Clock::time_point t0 = Clock::now();
@@ -288,16 +299,16 @@ class Driver {
       pop = std::move(*start);
       evals_before = pop.evaluations;
     } else {
-      pop = m_ga.initial_population(m_problem, m_s.seed);
+      pop = m_algorithm->initial_population(m_ctx, m_s.seed);
       record(pop, result, t0, wall_before, 0, true);
     }
-    while (pop.generation < m_s.generations && !(m_c.stop && m_c.stop->load())) {
+    while (pop.generation < m_s.generations && !budget_spent(pop) && !(m_c.stop && m_c.stop->load())) {
       const double best_before = pop.best.fitness;
       const std::int64_t best_gen_before = pop.best_generation;
       // A generation that is refined may be interrupted inside the refinement: only then is
       // the recorded population kept (copied) until the new one is complete.
       const bool refine_now = m_s.refine.enabled() && (pop.generation + 1) % m_s.refine.every == 0;
-      Population next = refine_now ? m_ga.evolve(pop, m_problem) : m_ga.evolve(std::move(pop), m_problem);
+      Population next = refine_now ? m_algorithm->evolve(pop, m_ctx) : m_algorithm->evolve(std::move(pop), m_ctx);
       MemeticStep memetic;
       if (refine_now) {
         memetic = refine_population(next, m_s.refine, m_s.simulation, find_fitness(m_s.fitness), m_s.threads, m_c.stop);
@@ -313,9 +324,12 @@ class Driver {
       const bool improved = pop.best_generation != best_gen_before || pop.best.fitness != best_before;
       record(pop, result, t0, wall_before, evals_before, improved);
     }
-    result.interrupted = pop.generation < m_s.generations;
+    result.interrupted = pop.generation < m_s.generations && !budget_spent(pop);
     if (!m_dir.empty()) write_final_population(m_dir, pop, m_s);
-    if (!result.interrupted && !(m_c.stop && m_c.stop->load())) write_fidelity(pop);
+    if (!result.interrupted && !(m_c.stop && m_c.stop->load())) {
+      result.qd_score_held_out = write_archive(pop);
+      write_fidelity(pop);
+    }
     result.wall_s = seconds_since(t0);
     result.sim_wall_s = m_sim_wall_total;
     result.total_wall_s = wall_before + result.wall_s;
@@ -351,14 +365,25 @@ class Driver {
     return RobotProblem(gate, timed, find_fitness(m_s.fitness));
   }
 
+  bool budget_spent(const Population& pop) const {
+    return m_s.max_evaluations > 0 && pop.evaluations >= m_s.max_evaluations;
+  }
+
   void record(const Population& pop, RunResult& result, Clock::time_point t0, double wall_before,
               std::int64_t evals_before, bool improved) {
-    const GenerationStats st = statistics(pop);
+    GenerationStats st = statistics(pop);
+    st.qd_score = m_archive.qd_score(pop.archive);
+    st.coverage = m_archive.coverage(pop.archive);
     const double session = seconds_since(t0);
     const double wall = wall_before + session;
     if (!m_dir.empty()) {
       if (improved || !m_held_known) update_held_out(pop.best);
       append_text(m_dir / kLogFile, csv_row(st, m_sim_wall_gen, wall, pop.evaluated_last, m_best_held_out));
+      std::ostringstream ev;
+      for (const EvaluationRecord& e : m_records)
+        ev << e.generation << ',' << e.evaluation << ',' << (e.valid ? 1 : 0) << ',' << format_number(e.fitness) << ','
+           << format_number(e.distance_m) << ',' << e.modules << ',' << e.cell << '\n';
+      append_text(m_dir / kEvaluationsFile, ev.str());
       if (improved && pop.best_generation == pop.generation) {
         const std::string text = robot_file_text(pop.best, pop.best_generation, m_s, m_best_held_out);
         write_file_atomically((m_dir / kBestFile).string(), text);
@@ -371,16 +396,21 @@ class Driver {
       write_file_atomically((m_dir / kCheckpointFile).string(), cp.dump(1));
     }
     m_sim_wall_gen = 0.0;
+    m_records.clear();
     result.rows.push_back(st);
     if (m_c.on_generation) {
       ProgressReport p;
       p.stats = st;
       p.target_generations = m_s.generations;
+      p.max_evaluations = m_s.max_evaluations;
       p.wall_s = wall;
       p.evals_per_s = session > 0 ? static_cast<double>(pop.evaluations - evals_before) / session : 0.0;
       ++m_generations_done;
       const double per_gen = session / static_cast<double>(m_generations_done);
       p.eta_s = per_gen * static_cast<double>(std::max<std::int64_t>(0, m_s.generations - pop.generation));
+      if (m_s.max_evaluations > 0 && p.evals_per_s > 0)
+        p.eta_s = std::min(p.eta_s, static_cast<double>(std::max<std::int64_t>(0, m_s.max_evaluations - pop.evaluations)) /
+                                        p.evals_per_s);
       p.improved = improved;
       m_c.on_generation(p);
     }
@@ -389,7 +419,8 @@ class Driver {
   RunSettings m_s;
   const RunControl& m_c;
   fs::path m_dir;
-  TreeGA m_ga;
+  std::unique_ptr<SearchAlgorithm> m_algorithm;
+  MorphologyArchive m_archive;
   double m_sim_wall_gen = 0.0;
   bool m_held_known = false;
   double m_best_held_out = 0.0;  // the best robot's score on 8 held-out trials (median)
@@ -403,6 +434,62 @@ class Driver {
   }
 
  public:
+  /// The final archive: every elite re-scored on held-out trials (an elite chosen on the
+  /// training trials keeps their luck), archive.csv, archive/, archive.json. Returns the
+  /// held-out QD-score.
+  double write_archive(const Population& pop) {
+    if (m_dir.empty()) return 0.0;
+    std::vector<Elite> elites = pop.archive;  // the held-out scores are results, not the run's state
+    std::vector<RobotSpec> robots;
+    for (const Elite& e : elites) robots.push_back(e.individual.robot);
+    const SimulationOptions held = held_out_median(m_s.simulation);
+    const std::vector<SimResult> results = robots.empty() ? std::vector<SimResult>{} : evaluate_many(robots, held, m_s.threads);
+    const FitnessFunction& f = find_fitness(m_s.fitness);
+    for (std::size_t i = 0; i < elites.size(); ++i) {
+      elites[i].held_out = score(f, results[i]);
+      elites[i].held_out_scored = true;
+    }
+    const fs::path ad = m_dir / kArchiveDir;
+    std::error_code ec;
+    fs::remove_all(ad, ec);
+    fs::create_directories(ad);
+    std::ostringstream csv;
+    csv << "cell";
+    for (const std::string& name : m_s.archive.features) csv << ',' << name;
+    // The robot's size is a column of its own unless it is a feature already.
+    const bool size_column = std::find(m_s.archive.features.begin(), m_s.archive.features.end(), "modules") ==
+                             m_s.archive.features.end();
+    csv << ",fitness,held_out" << (size_column ? ",modules" : "") << ",evaluation,file\n";
+    for (const Elite& e : elites) {
+      std::ostringstream name;
+      name << "cell_" << std::setw(5) << std::setfill('0') << e.cell << ".adam";
+      write_file_atomically((ad / name.str()).string(),
+                            robot_file_text(e.individual, e.individual.born, m_s, e.held_out));
+      csv << e.cell;
+      for (double v : e.features) csv << ',' << format_number(v);
+      csv << ',' << format_number(e.individual.fitness) << ',' << format_number(e.held_out);
+      if (size_column) csv << ',' << e.individual.robot.size();
+      csv << ',' << e.evaluation << ',' << kArchiveDir << '/' << name.str() << '\n';
+    }
+    write_file_atomically((m_dir / kArchiveFile).string(), csv.str());
+    const double held_qd = m_archive.qd_score(elites, true);
+    json summary = {{"format", "adam-archive"},
+                    {"version", 1},
+                    {"algorithm", m_s.search.algorithm},
+                    {"kind", to_string(m_s.archive.kind)},
+                    {"features", m_s.archive.features},
+                    {"cells", m_archive.total_cells()},
+                    {"filled", pop.archive.size()},
+                    {"coverage", m_archive.coverage(pop.archive)},
+                    {"qd_offset", m_s.archive.qd_offset},
+                    {"qd_score", m_archive.qd_score(pop.archive)},
+                    {"qd_score_held_out", held_qd},
+                    {"evaluations", pop.evaluations},
+                    {"held_out_trials", kHeldOutTrials}};
+    write_file_atomically((m_dir / kArchiveSummaryFile).string(), summary.dump(2) + "\n");
+    return held_qd;
+  }
+
   /// The fidelity check of the final best robot: fidelity.json, and a line in best.adam.
   void write_fidelity(const Population& pop) {
     if (m_dir.empty() || !pop.best.valid) return;
@@ -422,6 +509,8 @@ class Driver {
   double m_sim_wall_total = 0.0;
   std::int64_t m_generations_done = 0;
   RobotProblem m_problem;
+  std::vector<EvaluationRecord> m_records;  // this generation's, for evaluations.csv
+  SearchContext m_ctx;
 };
 
 void check_settings(const RunSettings& s) {
@@ -431,12 +520,26 @@ void check_settings(const RunSettings& s) {
   if (const std::string e = check_options(s.simulation); !e.empty()) throw std::invalid_argument("simulation: " + e);
   if (const std::string e = s.ga.check(); !e.empty()) throw std::invalid_argument(e);
   if (const std::string e = s.refine.check(); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = s.search.check(); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = s.archive.check(); !e.empty()) throw std::invalid_argument(e);
+  if (s.max_evaluations < 0)
+    throw std::invalid_argument("max_evaluations: expected >= 0, got " + std::to_string(s.max_evaluations));
+  if (s.max_evaluations > 0 && s.max_evaluations < s.ga.population_size)
+    throw std::invalid_argument("max_evaluations: expected at least the population (" +
+                                std::to_string(s.ga.population_size) + "), got " + std::to_string(s.max_evaluations));
+  if (s.refine.enabled() && (s.search.algorithm != "ga" || s.max_evaluations > 0))
+    throw std::invalid_argument("refine: works with the ga algorithm and without a budget of evaluations (its own "
+                                "evaluations are not counted in it)");
+  if (s.search.algorithm == "map-elites" && !s.ga.operators.mask.structure)
+    throw std::invalid_argument("algorithm map-elites: expected an evolving structure (its archive is over "
+                                "morphology), got a frozen one (evolve " + s.ga.operators.mask.to_string() + ")");
 }
 
 void start_folder(const fs::path& dir, const RunSettings& s) {
   fs::create_directories(dir);
   write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   write_file_atomically((dir / kLogFile).string(), std::string(kLogHeader) + "\n");
+  write_file_atomically((dir / kEvaluationsFile).string(), std::string(kEvaluationsHeader) + "\n");
   if (s.refine.enabled())
     write_file_atomically((dir / kRefineFile).string(), std::string(memetic_csv_header()) + "\n");
 }
@@ -571,6 +674,14 @@ std::string settings_to_json(const RunSettings& s) {
       {"from_file", s.from_file},
       {"from_robot", s.ga.seed_robot ? write_robot(*s.ga.seed_robot) : std::string()},
   };
+  j["algorithm"] = s.search.algorithm;
+  j["crossover_rate"] = s.search.crossover_rate;
+  j["max_evaluations"] = s.max_evaluations;
+  j["archive"] = {{"kind", to_string(s.archive.kind)},
+                  {"features", s.archive.features},
+                  {"bins", s.archive.bins},
+                  {"cells", s.archive.cells},
+                  {"qd_offset", s.archive.qd_offset}};
   if (s.refine.enabled())
     j["refine"] = {{"algorithm", s.refine.algorithm},
                    {"evals", s.refine.evals},
@@ -634,6 +745,19 @@ RunSettings settings_from_json(const std::string& text) {
     s.from_file = j.at("from_file").get<std::string>();
     const std::string from = j.at("from_robot").get<std::string>();
     if (!from.empty()) s.ga.seed_robot = parse_robot(from, "<settings.json from_robot>");
+    // Runs made before the search algorithms were tree-GA runs without a budget, and their
+    // archive (which changes nothing in the run) is the default one.
+    s.search.algorithm = j.value("algorithm", std::string("ga"));
+    s.search.crossover_rate = j.value("crossover_rate", SearchSettings{}.crossover_rate);
+    s.max_evaluations = j.value("max_evaluations", std::int64_t{0});
+    if (j.contains("archive")) {
+      const json& a = j.at("archive");
+      s.archive.kind = parse_archive_kind(a.at("kind").get<std::string>());
+      s.archive.features = a.at("features").get<std::vector<std::string>>();
+      s.archive.bins = a.at("bins").get<std::vector<int>>();
+      s.archive.cells = a.at("cells").get<int>();
+      s.archive.qd_offset = a.at("qd_offset").get<double>();
+    }
     if (j.contains("refine")) {  // absent: a run without --refine (and every run before it existed)
       const json& m = j.at("refine");
       s.refine.algorithm = m.at("algorithm").get<std::string>();
@@ -694,24 +818,30 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
     throw std::invalid_argument("checkpoint: malformed " + (dir / kCheckpointFile).string() + ": " + e.what());
   }
   Population pop = population_from_json(cp.at("population").dump());
-  if (static_cast<int>(pop.individuals.size()) != s.ga.population_size)
+  const bool fixed_size = s.search.algorithm != "map-elites";  // map-elites: a generation's children, up to N
+  if (fixed_size ? static_cast<int>(pop.individuals.size()) != s.ga.population_size
+                 : static_cast<int>(pop.individuals.size()) > s.ga.population_size)
     throw std::invalid_argument("checkpoint: expected " + std::to_string(s.ga.population_size) + " individuals, got " +
                                 std::to_string(pop.individuals.size()));
   // The checkpoint has reached the target: no generation runs, and settings.json keeps the
   // generations run (never a smaller target). The run's final files are still written, as a
   // kill after the last checkpoint may have left them unwritten.
-  const bool complete = pop.generation >= s.generations;
+  const bool complete = pop.generation >= s.generations || (s.max_evaluations > 0 && pop.evaluations >= s.max_evaluations);
   if (complete) {
     s = settings_from_json(read_text(dir / kSettingsFile));
     if (threads) s.threads = *threads;
     // The driver's target is where the checkpoint is (nothing runs), whatever the recorded
     // target: a run stopped at 1 of 4 generations and resumed "up to 1" must not run to 4.
     s.generations = pop.generation;
+    s.max_evaluations = 0;
   } else if (generations || threads) {
     write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   }
   Driver d(s, control, dir);
   truncate_log(dir / kLogFile, pop.generation);
+  // Runs made before evaluations.csv have none: it starts at the resumed generation.
+  if (fs::exists(dir / kEvaluationsFile, ec)) truncate_log(dir / kEvaluationsFile, pop.generation, kEvaluationsHeader);
+  else write_file_atomically((dir / kEvaluationsFile).string(), std::string(kEvaluationsHeader) + "\n");
   if (s.refine.enabled()) truncate_log(dir / kRefineFile, pop.generation, memetic_csv_header());
   RunResult r = d.run(std::move(pop), cp.at("wall_s").get<double>());
   r.complete_already = complete;

@@ -114,6 +114,12 @@ std::string population_to_json(const Population& pop) {
             {"best_generation", pop.best_generation},
             {"individuals", inds}};
   if (!pop.refined.empty()) j["refined"] = pop.refined;
+  if (!pop.archive.empty()) {
+    json a = json::array();
+    for (const Elite& e : pop.archive)
+      a.push_back({{"cell", e.cell}, {"features", e.features}, {"evaluation", e.evaluation}, {"individual", individual_json(e.individual)}});
+    j["archive"] = a;
+  }
   return j.dump(1);
 }
 
@@ -133,6 +139,15 @@ Population population_from_json(const std::string& text) {
     pop.best_generation = j.at("best_generation").get<std::int64_t>();
     for (const json& e : j.at("individuals")) pop.individuals.push_back(individual_from(e));
     if (j.contains("refined")) pop.refined = j.at("refined").get<std::vector<std::uint64_t>>();
+    if (j.contains("archive"))  // absent: no robot was archived (and every run before archives)
+      for (const json& a : j.at("archive")) {
+        Elite e;
+        e.cell = a.at("cell").get<std::int64_t>();
+        e.features = a.at("features").get<std::vector<double>>();
+        e.evaluation = a.at("evaluation").get<std::int64_t>();
+        e.individual = individual_from(a.at("individual"));
+        pop.archive.push_back(std::move(e));
+      }
     return pop;
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("population: malformed checkpoint: ") + e.what());

@@ -22,6 +22,7 @@ add_executable(adam_geometry_tests
   geometry/descriptors_test.cpp
   geometry/geometry_json_test.cpp
   geometry/script_geometry_test.cpp
+  geometry/morphology_test.cpp
 )
 target_link_libraries(adam_geometry_tests PRIVATE adam_geometry GTest::gtest_main Threads::Threads)
 # The tests use the deterministic random robots of geometry/detail/random_robot.hpp.
@@ -84,6 +85,7 @@ add_executable(adam_optim_tests
   optim/tree_ga_test.cpp
   optim/evolution_run_test.cpp
   optim/memetic_test.cpp
+  optim/search_algorithm_test.cpp
 )
 target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTest::gtest_main)
 target_compile_definitions(adam_optim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,6 +1,7 @@
 // adam evolve: the tree GA co-evolves bodies and controllers (seed chapter 4, issue 5).
 //
-//   adam evolve [--pop N] [--mut R] [--generations G] [--seed S] [--threads T] [--replace K]
+//   adam evolve [--algorithm ga|random|map-elites] [--evals N] [--archive grid|cvt] [--features LIST]
+//               [--bins LIST] [--cells K] [--pop N] [--mut R] [--generations G] [--seed S] [--threads T] [--replace K]
 //               [--invalid random|retry] [--fitness NAME] [--time T] [--from FILE]
 //               [--range NAME=LO:HI]... [--evolve LIST] [--refine ALGO [--refine-evals N] [--refine-every G]
 //               [--refine-top K] [--refine-params LIST]] [--out DIR [--force]] [--quiet | --progress]
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -24,6 +26,7 @@
 
 #include "adam/evolution_run.hpp"
 #include "adam/fitness.hpp"
+#include "adam/morphology.hpp"
 #include "adam/progress_line.hpp"
 #include "adam/script.hpp"
 #include "adam/viewer.hpp"
@@ -45,6 +48,18 @@ std::string duration_text(double s) {
   else if (t >= 60) o << t / 60 << "m" << std::setw(2) << std::setfill('0') << t % 60 << "s";
   else o << t << "s";
   return o.str();
+}
+
+/// "a,b,c" -> {"a", "b", "c"} (spaces around entries dropped, empty entries refused).
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string x; std::getline(ss, x, ',');) {
+    const std::size_t a = x.find_first_not_of(' '), b = x.find_last_not_of(' ');
+    if (a == std::string::npos) throw std::invalid_argument("expected a comma-separated list, got '" + text + "'");
+    out.push_back(x.substr(a, b - a + 1));
+  }
+  return out;
 }
 
 /// The seed's single-dash -pop / -mut become --pop / --mut.
@@ -106,6 +121,9 @@ int run_evolve(int argc, char** argv) {
   std::string out, resume, from, evolve, invalid = "random";
   bool force = false, quiet = false, progress = false, no_report = false, json = false;
   std::int64_t generations = s.generations;
+  std::string features;
+  std::string bins;
+  std::string archive_kind = "grid";
   int threads = 0;
   std::string fitness_help = "fitness function:";
   for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
@@ -114,6 +132,29 @@ int run_evolve(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   auto* gen_opt = app.add_option("--generations", generations, "generations after the initial population (with --resume: in all)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--algorithm", s.search.algorithm,
+                 "search algorithm: ga (the seed's tree GA), random (random sampling: the baseline) or map-elites "
+                 "(an archive of the best robot of each morphology; docs/quality-diversity.md)")
+      ->check(CLI::IsMember(search_algorithm_names()))->capture_default_str();
+  auto* evals_opt = app.add_option("--evals", s.max_evaluations,
+                                   "budget: stop after this many evaluations, never more (compare algorithms at equal "
+                                   "cost); without --generations the budget alone ends the run")
+                        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
+  app.add_option("--archive", archive_kind,
+                 "the quality-diversity archive every algorithm fills: grid (bins per feature) or cvt (--cells "
+                 "centroids)")
+      ->check(CLI::IsMember({"grid", "cvt"}))->capture_default_str();
+  std::string feature_help = "morphology features of the archive, comma-separated (default modules,limbs):";
+  for (const MorphologyFeatureInfo& f : morphology_feature_table()) feature_help += std::string("\n  ") + f.name + ": " + f.description;
+  app.add_option("--features", features, feature_help);
+  app.add_option("--bins", bins, "grid: bins per feature, comma-separated (default: each feature's own)");
+  app.add_option("--cells", s.archive.cells, "cvt: number of cells")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--crossover-rate", s.search.crossover_rate, "map-elites: chance a child crosses two elites")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--qd-offset", s.archive.qd_offset,
+                 "subtracted from each elite's fitness in the QD-score (0 suits distance and efficiency, which are "
+                 "never negative)")
+      ->capture_default_str();
   app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")->capture_default_str();
   auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -223,8 +264,11 @@ int run_evolve(int argc, char** argv) {
     control.on_generation = [&](const ProgressReport& p) {
       if (show) {
         std::ostringstream line;
-        line << "gen " << p.stats.generation << "/" << p.target_generations << "  best " << std::setprecision(4)
-             << p.stats.best << "  mean " << p.stats.mean << "  " << std::fixed << std::setprecision(1)
+        line << "gen " << p.stats.generation;
+        if (p.target_generations < std::numeric_limits<std::int64_t>::max()) line << "/" << p.target_generations;
+        if (p.max_evaluations > 0) line << "  evals " << p.stats.evaluations << "/" << p.max_evaluations;
+        line << "  best " << std::setprecision(4) << p.stats.best << "  mean " << p.stats.mean << "  cells "
+             << std::setprecision(3) << 100 * p.stats.coverage << "%  " << std::fixed << std::setprecision(1)
              << p.evals_per_s << " evals/s  ETA " << duration_text(p.eta_s) << (p.improved ? "  *" : "");
         progress_line.update(line.str());
       }
@@ -260,7 +304,23 @@ int run_evolve(int argc, char** argv) {
                            threads_opt->count() ? std::optional<int>(threads) : std::nullopt, control);
     } else {
       s.generations = generations;
+      // A budget alone ends the run: no limit on generations unless --generations is given.
+      if (evals_opt->count() && !gen_opt->count()) s.generations = std::numeric_limits<std::int64_t>::max();
       s.threads = threads;
+      s.archive.kind = parse_archive_kind(archive_kind);
+      if (!features.empty()) s.archive.features = split_list(features);
+      if (!bins.empty())
+        for (const std::string& b : split_list(bins)) {
+          try {
+            std::size_t used = 0;
+            const int v = std::stoi(b, &used);
+            if (used != b.size()) throw std::invalid_argument(b);
+            s.archive.bins.push_back(v);
+          } catch (const std::exception&) {
+            throw std::invalid_argument("--bins: expected whole numbers, got '" + b + "'");
+          }
+        }
+      if (s.archive.kind == ArchiveKind::Cvt && !bins.empty()) throw std::invalid_argument("--bins needs --archive grid");
       s.ga.invalid = parse_invalid_policy(invalid);
       for (const std::string& r : ranges) set_gene_range(s.ga.operators.ranges, r);
       // A directed task scores progress towards its targets unless told otherwise; progress
@@ -317,6 +377,11 @@ int run_evolve(int argc, char** argv) {
                           {"generations", pop.generation},
                           {"target_generations", r.settings.generations},
                           {"evaluations", pop.evaluations},
+                          {"algorithm", r.settings.search.algorithm},
+                          {"max_evaluations", r.settings.max_evaluations > 0 ? nlohmann::json(r.settings.max_evaluations) : nlohmann::json(nullptr)},
+                          {"archive_cells_filled", pop.archive.size()},
+                          {"qd_score", r.rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rows.back().qd_score)},
+                          {"archive", dir + "/archive.csv"},
                           {"wall_time_s", r.total_wall_s},
                           {"interrupted", r.interrupted},
                           {"out", dir},
@@ -334,6 +399,10 @@ int run_evolve(int argc, char** argv) {
       if (!std::isnan(held))
         std::cout << "held-out median " << sig(held, 4) << " " << unit << " (the best robot on 8 trials it was not "
                   << "selected on)\n";
+      if (!r.interrupted && !r.rows.empty())
+        std::cout << "archive: " << pop.archive.size() << " cells filled (" << sig(100 * r.rows.back().coverage, 3)
+                  << " %), QD-score " << sig(r.rows.back().qd_score, 4) << " training, " << sig(r.qd_score_held_out, 4)
+                  << " held-out: " << dir << "/archive.csv\n";
       std::cout << "best robot: " << dir << "/best.adam\n"
                 << "report: " << dir << "/report.html\n"
                 << "simulate it: " << simulate_it << "\n";

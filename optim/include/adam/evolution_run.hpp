@@ -7,14 +7,23 @@
 //                           worst, then invalid_intersection,invalid_too_large,
 //                           invalid_simulation, diversity (distinct structures / N),
 //                           mean_modules, evaluated (simulations this generation),
-//                           sim_wall_s (in the evaluator this generation), wall_s (since the
-//                           start of the run, resumes included)
+//                           best_held_out (the best robot's held-out median), qd_score and
+//                           coverage (of the archive, training scores), sim_wall_s (in the
+//                           evaluator this generation), wall_s (since the start of the run,
+//                           resumes included)
+//   evaluations.csv         one row per evaluation: generation, evaluation (from 1), valid,
+//                           fitness, distance_m, modules, cell (its archive cell)
 //   best.adam               the best robot so far; best_genNNNN.adam at each improvement
 //   refine.csv              with --refine: one row per refined individual (memetic.hpp)
 //   checkpoint.json         the population (with RNG state and counters) after the last
 //                           completed generation, written atomically (temp file + rename)
 //   population/             the final population, rank_NNN.adam fittest first, and
 //                           population.csv (rank, fitness, valid, modules, file)
+//   archive.csv, archive/   at the end of a complete run: every elite of the archive
+//                           (archive.hpp), re-scored on held-out trials: cell, one column per
+//                           feature, fitness, held_out, modules, evaluation, file (the elite's
+//                           script, archive/cell_NNNNN.adam); archive.json the QD-scores
+//                           (training and held-out), coverage and the archive's definition
 // Each generation appends its log row, then writes best files, then the checkpoint. A
 // resume truncates the log to the checkpoint's generation, so a run killed at any moment
 // continues bit-identically and loses at most the generation in progress. Wall-clock
@@ -29,9 +38,11 @@
 #include <string>
 #include <vector>
 
+#include "adam/archive.hpp"
 #include "adam/memetic.hpp"
 #include "adam/population.hpp"
 #include "adam/simulation.hpp"
+#include "adam/search_algorithm.hpp"
 #include "adam/tree_ga.hpp"
 
 namespace adam {
@@ -43,6 +54,9 @@ struct RunSettings {
   std::string fitness = "distance";   ///< a name of fitness_functions()
   std::uint64_t seed = 1;             ///< the run's random seed
   std::int64_t generations = 100;     ///< generations after the initial population
+  std::int64_t max_evaluations = 0;   ///< --evals: the run stops when it has made this many; 0: no budget
+  SearchSettings search;              ///< --algorithm and its settings
+  ArchiveSettings archive;            ///< the quality-diversity archive every algorithm fills
   int threads = 0;                    ///< evaluation workers, <= 0: all cores (results do not depend on it)
   MemeticSettings refine;             ///< --refine: NLopt refinement of the best every few generations
   std::string from_file;              ///< where the seed robot came from (informational)
@@ -75,9 +89,10 @@ class OutputFolderExists : public std::invalid_argument {
 struct ProgressReport {
   GenerationStats stats;
   std::int64_t target_generations = 0;
+  std::int64_t max_evaluations = 0;  ///< the run's budget (0: none)
   double wall_s = 0.0;         ///< since the start of the run (resumes included)
   double evals_per_s = 0.0;    ///< in this session
-  double eta_s = 0.0;          ///< for the remaining generations, at this session's pace
+  double eta_s = 0.0;          ///< for the remaining generations (or budget), at this session's pace
   bool improved = false;       ///< the best so far improved in this generation
 };
 
@@ -95,7 +110,7 @@ struct RunControl {
 /// Outcome of run_evolution / resume_evolution.
 struct RunResult {
   Population population;
-  bool interrupted = false;            ///< stopped by RunControl::stop before the last generation
+  bool interrupted = false;            ///< stopped by RunControl::stop before the last generation (or the budget)
   std::vector<GenerationStats> rows;   ///< the log rows produced by this call
   double wall_s = 0.0;                 ///< of this call
   double sim_wall_s = 0.0;             ///< of this call, inside the evaluator
@@ -103,6 +118,7 @@ struct RunResult {
   RunSettings settings;                ///< the settings the run used (the recorded ones on resume)
   bool complete_already = false;       ///< resume: the checkpoint had reached the target; nothing ran
   bool restarted = false;              ///< resume: no checkpoint, the run started again from generation 0
+  double qd_score_held_out = 0.0;      ///< of the final archive on held-out trials (a complete run with a folder)
 };
 
 /// Starts a run. Throws OutputFolderExists, std::invalid_argument for unusable settings,

@@ -33,6 +33,18 @@ struct Individual {
   friend bool operator==(const Individual&, const Individual&) = default;
 };
 
+/// One cell of the quality-diversity archive (archive.hpp) and the best robot found in it.
+struct Elite {
+  std::int64_t cell = 0;            ///< in [0, MorphologyArchive::total_cells())
+  std::vector<double> features;     ///< the archive's morphology features of the robot
+  Individual individual;            ///< valid and evaluated
+  std::int64_t evaluation = 0;      ///< the run's evaluation that found it, from 1
+  bool held_out_scored = false;     ///< held_out below is set (after the run)
+  double held_out = 0.0;            ///< median score on the held-out trials
+
+  friend bool operator==(const Elite&, const Elite&) = default;
+};
+
 /// Invalid robots by cause.
 struct InvalidCounts {
   std::int64_t intersection = 0;  ///< rejected by the geometry gate (self-intersection)
@@ -65,6 +77,9 @@ struct Population {
   /// Robots memetic refinement has refined (memetic.hpp), by robot_key(): a robot that has
   /// not changed since is not refined again.
   std::vector<std::uint64_t> refined;
+  /// The quality-diversity archive, sorted by cell: every algorithm's evaluated robots pass
+  /// through it (archive.hpp).
+  std::vector<Elite> archive;
 
   friend bool operator==(const Population&, const Population&) = default;
 };
@@ -78,6 +93,8 @@ struct GenerationStats {
   double diversity = 0.0;        ///< distinct structures / population size, (0, 1]
   double mean_modules = 0.0;
   int valid = 0;                 ///< individuals with a valid evaluation
+  double qd_score = 0.0;         ///< of the archive (archive.hpp), training scores
+  double coverage = 0.0;         ///< filled cells / cells of the archive
 };
 
 /// Statistics of the population as it stands.

@@ -30,6 +30,7 @@
 #include "adam/genetic_operators.hpp"
 #include "adam/population.hpp"
 #include "adam/robot_spec.hpp"
+#include "adam/search_algorithm.hpp"
 #include "adam/simulation.hpp"
 
 namespace adam {
@@ -87,7 +88,7 @@ struct GaSettings {
 };
 
 /// The algorithm.
-class TreeGA {
+class TreeGA : public SearchAlgorithm {
  public:
   /// Throws std::invalid_argument when settings.check() fails.
   explicit TreeGA(GaSettings settings);
@@ -99,6 +100,11 @@ class TreeGA {
 
   /// One generation (see the file comment); returns the next population.
   Population evolve(Population pop, const RobotProblem& problem) const;
+
+  /// The same under a budget, placing evaluated robots in ctx.archive. The initial
+  /// population throws std::invalid_argument when the budget is below the population size.
+  Population initial_population(const SearchContext& ctx, std::uint64_t seed) const override;
+  Population evolve(Population pop, const SearchContext& ctx) const override;
 
   const GaSettings& settings() const { return m_settings; }
 

@@ -1,0 +1,133 @@
+#include "detail/breeder.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "adam/archive.hpp"
+#include "adam/fitness.hpp"
+
+namespace adam::detail {
+namespace {
+
+constexpr int kMaxRandomAttempts = 10000;
+
+}  // namespace
+
+Breeder::Breeder(const GaSettings& settings, const SearchContext& ctx, Population& pop)
+    : m_s(settings), m_ctx(ctx), m_pop(pop) {
+  m_rng.set_state(pop.rng_state);
+}
+
+bool Breeder::passes(const RobotSpec& r) {
+  if (static_cast<int>(r.size()) > m_s.operators.max_modules) {
+    ++m_counts.too_large;
+    return false;
+  }
+  if (!m_ctx.problem.buildable(r)) {
+    ++m_counts.intersection;
+    return false;
+  }
+  return true;
+}
+
+RobotSpec Breeder::random_individual() {
+  const OperatorOptions& ops = m_s.operators;
+  for (int a = 0; a < kMaxRandomAttempts; ++a) {
+    RobotSpec r = ops.mask.structure ? random_robot(m_rng, ops, m_pop.name_counter)
+                                     : randomize_parameters(*m_s.seed_robot, m_rng, ops);
+    if (passes(r)) return r;
+  }
+  throw std::runtime_error("evolve: no valid random robot in " + std::to_string(kMaxRandomAttempts) + " attempts");
+}
+
+RobotSpec Breeder::changed_mutant(const RobotSpec& base) {
+  for (int a = 0; a < kMaxRandomAttempts; ++a) {
+    RobotSpec r = base;
+    if (!mutate(r, m_rng, m_s.operators, m_pop.name_counter)) continue;
+    if (passes(r)) return r;
+  }
+  throw std::runtime_error("evolve: no valid mutant in " + std::to_string(kMaxRandomAttempts) +
+                           " attempts (mutation rate too low?)");
+}
+
+std::int64_t Breeder::remaining() const {
+  if (m_ctx.max_evaluations <= 0) return std::numeric_limits<std::int64_t>::max();
+  return std::max<std::int64_t>(0, m_ctx.max_evaluations - m_pop.evaluations);
+}
+
+std::vector<std::size_t> Breeder::evaluate_pending() {
+  std::vector<std::size_t> idx, left;
+  std::vector<RobotSpec> batch;
+  const std::int64_t allowed = remaining();
+  for (std::size_t i = 0; i < m_pop.individuals.size(); ++i) {
+    if (m_pop.individuals[i].evaluated) continue;
+    if (static_cast<std::int64_t>(batch.size()) < allowed) {
+      idx.push_back(i);
+      batch.push_back(m_pop.individuals[i].robot);
+    } else {
+      left.push_back(i);
+    }
+  }
+  m_pop.evaluated_last = static_cast<std::int64_t>(batch.size());
+  if (batch.empty()) return left;
+  const std::vector<SimResult> results = m_ctx.problem.evaluate(batch);
+  if (results.size() != batch.size())
+    throw std::runtime_error("evolve: the evaluator returned " + std::to_string(results.size()) + " results for " +
+                             std::to_string(batch.size()) + " robots");
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    Individual& ind = m_pop.individuals[idx[k]];
+    const SimResult& r = results[k];
+    ind.evaluated = true;
+    ind.valid = r.valid;
+    ind.fitness = 0.0;
+    if (r.valid) {
+      const double f = score(m_ctx.problem.fitness(), r);
+      if (std::isfinite(f)) ind.fitness = f;
+      else ind.valid = false;
+    }
+    if (!ind.valid) ++m_counts.simulation;
+    ind.distance_m = r.valid ? r.fitness : 0.0;  // the trials' distance statistic
+    ind.energy_j = r.energy_j;
+    ind.head_end = r.head_end;
+    ind.state_hash = r.state_hash;
+    const std::int64_t number = m_pop.evaluations + static_cast<std::int64_t>(k) + 1;
+    if (m_ctx.archive) m_ctx.archive->insert(m_pop.archive, ind, number);
+    if (m_ctx.records) {
+      EvaluationRecord rec;
+      rec.evaluation = number;
+      rec.generation = m_pop.generation;
+      rec.valid = ind.valid;
+      rec.fitness = ind.fitness;
+      rec.distance_m = ind.distance_m;
+      rec.modules = static_cast<int>(ind.robot.size());
+      if (m_ctx.archive) rec.cell = m_ctx.archive->cell_of(m_ctx.archive->features(ind.robot));
+      m_ctx.records->push_back(rec);
+    }
+  }
+  m_pop.evaluations += static_cast<std::int64_t>(batch.size());
+  return left;
+}
+
+void Breeder::finish() {
+  m_pop.rng_state = m_rng.state();
+  m_pop.invalid_last = m_counts;
+  m_pop.invalid_total += m_counts;
+  if (m_pop.individuals.empty()) return;
+  const std::vector<int> order = rank_order(m_pop);
+  const Individual& top = m_pop.individuals[static_cast<std::size_t>(order.front())];
+  if (top.evaluated && top.valid && (m_pop.best_generation < 0 || top.fitness > m_pop.best.fitness)) {
+    m_pop.best = top;
+    m_pop.best_generation = m_pop.generation;
+  }
+}
+
+Individual fresh(RobotSpec robot, std::int64_t born) {
+  Individual ind;
+  ind.robot = std::move(robot);
+  ind.born = born;
+  return ind;
+}
+
+}  // namespace adam::detail

@@ -1,0 +1,54 @@
+// The work every search algorithm does on a population within one generation: the geometry
+// gate with its invalid-robot counts, random individuals, the batch evaluation under the
+// run's budget (each evaluated robot also placed in the archive), and the bookkeeping at
+// the end (the RNG's state, counts, the best so far). Internal to adam_optim.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "adam/search_algorithm.hpp"
+#include "adam/tree_ga.hpp"
+
+namespace adam::detail {
+
+class Breeder {
+ public:
+  /// Takes the population's RNG state; finish() writes it back.
+  Breeder(const GaSettings& settings, const SearchContext& ctx, Population& pop);
+
+  Rng& rng() { return m_rng; }
+  Population& population() { return m_pop; }
+  const GaSettings& settings() const { return m_s; }
+  const OperatorOptions& operators() const { return m_s.operators; }
+
+  /// Checks a new robot, counting an invalid one by cause.
+  bool passes(const RobotSpec& r);
+  /// A new valid random individual: a random robot, or with a frozen structure the seed
+  /// robot with random evolved parameters. Throws std::runtime_error after 10000 attempts.
+  RobotSpec random_individual();
+  /// A mutant of `base` that differs from it and is valid. Throws std::runtime_error after
+  /// 10000 attempts.
+  RobotSpec changed_mutant(const RobotSpec& base);
+
+  /// Evaluations the budget still allows (INT64_MAX without a budget).
+  std::int64_t remaining() const;
+  /// Simulates the individuals that are not evaluated, in one batch: at most remaining() of
+  /// them, in index order. Each valid result is placed in the archive. Returns the indices
+  /// left unevaluated by the budget.
+  std::vector<std::size_t> evaluate_pending();
+  /// End of a generation: the engine's state, the counts, the best so far.
+  void finish();
+
+ private:
+  const GaSettings& m_s;
+  const SearchContext& m_ctx;
+  Population& m_pop;
+  Rng m_rng;
+  InvalidCounts m_counts;
+};
+
+/// A new individual of generation `born`, not evaluated.
+Individual fresh(RobotSpec robot, std::int64_t born);
+
+}  // namespace adam::detail

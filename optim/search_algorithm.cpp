@@ -1,0 +1,34 @@
+#include "adam/search_algorithm.hpp"
+
+#include <stdexcept>
+
+#include "detail/search_algorithms.hpp"
+
+namespace adam {
+
+const std::vector<std::string>& search_algorithm_names() {
+  static const std::vector<std::string> kNames = {"ga", "random", "map-elites"};
+  return kNames;
+}
+
+std::string SearchSettings::check() const {
+  bool known = false;
+  std::string names;
+  for (const std::string& n : search_algorithm_names()) {
+    known = known || n == algorithm;
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  if (!known) return "algorithm: expected one of " + names + ", got '" + algorithm + "'";
+  if (!(crossover_rate >= 0.0 && crossover_rate <= 1.0))
+    return "crossover_rate: expected a value in [0, 1], got " + std::to_string(crossover_rate);
+  return {};
+}
+
+std::unique_ptr<SearchAlgorithm> make_search_algorithm(const SearchSettings& search, const GaSettings& ga) {
+  if (const std::string e = search.check(); !e.empty()) throw std::invalid_argument(e);
+  if (search.algorithm == "random") return std::make_unique<detail::RandomSearch>(ga);
+  if (search.algorithm == "map-elites") return std::make_unique<detail::MapElites>(ga, search.crossover_rate);
+  return std::make_unique<TreeGA>(ga);
+}
+
+}  // namespace adam

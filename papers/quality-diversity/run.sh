@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs the study of papers/quality-diversity/README.md: each method of METHODS on each seed
+# at an equal budget of evaluations, one `adam evolve` folder per run (OUT/METHOD/seedS).
+# Resumable: a complete run (archive.json written) is skipped, an interrupted one resumed,
+# so the same command continues a study stopped by Ctrl-C or a reboot. Niced.
+#
+#   EVALS=1000 POP=60 SEEDS="101 102" METHODS="random ga map-elites" OUT=papers/quality-diversity/pilot \
+#     papers/quality-diversity/run.sh [extra adam evolve options, e.g. --terrain rough:0.6]
+#
+# Methods: random, ga (the seed's settings), ga-retry (--invalid retry), ga-mut05 (--mut 0.05),
+# map-elites (grid over modules x limbs), map-elites-cvt (CVT, 5 features, 200 cells).
+set -euo pipefail
+ADAM="${ADAM:-build/adam}"
+EVALS="${EVALS:-1000}"
+POP="${POP:-60}"
+SEEDS="${SEEDS:-101 102 103}"
+METHODS="${METHODS:-random ga map-elites}"
+OUT="${OUT:-papers/quality-diversity/results}"
+THREADS="${THREADS:-2}"
+
+options_of() {
+  case "$1" in
+    random) echo "--algorithm random" ;;
+    ga) echo "--algorithm ga" ;;
+    ga-retry) echo "--algorithm ga --invalid retry" ;;
+    ga-mut05) echo "--algorithm ga --mut 0.05" ;;
+    map-elites) echo "--algorithm map-elites" ;;
+    map-elites-cvt) echo "--algorithm map-elites --archive cvt --cells 200 --features modules,limbs,powered,proportion,height" ;;
+    *) echo "run.sh: unknown method '$1'" >&2; exit 2 ;;
+  esac
+}
+
+for m in $METHODS; do options_of "$m" >/dev/null; done
+for s in $SEEDS; do
+  for m in $METHODS; do
+    dir="$OUT/$m/seed$s"
+    if [ -f "$dir/archive.json" ]; then continue; fi
+    echo "== $m seed $s ($(date +%H:%M:%S))"
+    if [ -f "$dir/settings.json" ]; then
+      nice "$ADAM" evolve --resume "$dir" --threads "$THREADS" --quiet --no-report >/dev/null
+    else
+      mkdir -p "$OUT/$m"
+      # shellcheck disable=SC2046
+      nice "$ADAM" evolve $(options_of "$m") --evals "$EVALS" --pop "$POP" --seed "$s" --threads "$THREADS" \
+        --out "$dir" --quiet --no-report "$@" >/dev/null
+    fi
+  done
+done
+echo "done: $OUT"

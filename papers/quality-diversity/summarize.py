@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Tables of a quality-diversity study made by papers/quality-diversity/run.sh.
+
+    python3 papers/quality-diversity/summarize.py OUT [--baseline random] [--markdown]
+
+For each method folder OUT/METHOD/seedS (one `adam evolve` run each) it reads log.csv (the
+last row's best_held_out: the held-out median of 8 trials of the run's best robot),
+archive.json (QD-scores, training and held-out, and coverage of the run's archive),
+evaluations.csv (how the budget was spent) and best.adam. Per method: medians over seeds
+(with the quartiles), and each method against the baseline: the two-sided Mann-Whitney U
+p-value (scipy.stats.mannwhitneyu, exact for small samples), Vargha-Delaney A12 (the chance
+that a run of the method beats one of the baseline) and Holm's correction over the family of
+tests of each measure. Only complete runs (archive.json written) are counted.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+from scipy.stats import mannwhitneyu
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+from suite_recompute import holm  # noqa: E402  (the suite's Holm, one definition)
+
+MOVE_M = 2.0  # a robot that moves less than 2 cube edges in 10 s "cannot move"
+
+
+def last_row(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows[-1], rows
+
+
+def read_run(d):
+    row, rows = last_row(os.path.join(d, "log.csv"))
+    with open(os.path.join(d, "archive.json")) as f:
+        arch = json.load(f)
+    with open(os.path.join(d, "evaluations.csv"), newline="") as f:
+        ev = list(csv.DictReader(f))
+    best_gen = None
+    best = -math.inf
+    for r in rows:
+        if float(r["best"]) > best:
+            best, best_gen = float(r["best"]), int(r["generation"])
+    # The best robot is the first evaluation of the largest valid training score.
+    top = max((e for e in ev if e["valid"] == "1"), key=lambda e: (float(e["fitness"]), -int(e["evaluation"])), default=None)
+    modules = int(top["modules"]) if top else math.nan
+    n = len(ev)
+    return {
+        "held_out": float(row["best_held_out"]),
+        "training": float(row["best"]),
+        "evaluations": int(row["evaluations"]),
+        "qd": arch["qd_score"],
+        "qd_held_out": arch["qd_score_held_out"],
+        "coverage": arch["coverage"],
+        "filled": arch["filled"],
+        "best_generation": best_gen,
+        "generations": int(row["generation"]),
+        "stuck_share": sum(1 for e in ev if float(e["distance_m"]) < MOVE_M) / n if n else math.nan,
+        "invalid_sim_share": sum(1 for e in ev if e["valid"] == "0") / n if n else math.nan,
+        "mean_modules_evaluated": sum(int(e["modules"]) for e in ev) / n if n else math.nan,
+        "intersections": sum(int(r["invalid_intersection"]) for r in rows),
+        "modules_best": modules,
+    }
+
+
+def a12(x, y):
+    """P(X > Y) + 0.5 P(X = Y)."""
+    gt = sum(1 for a in x for b in y if a > b)
+    eq = sum(1 for a in x for b in y if a == b)
+    return (gt + 0.5 * eq) / (len(x) * len(y))
+
+
+def quart(v):
+    return np.percentile(v, 25), np.median(v), np.percentile(v, 75)
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    if len(args) != 1:
+        sys.exit(__doc__)
+    out = args[0]
+    base = "random"
+    if "--baseline" in sys.argv:
+        base = sys.argv[sys.argv.index("--baseline") + 1]
+        args = [a for a in args if a != base]
+    runs = {}
+    for m in sorted(os.listdir(out)):
+        md = os.path.join(out, m)
+        if not os.path.isdir(md):
+            continue
+        for s in sorted(os.listdir(md)):
+            d = os.path.join(md, s)
+            if os.path.exists(os.path.join(d, "archive.json")):
+                runs.setdefault(m, {})[s] = read_run(d)
+    if base not in runs:
+        sys.exit(f"summarize: no complete runs of the baseline '{base}' in {out}")
+    measures = [("held_out", "held-out best (m)"), ("qd_held_out", "held-out QD-score"), ("coverage", "coverage")]
+    print(f"# {out}: medians over seeds [quartiles]; tests against {base} (Mann-Whitney, Holm per measure)\n")
+    print("| method | runs | evaluations | held-out best (m) | training best (m) | modules of best | best found at gen | "
+          "QD-score training | QD-score held-out | coverage | evals on robots < 2 m | evals invalid in sim | "
+          "self-intersecting children per run |")
+    print("|" + "---|" * 13)
+    for m, rs in runs.items():
+        v = list(rs.values())
+        def med(k, fmt="{:.2f}"):
+            q = quart([r[k] for r in v])
+            return fmt.format(q[1]) + " [" + fmt.format(q[0]) + ", " + fmt.format(q[2]) + "]"
+        print(f"| {m} | {len(v)} | {int(np.median([r['evaluations'] for r in v]))} | {med('held_out')} | {med('training')} | "
+              f"{med('modules_best', '{:.0f}')} | {med('best_generation', '{:.0f}')} | {med('qd', '{:.0f}')} | "
+              f"{med('qd_held_out', '{:.0f}')} | {med('coverage', '{:.3f}')} | {med('stuck_share', '{:.2f}')} | "
+              f"{med('invalid_sim_share', '{:.3f}')} | {med('intersections', '{:.0f}')} |")
+    print()
+    print("| measure | method | median | baseline median | ratio | p | Holm p | A12 |")
+    print("|---|---|---|---|---|---|---|---|")
+    for key, label in measures:
+        others = [m for m in runs if m != base]
+        b = [r[key] for r in runs[base].values()]
+        ps, rows = [], []
+        for m in others:
+            x = [r[key] for r in runs[m].values()]
+            p = mannwhitneyu(x, b, alternative="two-sided").pvalue if len(x) > 0 and len(b) > 0 else math.nan
+            ps.append(p)
+            rows.append((m, np.median(x), np.median(b), a12(x, b)))
+        for (m, mx, mb, a), p, hp in zip(rows, ps, holm(ps)):
+            ratio = mx / mb if mb else math.nan
+            print(f"| {label} | {m} | {mx:.3f} | {mb:.3f} | {ratio:.2f} | {p:.3g} | {hp:.3g} | {a:.2f} |")
+
+
+if __name__ == "__main__":
+    main()

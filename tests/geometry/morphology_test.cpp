@@ -1,0 +1,90 @@
+// Morphology features of robots simple enough to work out by hand, and of the seed's
+// quadruped (data/quadruped.adam).
+#include "adam/morphology.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "adam/script.hpp"
+#include "test_robots.hpp"
+
+namespace adam {
+namespace {
+
+using test::mod;
+
+std::vector<double> features_of(const RobotSpec& r, double s = 1.0) {
+  return morphology_features(r, place(r, PlacementOptions{s, true}));
+}
+double feature(const std::vector<double>& f, const char* name) { return f[morphology_feature_index(name)]; }
+
+TEST(Morphology, ChainOfTwoAlongX) {
+  for (double s : {1.0, 0.25}) {
+    SCOPED_TRACE("s = " + std::to_string(s));
+    // Ha Hb: four cubes in a row along x, 4s x s x s.
+    const auto f = features_of(RobotSpec::from_modules({mod("Ha"), mod("Hb", 0)}), s);
+    EXPECT_EQ(feature(f, "modules"), 2);
+    EXPECT_EQ(feature(f, "limbs"), 0);
+    EXPECT_EQ(feature(f, "depth"), 1);
+    EXPECT_EQ(feature(f, "powered"), 0);
+    EXPECT_NEAR(feature(f, "proportion"), 0.25, 1e-12);
+    EXPECT_NEAR(feature(f, "coverage"), 1.0, 1e-12);
+    EXPECT_NEAR(feature(f, "height"), 0.25, 1e-12);
+    EXPECT_NEAR(feature(f, "symmetry"), 1.0, 1e-12);  // every cube lies in the head's x-z plane
+  }
+}
+
+TEST(Morphology, LimbsOnTheHead) {
+  // data/limbs_on_head.adam: Ha P3(Hb) P7(Hc) Hd. Hb and Hc hang two cubes below Ha's cubes,
+  // Hd continues the chain: the box is 4 x 1 x 3, 8 cubes in it.
+  RobotSpec r = RobotSpec::from_modules({mod("Ha"), mod("Hb", 0, 3), mod("Hc", 0, 7), mod("Hd", 0)});
+  r.params(1).powered = true;
+  r.params(2).soft = true;
+  const auto f = features_of(r);
+  EXPECT_EQ(feature(f, "modules"), 4);
+  EXPECT_EQ(feature(f, "limbs"), 2);
+  EXPECT_EQ(feature(f, "depth"), 1);
+  EXPECT_NEAR(feature(f, "powered"), 0.25, 1e-12);
+  EXPECT_NEAR(feature(f, "jointed"), 0.5, 1e-12);
+  EXPECT_NEAR(feature(f, "proportion"), 0.25, 1e-12);
+  EXPECT_NEAR(feature(f, "coverage"), 8.0 / 12.0, 1e-12);
+  EXPECT_NEAR(feature(f, "height"), 0.75, 1e-12);
+  EXPECT_NEAR(feature(f, "symmetry"), 1.0, 1e-12);
+}
+
+TEST(Morphology, ALimbToOneSideBreaksTheMirror) {
+  // Ha P6(Hb): Hb leaves cube 1 of Ha to the right (-y), two cubes long. No cube of Hb has a
+  // mirror image in the x-z plane; in the y-z plane (x -> -x) Ha's two cubes mirror each
+  // other and Hb's do not: 2 of 4.
+  const auto f = features_of(RobotSpec::from_modules({mod("Ha"), mod("Hb", 0, 6)}));
+  EXPECT_EQ(feature(f, "limbs"), 1);
+  EXPECT_NEAR(feature(f, "symmetry"), 0.5, 1e-12);
+  EXPECT_NEAR(feature(f, "proportion"), 2.0 / 3.0, 1e-12);  // 2 x 3 in the ground plane
+  EXPECT_NEAR(feature(f, "coverage"), 4.0 / 6.0, 1e-12);
+}
+
+TEST(Morphology, TheSeedsQuadruped) {
+  // Six body modules in a chain, four two-module legs at P6 (limbs), powered hips, elastic
+  // feet; the deepest foot hangs from H_body4 (depth 4): depth 6.
+  const RobotSpec q = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const auto f = features_of(q);
+  EXPECT_EQ(feature(f, "modules"), 14);
+  EXPECT_EQ(feature(f, "limbs"), 4);
+  EXPECT_EQ(feature(f, "depth"), 6);
+  EXPECT_NEAR(feature(f, "powered"), 4.0 / 14.0, 1e-12);
+  EXPECT_NEAR(feature(f, "jointed"), 8.0 / 14.0, 1e-12);
+}
+
+TEST(Morphology, UnknownFeatureNamesTheKnownOnes) {
+  try {
+    morphology_feature_index("legs");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected one of modules, limbs"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(morphology_features(RobotSpec::from_modules({mod("Ha")}), Placement{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adam

@@ -1,0 +1,280 @@
+// The search algorithms of `adam evolve` (search_algorithm.hpp) and their archive
+// (archive.hpp): budgets, determinism, resume, and the archive's cells.
+#include "adam/search_algorithm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "adam/archive.hpp"
+#include "adam/evolution_run.hpp"
+#include "adam/morphology.hpp"
+#include "adam/script.hpp"
+#include "adam/tree_ga.hpp"
+#include "optim/run_files.hpp"
+
+namespace adam {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A cheap deterministic stand-in for the simulation: more powered hinges and larger
+/// amplitudes go further.
+SimResult fake_result(const RobotSpec& r) {
+  SimResult s;
+  s.valid = true;
+  double d = 0;
+  for (const Module& m : r.modules())
+    if (m.params.powered) d += 1.0 + m.params.amplitude_deg / 180.0;
+  s.head_end = {d, 0.5 * d, 0};
+  s.energy_j = d;
+  return s;
+}
+
+std::vector<SimResult> fake_batch(const std::vector<RobotSpec>& robots) {
+  std::vector<SimResult> out;
+  for (const RobotSpec& r : robots) out.push_back(fake_result(r));
+  return out;
+}
+
+RobotProblem fake_problem(std::int64_t* simulated = nullptr) {
+  return RobotProblem([](const RobotSpec&) { return true; },
+                      [simulated](const std::vector<RobotSpec>& robots) {
+                        if (simulated) *simulated += static_cast<std::int64_t>(robots.size());
+                        return fake_batch(robots);
+                      },
+                      find_fitness("distance"));
+}
+
+GaSettings small_ga() {
+  GaSettings s;
+  s.population_size = 10;
+  s.replace = 3;
+  s.operators.mutation_rate = 0.05;
+  s.operators.max_modules = 20;
+  return s;
+}
+
+Individual scored(const std::string& script, double fitness) {
+  Individual ind;
+  ind.robot = parse_robot(script);
+  ind.evaluated = ind.valid = true;
+  ind.fitness = fitness;
+  return ind;
+}
+
+TEST(Archive, GridCellsAreMixedRadixAndClampedAtTheEnds) {
+  ArchiveSettings a;  // modules (20 unit bins from 1) x limbs (10 unit bins from 0)
+  const MorphologyArchive arch(a, 1.0);
+  EXPECT_EQ(arch.total_cells(), 200);
+  EXPECT_EQ(arch.cell_of({1, 0}), 0);
+  EXPECT_EQ(arch.cell_of({2, 0}), 10);
+  EXPECT_EQ(arch.cell_of({2, 1}), 11);
+  EXPECT_EQ(arch.cell_of({20, 9}), 199);
+  EXPECT_EQ(arch.cell_of({75, 30}), 199);  // beyond the range: the last bins
+  EXPECT_EQ(arch.cell_of({8, 3}), 73);
+  a.features = {"modules", "powered"};
+  a.bins = {4, 2};  // modules [1, 21) in bins of 5; powered share in halves
+  const MorphologyArchive b(a, 1.0);
+  EXPECT_EQ(b.total_cells(), 8);
+  EXPECT_EQ(b.cell_of({5, 0.49}), 0);
+  EXPECT_EQ(b.cell_of({6, 0.5}), 3);
+  EXPECT_EQ(b.cell_of({21, 1.0}), 7);
+}
+
+TEST(Archive, ACellKeepsTheBetterRobotAndTheFirstOfATie) {
+  const MorphologyArchive arch(ArchiveSettings{}, 1.0);
+  std::vector<Elite> elites;
+  const std::string two = "STRUCTURE Ha Hb PARAMETERS";
+  EXPECT_TRUE(arch.insert(elites, scored(two, 3.0), 1));
+  EXPECT_FALSE(arch.insert(elites, scored("STRUCTURE Hx Hy PARAMETERS", 3.0), 2));  // a tie: the first stays
+  EXPECT_FALSE(arch.insert(elites, scored(two, 2.0), 3));
+  ASSERT_EQ(elites.size(), 1u);
+  EXPECT_EQ(elites[0].evaluation, 1);
+  EXPECT_TRUE(arch.insert(elites, scored("STRUCTURE Hx Hy PARAMETERS", 4.5), 4));
+  ASSERT_EQ(elites.size(), 1u);
+  EXPECT_EQ(elites[0].individual.fitness, 4.5);
+  EXPECT_EQ(elites[0].evaluation, 4);
+  Individual invalid = scored("STRUCTURE Ha PARAMETERS", 9.0);
+  invalid.valid = false;
+  EXPECT_FALSE(arch.insert(elites, invalid, 5));
+  EXPECT_TRUE(arch.insert(elites, scored("STRUCTURE Ha PARAMETERS", 1.0), 6));  // another cell, sorted first
+  ASSERT_EQ(elites.size(), 2u);
+  EXPECT_LT(elites[0].cell, elites[1].cell);
+  EXPECT_DOUBLE_EQ(arch.qd_score(elites), 5.5);
+  EXPECT_DOUBLE_EQ(arch.coverage(elites), 2.0 / 200.0);
+  ArchiveSettings offset;
+  offset.qd_offset = 2.0;
+  EXPECT_DOUBLE_EQ(MorphologyArchive(offset, 1.0).qd_score(elites), 2.5);  // max(0, 1 - 2) + (4.5 - 2)
+}
+
+TEST(Archive, CvtCentroidsAreFixedByTheDefinitionAlone) {
+  ArchiveSettings a;
+  a.kind = ArchiveKind::Cvt;
+  a.cells = 30;
+  a.features = {"modules", "limbs", "powered"};
+  const MorphologyArchive x(a, 1.0), y(a, 0.5);
+  EXPECT_EQ(x.total_cells(), 30);
+  EXPECT_EQ(x.centroids(), y.centroids());
+  // The cell of a centroid is that centroid.
+  const auto& table = morphology_feature_table();
+  for (std::size_t c = 0; c < x.centroids().size(); ++c) {
+    std::vector<double> f;
+    const std::size_t idx[3] = {morphology_feature_index("modules"), morphology_feature_index("limbs"),
+                                morphology_feature_index("powered")};
+    for (int k = 0; k < 3; ++k) f.push_back(table[idx[k]].lo + x.centroids()[c][k] * (table[idx[k]].hi - table[idx[k]].lo));
+    EXPECT_EQ(x.cell_of(f), static_cast<std::int64_t>(c));
+  }
+}
+
+TEST(Archive, SettingsAreChecked) {
+  ArchiveSettings a;
+  a.features = {"modules", "legs"};
+  EXPECT_NE(a.check().find("expected one of"), std::string::npos);
+  a.features = {"modules", "modules"};
+  EXPECT_NE(a.check().find("distinct"), std::string::npos);
+  a.features = {"modules"};
+  a.bins = {3, 4};
+  EXPECT_NE(a.check().find("one per feature"), std::string::npos);
+  EXPECT_THROW(MorphologyArchive(a, 1.0), std::invalid_argument);
+}
+
+TEST(SearchAlgorithms, NoAlgorithmExceedsItsBudget) {
+  for (const std::string& name : search_algorithm_names()) {
+    for (std::int64_t budget : {10, 17, 43}) {
+      SCOPED_TRACE(name + " budget " + std::to_string(budget));
+      std::int64_t simulated = 0;
+      const RobotProblem problem = fake_problem(&simulated);
+      const MorphologyArchive archive(ArchiveSettings{}, 1.0);
+      const SearchContext ctx{problem, &archive, budget};
+      SearchSettings s;
+      s.algorithm = name;
+      const auto algo = make_search_algorithm(s, small_ga());
+      Population pop = algo->initial_population(ctx, 5);
+      for (int g = 0; g < 30; ++g) pop = algo->evolve(std::move(pop), ctx);
+      EXPECT_EQ(pop.evaluations, budget);
+      EXPECT_EQ(simulated, budget);
+      for (const Individual& ind : pop.individuals) EXPECT_TRUE(ind.evaluated);
+      EXPECT_FALSE(pop.archive.empty());
+    }
+  }
+  const RobotProblem problem = fake_problem();
+  const MorphologyArchive archive(ArchiveSettings{}, 1.0);
+  EXPECT_THROW(TreeGA(small_ga()).initial_population(SearchContext{problem, &archive, 9}, 1), std::invalid_argument);
+}
+
+TEST(SearchAlgorithms, SameSeedSameRun) {
+  for (const std::string& name : search_algorithm_names()) {
+    SCOPED_TRACE(name);
+    const RobotProblem problem = fake_problem();
+    const MorphologyArchive archive(ArchiveSettings{}, 1.0);
+    const SearchContext ctx{problem, &archive, 0};
+    SearchSettings s;
+    s.algorithm = name;
+    const auto algo = make_search_algorithm(s, small_ga());
+    auto run = [&](std::uint64_t seed) {
+      Population pop = algo->initial_population(ctx, seed);
+      for (int g = 0; g < 6; ++g) pop = algo->evolve(std::move(pop), ctx);
+      return pop;
+    };
+    const Population a = run(3), b = run(3), c = run(4);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(population_to_json(a), population_to_json(c));
+    EXPECT_EQ(population_from_json(population_to_json(a)), a);  // the archive survives a checkpoint
+  }
+}
+
+TEST(SearchAlgorithms, MapElitesOnlyEverImprovesItsArchive) {
+  const RobotProblem problem = fake_problem();
+  const MorphologyArchive archive(ArchiveSettings{}, 1.0);
+  const SearchContext ctx{problem, &archive, 0};
+  SearchSettings s;
+  s.algorithm = "map-elites";
+  const auto algo = make_search_algorithm(s, small_ga());
+  Population pop = algo->initial_population(ctx, 8);
+  double qd = archive.qd_score(pop.archive);
+  std::size_t filled = pop.archive.size();
+  for (int g = 0; g < 15; ++g) {
+    const std::vector<Elite> before = pop.archive;
+    pop = algo->evolve(std::move(pop), ctx);
+    EXPECT_GE(archive.qd_score(pop.archive), qd);
+    EXPECT_GE(pop.archive.size(), filled);
+    for (const Elite& old : before)
+      for (const Elite& now : pop.archive)
+        if (now.cell == old.cell) {
+          EXPECT_GE(now.individual.fitness, old.individual.fitness);
+        }
+    qd = archive.qd_score(pop.archive);
+    filled = pop.archive.size();
+    EXPECT_LE(pop.individuals.size(), 10u);
+  }
+  EXPECT_GT(filled, 3u);
+  // Random sampling also fills the archive, selecting nothing from it.
+  s.algorithm = "random";
+  const auto rnd = make_search_algorithm(s, small_ga());
+  Population r = rnd->initial_population(ctx, 8);
+  r = rnd->evolve(std::move(r), ctx);
+  EXPECT_EQ(r.individuals.size(), 10u);
+  EXPECT_FALSE(r.archive.empty());
+}
+
+RunSettings small_run(const std::string& algorithm) {
+  RunSettings s;
+  s.ga = small_ga();
+  s.ga.population_size = 6;
+  s.ga.replace = 2;
+  s.search.algorithm = algorithm;
+  s.simulation.time_s = 1.0;
+  s.generations = std::numeric_limits<std::int64_t>::max();
+  s.max_evaluations = 40;
+  s.seed = 21;
+  s.threads = 2;
+  return s;
+}
+
+TEST(SearchAlgorithms, EveryAlgorithmResumesBitIdenticallyAndWritesItsArchive) {
+  for (const std::string& name : search_algorithm_names()) {
+    SCOPED_TRACE(name);
+    const fs::path whole = test::fresh_dir("search_whole_" + name), split = test::fresh_dir("search_split_" + name);
+    RunControl c;
+    c.out_dir = whole.string();
+    const RunResult a = run_evolution(small_run(name), c);
+    ASSERT_FALSE(a.interrupted);
+    EXPECT_EQ(a.population.evaluations, 40);
+
+    std::atomic<bool> stop{false};
+    RunControl cut;
+    cut.out_dir = split.string();
+    cut.stop = &stop;
+    cut.on_generation = [&stop](const ProgressReport& p) {
+      if (p.stats.generation == 2) stop = true;
+    };
+    const RunResult half = run_evolution(small_run(name), cut);
+    EXPECT_TRUE(half.interrupted);
+    RunControl go;
+    const RunResult b = resume_evolution(split.string(), std::nullopt, 1, go);  // and with one worker
+    EXPECT_FALSE(b.interrupted);
+    EXPECT_EQ(b.population.archive, a.population.archive);
+    EXPECT_EQ(b.population.best, a.population.best);
+    EXPECT_EQ(test::log_without_wall_time(split), test::log_without_wall_time(whole));
+    EXPECT_EQ(test::read_text(split / "archive.csv"), test::read_text(whole / "archive.csv"));
+    // archive.csv: a row per elite, each naming its script, held-out scores filled in.
+    std::istringstream csv(test::read_text(whole / "archive.csv"));
+    std::string header, row;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "cell,modules,limbs,fitness,held_out,evaluation,file");  // modules is a feature already
+    std::size_t rows = 0;
+    while (std::getline(csv, row)) {
+      ++rows;
+      const std::string file = row.substr(row.rfind(',') + 1);
+      EXPECT_TRUE(fs::exists(whole / file)) << file;
+    }
+    EXPECT_EQ(rows, a.population.archive.size());
+    EXPECT_TRUE(fs::exists(whole / "archive.json"));
+  }
+}
+
+}  // namespace
+}  // namespace adam
