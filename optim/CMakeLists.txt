@@ -11,6 +11,7 @@ add_library(adam_optim
   search_algorithm.cpp
   random_search.cpp
   map_elites.cpp
+  age_fitness.cpp
   memetic.cpp
   evolution_run.cpp
 )

@@ -123,6 +123,33 @@ void Breeder::finish() {
   }
 }
 
+RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate, bool* fell_back) {
+  constexpr int kMutationTries = 1000;  // per attempt, until the mutation changes the robot
+  if (fell_back) *fell_back = false;
+  if (pool.empty()) {
+    if (fell_back) *fell_back = true;
+    return b.random_individual();
+  }
+  const int size = static_cast<int>(pool.size());
+  for (int a = 0; a < b.settings().max_attempts; ++a) {
+    RobotSpec r = *pool[static_cast<std::size_t>(b.rng().below(size))];
+    if (b.rng().bernoulli(crossover_rate))
+      r = crossover(r, *pool[static_cast<std::size_t>(b.rng().below(size))], b.rng(), b.operators(),
+                    b.population().name_counter);
+    bool changed = false;
+    for (int t = 0; t < kMutationTries && !changed; ++t) {
+      RobotSpec m = r;
+      if (mutate(m, b.rng(), b.operators(), b.population().name_counter)) {
+        r = std::move(m);
+        changed = true;
+      }
+    }
+    if (changed && b.passes(r)) return r;
+  }
+  if (fell_back) *fell_back = true;
+  return b.random_individual();
+}
+
 Individual fresh(RobotSpec robot, std::int64_t born) {
   Individual ind;
   ind.robot = std::move(robot);

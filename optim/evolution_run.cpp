@@ -639,6 +639,7 @@ std::string settings_to_json(const RunSettings& s) {
       {"replace", s.ga.children_per_generation()},
       {"invalid", to_string(s.ga.invalid)},
       {"max_attempts", s.ga.max_attempts},
+      {"mutate", s.ga.mutate_parents ? "all" : "children"},
       {"mutation_rate", op.mutation_rate},
       {"max_modules", op.max_modules},
       {"evolve", op.mask.to_string()},
@@ -705,6 +706,7 @@ RunSettings settings_from_json(const std::string& text) {
     s.ga.replace = j.at("replace").get<int>();
     s.ga.invalid = parse_invalid_policy(j.at("invalid").get<std::string>());
     s.ga.max_attempts = j.at("max_attempts").get<int>();
+    s.ga.mutate_parents = j.value("mutate", std::string("all")) == "all";  // runs before --mutate: the seed's
     OperatorOptions& op = s.ga.operators;
     op.mutation_rate = j.at("mutation_rate").get<double>();
     op.max_modules = j.at("max_modules").get<int>();

@@ -36,7 +36,8 @@ json individual_json(const Individual& ind) {
           {"energy_j", ind.energy_j},
           {"head_end", ind.head_end},
           {"state_hash", ind.state_hash},
-          {"born", ind.born}};
+          {"born", ind.born},
+          {"lineage", ind.lineage}};
 }
 
 Individual individual_from(const json& j) {
@@ -51,6 +52,7 @@ Individual individual_from(const json& j) {
   ind.head_end = j.at("head_end").get<std::array<double, 3>>();
   ind.state_hash = j.at("state_hash").get<std::uint64_t>();
   ind.born = j.at("born").get<std::int64_t>();
+  ind.lineage = j.value("lineage", std::int64_t{0});  // checkpoints before age-fitness Pareto
   return ind;
 }
 

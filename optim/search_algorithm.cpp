@@ -7,7 +7,7 @@
 namespace adam {
 
 const std::vector<std::string>& search_algorithm_names() {
-  static const std::vector<std::string> kNames = {"ga", "random", "map-elites"};
+  static const std::vector<std::string> kNames = {"ga", "random", "map-elites", "afpo"};
   return kNames;
 }
 
@@ -28,6 +28,7 @@ std::unique_ptr<SearchAlgorithm> make_search_algorithm(const SearchSettings& sea
   if (const std::string e = search.check(); !e.empty()) throw std::invalid_argument(e);
   if (search.algorithm == "random") return std::make_unique<detail::RandomSearch>(ga);
   if (search.algorithm == "map-elites") return std::make_unique<detail::MapElites>(ga, search.crossover_rate);
+  if (search.algorithm == "afpo") return std::make_unique<detail::AgeFitnessPareto>(ga, search.crossover_rate);
   return std::make_unique<TreeGA>(ga);
 }
 

@@ -176,12 +176,15 @@ Population TreeGA::evolve(Population pop, const SearchContext& ctx) const {
     // Children from the population as it was ranked.
     std::vector<RobotSpec> children;
     children.reserve(victims.size());
-    for (std::size_t c = 0; c < victims.size(); ++c) children.push_back(child(b, order));
+    for (std::size_t c = 0; c < victims.size(); ++c) {
+      children.push_back(child(b, order));
+      if (!m_settings.mutate_parents) mutate_individual(b, children.back());
+    }
     for (std::size_t c = 0; c < victims.size(); ++c)
       pop.individuals[static_cast<std::size_t>(victims[c])] = fresh(std::move(children[c]), gen);
 
-    // Mutation of everything but the elite.
-    for (int i = 0; i < n; ++i) {
+    // Mutation of everything but the elite (the seed's), or of the children alone (above).
+    for (int i = 0; i < n && m_settings.mutate_parents; ++i) {
       if (i == elite) continue;
       Individual& ind = pop.individuals[static_cast<std::size_t>(i)];
       if (mutate_individual(b, ind.robot)) {

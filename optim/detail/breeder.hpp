@@ -48,6 +48,13 @@ class Breeder {
   InvalidCounts m_counts;
 };
 
+/// A valid child of parents drawn uniformly from `pool` (crossed with a second one with
+/// probability crossover_rate), mutated until it differs; a random robot when the pool is
+/// empty or settings().max_attempts attempts all failed the gate (then *fell_back is set
+/// when given).
+RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate,
+                       bool* fell_back = nullptr);
+
 /// A new individual of generation `born`, not evaluated.
 Individual fresh(RobotSpec robot, std::int64_t born);
 

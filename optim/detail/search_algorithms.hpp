@@ -28,4 +28,15 @@ class MapElites : public SearchAlgorithm {
   double m_crossover_rate;
 };
 
+class AgeFitnessPareto : public SearchAlgorithm {
+ public:
+  AgeFitnessPareto(GaSettings ga, double crossover_rate) : m_ga(std::move(ga)), m_crossover_rate(crossover_rate) {}
+  Population initial_population(const SearchContext& ctx, std::uint64_t seed) const override;
+  Population evolve(Population pop, const SearchContext& ctx) const override;
+
+ private:
+  TreeGA m_ga;
+  double m_crossover_rate;
+};
+
 }  // namespace adam::detail

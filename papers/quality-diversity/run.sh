@@ -8,6 +8,7 @@
 #     papers/quality-diversity/run.sh [extra adam evolve options, e.g. --terrain rough:0.6]
 #
 # Methods: random, ga (the seed's settings), ga-retry (--invalid retry), ga-mut05 (--mut 0.05),
+# ga-children (--mutate children --invalid retry: parents survive unmutated),
 # map-elites (grid over modules x limbs), map-elites-cvt (CVT, 5 features, 200 cells).
 set -euo pipefail
 ADAM="${ADAM:-build/adam}"
@@ -24,6 +25,7 @@ options_of() {
     ga) echo "--algorithm ga" ;;
     ga-retry) echo "--algorithm ga --invalid retry" ;;
     ga-mut05) echo "--algorithm ga --mut 0.05" ;;
+    ga-children) echo "--algorithm ga --mutate children --invalid retry" ;;
     map-elites) echo "--algorithm map-elites" ;;
     map-elites-cvt) echo "--algorithm map-elites --archive cvt --cells 200 --features modules,limbs,powered,proportion,height" ;;
     *) echo "run.sh: unknown method '$1'" >&2; exit 2 ;;

@@ -124,6 +124,7 @@ int run_evolve(int argc, char** argv) {
   std::string features;
   std::string bins;
   std::string archive_kind = "grid";
+  std::string mutate_what = "all";
   int threads = 0;
   std::string fitness_help = "fitness function:";
   for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
@@ -133,8 +134,9 @@ int run_evolve(int argc, char** argv) {
   auto* gen_opt = app.add_option("--generations", generations, "generations after the initial population (with --resume: in all)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--algorithm", s.search.algorithm,
-                 "search algorithm: ga (the seed's tree GA), random (random sampling: the baseline) or map-elites "
-                 "(an archive of the best robot of each morphology; docs/quality-diversity.md)")
+                 "search algorithm: ga (the seed's tree GA), random (random sampling: the baseline), map-elites "
+                 "(an archive of the best robot of each morphology) or afpo (age-fitness Pareto optimisation); "
+                 "docs/quality-diversity.md")
       ->check(CLI::IsMember(search_algorithm_names()))->capture_default_str();
   auto* evals_opt = app.add_option("--evals", s.max_evaluations,
                                    "budget: stop after this many evaluations, never more (compare algorithms at equal "
@@ -149,7 +151,7 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--features", features, feature_help);
   app.add_option("--bins", bins, "grid: bins per feature, comma-separated (default: each feature's own)");
   app.add_option("--cells", s.archive.cells, "cvt: number of cells")->check(CLI::Range(1, 100000))->capture_default_str();
-  app.add_option("--crossover-rate", s.search.crossover_rate, "map-elites: chance a child crosses two elites")
+  app.add_option("--crossover-rate", s.search.crossover_rate, "map-elites, afpo: chance a child crosses two parents")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--qd-offset", s.archive.qd_offset,
                  "subtracted from each elite's fitness in the QD-score (0 suits distance and efficiency, which are "
@@ -161,6 +163,10 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--invalid", invalid, "an invalid new robot is replaced by a random one (random, the seed's) or made again (retry)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
+  app.add_option("--mutate", mutate_what,
+                 "what mutation reaches each generation: all (every robot but the elite, the seed's) or children (only "
+                 "the new children; their parents survive unchanged)")
+      ->check(CLI::IsMember({"all", "children"}))->capture_default_str();
   auto* fitness_opt = app.add_option("--fitness", s.fitness, fitness_help + "\n(with --target the default is progress)")
                           ->capture_default_str();
   SimulationFlags sim_flags;
@@ -308,6 +314,7 @@ int run_evolve(int argc, char** argv) {
       if (evals_opt->count() && !gen_opt->count()) s.generations = std::numeric_limits<std::int64_t>::max();
       s.threads = threads;
       s.archive.kind = parse_archive_kind(archive_kind);
+      s.ga.mutate_parents = mutate_what == "all";
       if (!features.empty()) s.archive.features = split_list(features);
       if (!bins.empty())
         for (const std::string& b : split_list(bins)) {

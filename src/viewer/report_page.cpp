@@ -253,6 +253,14 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
   }
   chart("structure", "modules per robot", {{"mean_modules", "mean modules"}}, true);
   chart("diversity", "distinct structures / N", {{"diversity", "diversity"}}, true);
+  // The archive every algorithm fills (optim/include/adam/archive.hpp), against the budget spent.
+  if (has("evaluations") && has("qd_score")) {
+    charts.push_back({"QD-score of the archive", "evaluations", "QD-score (training)", col["evaluations"],
+                      {{"QD-score", col["qd_score"]}}, true});
+    if (has("coverage"))
+      charts.push_back({"archive coverage", "evaluations", "filled cells / cells", col["evaluations"],
+                        {{"coverage", col["coverage"]}}, true});
+  }
 
   if (facts && n > 0) {
     const std::size_t last = n - 1;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -218,6 +219,31 @@ TEST(SearchAlgorithms, MapElitesOnlyEverImprovesItsArchive) {
   r = rnd->evolve(std::move(r), ctx);
   EXPECT_EQ(r.individuals.size(), 10u);
   EXPECT_FALSE(r.archive.empty());
+}
+
+TEST(SearchAlgorithms, AgeFitnessParetoKeepsTheNewcomerAndTheFittest) {
+  const RobotProblem problem = fake_problem();
+  const MorphologyArchive archive(ArchiveSettings{}, 1.0);
+  const SearchContext ctx{problem, &archive, 0};
+  SearchSettings s;
+  s.algorithm = "afpo";
+  const auto algo = make_search_algorithm(s, small_ga());
+  Population pop = algo->initial_population(ctx, 9);
+  double best = -1;
+  for (int g = 1; g <= 12; ++g) {
+    const std::int64_t before = pop.evaluations;
+    pop = algo->evolve(std::move(pop), ctx);
+    EXPECT_EQ(pop.evaluations - before, 10);  // population_size - 1 children and one newcomer
+    ASSERT_EQ(pop.individuals.size(), 10u);
+    // The newcomer (age 0) is dominated by nobody, so it survives; so does the fittest.
+    EXPECT_TRUE(std::any_of(pop.individuals.begin(), pop.individuals.end(),
+                            [g](const Individual& i) { return i.lineage == g; }));
+    double top = -1;
+    for (const Individual& i : pop.individuals) top = std::max(top, i.fitness);
+    EXPECT_GE(top, best);
+    best = top;
+    for (const Individual& i : pop.individuals) EXPECT_LE(i.lineage, g);
+  }
 }
 
 RunSettings small_run(const std::string& algorithm) {

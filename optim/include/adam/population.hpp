@@ -29,6 +29,10 @@ struct Individual {
   std::array<double, 3> head_end{};  ///< head position at the end (m)
   std::uint64_t state_hash = 0;    ///< SimResult::state_hash of the evaluation
   std::int64_t born = 0;           ///< generation in which this genotype was created or last changed
+  /// Generation in which the oldest ancestor of this robot was drawn at random: age-fitness
+  /// Pareto optimisation's age is the generation minus this (0 for the other algorithms'
+  /// initial robots and their descendants).
+  std::int64_t lineage = 0;
 
   friend bool operator==(const Individual&, const Individual&) = default;
 };

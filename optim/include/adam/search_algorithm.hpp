@@ -11,6 +11,9 @@
 //               an elite drawn uniformly from the archive, crossed with a second uniform
 //               elite with probability `crossover_rate`, then mutated until it differs;
 //               the population is the generation's children.
+//   afpo        age-fitness Pareto optimisation (Schmidt and Lipson 2011; age_fitness.cpp):
+//               survivors by Pareto fronts on fitness and age (generations since the
+//               lineage's random ancestor), one new random robot per generation.
 // A new algorithm is a new file with a class deriving from SearchAlgorithm and a line in
 // make_search_algorithm (search_algorithm.cpp).
 //

@@ -8,7 +8,8 @@
 //      roulette p_s, by subtree crossover; each replaces an individual drawn by the deletion
 //      roulette p_r (k distinct individuals, never the elite; parents are drawn from the
 //      population before any replacement);
-//   3. mutation of every individual but the elite (children included);
+//   3. mutation of every individual but the elite (children included); with
+//      mutate_parents false, of the new children only (the parents survive as they are);
 //   4. every new or changed robot passes the gate (more than max_modules modules, or a
 //      self-intersection found by the geometry gate, is invalid); an invalid one is
 //      replaced by a new random individual (InvalidPolicy::Random, the seed's policy) or
@@ -76,6 +77,10 @@ struct GaSettings {
   int replace = 0;             ///< k children per generation (--replace); 0: max(1, N/10)
   InvalidPolicy invalid = InvalidPolicy::Random;
   int max_attempts = 100;      ///< Retry: attempts before falling back
+  /// What mutation reaches: every individual but the elite (the seed's 4.6, step 3), or
+  /// only the generation's new children, so that a parent survives unchanged until the
+  /// deletion roulette removes it (--mutate children).
+  bool mutate_parents = true;
   OperatorOptions operators;   ///< mutation rate, max modules, gene ranges, what evolves
   /// --from: the seed robot. The initial population is it and mutants of it (each mutated
   /// until it changes and is valid). Required when operators.mask.structure is false.

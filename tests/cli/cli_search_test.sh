@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# adam evolve's search algorithms (docs/quality-diversity.md): --algorithm, the budget
+# --evals (never exceeded, by any algorithm), the archive's files and options, and the
+# refusals of combinations that cannot work. Tiny runs: 1 s robots, one trial.
+# usage: cli_search_test.sh ADAM DATA_DIR
+set -u
+ADAM=$(realpath "$1")
+DATA=$(realpath "$2")
+HERE=$(cd "$(dirname "$0")" && pwd)
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T" || exit 1
+pass=0
+fail=0
+. "$HERE/assert.sh"
+FAST=(--time 1 --trials 1 --quiet --no-report)
+
+for a in ga random map-elites afpo; do
+  check "evolve --algorithm $a --evals 10" 0 "$ADAM" evolve --algorithm "$a" --evals 10 --pop 4 --seed 3 "${FAST[@]}" \
+    --out "run-$a" --json
+  contains "$a: the budget is spent exactly" "$T/out" '"evaluations": 10,'
+  contains "$a: the summary names the algorithm" "$T/out" "\"algorithm\": \"$a\""
+  ok "$a: evaluations.csv has a row per evaluation" test "$(($(wc -l <"run-$a/evaluations.csv") - 1))" -eq 10
+  ok "$a: archive.csv and archive.json" test -f "run-$a/archive.csv" -a -f "run-$a/archive.json"
+done
+head -1 run-map-elites/archive.csv >"$T/h"
+contains "archive.csv's columns" "$T/h" "cell,modules,limbs,fitness,held_out,evaluation,file"
+contains "log.csv has the QD columns" run-ga/log.csv "best_held_out,qd_score,coverage,"
+contains "archive.json has the held-out QD-score" run-map-elites/archive.json '"qd_score_held_out"'
+contains "settings.json records the algorithm" run-afpo/settings.json '"algorithm": "afpo"'
+
+check "a CVT archive over three features" 0 "$ADAM" evolve --algorithm map-elites --archive cvt --cells 20 \
+  --features modules,limbs,symmetry --evals 8 --pop 4 "${FAST[@]}" --out cvt
+head -1 cvt/archive.csv >"$T/h"
+contains "cvt: a column per feature, and the robot's size" "$T/h" "cell,modules,limbs,symmetry,fitness,held_out,evaluation,file"
+check "the same run again gives the same archive" 0 "$ADAM" evolve --algorithm map-elites --archive cvt --cells 20 \
+  --features modules,limbs,symmetry --evals 8 --pop 4 "${FAST[@]}" --out cvt2
+ok "cvt runs are reproducible" cmp -s cvt/archive.csv cvt2/archive.csv
+
+check "unknown algorithm" 2 "$ADAM" evolve --algorithm hillclimb "${FAST[@]}"
+contains "unknown algorithm: names the choices" "$T/err" "map-elites"
+check "a budget below the population" 2 "$ADAM" evolve --evals 3 --pop 4 "${FAST[@]}" --out small
+contains "budget below the population: says why" "$T/err" "expected at least the population (4), got 3"
+ok "the refused run leaves no folder" test ! -e small
+check "an unknown feature" 2 "$ADAM" evolve --features modules,legs "${FAST[@]}" --out f
+contains "unknown feature: names the known ones" "$T/err" "expected one of modules, limbs"
+check "--bins with a CVT archive" 2 "$ADAM" evolve --archive cvt --bins 4 "${FAST[@]}" --out b
+check "--bins of the wrong count" 2 "$ADAM" evolve --features modules,limbs --bins 4 "${FAST[@]}" --out b2
+contains "bins: one per feature" "$T/err" "expected one per feature (2), got 1"
+check "refinement needs the GA" 2 "$ADAM" evolve --algorithm random --refine GN_DIRECT_L "${FAST[@]}" --out r
+check "map-elites needs an evolving structure" 2 "$ADAM" evolve --algorithm map-elites --from "$DATA/worm.adam" \
+  --evolve phase "${FAST[@]}" --out m
+contains "map-elites and --evolve: says why" "$T/err" "expected an evolving structure"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
