@@ -20,6 +20,7 @@
 #include "adam/evaluation.hpp"
 #include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
+#include "adam/morphology.hpp"
 #include "adam/script.hpp"
 #include "adam/selection.hpp"
 #include "adam/validation.hpp"
@@ -486,6 +487,18 @@ class Driver {
                     {"qd_score_held_out", held_qd},
                     {"evaluations", pop.evaluations},
                     {"held_out_trials", kHeldOutTrials}};
+    // The layout of the cells, for the report's map: each feature's binned range and, for a
+    // grid, its bins.
+    json layout = json::array();
+    const auto& table = morphology_feature_table();
+    for (std::size_t k = 0; k < m_s.archive.features.size(); ++k) {
+      const MorphologyFeatureInfo& fi = table[morphology_feature_index(m_s.archive.features[k])];
+      json one = {{"name", fi.name}, {"lo", fi.lo}, {"hi", fi.hi}};
+      if (m_s.archive.kind == ArchiveKind::Grid)
+        one["bins"] = m_s.archive.bins.empty() ? fi.default_bins : m_s.archive.bins[k];
+      layout.push_back(one);
+    }
+    summary["layout"] = layout;
     write_file_atomically((m_dir / kArchiveSummaryFile).string(), summary.dump(2) + "\n");
     return held_qd;
   }

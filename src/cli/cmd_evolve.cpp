@@ -278,14 +278,15 @@ int run_evolve(int argc, char** argv) {
              << p.evals_per_s << " evals/s  ETA " << duration_text(p.eta_s) << (p.improved ? "  *" : "");
         progress_line.update(line.str());
       }
-      const bool last = p.stats.generation >= p.target_generations;
+      // While the run goes on; the final page is written after it, when fidelity.json and the
+      // archive are there (a page written at the last generation showed the previous
+      // champion's fidelity after a resume).
       const auto now = std::chrono::steady_clock::now();
-      if (report_dir.empty() || no_report || report_failed || (!last && now - last_report < std::chrono::seconds(10)))
-        return;
+      if (report_dir.empty() || no_report || report_failed || now - last_report < std::chrono::seconds(10)) return;
       last_report = now;
       try {
         EvolutionReportOptions ro;
-        ro.running = !last;
+        ro.running = true;
         ro.fitness_unit = resume.empty() ? find_fitness(s.fitness).unit : recorded_fitness_unit(resume);
         write_evolution_report(report_dir, ro);
       } catch (const std::exception& e) {
@@ -359,6 +360,16 @@ int run_evolve(int argc, char** argv) {
       r = run_evolution(s, control);
     }
     progress_line.end();
+    if (!dir.empty() && !no_report && !report_failed && !r.interrupted) {
+      try {
+        EvolutionReportOptions ro;
+        ro.running = false;
+        ro.fitness_unit = find_fitness(r.settings.fitness).unit;
+        write_evolution_report(dir, ro);
+      } catch (const std::exception& e) {
+        std::cerr << "adam evolve: report.html not written (" << e.what() << ")\n";
+      }
+    }
     const Population& pop = r.population;
     if (r.complete_already) {
       std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"

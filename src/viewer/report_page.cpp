@@ -182,6 +182,26 @@ std::string report_html(const ReportPage& page) {
     r["title"] = page.replay_title;
     data["replay"] = r;
   }
+  if (page.archive) {
+    const ArchiveMap& a = *page.archive;
+    json axes = json::array(), elites = json::array();
+    for (const ArchiveMap::Axis& x : a.axes) axes.push_back({{"name", x.name}, {"lo", x.lo}, {"hi", x.hi}, {"bins", x.bins}});
+    for (const ArchiveMap::Elite& e : a.elites) {
+      json f = json::array();
+      for (double v : e.features) f.push_back(detail::rounded(v, 6));
+      json one = {{"cell", e.cell}, {"features", f}, {"fitness", detail::rounded(e.fitness, 6)},
+                  {"held_out", detail::rounded(e.held_out, 6)}, {"modules", e.modules}, {"file", e.file}};
+      if (e.replay) {
+        json r = detail::replay_json(*e.replay);
+        r["title"] = "cell " + std::to_string(e.cell) + ": " + e.file;
+        one["replay"] = r;
+      }
+      elites.push_back(std::move(one));
+    }
+    data["archive"] = {{"kind", a.kind}, {"axes", axes}, {"cells", a.cells}, {"qd_score", a.qd_score},
+                       {"qd_score_held_out", a.qd_score_held_out}, {"coverage", a.coverage}, {"elites", elites},
+                       {"fitness_unit", page.fitness_unit}};
+  }
   if (!page.population.empty()) {
     json points = json::array();
     for (const MorphologyPoint& p : page.population)
@@ -320,6 +340,52 @@ std::vector<MorphologyPoint> read_population_morphology(const std::string& dir, 
   return out;
 }
 
+std::optional<ArchiveMap> read_archive_map(const std::string& dir) {
+  const fs::path d(dir);
+  std::ifstream js(d / "archive.json");
+  std::ifstream csv(d / "archive.csv");
+  if (!js || !csv) return std::nullopt;
+  try {
+    const json j = json::parse(js);
+    ArchiveMap a;
+    a.kind = j.at("kind").get<std::string>();
+    a.cells = j.at("cells").get<std::int64_t>();
+    a.qd_score = j.at("qd_score").get<double>();
+    a.qd_score_held_out = j.at("qd_score_held_out").get<double>();
+    a.coverage = j.at("coverage").get<double>();
+    for (const json& x : j.at("layout"))
+      a.axes.push_back({x.at("name").get<std::string>(), x.at("lo").get<double>(), x.at("hi").get<double>(), x.value("bins", 0)});
+    std::string line;
+    if (!std::getline(csv, line)) return std::nullopt;
+    const std::vector<std::string> header = split_csv_line(line);
+    auto column = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+    };
+    const int cell = column("cell"), fitness = column("fitness"), held = column("held_out"), file = column("file");
+    std::vector<int> feature;
+    for (const ArchiveMap::Axis& x : a.axes) feature.push_back(column(x.name));
+    if (cell < 0 || fitness < 0 || held < 0 || file < 0) return std::nullopt;
+    while (std::getline(csv, line)) {
+      if (line.empty()) continue;
+      const std::vector<std::string> c = split_csv_line(line);
+      if (c.size() != header.size()) return std::nullopt;
+      ArchiveMap::Elite e;
+      e.cell = std::stoll(c[static_cast<std::size_t>(cell)]);
+      for (int k : feature) e.features.push_back(k < 0 ? NAN : to_number(c[static_cast<std::size_t>(k)]));
+      e.fitness = to_number(c[static_cast<std::size_t>(fitness)]);
+      e.held_out = to_number(c[static_cast<std::size_t>(held)]);
+      e.file = c[static_cast<std::size_t>(file)];
+      const int m = column("modules");
+      if (m >= 0) e.modules = static_cast<int>(to_number(c[static_cast<std::size_t>(m)]));
+      a.elites.push_back(std::move(e));
+    }
+    return a;
+  } catch (const std::exception&) {
+    return std::nullopt;  // an archive being written or edited: no map
+  }
+}
+
 std::string write_evolution_report(const std::string& dir, const EvolutionReportOptions& options,
                                    const std::vector<MorphologyPoint>& population) {
   const fs::path d(dir);
@@ -357,6 +423,20 @@ std::string write_evolution_report(const std::string& dir, const EvolutionReport
     }
   }
   page.population = population.empty() ? read_population_morphology(dir, sim.cube_size_m) : population;
+  page.archive = read_archive_map(dir);
+  if (page.archive && !options.running && static_cast<int>(page.archive->elites.size()) <= options.max_archive_replays) {
+    SimulationOptions rec = sim;
+    rec.record_rate_hz = 10.0;  // a replay per elite: 10 frames a second keep the page small
+    for (ArchiveMap::Elite& e : page.archive->elites) {
+      try {
+        const RobotSpec robot = load_robot((d / e.file).string());
+        e.modules = static_cast<int>(robot.size());
+        e.replay = simulate_replay(robot, rec, {"cell " + std::to_string(e.cell), 0.0, "follow"});
+      } catch (const std::exception&) {
+        // An elite's script that is missing or does not parse: its point stays, without a replay.
+      }
+    }
+  }
   const std::string path = options.path.empty() ? (d / "report.html").string() : options.path;
   write_report_html(path, page);
   return path;

@@ -210,8 +210,8 @@ try {
       for (let i = 3; i < g.length; i += 4) if (g[i] > 0) ++ink;
       return ink / (c.width * c.height);
     }));
-    check('report: fitness, invalid, evaluations/s, structure, diversity charts and the scatter plot are drawn',
-          charts.length === 6 && charts.every(x => x > 0.01), charts.map(x => (100 * x).toFixed(1) + '%').join(' '));
+    check('report: fitness, invalid, evaluations/s, structure, diversity, QD-score, coverage charts, the scatter plot and the archive map are drawn',
+          charts.length === 9 && charts.every(x => x > 0.01), charts.map(x => (100 * x).toFixed(1) + '%').join(' '));
     const titles = await page.evaluate(() => window.adam.data.charts.map(c => c.title + ':' + c.series.map(s => s.name).join('/')));
     check('report: the fitness chart has best, best on held-out trials, median and mean', titles[0] === 'fitness:best/best, held-out trials/median/mean', titles.join(', '));
     const points = await page.evaluate(() => window.adam.data.population.points.length);
@@ -231,6 +231,21 @@ try {
     const before = await scatter();
     await page.locator('#scatter-x').selectOption('hull_volume_m3');
     check('report: changing a scatter axis redraws the plot', (await scatter()) !== before);
+    // The archive map: a tile per elite; a click plays that elite in a second replay.
+    const shapes = await page.evaluate(() => window.adam.archiveShapes.map(s => ({ x: s.x, y: s.y, w: s.w, h: s.h })));
+    const elites = await page.evaluate(() => window.adam.data.archive.elites.length);
+    check('report: the archive map has a shape per filled cell (at most)', shapes.length > 0 && shapes.length <= elites,
+          `${shapes.length} shapes, ${elites} elites`);
+    await page.locator('#archive-map').scrollIntoViewIfNeeded();
+    const mapBox = await page.locator('#archive-map').boundingBox();
+    await page.mouse.click(mapBox.x + shapes[0].x + shapes[0].w / 2, mapBox.y + shapes[0].y + shapes[0].h / 2);
+    await page.waitForFunction(() => window.adam.archiveReplay !== null && window.adam.archiveReplay !== undefined);
+    await page.locator('#archive-replay').scrollIntoViewIfNeeded();
+    const cellShare = await page.evaluate(() => window.adam.archiveReplay.robotShare());
+    check('report: clicking a cell replays its robot', cellShare > 0.001 && cellShare < 0.6, `${(100 * cellShare).toFixed(2)} %`);
+    const infoText = await page.locator('#archive-info').textContent();
+    check('report: the clicked cell is described', /^cell \d+ \(modules/.test(infoText), infoText);
+    await shot(page, 'report_archive.png');
     check('report: no console errors', errors.length === 0, errors.join(' | '));
     await context.close();
   }

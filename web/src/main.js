@@ -7,7 +7,7 @@
 //   still=1 hides the controls (for `adam render` and pictures): paused at t.
 // window.adam exposes the state to tests: {ready, page, replay, errors, data, charts}.
 import { createReplay, KIND_COLORS } from './replay.js';
-import { lineChart, scatterPlot } from './plots.js';
+import { archiveMap, lineChart, scatterPlot } from './plots.js';
 
 const errors = [];
 window.addEventListener('error', e => errors.push(String(e.message)));
@@ -27,16 +27,17 @@ function h(tag, attrs = {}, ...children) {
 }
 const num = (v, d = 3) => (Number.isFinite(v) ? (+v.toFixed(d)).toString() : '–');
 
-/// Builds a replay with its controls into `root`; returns the controller.
-function replayPanel(root, data, still, titled = true) {
+/// Builds a replay with its controls into `root`; returns the controller. `ids` prefixes the
+/// ids of its controls (a second replay on one page).
+function replayPanel(root, data, still, titled = true, ids = '') {
   const stage = h('div', { class: 'stage' });
   const hud = h('div', { class: 'hud' });
   const r = data.result || {};
   const title = h('div', { class: 'hud-title' }, data.title || 'Adam replay');
-  const tline = h('div', { class: 'hud-line', id: 'hud-time' });
-  const fline = h('div', { class: 'hud-line', id: 'hud-fitness' },
+  const tline = h('div', { class: 'hud-line', id: ids + 'hud-time' });
+  const fline = h('div', { class: 'hud-line', id: ids + 'hud-fitness' },
                   r.valid === false ? `INVALID: ${r.reason}` : `fitness ${num(r.fitness)} m`);
-  const dline = h('div', { class: 'hud-line', id: 'hud-distance' });
+  const dline = h('div', { class: 'hud-line', id: ids + 'hud-distance' });
   // In a report's card the card's heading names the replay: the HUD does not repeat it.
   if (titled) hud.append(title);
   hud.append(fline, tline, dline);
@@ -55,17 +56,17 @@ function replayPanel(root, data, still, titled = true) {
     autoplay: !still && params.play !== '0',
     camera: params.camera || data.camera || 'follow',
   });
-  const play = h('button', { class: 'play', id: 'play', title: 'play / pause (space)' });
-  const slider = h('input', { type: 'range', id: 'time', min: 0, max: viewer.duration, step: 'any', value: viewer.state.t });
+  const play = h('button', { class: 'play', id: ids + 'play', title: 'play / pause (space)' });
+  const slider = h('input', { type: 'range', id: ids + 'time', min: 0, max: viewer.duration, step: 'any', value: viewer.state.t });
   const tlabel = h('span', { class: 'tlabel' });
-  const speed = h('select', { id: 'speed', title: 'playback speed' });
+  const speed = h('select', { id: ids + 'speed', title: 'playback speed' });
   for (const x of [0.1, 0.25, 0.5, 1, 2, 4]) speed.append(h('option', { value: x }, `${x}×`));
   speed.value = params.speed || '1';
   viewer.setSpeed(parseFloat(speed.value));
-  const cam = h('select', { id: 'camera', title: 'camera' });
+  const cam = h('select', { id: ids + 'camera', title: 'camera' });
   for (const c of ['follow', 'orbit']) cam.append(h('option', { value: c }, c));
   cam.value = params.camera || data.camera || 'follow';
-  const trail = h('input', { type: 'checkbox', id: 'trail', checked: '' });
+  const trail = h('input', { type: 'checkbox', id: ids + 'trail', checked: '' });
   const controls = h('div', { class: 'controls' }, play, slider, tlabel,
                      h('label', {}, 'speed ', speed), h('label', {}, 'camera ', cam), h('label', {}, trail, ' trail'));
   panel.append(controls);
@@ -132,6 +133,34 @@ function reportPage(root, data) {
     xs.addEventListener('change', draw);
     ys.addEventListener('change', draw);
     root.append(h('div', { class: 'card wide' }, h('div', { class: 'axes' }, 'x ', xs, ' y ', ys), canvas));
+    draws.push(draw);
+  }
+  const arch = data.archive;
+  if (arch && arch.elites && arch.elites.length) {
+    const canvas = h('canvas', { class: 'chart map', id: 'archive-map' });
+    const info = h('p', { class: 'archive-info', id: 'archive-info' },
+                   `QD-score ${num(arch.qd_score_held_out, 4)} on held-out trials (${num(arch.qd_score, 4)} training), ` +
+                   `coverage ${num(100 * arch.coverage, 3)} %. Click a cell to replay its robot.`);
+    const holder = h('div', { id: 'archive-replay' });
+    root.append(h('div', { class: 'card wide' }, h('h2', {}, 'archive'), canvas, info, holder));
+    let selected = null, shapes = [];
+    const draw = () => { shapes = archiveMap(canvas, arch, selected); window.adam.archiveShapes = shapes; };
+    canvas.addEventListener('click', ev => {
+      const r = canvas.getBoundingClientRect(), x = ev.clientX - r.left, y = ev.clientY - r.top;
+      const hit = shapes.find(s => x >= s.x && x <= s.x + s.w && y >= s.y && y <= s.y + s.h);
+      if (!hit) return;
+      const e = selected = hit.elite;
+      draw();
+      const f = arch.axes.map((a, k) => `${a.name} ${num(e.features[k])}`).join(', ');
+      info.textContent = `cell ${e.cell} (${f}): fitness ${num(e.fitness)}, held-out ${num(e.held_out)}` +
+                         `${e.modules ? `, ${e.modules} modules` : ''}; ${e.file}`;
+      const old = window.adam.archiveReplay;
+      if (old) { old.pause(); old.renderer.dispose(); old.renderer.forceContextLoss(); }
+      holder.replaceChildren();
+      window.adam.archiveReplay = null;
+      if (e.replay) window.adam.archiveReplay = replayPanel(holder, e.replay, params.still === '1', true, 'archive-');
+      else info.textContent += ' (the replay is made when the run ends, or by adam view RUN_DIR)';
+    });
     draws.push(draw);
   }
   const redraw = () => draws.forEach(d => d());

@@ -195,3 +195,49 @@ export function scatterPlot(canvas, points, xKey, yKey, colorKey, labels) {
     if (p.best) { g.strokeStyle = '#000'; g.lineWidth = 1.5; g.stroke(); }
   });
 }
+
+// The archive of a quality-diversity run as a map over its first two features: a grid
+// archive draws each elite's cell as a tile, a CVT archive each elite as a dot at its
+// features; colour = held-out fitness (blue low, red high). With more than two features
+// the tile shows the best held-out elite of the cells it stands for. Returns the drawn
+// shapes [{x, y, w, h, elite}] (canvas pixels) for picking.
+export function archiveMap(canvas, archive, selected) {
+  const { g, w, h } = setup(canvas);
+  const ax = archive.axes, grid = archive.kind === 'grid';
+  const xa = ax[0], ya = ax[1] || { name: '', lo: 0, hi: 1, bins: 1 };
+  const fx = e => e.features[0], fy = e => (ax[1] ? e.features[1] : 0.5);
+  const unit = archive.fitness_unit ? ` (${archive.fitness_unit})` : '';
+  const { X, Y } = frame(g, w, h, [xa.lo, xa.hi], [ya.lo, ya.hi],
+                         { title: `archive: ${archive.elites.length} of ${archive.cells} cells, colour = held-out fitness${unit}`,
+                           x: xa.name, y: ya.name || '' });
+  const hr = range(archive.elites.map(e => e.held_out), 0);
+  const colour = e => `hsl(${240 - 240 * ((e.held_out - hr[0]) / (hr[1] - hr[0] || 1))}, 75%, 48%)`;
+  const bin = (v, a) => Math.min(a.bins - 1, Math.max(0, Math.floor((v - a.lo) / (a.hi - a.lo) * a.bins)));
+  const shapes = [];
+  if (grid) {
+    const tiles = new Map();
+    for (const e of archive.elites) {
+      const key = bin(fx(e), xa) + ',' + (ax[1] ? bin(fy(e), ya) : 0);
+      const t = tiles.get(key);
+      if (!t || e.held_out > t.held_out) tiles.set(key, e);
+    }
+    const bw = (xa.hi - xa.lo) / xa.bins, bh = (ya.hi - ya.lo) / (ax[1] ? ya.bins : 1);
+    for (const [key, e] of tiles) {
+      const [i, j] = key.split(',').map(Number);
+      const x0 = X(xa.lo + i * bw), x1 = X(xa.lo + (i + 1) * bw), y0 = Y(ya.lo + (j + 1) * bh), y1 = Y(ya.lo + j * bh);
+      g.fillStyle = colour(e);
+      g.fillRect(x0 + 0.5, y0 + 0.5, x1 - x0 - 1, y1 - y0 - 1);
+      if (e === selected) { g.strokeStyle = '#000'; g.lineWidth = 2; g.strokeRect(x0 + 1, y0 + 1, x1 - x0 - 2, y1 - y0 - 2); }
+      shapes.push({ x: x0, y: y0, w: x1 - x0, h: y1 - y0, elite: e });
+    }
+  } else {
+    for (const e of archive.elites) {
+      const x = X(fx(e)), y = Y(fy(e));
+      g.fillStyle = colour(e);
+      g.beginPath(); g.arc(x, y, 5, 0, 2 * Math.PI); g.fill();
+      if (e === selected) { g.strokeStyle = '#000'; g.lineWidth = 2; g.stroke(); }
+      shapes.push({ x: x - 6, y: y - 6, w: 12, h: 12, elite: e });
+    }
+  }
+  return shapes;
+}

@@ -112,6 +112,29 @@ struct MorphologyPoint {
 MorphologyPoint describe_morphology(const RobotSpec& robot, double fitness, bool valid, double cube_size_m = 1.0);
 
 /// A page of facts, line charts, an optional replay and an optional population scatter.
+/// The archive of a quality-diversity run (optim's archive.csv and archive.json), for the
+/// report's map: one point per elite, colour = held-out fitness; clicking one plays it.
+struct ArchiveMap {
+  struct Axis {
+    std::string name;
+    double lo = 0, hi = 1;
+    int bins = 0;                  ///< grid: bins of the feature; 0: a CVT archive
+  };
+  struct Elite {
+    std::int64_t cell = 0;
+    std::vector<double> features;  ///< [axes]
+    double fitness = 0, held_out = 0;
+    int modules = 0;
+    std::string file;              ///< the elite's script, relative to the run folder
+    std::optional<Replay> replay;  ///< simulated for the final page only
+  };
+  std::string kind;                ///< "grid" or "cvt"
+  std::vector<Axis> axes;
+  std::int64_t cells = 0;
+  double qd_score = 0, qd_score_held_out = 0, coverage = 0;
+  std::vector<Elite> elites;
+};
+
 struct ReportPage {
   std::string title;
   std::string subtitle;
@@ -122,6 +145,7 @@ struct ReportPage {
   std::vector<MorphologyPoint> population;
   std::string population_title = "population";
   std::string fitness_unit = "m";  ///< the population's fitness axis label: "fitness (m)"
+  std::optional<ArchiveMap> archive;
   int refresh_s = 0;            ///< > 0: the page reloads itself every refresh_s seconds
 };
 
@@ -142,6 +166,9 @@ struct EvolutionReportOptions {
   bool running = true;   ///< the run goes on: the page reloads itself every refresh_s
   int refresh_s = 10;
   bool replay = true;    ///< simulate best.adam and show its replay
+  /// A finished run's archive (archive.json, archive.csv): its map, with a replay of each
+  /// elite (recorded at 10 Hz) when the run is not running and it has at most this many.
+  int max_archive_replays = 400;
   std::string path;      ///< page to write; empty: `dir`/report.html
   std::string fitness_unit = "m";  ///< unit of the run's fitness function, on the axes and facts
 };
@@ -158,6 +185,10 @@ std::vector<Chart> evolution_charts(const std::string& log_csv_path, std::vector
 /// The population's descriptors from the run's checkpoint.json ("population"/"individuals",
 /// each with "robot" script text, "fitness" and "valid"); empty when there is none.
 std::vector<MorphologyPoint> read_population_morphology(const std::string& dir, double cube_size_m = 1.0);
+
+/// The archive of the run in `dir` (archive.json and archive.csv, written at the end of a
+/// run); nullopt when there is none or it cannot be read.
+std::optional<ArchiveMap> read_archive_map(const std::string& dir);
 
 /// Writes `dir`/report.html (or options.path) from `dir`/log.csv, `dir`/best.adam (simulated for the replay)
 /// and `population` (empty: read_population_morphology(dir)). Meant to be called after each
