@@ -7,6 +7,9 @@
 #   equals_local            adam evolve --mpi at 3 ranks, 1 rank (mpirun -np 1) and as a singleton
 #                           equals the local run bit for bit (log.csv without its two wall-clock
 #                           columns, best files, population/, checkpoint.json without wall_s)
+#   search_equals_local     adam evolve --algorithm map-elites and afpo with --evals over MPI at 3
+#                           ranks equal the local runs: the same run files, archive.csv and
+#                           evaluations.csv
 #   worker_killed           SIGKILL of rank 2 mid-run under plain mpirun: mpirun ends the job,
 #                           rank 0 says so and how to resume, the checkpoint is intact, and a
 #                           local --resume finishes with the uninterrupted run's result
@@ -98,6 +101,17 @@ wait_rows() {
 reference() { "$ADAM" evolve "${ARGS[@]}" --threads 2 --out ref >ref.out 2>&1 || fail "the local reference run failed"; }
 
 case "$CASE" in
+search_equals_local)
+  for a in map-elites afpo; do
+    S=(--algorithm "$a" --evals 90 --pop 15 --seed 5 --time 10 --legacy-physics --trials 2 --quiet --no-report)
+    "$ADAM" evolve "${S[@]}" --threads 2 --out "ref-$a" >"ref-$a.out" 2>&1 || fail "the local $a run failed"
+    timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${S[@]}" --threads 1 --mpi --out "np3-$a" >"np3-$a.out" 2>&1 ||
+      fail "mpirun -np 3 $a failed (exit $?)"
+    same_run "ref-$a" "np3-$a"
+    for f in archive.csv evaluations.csv archive.json; do cmp -s "ref-$a/$f" "np3-$a/$f" || fail "$f of np3-$a differs"; done
+    diff -r "ref-$a/archive" "np3-$a/archive" >/dev/null || fail "archive/ of np3-$a differs"
+  done
+  ;;
 equals_local)
   reference
   timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${ARGS[@]}" --threads 1 --mpi --out np3 >np3.out 2>&1 ||
