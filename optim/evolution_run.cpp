@@ -806,7 +806,8 @@ RunResult run_evolution(const RunSettings& settings, const RunControl& control) 
 }
 
 RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64_t> generations,
-                           std::optional<int> threads, const RunControl& control) {
+                           std::optional<int> threads, const RunControl& control,
+                           std::optional<std::int64_t> max_evaluations) {
   const fs::path dir = dir_name;
   std::error_code ec;
   if (!fs::exists(dir / kSettingsFile, ec))
@@ -814,11 +815,13 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   RunSettings s = settings_from_json(read_text(dir / kSettingsFile));
   if (generations) s.generations = *generations;
   if (threads) s.threads = *threads;
+  if (max_evaluations) s.max_evaluations = *max_evaluations;
+  const bool changed = generations || threads || max_evaluations;
   check_settings(s);
   remove_stale_temporaries(dir);
   if (!fs::exists(dir / kCheckpointFile, ec)) {
     // Killed before the first checkpoint: start again from the recorded settings.
-    if (generations || threads) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
+    if (changed) write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
     Driver d(s, control, dir);
     remove_run_files(dir);
     start_folder(dir, s);
@@ -849,7 +852,7 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
     // target: a run stopped at 1 of 4 generations and resumed "up to 1" must not run to 4.
     s.generations = pop.generation;
     s.max_evaluations = 0;
-  } else if (generations || threads) {
+  } else if (changed) {
     write_file_atomically((dir / kSettingsFile).string(), settings_to_json(s));
   }
   Driver d(s, control, dir);

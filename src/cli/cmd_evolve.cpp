@@ -227,11 +227,11 @@ int run_evolve(int argc, char** argv) {
   if (!resume.empty()) {
     for (const CLI::Option* o : app.get_options()) {
       const std::string name = o->get_name();
-      if (o->count() == 0 || o == gen_opt || o == threads_opt || name == "--resume" || name == "--quiet" ||
+      if (o->count() == 0 || o == gen_opt || o == threads_opt || o == evals_opt || name == "--resume" || name == "--quiet" ||
           name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout" || name == "--json")
         continue;
       std::cerr << "adam evolve: " << name << " cannot be combined with --resume (a run keeps its settings; "
-                << "--resume takes --generations and --threads)\n";
+                << "--resume takes --generations, --evals and --threads)\n";
       return kExitUsage;
     }
   }
@@ -308,7 +308,8 @@ int run_evolve(int argc, char** argv) {
         std::cerr << "adam evolve: " << resume << " has no checkpoint (the run stopped before its initial population "
                   << "was complete): starting it again from generation 0 with its recorded settings\n";
       r = resume_evolution(resume, gen_opt->count() ? std::optional<std::int64_t>(generations) : std::nullopt,
-                           threads_opt->count() ? std::optional<int>(threads) : std::nullopt, control);
+                           threads_opt->count() ? std::optional<int>(threads) : std::nullopt, control,
+                           evals_opt->count() ? std::optional<std::int64_t>(s.max_evaluations) : std::nullopt);
     } else {
       s.generations = generations;
       // A budget alone ends the run: no limit on generations unless --generations is given.
@@ -375,8 +376,9 @@ int run_evolve(int argc, char** argv) {
       std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"
                 << (pop.generation == 1 ? "" : "s")
                 << (gen_opt->count() ? " (--generations " + std::to_string(generations) + " is not above that)" : std::string())
-                << "; nothing to do. A larger --generations continues it, e.g. adam evolve --resume " << dir
-                << " --generations " << pop.generation + 100 << "\n";
+                << " and " << pop.evaluations << " evaluations; nothing to do. A larger --generations (or, for a "
+                << "run with a budget, --evals) continues it, e.g. adam evolve --resume " << dir << " --generations "
+                << pop.generation + 100 << "\n";
     }
     if (pop.best_generation < 0) {
       std::cerr << "adam evolve: no robot of the run was valid\n";
@@ -393,7 +395,7 @@ int run_evolve(int argc, char** argv) {
                           {"unit", unit},
                           {"best_generation", pop.best_generation},
                           {"generations", pop.generation},
-                          {"target_generations", r.settings.generations},
+                          {"target_generations", r.settings.generations == std::numeric_limits<std::int64_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(r.settings.generations)},
                           {"evaluations", pop.evaluations},
                           {"algorithm", r.settings.search.algorithm},
                           {"max_evaluations", r.settings.max_evaluations > 0 ? nlohmann::json(r.settings.max_evaluations) : nlohmann::json(nullptr)},
@@ -426,9 +428,11 @@ int run_evolve(int argc, char** argv) {
                 << "simulate it: " << simulate_it << "\n";
     }
     if (r.interrupted) {
-      std::cerr << "adam evolve: interrupted after generation " << pop.generation << " of "
-                << r.settings.generations << "; the checkpoint is saved; continue with: adam evolve --resume " << dir
-                << "\n";
+      std::cerr << "adam evolve: interrupted after generation " << pop.generation;
+      if (r.settings.generations < std::numeric_limits<std::int64_t>::max()) std::cerr << " of " << r.settings.generations;
+      if (r.settings.max_evaluations > 0)
+        std::cerr << " (" << pop.evaluations << " of " << r.settings.max_evaluations << " evaluations)";
+      std::cerr << "; the checkpoint is saved; continue with: adam evolve --resume " << dir << "\n";
       return kExitInterrupted;
     }
     return kExitOk;

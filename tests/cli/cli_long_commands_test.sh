@@ -67,7 +67,8 @@ lacks "no run.json hint" "$T/out" "run.json"
 # message says that a larger --generations continues it.
 cp "$RUN/settings.json" "$T/settings.before"
 check "resume a finished run" 0 "$ADAM" evolve --resume "$RUN" --quiet --no-report
-contains "finished: larger --generations" "$T/err" "is complete: it ran 1 generation; nothing to do. A larger --generations continues it"
+contains "finished: generations and evaluations" "$T/err" "is complete: it ran 1 generation and "
+contains "finished: larger --generations" "$T/err" "nothing to do. A larger --generations (or, for a run with a budget, --evals) continues it"
 check "resume with fewer generations" 0 "$ADAM" evolve --resume "$RUN" --generations 0 --quiet --no-report
 contains "fewer generations: said" "$T/err" "(--generations 0 is not above that)"
 ok "settings.json not lowered" cmp -s "$RUN/settings.json" "$T/settings.before"

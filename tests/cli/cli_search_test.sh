@@ -37,6 +37,17 @@ check "the same run again gives the same archive" 0 "$ADAM" evolve --algorithm m
   --features modules,limbs,symmetry --evals 8 --pop 4 "${FAST[@]}" --out cvt2
 ok "cvt runs are reproducible" cmp -s cvt/archive.csv cvt2/archive.csv
 
+# A finished budget is extended by --resume --evals; when the first budget ended with a whole
+# generation (12 = 3 x 4), the longer run equals one made whole.
+check "a budget of whole generations" 0 "$ADAM" evolve --algorithm map-elites --evals 12 --pop 4 --seed 3 "${FAST[@]}" --out part
+check "resume with a larger budget" 0 "$ADAM" evolve --resume part --evals 22 --json --quiet --no-report
+contains "resume --evals: the new budget is spent" "$T/out" '"evaluations": 22,'
+check "the whole budget at once" 0 "$ADAM" evolve --algorithm map-elites --evals 22 --pop 4 --seed 3 "${FAST[@]}" --out whole
+ok "extended budget = whole budget (archive)" cmp -s part/archive.csv whole/archive.csv
+ok "extended budget = whole budget (evaluations)" cmp -s part/evaluations.csv whole/evaluations.csv
+check "resume of a spent budget" 0 "$ADAM" evolve --resume whole --quiet --no-report
+contains "a spent budget says how to go on" "$T/err" "--evals) continues it"
+
 check "unknown algorithm" 2 "$ADAM" evolve --algorithm hillclimb "${FAST[@]}"
 contains "unknown algorithm: names the choices" "$T/err" "map-elites"
 check "a budget below the population" 2 "$ADAM" evolve --evals 3 --pop 4 "${FAST[@]}" --out small

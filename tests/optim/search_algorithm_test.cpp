@@ -14,6 +14,7 @@
 #include "adam/morphology.hpp"
 #include "adam/script.hpp"
 #include "adam/tree_ga.hpp"
+#include "optim/fake_problem.hpp"
 #include "optim/run_files.hpp"
 
 namespace adam {
@@ -21,30 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A cheap deterministic stand-in for the simulation: more powered hinges and larger
-/// amplitudes go further.
-SimResult fake_result(const RobotSpec& r) {
-  SimResult s;
-  s.valid = true;
-  double d = 0;
-  for (const Module& m : r.modules())
-    if (m.params.powered) d += 1.0 + m.params.amplitude_deg / 180.0;
-  s.head_end = {d, 0.5 * d, 0};
-  s.energy_j = d;
-  return s;
-}
-
-std::vector<SimResult> fake_batch(const std::vector<RobotSpec>& robots) {
-  std::vector<SimResult> out;
-  for (const RobotSpec& r : robots) out.push_back(fake_result(r));
-  return out;
-}
-
 RobotProblem fake_problem(std::int64_t* simulated = nullptr) {
   return RobotProblem([](const RobotSpec&) { return true; },
                       [simulated](const std::vector<RobotSpec>& robots) {
                         if (simulated) *simulated += static_cast<std::int64_t>(robots.size());
-                        return fake_batch(robots);
+                        return test::fake_batch(robots);
                       },
                       find_fitness("distance"));
 }
@@ -57,6 +39,19 @@ GaSettings small_ga() {
   s.operators.max_modules = 20;
   return s;
 }
+
+/// One algorithm on the fake problem with the default archive and no budget.
+struct FakeSearch {
+  explicit FakeSearch(const std::string& name) {
+    SearchSettings s;
+    s.algorithm = name;
+    algorithm = make_search_algorithm(s, small_ga());
+  }
+  RobotProblem problem = fake_problem();
+  MorphologyArchive archive{ArchiveSettings{}, 1.0};
+  SearchContext ctx{problem, &archive, 0};
+  std::unique_ptr<SearchAlgorithm> algorithm;
+};
 
 Individual scored(const std::string& script, double fitness) {
   Individual ind;
@@ -169,12 +164,9 @@ TEST(SearchAlgorithms, NoAlgorithmExceedsItsBudget) {
 TEST(SearchAlgorithms, SameSeedSameRun) {
   for (const std::string& name : search_algorithm_names()) {
     SCOPED_TRACE(name);
-    const RobotProblem problem = fake_problem();
-    const MorphologyArchive archive(ArchiveSettings{}, 1.0);
-    const SearchContext ctx{problem, &archive, 0};
-    SearchSettings s;
-    s.algorithm = name;
-    const auto algo = make_search_algorithm(s, small_ga());
+    FakeSearch f(name);
+    const SearchContext& ctx = f.ctx;
+    const auto& algo = f.algorithm;
     auto run = [&](std::uint64_t seed) {
       Population pop = algo->initial_population(ctx, seed);
       for (int g = 0; g < 6; ++g) pop = algo->evolve(std::move(pop), ctx);
@@ -188,12 +180,10 @@ TEST(SearchAlgorithms, SameSeedSameRun) {
 }
 
 TEST(SearchAlgorithms, MapElitesOnlyEverImprovesItsArchive) {
-  const RobotProblem problem = fake_problem();
-  const MorphologyArchive archive(ArchiveSettings{}, 1.0);
-  const SearchContext ctx{problem, &archive, 0};
-  SearchSettings s;
-  s.algorithm = "map-elites";
-  const auto algo = make_search_algorithm(s, small_ga());
+  FakeSearch me("map-elites");
+  const MorphologyArchive& archive = me.archive;
+  const SearchContext& ctx = me.ctx;
+  const auto& algo = me.algorithm;
   Population pop = algo->initial_population(ctx, 8);
   double qd = archive.qd_score(pop.archive);
   std::size_t filled = pop.archive.size();
@@ -213,21 +203,17 @@ TEST(SearchAlgorithms, MapElitesOnlyEverImprovesItsArchive) {
   }
   EXPECT_GT(filled, 3u);
   // Random sampling also fills the archive, selecting nothing from it.
-  s.algorithm = "random";
-  const auto rnd = make_search_algorithm(s, small_ga());
-  Population r = rnd->initial_population(ctx, 8);
-  r = rnd->evolve(std::move(r), ctx);
+  FakeSearch rnd("random");
+  Population r = rnd.algorithm->initial_population(rnd.ctx, 8);
+  r = rnd.algorithm->evolve(std::move(r), rnd.ctx);
   EXPECT_EQ(r.individuals.size(), 10u);
   EXPECT_FALSE(r.archive.empty());
 }
 
 TEST(SearchAlgorithms, AgeFitnessParetoKeepsTheNewcomerAndTheFittest) {
-  const RobotProblem problem = fake_problem();
-  const MorphologyArchive archive(ArchiveSettings{}, 1.0);
-  const SearchContext ctx{problem, &archive, 0};
-  SearchSettings s;
-  s.algorithm = "afpo";
-  const auto algo = make_search_algorithm(s, small_ga());
+  FakeSearch af("afpo");
+  const SearchContext& ctx = af.ctx;
+  const auto& algo = af.algorithm;
   Population pop = algo->initial_population(ctx, 9);
   double best = -1;
   for (int g = 1; g <= 12; ++g) {

@@ -6,22 +6,12 @@
 #include <set>
 
 #include "adam/script.hpp"
+#include "optim/fake_problem.hpp"
 
 namespace adam {
 namespace {
 
-/// A cheap deterministic stand-in for the simulation: the head "travels" a distance that
-/// grows with the number of powered hinges and their amplitudes.
-SimResult fake_result(const RobotSpec& r) {
-  SimResult s;
-  s.valid = true;
-  double d = 0;
-  for (const Module& m : r.modules())
-    if (m.params.powered) d += 1.0 + m.params.amplitude_deg / 180.0;
-  s.head_end = {d, 0.5 * d, 0};
-  s.energy_j = d;
-  return s;
-}
+using test::fake_result;
 
 struct Counting {
   int calls = 0;

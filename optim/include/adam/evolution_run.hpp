@@ -126,12 +126,14 @@ struct RunResult {
 RunResult run_evolution(const RunSettings& settings, const RunControl& control);
 
 /// Continues the run in `dir` (RunControl::out_dir is ignored) up to `generations` in all
-/// (default: the recorded number), with `threads` workers (default: the recorded number).
+/// (default: the recorded number), with `threads` workers (default: the recorded number)
+/// and a budget of `max_evaluations` in all (default: the recorded one).
 /// Without a checkpoint the run restarts from settings.json (RunResult::restarted). When the
 /// checkpoint has reached the target, no generation runs and settings.json is not rewritten
 /// (RunResult::complete_already); the final files (population/, best.adam) are. Throws std::invalid_argument when `dir` holds no run.
 RunResult resume_evolution(const std::string& dir, std::optional<std::int64_t> generations,
-                           std::optional<int> threads, const RunControl& control);
+                           std::optional<int> threads, const RunControl& control,
+                           std::optional<std::int64_t> max_evaluations = std::nullopt);
 
 /// The `adam simulate` command line that reproduces a robot's evaluation under `settings`;
 /// simulation settings it has no option for are named after it when they differ from the
