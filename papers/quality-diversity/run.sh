@@ -8,7 +8,8 @@
 #     papers/quality-diversity/run.sh [extra adam evolve options, e.g. --terrain rough:0.6]
 #
 # Methods: random, ga (the seed's settings), ga-retry (--invalid retry), ga-mut05 (--mut 0.05),
-# ga-children (--mutate children --invalid retry: parents survive unmutated),
+# ga-children (--mutate children --invalid retry: parents survive unmutated), ga-children-random
+# (--mutate children alone), afpo (age-fitness Pareto),
 # map-elites (grid over modules x limbs), map-elites-cvt (CVT, 5 features, 200 cells).
 set -euo pipefail
 ADAM="${ADAM:-build/adam}"
@@ -26,6 +27,8 @@ options_of() {
     ga-retry) echo "--algorithm ga --invalid retry" ;;
     ga-mut05) echo "--algorithm ga --mut 0.05" ;;
     ga-children) echo "--algorithm ga --mutate children --invalid retry" ;;
+    ga-children-random) echo "--algorithm ga --mutate children --invalid random" ;;
+    afpo) echo "--algorithm afpo" ;;
     map-elites) echo "--algorithm map-elites" ;;
     map-elites-cvt) echo "--algorithm map-elites --archive cvt --cells 200 --features modules,limbs,powered,proportion,height" ;;
     *) echo "run.sh: unknown method '$1'" >&2; exit 2 ;;

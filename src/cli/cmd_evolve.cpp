@@ -118,13 +118,13 @@ int run_evolve(int argc, char** argv) {
   CLI::App app{"Co-evolve the bodies and controllers of modular robots with the tree GA (seed chapter 4).",
                "adam evolve"};
   RunSettings s;
-  std::string out, resume, from, evolve, invalid = "random";
+  std::string out, resume, from, evolve, invalid = "retry";
   bool force = false, quiet = false, progress = false, no_report = false, json = false;
   std::int64_t generations = s.generations;
   std::string features;
   std::string bins;
   std::string archive_kind = "grid";
-  std::string mutate_what = "all";
+  std::string mutate_what = "children";
   int threads = 0;
   std::string fitness_help = "fitness function:";
   for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
@@ -161,11 +161,11 @@ int run_evolve(int argc, char** argv) {
   auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--invalid", invalid, "an invalid new robot is replaced by a random one (random, the seed's) or made again (retry)")
+  app.add_option("--invalid", invalid, "an invalid new robot is made again (retry) or replaced by a random one (random, the seed's)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
   app.add_option("--mutate", mutate_what,
-                 "what mutation reaches each generation: all (every robot but the elite, the seed's) or children (only "
-                 "the new children; their parents survive unchanged)")
+                 "what mutation reaches each generation: children (only the new children; their parents survive "
+                 "unchanged) or all (every robot but the elite, the seed's)")
       ->check(CLI::IsMember({"all", "children"}))->capture_default_str();
   auto* fitness_opt = app.add_option("--fitness", s.fitness, fitness_help + "\n(with --target the default is progress)")
                           ->capture_default_str();

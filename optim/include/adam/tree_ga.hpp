@@ -75,12 +75,14 @@ class RobotProblem {
 struct GaSettings {
   int population_size = 100;   ///< N (--pop), >= 2
   int replace = 0;             ///< k children per generation (--replace); 0: max(1, N/10)
-  InvalidPolicy invalid = InvalidPolicy::Random;
+  /// Retry since the search study's pilot (papers/quality-diversity); Random is the seed's.
+  InvalidPolicy invalid = InvalidPolicy::Retry;
   int max_attempts = 100;      ///< Retry: attempts before falling back
   /// What mutation reaches: every individual but the elite (the seed's 4.6, step 3), or
   /// only the generation's new children, so that a parent survives unchanged until the
-  /// deletion roulette removes it (--mutate children).
-  bool mutate_parents = true;
+  /// deletion roulette removes it (--mutate children, the default since the search study's
+  /// pilot: papers/quality-diversity; --mutate all is the seed's).
+  bool mutate_parents = false;
   OperatorOptions operators;   ///< mutation rate, max modules, gene ranges, what evolves
   /// --from: the seed robot. The initial population is it and mutants of it (each mutated
   /// until it changes and is valid). Required when operators.mask.structure is false.
