@@ -47,6 +47,10 @@ add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_export_test
 find_program(ADAM_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME cli_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_suite_test.sh $<TARGET_FILE:adam>
                                 ${PROJECT_SOURCE_DIR}/data ${ADAM_SCIPY_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/suite_recompute.py)
+# What the command line does when something is wrong: non-UTF-8 file names, --json errors,
+# output paths checked before the work, one message for an invalid robot (~20 s).
+add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_errors_test.sh $<TARGET_FILE:adam>
+                                 ${PROJECT_SOURCE_DIR}/data)
 # Every subcommand's --help: the shared options spelled and defaulted alike.
 add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 

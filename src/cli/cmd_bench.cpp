@@ -80,15 +80,8 @@ int run_bench(int argc, char** argv) {
               << "; the subcommands are sim, accuracy, suite and mpi (adam bench --help)\n";
     return kExitUsage;
   }
-  std::string usage_error;
-  if (int rc = parse_args(app, argc, argv, &usage_error); rc >= 0) {
-    // --json given: a bad option or value is an error object too (the message is on stderr already).
-    bool wants_json = false;
-    for (int i = 1; i < argc; ++i) wants_json = wants_json || std::string(argv[i]) == "--json";
-    if (rc == kExitUsage && wants_json)
-      std::cout << nlohmann::json{{"error", {{"message", usage_error}}}}.dump(2) << "\n";
-    return rc;
-  }
+  // --json given: a bad option or value is an error object too (parse_args prints it).
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   // --json: standard output holds one JSON value whatever happens (docs/cli.md), the rows or,
   // when the measurement fails, {"error": {"message": ...}}; the message also goes to stderr.
   const bool is_accuracy = accuracy->parsed();
@@ -96,7 +89,7 @@ int run_bench(int argc, char** argv) {
   const std::string command = is_accuracy ? "bench accuracy" : "bench sim";
   auto json_error = [&](const std::string& message, int code) {
     std::cerr << "adam " << command << ": " << message << "\n";
-    if (json) std::cout << nlohmann::json{{"error", {{"message", message}}}}.dump(2) << "\n";
+    if (json) print_json(error_json(message));
     return code;
   };
 #if !ADAM_HAVE_SIM_MEASURE
@@ -178,7 +171,7 @@ int run_bench(int argc, char** argv) {
                        {"adam_contacts_per_step", r.adam_contacts_per_step},
                        {"raw_ode_contacts_per_step", r.raw_ode_contacts_per_step},
                        {"mujoco_contacts_per_step", r.mujoco_contacts_per_step}});
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
       return kExitOk;
     }
     std::printf("%-10s %7s %6s %12s %12s %12s %8s %9s %9s %7s %7s %7s %6s %6s %6s\n", "robot", "modules", "bodies",

@@ -77,11 +77,6 @@ int run_check(int argc, char** argv) {
       ->capture_default_str();
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   const std::string name = input_name(file);
-  auto error_json = [&](const LocatedError& e) {
-    nlohmann::json err = {{"file", e.location().file.empty() ? name : e.location().file}, {"message", e.message()}};
-    if (e.location().known()) err["line"] = e.location().line, err["column"] = e.location().column;
-    return err;
-  };
   ScriptSpec script;
   RobotSpec robot;
   if (json) {
@@ -91,7 +86,7 @@ int run_check(int argc, char** argv) {
       robot = expand(script);
     } catch (const ParseError& e) {
       std::cerr << e.what() << "\n";
-      std::cout << nlohmann::json{{"file", name}, {"valid", false}, {"error", error_json(e)}}.dump(2) << "\n";
+      print_json(error_json(e.message(), &e, name));
       return kExitUsage;
     }
   }
@@ -133,7 +128,7 @@ int run_check(int argc, char** argv) {
         try {
           throw_if_invalid(robot, geo.validation);
         } catch (const ValidationError& e) {
-          out["error"] = error_json(e);
+          out["error"] = error_json(e.message(), &e, name)["error"];
         }
       }
       nlohmann::json warnings = nlohmann::json::array();
@@ -154,7 +149,7 @@ int run_check(int argc, char** argv) {
       for (std::size_t i = 0; i < robot.size(); ++i) mods.push_back(module_json(robot, i));
       out["module_list"] = mods;
       if (swept) out["sweep"] = sweep_json(robot, *swept);
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
       return rc;
     }
     int powered = 0, elastic = 0;
@@ -206,7 +201,7 @@ int run_check(int argc, char** argv) {
     }
     if (!geo.validation.valid) throw_if_invalid(robot, geo.validation);
     return rc;
-  });
+  }, json);
 }
 
 }  // namespace adam::cli

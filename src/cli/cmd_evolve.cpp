@@ -183,9 +183,8 @@ int run_evolve(int argc, char** argv) {
       if (o->count() == 0 || o == gen_opt || o == threads_opt || name == "--resume" || name == "--quiet" ||
           name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout" || name == "--json")
         continue;
-      std::cerr << "adam evolve: " << name << " cannot be combined with --resume (a run keeps its settings; "
-                << "--resume takes --generations and --threads)\n";
-      return kExitUsage;
+      return report_error(json, "adam evolve: " + name + " cannot be combined with --resume (a run keeps its settings; "
+                          "--resume takes --generations and --threads)", kExitUsage);
     }
   }
 
@@ -193,8 +192,7 @@ int run_evolve(int argc, char** argv) {
     try {
       finish_simulation_options(s.simulation, sim_flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam evolve: " << option_message(e.what()) << "\n";
-      return kExitUsage;
+      return report_error(json, "adam evolve: " + option_message(e.what()), kExitUsage);
     }
   }
   if (mpi_options.refuse_without_flag("evolve")) return kExitUsage;
@@ -284,7 +282,7 @@ int run_evolve(int argc, char** argv) {
       }
       if (!from.empty()) {
         s.ga.seed_robot = expand(load_script(from, false));
-        s.from_file = from;
+        s.from_file = valid_utf8(from);  // settings.json is JSON; a file name is bytes
         // Random robots of the run (--invalid random) get the seed's controller too.
         s.ga.operators.init.controller = s.ga.seed_robot->controller();
       }
@@ -301,8 +299,7 @@ int run_evolve(int argc, char** argv) {
                 << " --generations " << pop.generation + 100 << "\n";
     }
     if (pop.best_generation < 0) {
-      std::cerr << "adam evolve: no robot of the run was valid\n";
-      return r.interrupted ? kExitInterrupted : kExitFailure;
+      return report_error(json, "adam evolve: no robot of the run was valid", r.interrupted ? kExitInterrupted : kExitFailure);
     }
     const std::string unit = find_fitness(r.settings.fitness).unit;
     const double held = dir.empty() ? std::nan("") : last_held_out(dir);
@@ -325,7 +322,7 @@ int run_evolve(int argc, char** argv) {
                           {"simulate", simulate_it}};
       j["best_held_out_median"] = std::isnan(held) ? nlohmann::json(nullptr) : nlohmann::json(held);
       if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
-      std::cout << j.dump(2) << "\n";
+      print_json(j);
     } else {
       std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << unit << " (generation " << pop.best_generation
                 << ", " << pop.evaluations << " evaluation" << (pop.evaluations == 1 ? "" : "s") << ", "
@@ -345,7 +342,7 @@ int run_evolve(int argc, char** argv) {
       return kExitInterrupted;
     }
     return kExitOk;
-  });
+  }, json);
   return mpi ? mpi->finish(rc) : rc;
 }
 

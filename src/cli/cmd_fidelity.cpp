@@ -39,8 +39,7 @@ int run_fidelity(int argc, char** argv) {
       if (flags.legacy && !app.count("--protocol-trials")) opt.trials = 1;
       finish_simulation_options(opt, flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam fidelity: " << e.what() << "\n";
-      return kExitUsage;
+      throw std::invalid_argument(option_message(e.what()));
     }
     const RobotSpec robot = expand(load_script(file, false));
     if (const std::string bad = intersection_error(robot, opt.cube_size_m); !bad.empty()) {
@@ -57,7 +56,7 @@ int run_fidelity(int argc, char** argv) {
       out["protocol"] = nlohmann::json::parse(simulation_options_to_json(opt));
       out["training_trials_m"] = train;
       out["held_out_trials"] = held;
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
     } else {
       std::cout << input_name(file) << ": score " << sig(rep.score) << " m (" << to_string(opt.statistic) << " of "
                 << opt.trials << " training trial" << (opt.trials == 1 ? "" : "s") << ", " << sig(opt.time_s)
@@ -93,7 +92,7 @@ int run_fidelity(int argc, char** argv) {
       for (const std::string& r : rep.reasons) std::cout << "  - " << r << "\n";
     }
     return rep.trustworthy ? kExitOk : kExitFailure;
-  });
+  }, json);
 }
 
 }  // namespace adam::cli

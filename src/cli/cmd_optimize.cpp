@@ -161,14 +161,10 @@ int run_optimize(int argc, char** argv) {
     for (const auto& a : refine_algorithms()) std::cout << a << "\n";
     return kExitOk;
   }
-  if (file.empty()) {
-    std::cerr << "adam optimize: FILE is required (run with --help for usage)\n";
-    return kExitUsage;
-  }
-  if (json && out_path.empty()) {
-    std::cerr << "adam optimize: --json prints the summary on standard output: give the robot's file with --out\n";
-    return kExitUsage;
-  }
+  if (file.empty()) return report_error(json, "adam optimize: FILE is required (run with --help for usage)", kExitUsage);
+  if (json && out_path.empty())
+    return report_error(json, "adam optimize: --json prints the summary on standard output: give the robot's file with --out",
+                        kExitUsage);
   const int rc = guarded("optimize", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
@@ -348,7 +344,7 @@ int run_optimize(int argc, char** argv) {
                           {"interrupted", interrupted}};
       if (!trace_path.empty()) j["trace"] = trace_path;
       if (map.reference_module() >= 0) j["reference_phase_module"] = robot[map.reference_module()].name;
-      std::cout << j.dump(2) << "\n";
+      print_json(j);
     }
     std::cerr << "adam optimize: " << ro.algorithm << " (seed " << ro.seed << ") tuned " << map.dimension() << " value"
               << (map.dimension() == 1 ? "" : "s") << " (" << params << ") in " << r.evaluations << " evaluation"
@@ -368,7 +364,7 @@ int run_optimize(int argc, char** argv) {
       return kExitInterrupted;
     }
     return kExitOk;
-  });
+  }, json);
   return mpi ? mpi->finish(rc) : rc;
 }
 

@@ -44,16 +44,14 @@ int run_simulate(int argc, char** argv) {
     std::string ext = std::filesystem::path(record).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     record_json = ext == ".json";
-    if (ext != ".json" && ext != ".html") {
-      std::cerr << "adam simulate: --record " << record
-                << ": the recording is written as .json (the raw trajectory) or .html (the replay page); give a file "
-                   "name ending in one of them\n";
-      return kExitUsage;
-    }
-    if (!force && std::filesystem::exists(record)) {
-      std::cerr << "adam simulate: " << record << " exists; give --force to overwrite it, or another --record\n";
-      return kExitUsage;
-    }
+    if (ext != ".json" && ext != ".html")
+      return report_error(json, "adam simulate: --record " + record +
+                                    ": the recording is written as .json (the raw trajectory) or .html (the replay "
+                                    "page); give a file name ending in one of them",
+                          kExitUsage);
+    if (!force && std::filesystem::exists(record))
+      return report_error(json, "adam simulate: " + record + " exists; give --force to overwrite it, or another --record",
+                          kExitUsage);
   }
   return guarded("simulate", [&] {
     const FitnessFunction* fitness = nullptr;
@@ -61,8 +59,7 @@ int run_simulate(int argc, char** argv) {
       fitness = &find_fitness(fitness_name);
       finish_simulation_options(opt, flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam simulate: " << option_message(e.what()) << "\n";
-      return kExitUsage;
+      throw std::invalid_argument(option_message(e.what()));
     }
     opt.audit = true;
     const RobotSpec robot = expand(load_script(file, debug));
@@ -137,7 +134,7 @@ int run_simulate(int argc, char** argv) {
       }
       if (!r.valid) out["reason"] = r.reason;
       if (!record.empty()) out["record"] = record;
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
     } else {
       auto v = [](const std::array<double, 3>& p) {
         return "(" + sig(p[0], 4) + ", " + sig(p[1], 4) + ", " + sig(p[2], 4) + ")";
@@ -179,7 +176,7 @@ int run_simulate(int argc, char** argv) {
       if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";
     }
     return r.valid ? kExitOk : kExitFailure;
-  });
+  }, json);
 }
 
 }  // namespace adam::cli

@@ -58,6 +58,15 @@ const CLI::Option* find_option(const CLI::App& app, const std::string& name) {
   return nullptr;
 }
 
+/// Whether `app` or one of its subcommands has a --json flag.
+bool has_json_option(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options())
+    if (o->check_lname("json")) return true;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (has_json_option(*sub)) return true;
+  return false;
+}
+
 bool is_number(const std::string& s) {
   if (s.empty()) return false;
   errno = 0;
@@ -188,31 +197,60 @@ int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error) {
     const std::string message = app.get_name() + ": " + usage_message(app, e);
     std::cerr << message << "\n(run with --help for usage)\n";
     if (usage_error) *usage_error = message;
+    // --json given to a command that has it: the error is the one JSON value on stdout.
+    bool wants_json = false;
+    for (int i = 1; i < argc; ++i) wants_json = wants_json || std::string(argv[i]) == "--json";
+    if (wants_json && has_json_option(app)) print_json(error_json(message));
     return kExitUsage;
   }
   return -1;
 }
 
-int guarded(const std::string& command, const std::function<int()>& body) {
+int guarded(const std::string& command, const std::function<int()>& body, bool json) {
+  auto located = [&](const LocatedError& e, int code) {
+    std::cerr << e.what() << "\n";
+    if (json) print_json(error_json(e.message(), &e));
+    return code;
+  };
   try {
     return body();
   } catch (const ValidationError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitFailure;
+    return located(e, kExitFailure);
   } catch (const ParseError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitUsage;
+    return located(e, kExitUsage);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "adam " << command << ": " << e.what() << "\n";
-    return kExitUsage;
+    return report_error(json, "adam " + command + ": " + e.what(), kExitUsage);
   } catch (const std::bad_alloc&) {
-    std::cerr << "adam " << command << ": out of memory\n";
-    return kExitFailure;
+    return report_error(json, "adam " + command + ": out of memory", kExitFailure);
   } catch (const std::exception& e) {
-    std::cerr << "adam " << command << ": " << e.what() << "\n";
-    return kExitFailure;
+    return report_error(json, "adam " + command + ": " + e.what(), kExitFailure);
   }
 }
+
+void print_json(const nlohmann::json& j) {
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
+
+std::string valid_utf8(const std::string& text) {
+  return nlohmann::json::parse(nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+      .get<std::string>();
+}
+
+nlohmann::json error_json(const std::string& message, const LocatedError* located, const std::string& fallback_file) {
+  if (!located) return {{"error", {{"message", message}}}};
+  const SourceLocation& loc = located->location();
+  const std::string file = loc.file.empty() ? fallback_file : loc.file;
+  nlohmann::json err = {{"file", file}, {"message", message}};
+  if (loc.known()) err["line"] = loc.line, err["column"] = loc.column;
+  return {{"file", file}, {"valid", false}, {"error", err}};
+}
+
+int report_error(bool json, const std::string& message, int code) {
+  std::cerr << message << "\n";
+  if (json) print_json(error_json(message));
+  return code;
+}
+
 
 std::string input_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 

@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "adam/script.hpp"
 
@@ -40,13 +42,35 @@ class StopOnSignals {
 std::string option_message(std::string message);
 
 /// Parses the command line of a subcommand; on --help prints it and returns 0, on a usage
-/// error prints the message and returns 2 (and stores it in `usage_error` when given, for a
-/// --json command that reports it as a JSON object too); otherwise returns -1 (go on).
+/// error prints the message and returns 2 (and stores it in `usage_error` when given; when
+/// the command has --json and it was given, also prints error_json(message) on stdout);
+/// otherwise returns -1 (go on).
 int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error = nullptr);
 
 /// Runs `body`, mapping ParseError and usage errors to 2, ValidationError and other
-/// failures to 1, each printed on stderr as "adam <command>: message".
-int guarded(const std::string& command, const std::function<int()>& body);
+/// failures to 1, each printed on stderr as "adam <command>: message". With `json` (the
+/// command's --json), the error is also printed on stdout as error_json() (docs/cli.md:
+/// stdout holds one JSON value whatever happens); `body` must not have printed its own.
+int guarded(const std::string& command, const std::function<int()>& body, bool json = false);
+
+/// Prints `j` on stdout, indented by 2, as the one JSON value of a --json command. A string
+/// that is not UTF-8 (a file name is bytes, and may be Latin-1) has each invalid byte
+/// written as U+FFFD instead of aborting (nlohmann's default).
+void print_json(const nlohmann::json& j);
+/// `text` with each byte that is not part of valid UTF-8 replaced by U+FFFD: for names kept
+/// in JSON files written elsewhere (settings.json's from_file).
+std::string valid_utf8(const std::string& text);
+
+/// The --json object of an error: {"error": {"message": M}} for a usage error; for a script
+/// that does not parse or a robot that is invalid (`located`), {"file", "valid": false,
+/// "error": {"file", "line", "column", "message"}} as `adam check --json` prints it (line and
+/// column only when known; `file` is `fallback_file` when the error has none).
+nlohmann::json error_json(const std::string& message, const LocatedError* located = nullptr,
+                          const std::string& fallback_file = std::string());
+/// Prints `message` on stderr and, with `json`, error_json(message) on stdout; returns `code`.
+int report_error(bool json, const std::string& message, int code);
+
+
 
 /// Reads and parses a script; `debug` writes the parser's trace to stderr. `-` reads
 /// standard input (named "<stdin>" in messages).
