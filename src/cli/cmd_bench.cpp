@@ -105,12 +105,7 @@ int run_bench(int argc, char** argv) {
       bench::AccuracyReport report;
       auto measure = [&] {
         // A folder that is not there would lose minutes of measurement at the end: refuse it first.
-        if (!acc_svg.empty()) {
-          const std::filesystem::path dir = std::filesystem::path(acc_svg).parent_path();
-          std::error_code ec;
-          if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
-            throw std::invalid_argument("--svg: no folder " + dir.string());
-        }
+        if (!acc_svg.empty()) check_output_file("--svg", acc_svg);
         std::vector<std::string> notes;
         const auto robots = bench::accuracy_robots(&notes);
         for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";

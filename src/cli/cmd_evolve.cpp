@@ -282,6 +282,8 @@ int run_evolve(int argc, char** argv) {
       }
       if (!from.empty()) {
         s.ga.seed_robot = expand(load_script(from, false));
+        // An invalid robot is refused as check refuses it (exit 1), before the folder is made.
+        require_valid_robot(*s.ga.seed_robot, s.simulation.cube_size_m);
         s.from_file = valid_utf8(from);  // settings.json is JSON; a file name is bytes
         // Random robots of the run (--invalid random) get the seed's controller too.
         s.ga.operators.init.controller = s.ga.seed_robot->controller();

@@ -87,6 +87,7 @@ int run_export(int argc, char** argv) {
     return kExitUsage;
   }
   return guarded("export", [&] {
+    if (!out.empty()) check_output_file("-o", out);
     const RobotSpec robot = expand(load_script(file, debug));
     print_warnings(robot, std::cerr);
     PlacementOptions po;

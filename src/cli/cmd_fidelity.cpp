@@ -42,10 +42,7 @@ int run_fidelity(int argc, char** argv) {
       throw std::invalid_argument(option_message(e.what()));
     }
     const RobotSpec robot = expand(load_script(file, false));
-    if (const std::string bad = intersection_error(robot, opt.cube_size_m); !bad.empty()) {
-      std::cerr << "adam fidelity: " << input_name(file) << ": " << bad << "\n";
-      return kExitFailure;
-    }
+    require_valid_robot(robot, opt.cube_size_m);  // check's message, exit 1
     const FidelityReport rep = check_fidelity(robot, opt, held, threads);
     if (json) {
       std::vector<double> train;

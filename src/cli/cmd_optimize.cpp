@@ -169,17 +169,15 @@ int run_optimize(int argc, char** argv) {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
     // Every command that scores a robot validates it first (an intersecting robot is no robot).
-    if (const std::string bad = intersection_error(robot, ro.simulation.cube_size_m); !bad.empty()) {
-      std::cerr << "adam optimize: " << input_name(file) << ": " << bad << "\n";
-      return kExitFailure;
-    }
+    require_valid_robot(robot, ro.simulation.cube_size_m);
     std::vector<std::string> names;
     std::stringstream ss(modules);
     for (std::string m; std::getline(ss, m, ',');)
       if (!m.empty()) names.push_back(m);
     const ParameterMap map(robot, parse_tuned_params(params), names);
-    if (!out_path.empty()) refuse_existing(out_path, force);
-    if (!trace_path.empty()) refuse_existing(trace_path, force);
+    // Before any evaluation: a folder that is not there would lose the whole run at the end.
+    if (!out_path.empty()) refuse_existing(out_path, force), check_output_file("--out", out_path);
+    if (!trace_path.empty()) refuse_existing(trace_path, force), check_output_file("--trace", trace_path);
     try {
       finish_simulation_options(ro.simulation, sim_flags, app);
     } catch (const std::invalid_argument& e) {

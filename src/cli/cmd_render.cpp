@@ -180,9 +180,11 @@ int run_render(int argc, char** argv) {
   }
   opt.record_rate_hz = 30;
   return guarded("render", [&] {
+    check_output_file("-o", png);  // before the simulation, and in words rather than Chromium's
     const RobotSpec robot = expand(load_script(file, false));
     print_warnings(robot, std::cerr);
     const std::string browser = find_chromium(chromium);
+    const std::string invalid = invalid_robot_message(robot, opt.cube_size_m);
     const Replay r = simulate_replay(robot, opt, {fs::path(input_name(file)).filename().string(), 0.0, camera});
     const double t = at >= 0 ? at : r.result.time_s;
 
@@ -192,10 +194,7 @@ int run_render(int argc, char** argv) {
     const fs::path page = dir / "page.html";
     write_replay_html(page.string(), r.robot, r.trajectory, r.result, r.options);
     const fs::path out = fs::absolute(png);
-    // Chromium writes the picture itself; a stale one must not pass for a new one. Its folder
-    // must exist, or it fails with nothing useful to say.
-    if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
-      throw std::invalid_argument(png + ": the folder " + out.parent_path().string() + " does not exist");
+    // Chromium writes the picture itself; a stale one must not pass for a new one.
     fs::remove(out);
     std::ostringstream url;
     url << "file://" << page.string() << "#still=1&t=" << t;
@@ -222,6 +221,10 @@ int run_render(int argc, char** argv) {
     std::cout << out.string() << "\n";
     // Like adam view: the picture of a robot that cannot be simulated is written, and the
     // command fails.
+    if (!invalid.empty()) {
+      std::cerr << invalid << "\n";  // check's message (file:line:column)
+      return kExitFailure;
+    }
     if (!r.result.valid) {
       std::cerr << "adam render: " << input_name(file) << ": INVALID: " << r.result.reason << "\n";
       return kExitFailure;

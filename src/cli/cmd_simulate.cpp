@@ -61,27 +61,27 @@ int run_simulate(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(option_message(e.what()));
     }
+    if (!record.empty()) check_output_file("--record", record);
     opt.audit = true;
     const RobotSpec robot = expand(load_script(file, debug));
+    // An invalid robot is refused as check refuses it (exit 1), with no figures of a run.
+    require_valid_robot(robot, opt.cube_size_m);
     SimResult r;
-    r.reason = intersection_error(robot, opt.cube_size_m);
-    if (r.reason.empty()) {
-      if (record.empty()) {
-        r = simulate(robot, opt);
-      } else {
-        // The protocol's trials, trial 0 recorded (recording reads poses; it changes nothing),
-        // so that the recorded trial is not simulated a second time.
-        SimulationOptions ro = opt;
-        ro.record_rate_hz = rate;
-        Trajectory traj;
-        std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), &traj)};
-        for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
-        r = aggregate_trials(std::move(trials), opt.statistic);
-        if (!record_json)  // the replay page (adam_viewer, docs/viewer.md)
-          write_replay_html(record, robot, traj, r.trials.front(), {std::filesystem::path(file).filename().string()});
-        else
-          write_trajectory_json(traj, record);
-      }
+    if (record.empty()) {
+      r = simulate(robot, opt);
+    } else {
+      // The protocol's trials, trial 0 recorded (recording reads poses; it changes nothing),
+      // so that the recorded trial is not simulated a second time.
+      SimulationOptions ro = opt;
+      ro.record_rate_hz = rate;
+      Trajectory traj;
+      std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), &traj)};
+      for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
+      r = aggregate_trials(std::move(trials), opt.statistic);
+      if (!record_json)  // the replay page (adam_viewer, docs/viewer.md)
+        write_replay_html(record, robot, traj, r.trials.front(), {std::filesystem::path(file).filename().string()});
+      else
+        write_trajectory_json(traj, record);
     }
     std::vector<double> trial_fitness, trial_scores;
     for (const SimResult& t : r.trials) {

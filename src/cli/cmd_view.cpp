@@ -59,6 +59,7 @@ int run_view(int argc, char** argv) {
     return kExitUsage;
   }
   return guarded("view", [&] {
+    if (!out.empty()) check_output_file("-o", out);  // before the simulation
     if (run_dir) {
       EvolutionReportOptions ro;
       ro.running = false;
@@ -71,9 +72,12 @@ int run_view(int argc, char** argv) {
     }
     const RobotSpec robot = expand(load_script(file, debug));
     print_warnings(robot, std::cerr);
+    // An invalid robot's page shows it standing still; the message is check's (file:line:column).
+    const std::string invalid = invalid_robot_message(robot, opt.cube_size_m);
     const Replay r = simulate_replay(robot, opt, {std::filesystem::path(input_name(file)).filename().string(), start, camera});
     write_replay_html(out, r.robot, r.trajectory, r.result, r.options);
-    if (!r.result.valid) std::cerr << "adam view: " << input_name(file) << ": INVALID: " << r.result.reason << "\n";
+    if (!invalid.empty()) std::cerr << invalid << "\n";
+    else if (!r.result.valid) std::cerr << "adam view: " << input_name(file) << ": INVALID: " << r.result.reason << "\n";
     std::cout << std::filesystem::absolute(out).lexically_normal().string() << "\n";
     return r.result.valid ? kExitOk : kExitFailure;
   });

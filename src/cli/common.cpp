@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <cstdlib>
 #include <iostream>
 #include <iterator>
@@ -12,6 +13,8 @@
 #include <utility>
 
 #include <unistd.h>
+
+#include <filesystem>
 
 namespace adam::cli {
 namespace {
@@ -251,6 +254,25 @@ int report_error(bool json, const std::string& message, int code) {
   return code;
 }
 
+void check_output_file(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string head = option + " " + path + ": ";
+  if (fs::is_directory(path, ec)) throw std::invalid_argument(head + "it is a folder; give a file name");
+  const fs::path parent = fs::path(path).parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  if (!fs::exists(folder, ec)) throw std::invalid_argument(head + "the folder " + folder + " does not exist");
+  if (!fs::is_directory(folder, ec)) throw std::invalid_argument(head + folder + " is not a folder");
+  // Permissions alone do not say it (root, read-only mounts such as /sys): try.
+  std::string probe = (fs::path(folder) / ".adam-write-test-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    const int err = errno;
+    throw std::invalid_argument(head + "cannot write in the folder " + folder + ": " + std::strerror(err));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
 
 std::string input_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 

@@ -70,6 +70,11 @@ nlohmann::json error_json(const std::string& message, const LocatedError* locate
 /// Prints `message` on stderr and, with `json`, error_json(message) on stdout; returns `code`.
 int report_error(bool json, const std::string& message, int code);
 
+/// Refuses an output file whose folder cannot take it, before any work is done: throws
+/// std::invalid_argument naming `option` and the path ("-o no/dir/w.html: the folder no/dir
+/// does not exist") when the folder is missing, is not a folder, or cannot be written to
+/// (tried by creating and removing a file in it), or when `path` is itself a folder.
+void check_output_file(const std::string& option, const std::string& path);
 
 
 /// Reads and parses a script; `debug` writes the parser's trace to stderr. `-` reads

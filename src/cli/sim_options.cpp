@@ -13,13 +13,19 @@
 
 namespace adam::cli {
 
-std::string intersection_error(const RobotSpec& robot, double cube_size_m) {
+void require_valid_robot(const RobotSpec& robot, double cube_size_m) {
   PlacementOptions po;
   po.cube_size_m = cube_size_m;
-  const ValidationReport check = validate(place(robot, po));
-  if (check.valid) return {};
-  return "self-intersecting robot: " + robot[check.intersections[0].first].name + " and " +
-         robot[check.intersections[0].second].name + " overlap";
+  throw_if_invalid(robot, validate(place(robot, po)));
+}
+
+std::string invalid_robot_message(const RobotSpec& robot, double cube_size_m) {
+  try {
+    require_valid_robot(robot, cube_size_m);
+  } catch (const ValidationError& e) {
+    return e.what();
+  }
+  return {};
 }
 
 std::string sig(double v, int digits) {

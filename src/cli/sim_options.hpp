@@ -37,9 +37,12 @@ void finish_simulation_options(SimulationOptions& options, const SimulationFlags
 /// before keep their meaning with it.
 void apply_legacy_physics(SimulationOptions& options);
 
-/// Why `robot` cannot be scored ("self-intersecting robot: A and B overlap"), or empty when it
-/// is valid: every command that scores a robot validates it first, with this message.
-std::string intersection_error(const RobotSpec& robot, double cube_size_m);
+/// Why `robot` cannot be built, as `adam check` says it (what() of its ValidationError:
+/// "x3.adam:1:17: modules 'Hc' and 'Hb' intersect (depth 0.5 m)"); empty when it is valid.
+/// Every command that scores a robot validates it first with this.
+std::string invalid_robot_message(const RobotSpec& robot, double cube_size_m);
+/// Throws check's ValidationError (exit 1 through guarded) when `robot` is invalid.
+void require_valid_robot(const RobotSpec& robot, double cube_size_m);
 
 /// `v` rounded to `digits` significant digits, for figures people read (not for files read back).
 std::string sig(double v, int digits = 4);

@@ -80,6 +80,8 @@ check "simulate --json --record x.txt" 2 "$ADAM" simulate --json "$DATA/worm.ada
 json_ok "simulate --json --record x.txt: JSON" "$T/out"
 check "fidelity --json, missing file" 2 "$ADAM" fidelity --json "$T/nofile.adam"
 json_ok "fidelity --json, missing file: JSON" "$T/out"
+check "fidelity --json, invalid robot" 1 "$ADAM" fidelity --json "$T/folded.adam"
+json_is "fidelity --json, invalid robot: where" "$T/out" 'd["valid"] is False and d["error"]["line"] == 4 and d["error"]["column"] == 8'
 check "check --json --cube-size 0" 2 "$ADAM" check --json "$DATA/worm.adam" --cube-size 0
 json_is "check --json, option error: error" "$T/out" '"--cube-size" in d["error"]["message"]'
 check "check --json --frobnicate" 2 "$ADAM" check --json "$DATA/worm.adam" --frobnicate
@@ -94,6 +96,61 @@ check "optimize --json without --out" 2 "$ADAM" optimize --json "$DATA/worm.adam
 json_ok "optimize --json without --out: JSON" "$T/out"
 check "without --json, nothing on stdout" 2 "$ADAM" simulate "$T/nofile.adam"
 ok "without --json, stdout empty" test ! -s "$T/out"
+
+# ---- 7. output paths are checked before the work -----------------------------------------
+started=$(date +%s)
+check "optimize --out in no folder" 2 "$ADAM" optimize "$DATA/worm.adam" --evals 100000 --out "$T/no/such/dir/x.adam" --quiet
+quick "optimize --out in no folder: refused before the evaluations" 5
+contains "optimize --out: names the folder" "$T/err" "--out $T/no/such/dir/x.adam: the folder $T/no/such/dir does not exist"
+check "optimize --trace in no folder" 2 "$ADAM" optimize "$DATA/worm.adam" --evals 2 --trace "$T/no/t.csv" --quiet
+contains "optimize --trace: names the folder" "$T/err" "the folder $T/no does not exist"
+started=$(date +%s)
+check "view -o in no folder" 2 "$ADAM" view "$DATA/worm.adam" -o "$T/no/dir/w.html"
+quick "view -o in no folder: refused before the simulation" 5
+contains "view -o: names the folder" "$T/err" "-o $T/no/dir/w.html: the folder $T/no/dir does not exist"
+lacks "view -o: no temporary file named" "$T/err" ".tmp"
+check "view -o a folder" 2 "$ADAM" view "$DATA/worm.adam" -o "$T/ev-bad" --force
+contains "view -o a folder: says so" "$T/err" "it is a folder"
+check "simulate --record in no folder" 2 "$ADAM" simulate "$DATA/worm.adam" --record "$T/no/r.html"
+contains "simulate --record: names the folder" "$T/err" "the folder $T/no does not exist"
+check "export -o in no folder" 2 "$ADAM" export "$DATA/worm.adam" --format urdf -o "$T/no/w.urdf"
+contains "export -o: names the folder" "$T/err" "the folder $T/no does not exist"
+printf '#!/bin/sh\nexit 0\n' >"$T/chromium-ok"
+chmod +x "$T/chromium-ok"
+check "render -o in no folder" 2 "$ADAM" render "$DATA/worm.adam" -o "$T/no/w.png" --chromium "$T/chromium-ok"
+contains "render -o: names the folder" "$T/err" "-o $T/no/w.png: the folder $T/no does not exist"
+# A folder that exists but cannot be written to (a read-only mount; root may write anywhere else).
+if ! touch /sys/adam-probe 2>/dev/null; then
+  check "render -o /sys/w.png" 2 "$ADAM" render "$DATA/worm.adam" -o /sys/w.png --chromium "$T/chromium-ok"
+  contains "render -o /sys: cannot write there" "$T/err" "-o /sys/w.png: cannot write in the folder /sys"
+  lacks "render -o /sys: not Chromium's error" "$T/err" "chromium"
+else
+  rm -f /sys/adam-probe
+fi
+if "$ADAM" bench accuracy --help >/dev/null 2>&1 && "$ADAM" bench suite --help >/dev/null 2>&1; then
+  started=$(date +%s)
+  check "bench accuracy --svg in no folder" 2 "$ADAM" bench accuracy --svg "$T/no/dir/a.svg"
+  quick "bench accuracy --svg: refused before the benchmark" 5
+  contains "bench accuracy --svg: names the folder" "$T/err" "the folder $T/no/dir does not exist"
+fi
+ok "nothing was written in the missing folders" test ! -e "$T/no"
+
+# ---- 6. one invalid robot, one message ---------------------------------------------------
+check "simulate an invalid robot" 1 "$ADAM" simulate "$T/folded.adam" "${FAST[@]}"
+contains "simulate: check's message" "$T/err" "$WHERE"
+lacks "simulate: no block of figures" "$T/out" "fitness"
+check "simulate --json an invalid robot" 1 "$ADAM" simulate --json "$T/folded.adam" "${FAST[@]}"
+json_is "simulate --json, invalid robot: where" "$T/out" \
+  'd["valid"] is False and d["error"]["line"] == 4 and d["error"]["column"] == 8 and "fitness_m" not in d'
+check "fidelity an invalid robot" 1 "$ADAM" fidelity "$T/folded.adam" "${FAST[@]}"
+contains "fidelity: check's message" "$T/err" "$WHERE"
+check "evolve --from an invalid robot" 1 "$ADAM" evolve --from "$T/folded.adam" --pop 2 --generations 0 "${FAST[@]}" \
+  --out "$T/ev-folded" --quiet --no-report
+contains "evolve --from: check's message" "$T/err" "$WHERE"
+ok "evolve --from an invalid robot: no settings.json" test ! -e "$T/ev-folded/settings.json"
+check "evolve --from an invalid robot, again" 1 "$ADAM" evolve --from "$T/folded.adam" --pop 2 --generations 0 \
+  "${FAST[@]}" --out "$T/ev-folded" --quiet --no-report
+lacks "evolve --from, again: not refused as an existing run" "$T/err" "exists"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -206,7 +206,7 @@ check "evolve --refine-params init_angle" 0 "$ADAM" evolve --from "$DATA/quadrup
 # optimize validates the robot first: an intersecting robot is refused like adam check does.
 printf 'STRUCTURE\n  Ha\n    P1(Hc)\n    P5(Hb)\nPARAMETERS\n  Hb.initAngle(-90)\n' >"$T/folded.adam"
 check "optimize an intersecting robot" 1 "$ADAM" optimize "$T/folded.adam" --evals 2 "${FAST[@]}" --quiet
-contains "optimize: intersecting named" "$T/err" "self-intersecting robot: "
+contains "optimize: intersecting as check says it" "$T/err" "folded.adam:4:8: modules 'Hc' and 'Hb' intersect"
 
 # simulate --record: an existing file needs --force; only .json and .html are written.
 check "simulate --record x.txt" 2 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}" --record "$T/x.txt"
