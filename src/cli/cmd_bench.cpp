@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -47,8 +49,9 @@ int run_bench(int argc, char** argv) {
       ->capture_default_str();
   int acc_threads = 2;
   accuracy->add_option("--threads", acc_threads,
-                       "threads the trials are spread over (the results do not depend on it; the timings do)")
-      ->check(CLI::PositiveNumber)
+                       "threads the trials are spread over (0: all cores; the results do not depend on it, the "
+                       "timings do)")
+      ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   accuracy->add_option("--svg", acc_svg, "also write one log-log panel per robot (error against cost) to FILE");
   accuracy->footer(
@@ -76,7 +79,11 @@ int run_bench(int argc, char** argv) {
   if (argc < 2 || (argv[1][0] != '-' && std::string(argv[1]) != "sim" && std::string(argv[1]) != "accuracy")) {
     std::cerr << "adam bench: "
               << (argc < 2 ? std::string("expected a bench subcommand")
-                           : "unknown bench subcommand '" + std::string(argv[1]) + "'")
+                           : "unknown bench subcommand '" + std::string(argv[1]) + "'" +
+                                 [&] {
+                                   const std::string hint = nearest_word(argv[1], {"sim", "accuracy", "suite", "mpi"});
+                                   return hint.empty() ? std::string() : " (did you mean " + hint + "?)";
+                                 }())
               << "; the subcommands are sim, accuracy, suite and mpi (adam bench --help)\n";
     return kExitUsage;
   }
@@ -109,9 +116,15 @@ int run_bench(int argc, char** argv) {
         std::vector<std::string> notes;
         const auto robots = bench::accuracy_robots(&notes);
         for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";
+        const int threads = acc_threads > 0 ? acc_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        // The first robot's line comes after a minute or so: say what runs meanwhile.
+        std::cerr << "adam bench accuracy: " << robots.size() << " robots x " << bench::accuracy_configs().size()
+                  << " configurations, " << acc_trials << " trials of " << acc_time << " s each, on " << threads
+                  << " thread" << (threads == 1 ? "" : "s") << "; a line per robot as it finishes (1-2 minutes in all at "
+                  << "the defaults on 2 cores)\n";
         report = bench::run_accuracy(robots, acc_time, acc_trials,
                                      [](const std::string& line) { std::cerr << "adam bench accuracy: " << line << "\n"; },
-                                     acc_threads);
+                                     threads);
         report.notes = notes;
         if (!acc_svg.empty()) bench::write_accuracy_svg(report, acc_svg);
       };

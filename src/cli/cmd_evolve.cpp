@@ -114,9 +114,10 @@ int run_evolve(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   auto* gen_opt = app.add_option("--generations", generations, "generations after the initial population (with --resume: in all)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")->capture_default_str();
-  auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
+  app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 4096))->capture_default_str();
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--invalid", invalid, "an invalid new robot is replaced by a random one (random, the seed's) or made again (retry)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();

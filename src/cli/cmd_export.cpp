@@ -58,7 +58,7 @@ int run_export(int argc, char** argv) {
                  "mjcf: the whole model MuJoCo runs (floor, contacts, solver, servos); urdf: links, joints, "
                  "inertias and boxes (no floor, springs or controller)")
       ->required()
-      ->check(CLI::IsMember({"mjcf", "urdf"}));
+      ->transform(CLI::IsMember({"mjcf", "urdf"}, CLI::ignore_case));  // MJCF, URDF: as the formats are written
   app.add_option("-o,--out", out, "file to write (default: standard output)");
   app.add_flag("--force", force, "overwrite the --out file when it exists");
   // The shared simulation options: the servo limits, the step and MuJoCo's integrator go

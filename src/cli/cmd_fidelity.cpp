@@ -31,7 +31,7 @@ int run_fidelity(int argc, char** argv) {
   app.add_option("--protocol-trials", opt.trials, "trials of the protocol whose score is checked (K)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  app.add_option("--threads", threads, "worker threads (0: one per core)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (0: one per core)")->check(CLI::Range(0, 4096))->capture_default_str();
   app.add_flag("--json", json, "print one JSON object");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   return guarded("fidelity", [&] {
@@ -68,7 +68,7 @@ int run_fidelity(int argc, char** argv) {
         std::snprintf(line, sizeof line, "  %-14s %8s m  [%7s, %7s]  %7s m  %7s %s%s\n", v.name.c_str(),
                       sig(v.median, 4).c_str(), sig(v.q1, 4).c_str(), sig(v.q3, 4).c_str(), sig(v.min, 4).c_str(),
                       sig(v.retention, 3).c_str(), v.result.valid ? (v.passes ? "ok" : "LOW") : "INVALID",
-                      v.in_verdict ? "" : " (other engine: not in the verdict; 0.6 expected)");
+                      v.in_verdict ? "" : " (other engine: not in the verdict; ok at a retention of 0.6 or more)");
         std::cout << line;
       }
       std::cout << "energy audit (default step, held-out trials, mean per trial):\n"

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "adam/evolution_run.hpp"
 #include "adam/parallel.hpp"
 #include "adam/progress_line.hpp"
 #include "adam/refine.hpp"
@@ -114,6 +115,7 @@ int run_optimize(int argc, char** argv) {
       ->capture_default_str();
   ro.seed = 1;  // the convention's seed default (docs/cli.md), as evolve
   app.add_option("--seed", ro.seed, "seed of NLopt's random generator; the same seed gives the same result")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   // 8 trials, not evolve's 4: a tuner that evaluates neighbouring points of one body again
   // and again over-fits a small fixed set of starts. Measured on the quadruped's phases
@@ -307,7 +309,24 @@ int run_optimize(int argc, char** argv) {
     }
     ScriptSpec refined = patched_script(script, robot, r.best_robot);
     std::string text = write_script(refined);
-    if (expand(parse_script(text, file)) != r.best_robot) text = write_robot(r.best_robot);  // never wrong
+    const bool kept = expand(parse_script(text, file)) == r.best_robot;
+    if (!kept) text = write_robot(r.best_robot);  // never wrong
+    // Provenance, as evolve's best.adam has it; the input's comments may now be false.
+    {
+      RunSettings as_run;
+      as_run.simulation = ro.simulation;
+      std::ostringstream head;
+      head << "// refined by adam optimize --params " << params << " --algorithm " << ro.algorithm << " --seed "
+           << ro.seed << " from " << valid_utf8(input_name(file)) << ": " << r.evaluations << " evaluation"
+           << (r.evaluations == 1 ? "" : "s") << ", fitness " << sig(r.start_fitness, 4) << " -> "
+           << sig(r.best_fitness, 4) << " m (" << to_string(ro.simulation.statistic) << " of "
+           << ro.simulation.trials << " trial" << (ro.simulation.trials == 1 ? "" : "s") << ")\n"
+           << "// reproduce: " << simulate_command(as_run, "FILE") << "\n"
+           << (kept ? "// the comments below are the input's: they describe the robot before these values changed\n"
+                    : "// the input's comments are not kept: these parameters cannot be written as overrides of "
+                      "its script\n");
+      text = head.str() + text;
+    }
     if (out_path.empty()) {
       std::cout << text;
     } else {

@@ -61,6 +61,9 @@ int run_simulate(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(option_message(e.what()));
     }
+    // As evolve refuses it: progress without a target scores 0 for every robot.
+    if (std::string(fitness->name) == "progress" && !(opt.target_distance_m > 0))
+      throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
     if (!record.empty()) check_output_file("--record", record);
     opt.audit = true;
     const RobotSpec robot = expand(load_script(file, debug));
@@ -172,7 +175,9 @@ int run_simulate(int argc, char** argv) {
                               " J (change of kinetic + potential energy not done by the motors or the ground)\n")
                 << "  bodies      " << r.bodies << ", hinge joints " << r.joints << "\n";
       if (r.ode_messages > 0)
-        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.ode_messages << "\n";
+        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.ode_messages
+                  << " (the engine's own messages, e.g. a solver that did not converge, over all trials: counted, "
+                     "their text is not kept; adam fidelity says whether the figures hold)\n";
       if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";
     }
     return r.valid ? kExitOk : kExitFailure;

@@ -234,6 +234,11 @@ int run_bench_suite(int argc, char** argv) {
     for (const auto& m : o.methods)
       if (std::find(all_methods.begin(), all_methods.end(), m) == all_methods.end())
         throw std::invalid_argument("unknown method '" + m + "' (see --list)");
+    // Outside the clone, data/ is not there: say which option finds the task robots.
+    for (const auto& t : o.tasks)
+      if (!report_only && !std::filesystem::exists(t.script))
+        throw std::invalid_argument("task " + t.name + ": no script " + t.script + " (the task robots are read from "
+                                    "--data, default data/ in the current folder: give --data CLONE/data)");
     o.known_tasks = all_tasks;
     o.known_tasks.insert(o.known_tasks.end(), closed_loop.begin(), closed_loop.end());
     o.known_methods = all_methods;

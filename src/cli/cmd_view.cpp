@@ -46,6 +46,15 @@ int run_view(int argc, char** argv) {
   }
   opt.record_rate_hz = rate;
   const bool run_dir = file != "-" && std::filesystem::is_directory(file);
+  if (run_dir && !std::filesystem::exists(std::filesystem::path(file) / "log.csv")) {
+    if (std::filesystem::exists(std::filesystem::path(file) / "settings.json"))
+      std::cerr << "adam view: " << file << " has no log.csv yet: its run has not finished the initial population "
+                << "(continue it with adam evolve --resume " << file << ")\n";
+    else
+      std::cerr << "adam view: " << file << " is not an evolve run folder (no settings.json, no log.csv); give a "
+                << "folder adam evolve wrote (runs/evolve-DATE-TIME) or an Adam script\n";
+    return kExitUsage;
+  }
   if (!run_dir && start > opt.time_s) {
     std::cerr << "adam view: --at " << start << " is after the end of the run (--time " << opt.time_s
               << " s); give a larger --time or an earlier --at\n";

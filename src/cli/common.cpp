@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <cstdlib>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <new>
 #include <regex>
 #include <sstream>
@@ -96,7 +98,7 @@ std::string option_message(std::string e) {
       {"quick_iterations", "--iterations"}, {"trials", "--trials"},
       {"settle_s", "--settle"},      {"max_motor_torque_nm", "--max-torque"},
       {"max_motor_speed_rps", "--max-speed"}, {"cube_size_m", "--cube-size"},
-      {"record_rate_hz", "--rate"},
+      {"record_rate_hz", "--rate"},   {"terrain", "--terrain"},
   };
   // Only the field names before the first ':' (the message itself may hold numbers and units).
   const std::size_t colon = e.find(':');
@@ -169,6 +171,9 @@ std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {
   if (std::regex_match(what, m, kRange)) {
     const std::string name = m[1], value = m[2], lo = m[3], hi = m[4];
     if (!is_number(value)) return name + ": '" + value + "' is not a number";
+    if (!std::isfinite(std::strtod(value.c_str(), nullptr)))  // "inf is out of range: expected >= 0" reads wrong
+      return name + ": " + value + " is not a finite number" +
+             (name == "--time" ? " (a run must end: give the simulated seconds)" : "");
     const CLI::Option* o = find_option(app, name);
     const std::string type = o ? o->get_type_name() : std::string();
     if (type.find("POSITIVE") != std::string::npos) return name + ": " + value + " is out of range: expected a number > 0";
@@ -189,7 +194,55 @@ std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {
   return what;
 }
 
+namespace {
+/// CLI11's help with the groups in one order in every command: Options, Protocol, Task,
+/// Physics, Output, then any other (CLI11 lists them in the order their first option was
+/// added, which differs between commands).
+class GroupedFormatter : public CLI::Formatter {
+ public:
+  std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override {
+    if (mode == CLI::AppFormatMode::Sub) return make_expanded(app);
+    std::stringstream out;
+    if (app->get_name().empty() && app->get_parent() != nullptr && app->get_group() != "Subcommands")
+      out << app->get_group() << ':';
+    out << make_description(app) << make_usage(app, name) << make_positionals(app);
+    std::vector<std::string> groups = {"Options", kGroupProtocol, kGroupTask, kGroupPhysics, kGroupOutput};
+    for (const std::string& g : app->get_groups())
+      if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    bool first = true;
+    for (const std::string& group : groups) {
+      const std::vector<const CLI::Option*> opts = app->get_options([&](const CLI::Option* o) {
+        return o->get_group() == group && o->nonpositional();
+      });
+      if (opts.empty()) continue;
+      out << (first ? "" : "\n") << make_group(group, false, opts);
+      first = false;
+    }
+    out << make_subcommands(app, mode) << '\n' << make_footer(app);
+    return out.str();
+  }
+};
+}  // namespace
+
+void group_options(CLI::App& app) {
+  app.formatter(std::make_shared<GroupedFormatter>());
+  // The groups every command shares; the simulation options get theirs where they are added
+  // (add_simulation_options). The rest stay under "Options".
+  static const std::pair<const char*, const char*> kGroups[] = {
+      {"json", kGroupOutput},     {"out", kGroupOutput},    {"record", kGroupOutput}, {"force", kGroupOutput},
+      {"rate", kGroupOutput},     {"quiet", kGroupOutput},  {"progress", kGroupOutput}, {"no-report", kGroupOutput},
+      {"trace", kGroupOutput},    {"keep", kGroupOutput},   {"svg", kGroupOutput},    {"debug", kGroupOutput},
+      {"fitness", kGroupTask},    {"cube-size", kGroupPhysics}, {"cube-mass", kGroupPhysics},
+      {"motor-gain", kGroupPhysics}, {"friction", kGroupPhysics}, {"protocol-trials", kGroupProtocol},
+  };
+  for (CLI::Option* o : app.get_options())
+    for (const auto& [name, group] : kGroups)
+      if (o->check_lname(name) && o->get_group() == "Options") o->group(group);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) group_options(*sub);
+}
+
 int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error) {
+  group_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -252,6 +305,17 @@ int report_error(bool json, const std::string& message, int code) {
   std::cerr << message << "\n";
   if (json) print_json(error_json(message));
   return code;
+}
+
+std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(1, word.size() / 3) + 1;  // "fly" is not "fmt"
+  for (const std::string& c : candidates) {
+    std::size_t d = edit_distance(word, c);
+    if (word.size() >= 3 && c.compare(0, word.size(), word) == 0) d = std::min<std::size_t>(d, 1);  // a prefix
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
 }
 
 void check_output_file(const std::string& option, const std::string& path) {

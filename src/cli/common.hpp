@@ -41,6 +41,15 @@ class StopOnSignals {
 /// fields ("time_s / dt_s: expected at most 1e+09 steps" becomes "--time / --dt: ...").
 std::string option_message(std::string message);
 
+/// The groups of options in every command's --help (besides CLI11's "Options").
+inline constexpr const char* kGroupProtocol = "Protocol (how a robot is scored)";
+inline constexpr const char* kGroupTask = "Task";
+inline constexpr const char* kGroupPhysics = "Physics";
+inline constexpr const char* kGroupOutput = "Output";
+/// Puts the options every command shares in their group (--json, --out, --force, ... in
+/// Output; --fitness in Task); parse_args calls it.
+void group_options(CLI::App& app);
+
 /// Parses the command line of a subcommand; on --help prints it and returns 0, on a usage
 /// error prints the message and returns 2 (and stores it in `usage_error` when given; when
 /// the command has --json and it was given, also prints error_json(message) on stdout);
@@ -69,6 +78,10 @@ nlohmann::json error_json(const std::string& message, const LocatedError* locate
                           const std::string& fallback_file = std::string());
 /// Prints `message` on stderr and, with `json`, error_json(message) on stdout; returns `code`.
 int report_error(bool json, const std::string& message, int code);
+
+/// The word of `candidates` nearest to `word` (edit distance, a swap of neighbours counting
+/// one), or empty when none is close: "simulate" for "simulte".
+std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates);
 
 /// Refuses an output file whose folder cannot take it, before any work is done: throws
 /// std::invalid_argument naming `option` and the path ("-o no/dir/w.html: the folder no/dir

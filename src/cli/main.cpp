@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/common.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ const Command kCommands[] = {
     {"render", adam::cli::run_render, "simulate a robot and save a picture of it (PNG, headless Chromium)"},
     {"optimize", adam::cli::run_optimize, "refine oscillator parameters of a fixed morphology with NLopt"},
     {"export", adam::cli::run_export, "write a robot for other simulators: MJCF (MuJoCo) or URDF (ROS, Gazebo)"},
-    {"bench", adam::cli::run_bench, "benchmarks: adam bench sim (throughput), adam bench suite (refinement), adam bench mpi"},
+    {"bench", adam::cli::run_bench, "benchmarks: adam bench sim (throughput), accuracy (error against cost), suite (refinement), mpi"},
 };
 
 void usage(std::ostream& out) {
@@ -124,7 +125,11 @@ int main(int argc, char** argv) {
     cargv.push_back(nullptr);
     return c.run(static_cast<int>(args.size()), cargv.data());
   }
-  std::cerr << "adam: unknown command '" << args[0] << "'\n\n";
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) names.emplace_back(c.name);
+  const std::string hint = adam::cli::nearest_word(args[0], names);
+  std::cerr << "adam: unknown command '" << args[0] << "'" << (hint.empty() ? "" : " (did you mean " + hint + "?)")
+            << "\n\n";
   usage(std::cerr);
   return 2;
 }

@@ -1,4 +1,5 @@
 #include "cli/sim_options.hpp"
+#include "cli/common.hpp"
 #include "adam/terrain.hpp"
 
 #include "adam/placement.hpp"
@@ -69,9 +70,9 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
   app.add_option("--engine", f.engine,
                  "physics engine: ode (Adam's own, the default) or mujoco (the same robot, controller and trials in "
                  "MuJoCo 2.2; ODE's solver options do not apply)")
-      ->check(CLI::IsMember({"ode", "mujoco"}));
+      ->transform(CLI::IsMember({"ode", "mujoco"}, CLI::ignore_case));
   app.add_option("--mujoco-integrator", f.integrator, "MuJoCo's integrator: implicit (the default), euler or rk4")
-      ->check(CLI::IsMember({"implicit", "euler", "rk4"}));
+      ->transform(CLI::IsMember({"implicit", "euler", "rk4"}, CLI::ignore_case));
   app.add_option("--mujoco-substeps", o.mujoco_substeps, "MuJoCo steps per control step --dt (engine mujoco)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -90,10 +91,11 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option(seed_alias ? "--trial-seed,--seed" : "--trial-seed", o.trial_seed, "seed of the trials' perturbations")
+      ->check(CLI::NonNegativeNumber)  // an unsigned -1 would silently be 18446744073709551615
       ->capture_default_str();
   app.add_option("--statistic", f.statistic, "how K trials score: mean, median or min (default " +
                                                  std::string(to_string(o.statistic)) + ")")
-      ->check(CLI::IsMember({"mean", "median", "min"}));
+      ->transform(CLI::IsMember({"mean", "median", "min"}, CLI::ignore_case));
   app.add_option("--trial-friction", o.trial_friction,
                  "each trial's friction is mu times a factor drawn log-uniformly in [1/F, F] (1: every trial at mu)")
       ->check(CLI::Range(1.0, 100.0))
@@ -143,6 +145,15 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
   app.add_flag("--legacy-physics", f.legacy,
                "the physics before the fidelity protocol: QuickStep at 0.01 s, no actuator limits, no contact "
                "correction cap, no settling, no energy guard, one unperturbed trial");
+  // --help in groups, the same in every command (docs/cli.md).
+  for (const char* name : {"--time", "--trials", "--trial-seed", "--statistic", "--trial-friction", "--settle",
+                           "--sensor-noise", "--motor-noise"})
+    app.get_option(name)->group(kGroupProtocol);
+  for (const char* name : {"--target", "--target-bearing", "--terrain"}) app.get_option(name)->group(kGroupTask);
+  for (const char* name : {"--engine", "--mujoco-integrator", "--mujoco-substeps", "--dt", "--exact", "--quick",
+                           "--iterations", "--max-torque", "--max-speed", "--control-hz", "--max-energy-gain",
+                           "--legacy-physics"})
+    app.get_option(name)->group(kGroupPhysics);
   return f;
 }
 

@@ -95,7 +95,7 @@ json replay_json(const Replay& r) {
   json result = {{"valid", s.valid},          {"reason", s.reason},       {"fitness", detail::rounded(s.fitness, 6)},
                  {"time_s", s.time_s},        {"energy_j", detail::rounded(s.energy_j, 3)},
                  {"head_start", s.head_start}, {"head_end", s.head_end}, {"bodies", s.bodies},
-                 {"joints", s.joints}};
+                 {"joints", s.joints},        {"has_target", s.has_target}};
   json out = {{"page", "replay"},
               {"title", r.options.title.empty() ? std::string("Adam replay") : r.options.title},
               {"camera", r.options.camera},

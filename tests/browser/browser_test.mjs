@@ -166,7 +166,7 @@ try {
     check('replay: moving the time slider changes the picture', diff > 0.005, `t = ${t.toFixed(2)} s, ${(100 * diff).toFixed(1)} % of pixels differ`);
     const hud = await page.locator('#hud-time').textContent();
     check('replay: the time is shown', hud.includes(t.toFixed(2)), hud);
-    check('replay: the fitness is shown', /fitness \d/.test(await page.locator('#hud-fitness').textContent()));
+    check('replay: trial 0\'s distance is shown as such', /trial 0: distance \d/.test(await page.locator('#hud-fitness').textContent()));
     // Play: the time advances by itself.
     await page.locator('#play').click();
     const t1 = await page.evaluate(() => window.adam.replay.state.t);

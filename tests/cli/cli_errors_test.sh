@@ -152,5 +152,74 @@ check "evolve --from an invalid robot, again" 1 "$ADAM" evolve --from "$T/folded
   "${FAST[@]}" --out "$T/ev-folded" --quiet --no-report
 lacks "evolve --from, again: not refused as an existing run" "$T/err" "exists"
 
+# ---- 13. the smaller ones ----------------------------------------------------------------
+check "simulate --fitness progress without a target" 2 "$ADAM" simulate "$DATA/worm.adam" --fitness progress "${FAST[@]}"
+contains "simulate --fitness progress: as evolve says it" "$T/err" "--fitness progress needs targets: give --target DISTANCE"
+check "simulate --fitness progress with a target" 0 "$ADAM" simulate "$DATA/worm.adam" --fitness progress --target 5 "${FAST[@]}"
+check "--trial-seed -1" 2 "$ADAM" simulate "$DATA/worm.adam" --trial-seed -1 "${FAST[@]}"
+contains "--trial-seed -1: the range" "$T/err" "--trial-seed: -1 is out of range: expected a number >= 0"
+check "evolve --seed -1" 2 "$ADAM" evolve --seed -1
+contains "evolve --seed -1: the range" "$T/err" "expected a number >= 0"
+check "optimize --seed -1" 2 "$ADAM" optimize "$DATA/worm.adam" --seed -1
+contains "optimize --seed -1: the range" "$T/err" "expected a number >= 0"
+check "--time inf" 2 "$ADAM" simulate "$DATA/worm.adam" --time inf
+contains "--time inf: not finite" "$T/err" "--time: inf is not a finite number"
+lacks "--time inf: no range" "$T/err" "out of range"
+check "adam simulte" 2 "$ADAM" simulte "$DATA/worm.adam"
+contains "adam simulte: did you mean" "$T/err" "unknown command 'simulte' (did you mean simulate?)"
+check "adam fly: no far-fetched hint" 2 "$ADAM" fly
+lacks "adam fly: no hint" "$T/err" "did you mean"
+check "adam bench acuracy" 2 "$ADAM" bench acuracy
+contains "adam bench acuracy: did you mean" "$T/err" "(did you mean accuracy?)"
+check "export --format MJCF" 0 "$ADAM" export "$DATA/worm.adam" --format MJCF
+contains "export --format MJCF: an MJCF model" "$T/out" "<mujoco"
+check "export --format Urdf" 0 "$ADAM" export "$DATA/worm.adam" --format Urdf
+contains "export --format Urdf: a URDF model" "$T/out" "<robot"
+check "simulate --engine MuJoCo" 0 "$ADAM" simulate "$DATA/worm.adam" --engine MuJoCo "${FAST[@]}"
+check "evolve --threads 100000" 2 "$ADAM" evolve --threads 100000
+contains "evolve --threads: the range" "$T/err" "--threads: 100000 is out of range [0, 4096]"
+check "fidelity --threads 100000" 2 "$ADAM" fidelity "$DATA/worm.adam" --threads 100000
+contains "fidelity --threads: the range" "$T/err" "out of range [0, 4096]"
+check "--terrain bogus" 2 "$ADAM" simulate "$DATA/worm.adam" --terrain bogus
+contains "--terrain bogus: the option named" "$T/err" "adam simulate: --terrain: expected flat"
+check "top-level help names bench accuracy" 0 "$ADAM" --help
+contains "top-level help: accuracy" "$T/out" "accuracy"
+
+# ---- 9. the replay page names what it shows: trial 0's distance, not the score ----------
+check "view a robot" 0 "$ADAM" view "$DATA/worm.adam" "${FAST[@]}" -o "$T/w.html"
+contains "view: the page says trial 0" "$T/w.html" "trial 0: "
+contains "view: the page knows there is no target" "$T/w.html" '"has_target":false'
+
+# ---- 11. optimize's robot says where it came from ----------------------------------------
+check "optimize --out" 0 "$ADAM" optimize "$DATA/quadruped.adam" --evals 2 "${FAST[@]}" --out "$T/q.adam" --quiet
+ok "optimize: provenance first" test "$(head -c 26 "$T/q.adam")" = "// refined by adam optimiz"
+contains "optimize: how to reproduce it" "$T/q.adam" "// reproduce: adam simulate FILE --time 0.5 --trials 1 --settle 0"
+contains "optimize: the input's comments are marked as such" "$T/q.adam" "the comments below are the input's"
+check "optimize's robot parses" 0 "$ADAM" check "$T/q.adam"
+check "optimize --params feedback" 0 "$ADAM" optimize "$DATA/cpg_worm.adam" --params feedback --evals 3 "${FAST[@]}" \
+  --out "$T/c.adam" --quiet
+contains "optimize --params feedback: says the comments are gone" "$T/c.adam" "the input's comments are not kept"
+
+# ---- 12. bench and view say what is missing ----------------------------------------------
+mkdir -p "$T/runs"
+check "view a folder that is no run" 2 "$ADAM" view "$T/runs"
+contains "view a folder that is no run: says so" "$T/err" "is not an evolve run folder"
+lacks "view a folder that is no run: not log.csv's error" "$T/err" "cannot read"
+check "bench accuracy --threads -1" 2 "$ADAM" bench accuracy --threads -1
+contains "bench accuracy --threads: 0 is all cores" "$T/err" "out of range [0, 4096]"
+if "$ADAM" bench suite --help >/dev/null 2>&1; then
+  check "bench suite outside the clone" 2 "$ADAM" bench suite --tasks worm_phase --methods random --seeds 1 --out "$T/suite"
+  contains "bench suite: names --data" "$T/err" "give --data CLONE/data"
+fi
+
+# ---- 14. --help in the same groups, in the same order, everywhere ------------------------
+for cmd in simulate evolve optimize fidelity view render; do
+  "$ADAM" $cmd --help >"$T/help.txt" 2>&1
+  ok "$cmd --help: groups in order" test "$(grep -E '^[A-Z][A-Za-z ()]*:$' "$T/help.txt" | grep -v Positionals | tr '\n' ' ')" \
+    = "Options: Protocol (how a robot is scored): Task: Physics: Output: "
+done
+"$ADAM" simulate --help >"$T/help.txt" 2>&1
+ok "simulate --help: --time under Protocol" test "$(awk '/^Protocol/{p=1} /^Task:/{p=0} p && /--time /' "$T/help.txt" | wc -l)" -eq 1
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

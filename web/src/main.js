@@ -35,7 +35,10 @@ function replayPanel(root, data, still, titled = true) {
   const title = h('div', { class: 'hud-title' }, data.title || 'Adam replay');
   const tline = h('div', { class: 'hud-line', id: 'hud-time' });
   const fline = h('div', { class: 'hud-line', id: 'hud-fitness' },
-                  r.valid === false ? `INVALID: ${r.reason}` : `fitness ${num(r.fitness)} m`);
+                  // The replay is one trial: its own distance (or progress), not the protocol's score over
+                  // every trial (adam simulate prints that).
+                  r.valid === false ? `INVALID: ${r.reason}`
+                                    : `trial 0: ${r.has_target ? 'progress' : 'distance'} ${num(r.fitness)} m`);
   const dline = h('div', { class: 'hud-line', id: 'hud-distance' });
   // In a report's card the card's heading names the replay: the HUD does not repeat it.
   if (titled) hud.append(title);
