@@ -51,6 +51,10 @@ add_test(NAME cli_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_suite_test.s
 # adam evolve's search algorithms: --algorithm, --evals never exceeded, the archive's files.
 add_test(NAME cli_search COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_search_test.sh $<TARGET_FILE:adam>
                                  ${PROJECT_SOURCE_DIR}/data)
+# What the command line does when something is wrong: non-UTF-8 file names, --json errors,
+# output paths checked before the work, one message for an invalid robot (~20 s).
+add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_errors_test.sh $<TARGET_FILE:adam>
+                                 ${PROJECT_SOURCE_DIR}/data)
 # Every subcommand's --help: the shared options spelled and defaulted alike.
 add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 

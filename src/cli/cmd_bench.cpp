@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -47,8 +49,9 @@ int run_bench(int argc, char** argv) {
       ->capture_default_str();
   int acc_threads = 2;
   accuracy->add_option("--threads", acc_threads,
-                       "threads the trials are spread over (the results do not depend on it; the timings do)")
-      ->check(CLI::PositiveNumber)
+                       "threads the trials are spread over (0: all cores; the results do not depend on it, the "
+                       "timings do)")
+      ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   accuracy->add_option("--svg", acc_svg, "also write one log-log panel per robot (error against cost) to FILE");
   accuracy->footer(
@@ -76,19 +79,16 @@ int run_bench(int argc, char** argv) {
   if (argc < 2 || (argv[1][0] != '-' && std::string(argv[1]) != "sim" && std::string(argv[1]) != "accuracy")) {
     std::cerr << "adam bench: "
               << (argc < 2 ? std::string("expected a bench subcommand")
-                           : "unknown bench subcommand '" + std::string(argv[1]) + "'")
+                           : "unknown bench subcommand '" + std::string(argv[1]) + "'" +
+                                 [&] {
+                                   const std::string hint = nearest_word(argv[1], {"sim", "accuracy", "suite", "mpi"});
+                                   return hint.empty() ? std::string() : " (did you mean " + hint + "?)";
+                                 }())
               << "; the subcommands are sim, accuracy, suite and mpi (adam bench --help)\n";
     return kExitUsage;
   }
-  std::string usage_error;
-  if (int rc = parse_args(app, argc, argv, &usage_error); rc >= 0) {
-    // --json given: a bad option or value is an error object too (the message is on stderr already).
-    bool wants_json = false;
-    for (int i = 1; i < argc; ++i) wants_json = wants_json || std::string(argv[i]) == "--json";
-    if (rc == kExitUsage && wants_json)
-      std::cout << nlohmann::json{{"error", {{"message", usage_error}}}}.dump(2) << "\n";
-    return rc;
-  }
+  // --json given: a bad option or value is an error object too (parse_args prints it).
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   // --json: standard output holds one JSON value whatever happens (docs/cli.md), the rows or,
   // when the measurement fails, {"error": {"message": ...}}; the message also goes to stderr.
   const bool is_accuracy = accuracy->parsed();
@@ -96,7 +96,7 @@ int run_bench(int argc, char** argv) {
   const std::string command = is_accuracy ? "bench accuracy" : "bench sim";
   auto json_error = [&](const std::string& message, int code) {
     std::cerr << "adam " << command << ": " << message << "\n";
-    if (json) std::cout << nlohmann::json{{"error", {{"message", message}}}}.dump(2) << "\n";
+    if (json) print_json(error_json(message));
     return code;
   };
 #if !ADAM_HAVE_SIM_MEASURE
@@ -112,18 +112,19 @@ int run_bench(int argc, char** argv) {
       bench::AccuracyReport report;
       auto measure = [&] {
         // A folder that is not there would lose minutes of measurement at the end: refuse it first.
-        if (!acc_svg.empty()) {
-          const std::filesystem::path dir = std::filesystem::path(acc_svg).parent_path();
-          std::error_code ec;
-          if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
-            throw std::invalid_argument("--svg: no folder " + dir.string());
-        }
+        if (!acc_svg.empty()) check_output_file("--svg", acc_svg);
         std::vector<std::string> notes;
         const auto robots = bench::accuracy_robots(&notes);
         for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";
+        const int threads = acc_threads > 0 ? acc_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        // The first robot's line comes after a minute or so: say what runs meanwhile.
+        std::cerr << "adam bench accuracy: " << robots.size() << " robots x " << bench::accuracy_configs().size()
+                  << " configurations, " << acc_trials << " trials of " << acc_time << " s each, on " << threads
+                  << " thread" << (threads == 1 ? "" : "s") << "; a line per robot as it finishes (1-2 minutes in all at "
+                  << "the defaults on 2 cores)\n";
         report = bench::run_accuracy(robots, acc_time, acc_trials,
                                      [](const std::string& line) { std::cerr << "adam bench accuracy: " << line << "\n"; },
-                                     acc_threads);
+                                     threads);
         report.notes = notes;
         if (!acc_svg.empty()) bench::write_accuracy_svg(report, acc_svg);
       };
@@ -178,7 +179,7 @@ int run_bench(int argc, char** argv) {
                        {"adam_contacts_per_step", r.adam_contacts_per_step},
                        {"raw_ode_contacts_per_step", r.raw_ode_contacts_per_step},
                        {"mujoco_contacts_per_step", r.mujoco_contacts_per_step}});
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
       return kExitOk;
     }
     std::printf("%-10s %7s %6s %12s %12s %12s %8s %9s %9s %7s %7s %7s %6s %6s %6s\n", "robot", "modules", "bodies",

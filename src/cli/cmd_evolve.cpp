@@ -157,9 +157,10 @@ int run_evolve(int argc, char** argv) {
                  "subtracted from each elite's fitness in the QD-score (0 suits distance and efficiency, which are "
                  "never negative)")
       ->capture_default_str();
-  app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")->capture_default_str();
-  auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
+  app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 4096))->capture_default_str();
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--invalid", invalid, "an invalid new robot is made again (retry) or replaced by a random one (random, the seed's)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
@@ -230,9 +231,8 @@ int run_evolve(int argc, char** argv) {
       if (o->count() == 0 || o == gen_opt || o == threads_opt || o == evals_opt || name == "--resume" || name == "--quiet" ||
           name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout" || name == "--json")
         continue;
-      std::cerr << "adam evolve: " << name << " cannot be combined with --resume (a run keeps its settings; "
-                << "--resume takes --generations, --evals and --threads)\n";
-      return kExitUsage;
+      return report_error(json, "adam evolve: " + name + " cannot be combined with --resume (a run keeps its settings; "
+                          "--resume takes --generations, --evals and --threads)", kExitUsage);
     }
   }
 
@@ -240,8 +240,7 @@ int run_evolve(int argc, char** argv) {
     try {
       finish_simulation_options(s.simulation, sim_flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam evolve: " << option_message(e.what()) << "\n";
-      return kExitUsage;
+      return report_error(json, "adam evolve: " + option_message(e.what()), kExitUsage);
     }
   }
   if (mpi_options.refuse_without_flag("evolve")) return kExitUsage;
@@ -353,7 +352,9 @@ int run_evolve(int argc, char** argv) {
       }
       if (!from.empty()) {
         s.ga.seed_robot = expand(load_script(from, false));
-        s.from_file = from;
+        // An invalid robot is refused as check refuses it (exit 1), before the folder is made.
+        require_valid_robot(*s.ga.seed_robot, s.simulation.cube_size_m);
+        s.from_file = valid_utf8(from);  // settings.json is JSON; a file name is bytes
         // Random robots of the run (--invalid random) get the seed's controller too.
         s.ga.operators.init.controller = s.ga.seed_robot->controller();
       }
@@ -381,8 +382,7 @@ int run_evolve(int argc, char** argv) {
                 << pop.generation + 100 << "\n";
     }
     if (pop.best_generation < 0) {
-      std::cerr << "adam evolve: no robot of the run was valid\n";
-      return r.interrupted ? kExitInterrupted : kExitFailure;
+      return report_error(json, "adam evolve: no robot of the run was valid", r.interrupted ? kExitInterrupted : kExitFailure);
     }
     const std::string unit = find_fitness(r.settings.fitness).unit;
     const double held = dir.empty() ? std::nan("") : last_held_out(dir);
@@ -410,7 +410,7 @@ int run_evolve(int argc, char** argv) {
                           {"simulate", simulate_it}};
       j["best_held_out_median"] = std::isnan(held) ? nlohmann::json(nullptr) : nlohmann::json(held);
       if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
-      std::cout << j.dump(2) << "\n";
+      print_json(j);
     } else {
       std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << unit << " (generation " << pop.best_generation
                 << ", " << pop.evaluations << " evaluation" << (pop.evaluations == 1 ? "" : "s") << ", "
@@ -436,7 +436,7 @@ int run_evolve(int argc, char** argv) {
       return kExitInterrupted;
     }
     return kExitOk;
-  });
+  }, json);
   return mpi ? mpi->finish(rc) : rc;
 }
 

@@ -31,7 +31,7 @@ int run_fidelity(int argc, char** argv) {
   app.add_option("--protocol-trials", opt.trials, "trials of the protocol whose score is checked (K)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  app.add_option("--threads", threads, "worker threads (0: one per core)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (0: one per core)")->check(CLI::Range(0, 4096))->capture_default_str();
   app.add_flag("--json", json, "print one JSON object");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   return guarded("fidelity", [&] {
@@ -39,14 +39,10 @@ int run_fidelity(int argc, char** argv) {
       if (flags.legacy && !app.count("--protocol-trials")) opt.trials = 1;
       finish_simulation_options(opt, flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam fidelity: " << e.what() << "\n";
-      return kExitUsage;
+      throw std::invalid_argument(option_message(e.what()));
     }
     const RobotSpec robot = expand(load_script(file, false));
-    if (const std::string bad = intersection_error(robot, opt.cube_size_m); !bad.empty()) {
-      std::cerr << "adam fidelity: " << input_name(file) << ": " << bad << "\n";
-      return kExitFailure;
-    }
+    require_valid_robot(robot, opt.cube_size_m);  // check's message, exit 1
     const FidelityReport rep = check_fidelity(robot, opt, held, threads);
     if (json) {
       std::vector<double> train;
@@ -57,7 +53,7 @@ int run_fidelity(int argc, char** argv) {
       out["protocol"] = nlohmann::json::parse(simulation_options_to_json(opt));
       out["training_trials_m"] = train;
       out["held_out_trials"] = held;
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
     } else {
       std::cout << input_name(file) << ": score " << sig(rep.score) << " m (" << to_string(opt.statistic) << " of "
                 << opt.trials << " training trial" << (opt.trials == 1 ? "" : "s") << ", " << sig(opt.time_s)
@@ -72,7 +68,7 @@ int run_fidelity(int argc, char** argv) {
         std::snprintf(line, sizeof line, "  %-14s %8s m  [%7s, %7s]  %7s m  %7s %s%s\n", v.name.c_str(),
                       sig(v.median, 4).c_str(), sig(v.q1, 4).c_str(), sig(v.q3, 4).c_str(), sig(v.min, 4).c_str(),
                       sig(v.retention, 3).c_str(), v.result.valid ? (v.passes ? "ok" : "LOW") : "INVALID",
-                      v.in_verdict ? "" : " (other engine: not in the verdict; 0.6 expected)");
+                      v.in_verdict ? "" : " (other engine: not in the verdict; ok at a retention of 0.6 or more)");
         std::cout << line;
       }
       std::cout << "energy audit (default step, held-out trials, mean per trial):\n"
@@ -93,7 +89,7 @@ int run_fidelity(int argc, char** argv) {
       for (const std::string& r : rep.reasons) std::cout << "  - " << r << "\n";
     }
     return rep.trustworthy ? kExitOk : kExitFailure;
-  });
+  }, json);
 }
 
 }  // namespace adam::cli

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "adam/evolution_run.hpp"
 #include "adam/parallel.hpp"
 #include "adam/progress_line.hpp"
 #include "adam/refine.hpp"
@@ -114,6 +115,7 @@ int run_optimize(int argc, char** argv) {
       ->capture_default_str();
   ro.seed = 1;  // the convention's seed default (docs/cli.md), as evolve
   app.add_option("--seed", ro.seed, "seed of NLopt's random generator; the same seed gives the same result")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   // 8 trials, not evolve's 4: a tuner that evaluates neighbouring points of one body again
   // and again over-fits a small fixed set of starts. Measured on the quadruped's phases
@@ -161,29 +163,23 @@ int run_optimize(int argc, char** argv) {
     for (const auto& a : refine_algorithms()) std::cout << a << "\n";
     return kExitOk;
   }
-  if (file.empty()) {
-    std::cerr << "adam optimize: FILE is required (run with --help for usage)\n";
-    return kExitUsage;
-  }
-  if (json && out_path.empty()) {
-    std::cerr << "adam optimize: --json prints the summary on standard output: give the robot's file with --out\n";
-    return kExitUsage;
-  }
+  if (file.empty()) return report_error(json, "adam optimize: FILE is required (run with --help for usage)", kExitUsage);
+  if (json && out_path.empty())
+    return report_error(json, "adam optimize: --json prints the summary on standard output: give the robot's file with --out",
+                        kExitUsage);
   const int rc = guarded("optimize", [&] {
     const ScriptSpec script = load_script(file, debug);
     const RobotSpec robot = expand(script);
     // Every command that scores a robot validates it first (an intersecting robot is no robot).
-    if (const std::string bad = intersection_error(robot, ro.simulation.cube_size_m); !bad.empty()) {
-      std::cerr << "adam optimize: " << input_name(file) << ": " << bad << "\n";
-      return kExitFailure;
-    }
+    require_valid_robot(robot, ro.simulation.cube_size_m);
     std::vector<std::string> names;
     std::stringstream ss(modules);
     for (std::string m; std::getline(ss, m, ',');)
       if (!m.empty()) names.push_back(m);
     const ParameterMap map(robot, parse_tuned_params(params), names);
-    if (!out_path.empty()) refuse_existing(out_path, force);
-    if (!trace_path.empty()) refuse_existing(trace_path, force);
+    // Before any evaluation: a folder that is not there would lose the whole run at the end.
+    if (!out_path.empty()) refuse_existing(out_path, force), check_output_file("--out", out_path);
+    if (!trace_path.empty()) refuse_existing(trace_path, force), check_output_file("--trace", trace_path);
     try {
       finish_simulation_options(ro.simulation, sim_flags, app);
     } catch (const std::invalid_argument& e) {
@@ -313,7 +309,24 @@ int run_optimize(int argc, char** argv) {
     }
     ScriptSpec refined = patched_script(script, robot, r.best_robot);
     std::string text = write_script(refined);
-    if (expand(parse_script(text, file)) != r.best_robot) text = write_robot(r.best_robot);  // never wrong
+    const bool kept = expand(parse_script(text, file)) == r.best_robot;
+    if (!kept) text = write_robot(r.best_robot);  // never wrong
+    // Provenance, as evolve's best.adam has it; the input's comments may now be false.
+    {
+      RunSettings as_run;
+      as_run.simulation = ro.simulation;
+      std::ostringstream head;
+      head << "// refined by adam optimize --params " << params << " --algorithm " << ro.algorithm << " --seed "
+           << ro.seed << " from " << valid_utf8(input_name(file)) << ": " << r.evaluations << " evaluation"
+           << (r.evaluations == 1 ? "" : "s") << ", fitness " << sig(r.start_fitness, 4) << " -> "
+           << sig(r.best_fitness, 4) << " m (" << to_string(ro.simulation.statistic) << " of "
+           << ro.simulation.trials << " trial" << (ro.simulation.trials == 1 ? "" : "s") << ")\n"
+           << "// reproduce: " << simulate_command(as_run, "FILE") << "\n"
+           << (kept ? "// the comments below are the input's: they describe the robot before these values changed\n"
+                    : "// the input's comments are not kept: these parameters cannot be written as overrides of "
+                      "its script\n");
+      text = head.str() + text;
+    }
     if (out_path.empty()) {
       std::cout << text;
     } else {
@@ -348,7 +361,7 @@ int run_optimize(int argc, char** argv) {
                           {"interrupted", interrupted}};
       if (!trace_path.empty()) j["trace"] = trace_path;
       if (map.reference_module() >= 0) j["reference_phase_module"] = robot[map.reference_module()].name;
-      std::cout << j.dump(2) << "\n";
+      print_json(j);
     }
     std::cerr << "adam optimize: " << ro.algorithm << " (seed " << ro.seed << ") tuned " << map.dimension() << " value"
               << (map.dimension() == 1 ? "" : "s") << " (" << params << ") in " << r.evaluations << " evaluation"
@@ -368,7 +381,7 @@ int run_optimize(int argc, char** argv) {
       return kExitInterrupted;
     }
     return kExitOk;
-  });
+  }, json);
   return mpi ? mpi->finish(rc) : rc;
 }
 

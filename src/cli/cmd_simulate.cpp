@@ -44,16 +44,14 @@ int run_simulate(int argc, char** argv) {
     std::string ext = std::filesystem::path(record).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     record_json = ext == ".json";
-    if (ext != ".json" && ext != ".html") {
-      std::cerr << "adam simulate: --record " << record
-                << ": the recording is written as .json (the raw trajectory) or .html (the replay page); give a file "
-                   "name ending in one of them\n";
-      return kExitUsage;
-    }
-    if (!force && std::filesystem::exists(record)) {
-      std::cerr << "adam simulate: " << record << " exists; give --force to overwrite it, or another --record\n";
-      return kExitUsage;
-    }
+    if (ext != ".json" && ext != ".html")
+      return report_error(json, "adam simulate: --record " + record +
+                                    ": the recording is written as .json (the raw trajectory) or .html (the replay "
+                                    "page); give a file name ending in one of them",
+                          kExitUsage);
+    if (!force && std::filesystem::exists(record))
+      return report_error(json, "adam simulate: " + record + " exists; give --force to overwrite it, or another --record",
+                          kExitUsage);
   }
   return guarded("simulate", [&] {
     const FitnessFunction* fitness = nullptr;
@@ -61,30 +59,32 @@ int run_simulate(int argc, char** argv) {
       fitness = &find_fitness(fitness_name);
       finish_simulation_options(opt, flags, app);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "adam simulate: " << option_message(e.what()) << "\n";
-      return kExitUsage;
+      throw std::invalid_argument(option_message(e.what()));
     }
+    // As evolve refuses it: progress without a target scores 0 for every robot.
+    if (std::string(fitness->name) == "progress" && !(opt.target_distance_m > 0))
+      throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
+    if (!record.empty()) check_output_file("--record", record);
     opt.audit = true;
     const RobotSpec robot = expand(load_script(file, debug));
+    // An invalid robot is refused as check refuses it (exit 1), with no figures of a run.
+    require_valid_robot(robot, opt.cube_size_m);
     SimResult r;
-    r.reason = intersection_error(robot, opt.cube_size_m);
-    if (r.reason.empty()) {
-      if (record.empty()) {
-        r = simulate(robot, opt);
-      } else {
-        // The protocol's trials, trial 0 recorded (recording reads poses; it changes nothing),
-        // so that the recorded trial is not simulated a second time.
-        SimulationOptions ro = opt;
-        ro.record_rate_hz = rate;
-        Trajectory traj;
-        std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), &traj)};
-        for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
-        r = aggregate_trials(std::move(trials), opt.statistic);
-        if (!record_json)  // the replay page (adam_viewer, docs/viewer.md)
-          write_replay_html(record, robot, traj, r.trials.front(), {std::filesystem::path(file).filename().string()});
-        else
-          write_trajectory_json(traj, record);
-      }
+    if (record.empty()) {
+      r = simulate(robot, opt);
+    } else {
+      // The protocol's trials, trial 0 recorded (recording reads poses; it changes nothing),
+      // so that the recorded trial is not simulated a second time.
+      SimulationOptions ro = opt;
+      ro.record_rate_hz = rate;
+      Trajectory traj;
+      std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), &traj)};
+      for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
+      r = aggregate_trials(std::move(trials), opt.statistic);
+      if (!record_json)  // the replay page (adam_viewer, docs/viewer.md)
+        write_replay_html(record, robot, traj, r.trials.front(), {std::filesystem::path(file).filename().string()});
+      else
+        write_trajectory_json(traj, record);
     }
     std::vector<double> trial_fitness, trial_scores;
     for (const SimResult& t : r.trials) {
@@ -137,7 +137,7 @@ int run_simulate(int argc, char** argv) {
       }
       if (!r.valid) out["reason"] = r.reason;
       if (!record.empty()) out["record"] = record;
-      std::cout << out.dump(2) << "\n";
+      print_json(out);
     } else {
       auto v = [](const std::array<double, 3>& p) {
         return "(" + sig(p[0], 4) + ", " + sig(p[1], 4) + ", " + sig(p[2], 4) + ")";
@@ -175,11 +175,13 @@ int run_simulate(int argc, char** argv) {
                               " J (change of kinetic + potential energy not done by the motors or the ground)\n")
                 << "  bodies      " << r.bodies << ", hinge joints " << r.joints << "\n";
       if (r.ode_messages > 0)
-        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.ode_messages << "\n";
+        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.ode_messages
+                  << " (the engine's own messages, e.g. a solver that did not converge, over all trials: counted, "
+                     "their text is not kept; adam fidelity says whether the figures hold)\n";
       if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";
     }
     return r.valid ? kExitOk : kExitFailure;
-  });
+  }, json);
 }
 
 }  // namespace adam::cli

@@ -46,6 +46,15 @@ int run_view(int argc, char** argv) {
   }
   opt.record_rate_hz = rate;
   const bool run_dir = file != "-" && std::filesystem::is_directory(file);
+  if (run_dir && !std::filesystem::exists(std::filesystem::path(file) / "log.csv")) {
+    if (std::filesystem::exists(std::filesystem::path(file) / "settings.json"))
+      std::cerr << "adam view: " << file << " has no log.csv yet: its run has not finished the initial population "
+                << "(continue it with adam evolve --resume " << file << ")\n";
+    else
+      std::cerr << "adam view: " << file << " is not an evolve run folder (no settings.json, no log.csv); give a "
+                << "folder adam evolve wrote (runs/evolve-DATE-TIME) or an Adam script\n";
+    return kExitUsage;
+  }
   if (!run_dir && start > opt.time_s) {
     std::cerr << "adam view: --at " << start << " is after the end of the run (--time " << opt.time_s
               << " s); give a larger --time or an earlier --at\n";
@@ -59,6 +68,7 @@ int run_view(int argc, char** argv) {
     return kExitUsage;
   }
   return guarded("view", [&] {
+    if (!out.empty()) check_output_file("-o", out);  // before the simulation
     if (run_dir) {
       EvolutionReportOptions ro;
       ro.running = false;
@@ -71,9 +81,12 @@ int run_view(int argc, char** argv) {
     }
     const RobotSpec robot = expand(load_script(file, debug));
     print_warnings(robot, std::cerr);
+    // An invalid robot's page shows it standing still; the message is check's (file:line:column).
+    const std::string invalid = invalid_robot_message(robot, opt.cube_size_m);
     const Replay r = simulate_replay(robot, opt, {std::filesystem::path(input_name(file)).filename().string(), start, camera});
     write_replay_html(out, r.robot, r.trajectory, r.result, r.options);
-    if (!r.result.valid) std::cerr << "adam view: " << input_name(file) << ": INVALID: " << r.result.reason << "\n";
+    if (!invalid.empty()) std::cerr << invalid << "\n";
+    else if (!r.result.valid) std::cerr << "adam view: " << input_name(file) << ": INVALID: " << r.result.reason << "\n";
     std::cout << std::filesystem::absolute(out).lexically_normal().string() << "\n";
     return r.result.valid ? kExitOk : kExitFailure;
   });

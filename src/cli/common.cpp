@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <new>
 #include <regex>
 #include <sstream>
@@ -12,6 +15,8 @@
 #include <utility>
 
 #include <unistd.h>
+
+#include <filesystem>
 
 namespace adam::cli {
 namespace {
@@ -58,6 +63,15 @@ const CLI::Option* find_option(const CLI::App& app, const std::string& name) {
   return nullptr;
 }
 
+/// Whether `app` or one of its subcommands has a --json flag.
+bool has_json_option(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options())
+    if (o->check_lname("json")) return true;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (has_json_option(*sub)) return true;
+  return false;
+}
+
 bool is_number(const std::string& s) {
   if (s.empty()) return false;
   errno = 0;
@@ -84,7 +98,7 @@ std::string option_message(std::string e) {
       {"quick_iterations", "--iterations"}, {"trials", "--trials"},
       {"settle_s", "--settle"},      {"max_motor_torque_nm", "--max-torque"},
       {"max_motor_speed_rps", "--max-speed"}, {"cube_size_m", "--cube-size"},
-      {"record_rate_hz", "--rate"},
+      {"record_rate_hz", "--rate"},   {"terrain", "--terrain"},
   };
   // Only the field names before the first ':' (the message itself may hold numbers and units).
   const std::size_t colon = e.find(':');
@@ -157,6 +171,9 @@ std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {
   if (std::regex_match(what, m, kRange)) {
     const std::string name = m[1], value = m[2], lo = m[3], hi = m[4];
     if (!is_number(value)) return name + ": '" + value + "' is not a number";
+    if (!std::isfinite(std::strtod(value.c_str(), nullptr)))  // "inf is out of range: expected >= 0" reads wrong
+      return name + ": " + value + " is not a finite number" +
+             (name == "--time" ? " (a run must end: give the simulated seconds)" : "");
     const CLI::Option* o = find_option(app, name);
     const std::string type = o ? o->get_type_name() : std::string();
     if (type.find("POSITIVE") != std::string::npos) return name + ": " + value + " is out of range: expected a number > 0";
@@ -177,7 +194,55 @@ std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {
   return what;
 }
 
+namespace {
+/// CLI11's help with the groups in one order in every command: Options, Protocol, Task,
+/// Physics, Output, then any other (CLI11 lists them in the order their first option was
+/// added, which differs between commands).
+class GroupedFormatter : public CLI::Formatter {
+ public:
+  std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override {
+    if (mode == CLI::AppFormatMode::Sub) return make_expanded(app);
+    std::stringstream out;
+    if (app->get_name().empty() && app->get_parent() != nullptr && app->get_group() != "Subcommands")
+      out << app->get_group() << ':';
+    out << make_description(app) << make_usage(app, name) << make_positionals(app);
+    std::vector<std::string> groups = {"Options", kGroupProtocol, kGroupTask, kGroupPhysics, kGroupOutput};
+    for (const std::string& g : app->get_groups())
+      if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    bool first = true;
+    for (const std::string& group : groups) {
+      const std::vector<const CLI::Option*> opts = app->get_options([&](const CLI::Option* o) {
+        return o->get_group() == group && o->nonpositional();
+      });
+      if (opts.empty()) continue;
+      out << (first ? "" : "\n") << make_group(group, false, opts);
+      first = false;
+    }
+    out << make_subcommands(app, mode) << '\n' << make_footer(app);
+    return out.str();
+  }
+};
+}  // namespace
+
+void group_options(CLI::App& app) {
+  app.formatter(std::make_shared<GroupedFormatter>());
+  // The groups every command shares; the simulation options get theirs where they are added
+  // (add_simulation_options). The rest stay under "Options".
+  static const std::pair<const char*, const char*> kGroups[] = {
+      {"json", kGroupOutput},     {"out", kGroupOutput},    {"record", kGroupOutput}, {"force", kGroupOutput},
+      {"rate", kGroupOutput},     {"quiet", kGroupOutput},  {"progress", kGroupOutput}, {"no-report", kGroupOutput},
+      {"trace", kGroupOutput},    {"keep", kGroupOutput},   {"svg", kGroupOutput},    {"debug", kGroupOutput},
+      {"fitness", kGroupTask},    {"cube-size", kGroupPhysics}, {"cube-mass", kGroupPhysics},
+      {"motor-gain", kGroupPhysics}, {"friction", kGroupPhysics}, {"protocol-trials", kGroupProtocol},
+  };
+  for (CLI::Option* o : app.get_options())
+    for (const auto& [name, group] : kGroups)
+      if (o->check_lname(name) && o->get_group() == "Options") o->group(group);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) group_options(*sub);
+}
+
 int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error) {
+  group_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -188,30 +253,89 @@ int parse_args(CLI::App& app, int argc, char** argv, std::string* usage_error) {
     const std::string message = app.get_name() + ": " + usage_message(app, e);
     std::cerr << message << "\n(run with --help for usage)\n";
     if (usage_error) *usage_error = message;
+    // --json given to a command that has it: the error is the one JSON value on stdout.
+    bool wants_json = false;
+    for (int i = 1; i < argc; ++i) wants_json = wants_json || std::string(argv[i]) == "--json";
+    if (wants_json && has_json_option(app)) print_json(error_json(message));
     return kExitUsage;
   }
   return -1;
 }
 
-int guarded(const std::string& command, const std::function<int()>& body) {
+int guarded(const std::string& command, const std::function<int()>& body, bool json) {
+  auto located = [&](const LocatedError& e, int code) {
+    std::cerr << e.what() << "\n";
+    if (json) print_json(error_json(e.message(), &e));
+    return code;
+  };
   try {
     return body();
   } catch (const ValidationError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitFailure;
+    return located(e, kExitFailure);
   } catch (const ParseError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitUsage;
+    return located(e, kExitUsage);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "adam " << command << ": " << e.what() << "\n";
-    return kExitUsage;
+    return report_error(json, "adam " + command + ": " + e.what(), kExitUsage);
   } catch (const std::bad_alloc&) {
-    std::cerr << "adam " << command << ": out of memory\n";
-    return kExitFailure;
+    return report_error(json, "adam " + command + ": out of memory", kExitFailure);
   } catch (const std::exception& e) {
-    std::cerr << "adam " << command << ": " << e.what() << "\n";
-    return kExitFailure;
+    return report_error(json, "adam " + command + ": " + e.what(), kExitFailure);
   }
+}
+
+void print_json(const nlohmann::json& j) {
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
+
+std::string valid_utf8(const std::string& text) {
+  return nlohmann::json::parse(nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+      .get<std::string>();
+}
+
+nlohmann::json error_json(const std::string& message, const LocatedError* located, const std::string& fallback_file) {
+  if (!located) return {{"error", {{"message", message}}}};
+  const SourceLocation& loc = located->location();
+  const std::string file = loc.file.empty() ? fallback_file : loc.file;
+  nlohmann::json err = {{"file", file}, {"message", message}};
+  if (loc.known()) err["line"] = loc.line, err["column"] = loc.column;
+  return {{"file", file}, {"valid", false}, {"error", err}};
+}
+
+int report_error(bool json, const std::string& message, int code) {
+  std::cerr << message << "\n";
+  if (json) print_json(error_json(message));
+  return code;
+}
+
+std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(1, word.size() / 3) + 1;  // "fly" is not "fmt"
+  for (const std::string& c : candidates) {
+    std::size_t d = edit_distance(word, c);
+    if (word.size() >= 3 && c.compare(0, word.size(), word) == 0) d = std::min<std::size_t>(d, 1);  // a prefix
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
+void check_output_file(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string head = option + " " + path + ": ";
+  if (fs::is_directory(path, ec)) throw std::invalid_argument(head + "it is a folder; give a file name");
+  const fs::path parent = fs::path(path).parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  if (!fs::exists(folder, ec)) throw std::invalid_argument(head + "the folder " + folder + " does not exist");
+  if (!fs::is_directory(folder, ec)) throw std::invalid_argument(head + folder + " is not a folder");
+  // Permissions alone do not say it (root, read-only mounts such as /sys): try.
+  std::string probe = (fs::path(folder) / ".adam-write-test-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    const int err = errno;
+    throw std::invalid_argument(head + "cannot write in the folder " + folder + ": " + std::strerror(err));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 std::string input_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
