@@ -57,6 +57,7 @@ void apply_legacy_physics(SimulationOptions& o) {
   o.trial_yaw_deg = 0;
   o.trial_drop_m = 0;
   o.max_energy_gain = inf;
+  o.reduce_ground_contacts = false;
 }
 
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
@@ -134,9 +135,14 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
                  "share of their positive work (plus 0.05 M g s); inf: off")
       ->check(limit_or_inf(false))
       ->capture_default_str();
+  app.add_option("--ground-contacts", f.ground_contacts,
+                 "ODE's contacts with the flat ground: reduced (each body's set cut to at most 4 points that span "
+                 "its support) or all (up to 4 per cube; docs/simulation.md, \"Ground contacts\"); default " +
+                     std::string(o.reduce_ground_contacts ? "reduced" : "all"))
+      ->check(CLI::IsMember({"reduced", "all"}));
   app.add_flag("--legacy-physics", f.legacy,
                "the physics before the fidelity protocol: QuickStep at 0.01 s, no actuator limits, no contact "
-               "correction cap, no settling, no energy guard, one unperturbed trial");
+               "correction cap, no settling, no energy guard, one unperturbed trial, every ground contact");
   return f;
 }
 
@@ -157,6 +163,7 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
   if (f.quick) o.stepper = Stepper::Quick;
   if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
   if (!f.engine.empty()) o.engine = parse_engine(f.engine);
+  if (!f.ground_contacts.empty()) o.reduce_ground_contacts = f.ground_contacts == "reduced";
   if (!f.terrain.empty()) parse_terrain(f.terrain, o.terrain, o.terrain_height_m);
   if (!f.integrator.empty()) o.mujoco_integrator = parse_mujoco_integrator(f.integrator);
   if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);

@@ -20,6 +20,7 @@ struct SimulationFlags {
   std::string engine;           ///< --engine (empty: keep)
   std::string integrator;       ///< --mujoco-integrator (empty: keep)
   std::string terrain;          ///< --terrain (empty: keep)
+  std::string ground_contacts;  ///< --ground-contacts (empty: keep)
   CLI::Option* time = nullptr;  ///< --time, for commands that need to know whether it was given
 };
 
@@ -33,7 +34,7 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& option
 void finish_simulation_options(SimulationOptions& options, const SimulationFlags& flags, const CLI::App& app);
 
 /// The old physics (before the fidelity protocol): QuickStep at dt 0.01, no actuator limits,
-/// no contact correction cap, no settling, one unperturbed trial. Scripts and runs made
+/// no contact correction cap, no settling, one unperturbed trial, every ground contact. Scripts and runs made
 /// before keep their meaning with it.
 void apply_legacy_physics(SimulationOptions& options);
 

@@ -11,6 +11,7 @@ add_library(adam_sim
   ode_runtime.cpp
   evaluation.cpp
   trajectory.cpp
+  support_points.cpp
 )
 target_include_directories(adam_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

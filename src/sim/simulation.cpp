@@ -19,6 +19,7 @@
 
 #include "detail/ode_body.hpp"
 #include "detail/ode_runtime.hpp"
+#include "detail/support_points.hpp"
 
 namespace adam {
 namespace {
@@ -254,6 +255,11 @@ struct Simulation::Impl {
   double next_record_s = 0;
   Trajectory traj;
   dContact contact_buf[kMaxContactsCap];
+  // Reduced ground contacts (options.reduce_ground_contacts): each body's plane contacts of
+  // this step, before the reduction, and scratch for it.
+  std::vector<std::vector<dContact>> ground_sets;  // [bodies]
+  std::vector<Eigen::Vector3d> support_pos;
+  std::vector<double> support_depth;
 
   bool ode_broken = false;  // an internal error of ODE left its space locked mid-collision
 
@@ -299,23 +305,39 @@ struct Simulation::Impl {
         if (const auto cube = reinterpret_cast<std::intptr_t>(dGeomGetData(g)); cube > 0)
           self->touch_now[static_cast<std::size_t>(cube - 1)] = 1;
     }
+    // Contacts with the plane wait in their body's set, to be reduced to its support
+    // (flush_ground_contacts) once every cube has met the plane.
+    const bool defer = b == self->plane && self->opt.reduce_ground_contacts;
     for (int i = 0; i < n; ++i) {
       c[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       c[i].surface.mu = self->opt.friction;
       c[i].surface.soft_erp = self->opt.contact_erp;
       c[i].surface.soft_cfm = self->opt.contact_cfm;
+      if (defer) {
+        self->max_penetration = std::max(self->max_penetration, static_cast<double>(c[i].geom.depth));
+        self->ground_sets[static_cast<std::size_t>(self->body_index(ba))].push_back(c[i]);
+        continue;
+      }
       dJointID j = dJointCreateContact(self->world, self->contacts, &c[i]);
       dJointAttach(j, ba, bb);
       if (!ground) continue;
       self->max_penetration = std::max(self->max_penetration, static_cast<double>(c[i].geom.depth));
-      if (self->opt.audit && self->plane_contacts < static_cast<int>(self->ground_feedback.size())) {
-        dJointSetFeedback(j, &self->ground_feedback[self->plane_contacts]);
-        self->ground_feedback_body[self->plane_contacts] = ba;
-      }
-      ++self->plane_contacts;
+      self->audit_ground_joint(j, ba);
     }
-    self->contact_count += n;
+    if (!defer) self->contact_count += n;
   }
+
+  /// Counts a contact joint of the ground and, with the audit, gives it a feedback slot.
+  void audit_ground_joint(dJointID j, dBodyID body) {
+    if (opt.audit && plane_contacts < static_cast<int>(ground_feedback.size())) {
+      dJointSetFeedback(j, &ground_feedback[plane_contacts]);
+      ground_feedback_body[plane_contacts] = body;
+    }
+    ++plane_contacts;
+  }
+  /// Creates the contact joints of the plane: each body's set reduced to the points that
+  /// span its support (detail/support_points.hpp), bodies in index order.
+  void flush_ground_contacts();
 
   void build(const RobotSpec& robot, const Placement& pl);
   /// Kinetic plus potential energy of the robot (J).
@@ -432,6 +454,10 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     total_mass += mb.mass_kg;
   }
   prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
+  if (opt.reduce_ground_contacts) {
+    ground_sets.resize(nb);
+    for (auto& set : ground_sets) set.reserve(2 * kMaxContactsCap);
+  }
 
   // The bounding box of each body's cubes in its own frame. The margin covers round-off
   // between this box and ODE's own geom boxes (1e-6 s, far above 1e-16 relative error), so
@@ -739,6 +765,29 @@ bool Simulation::Impl::self_contact_possible() {
   return false;
 }
 
+void Simulation::Impl::flush_ground_contacts() {
+  for (std::size_t b = 0; b < ground_sets.size(); ++b) {
+    std::vector<dContact>& set = ground_sets[b];
+    if (set.empty()) continue;
+    support_pos.clear();
+    support_depth.clear();
+    for (const dContact& c : set) {
+      support_pos.push_back(vec(c.geom.pos));
+      support_depth.push_back(c.geom.depth);
+    }
+    // The plane's normal; points closer than a micrometre per metre of cube add nothing.
+    const std::vector<int> keep =
+        detail::support_points(support_pos, support_depth, Eigen::Vector3d::UnitZ(), 1e-6 * cube_size);
+    for (int i : keep) {
+      dJointID j = dJointCreateContact(world, contacts, &set[static_cast<std::size_t>(i)]);
+      dJointAttach(j, bodies[b], nullptr);
+      audit_ground_joint(j, bodies[b]);
+    }
+    contact_count += static_cast<int>(keep.size());
+    set.clear();
+  }
+}
+
 void Simulation::Impl::record() {
   traj.times_s.push_back(time());
   auto& frame = traj.frames.emplace_back();
@@ -776,6 +825,7 @@ bool Simulation::Impl::step_once() {
   try {
     if (controller) std::fill(touch_now.begin(), touch_now.end(), std::uint8_t{0});
     dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
+    if (opt.reduce_ground_contacts) flush_ground_contacts();
     if (hfield) dSpaceCollide2(reinterpret_cast<dGeomID>(space), hfield, this, &Impl::near_callback);
     if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
     stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)

@@ -274,6 +274,55 @@ TEST(Simulation, RigidRobotFallsSettlesAndDoesNotSlide) {
   EXPECT_NEAR(lowest, 0.0, 5e-3);
 }
 
+TEST(Simulation, ReducedGroundContactsHoldARestingRobotAsTheFullSetDoes) {
+  // Rigid robots dropped from 1 cm (the trials' drop is up to 2 cm): a flat chain of 6 cubes
+  // (one body, 24 corner contacts with the full set) and the folded L of the test above. With
+  // each body's set cut to the 4 points that span its support, each comes to rest as the full
+  // set holds it: at rest, not drifting, not sunk. Its height matches the full set's within
+  // 1e-4 m (a soft contact sinks weight / (4 erp / (cfm dt)), below 1e-5 m here); across, the
+  // full set itself slides about a millimetre on landing (its 24 redundant contacts share the
+  // impact unevenly), so the two agree within 1 % of an edge and the reduced set slides less
+  // than a millimetre.
+  std::vector<Module> flat = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1)};
+  std::vector<Module> folded = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1, 5)};
+  folded[1].params.init_angle_deg = 30;
+  for (const std::vector<Module>* ms : {&flat, &folded}) {
+    const RobotSpec robot = RobotSpec::from_modules(*ms);
+    Eigen::Vector3d rest[2];
+    for (int reduce = 0; reduce < 2; ++reduce) {
+      SimulationOptions o = default_simulation_options();
+      o.reduce_ground_contacts = reduce == 1;
+      Simulation sim(robot, lifted(place(robot), 0.01), o);
+      ASSERT_EQ(sim.body_count(), 1);
+      const Eigen::Vector3d start = sim.head_position();
+      sim.run(2.0);
+      ASSERT_TRUE(sim.valid()) << sim.invalid_reason();
+      const Eigen::Vector3d settled = sim.head_position();
+      sim.run(6.0);
+      ASSERT_TRUE(sim.valid()) << sim.invalid_reason();
+      if (reduce) {
+        EXPECT_LE(sim.contact_count(), 4);
+        EXPECT_LT((sim.head_position() - start).head<2>().norm(), 1e-3);  // no slide on landing
+      } else if (ms == &flat) {
+        EXPECT_EQ(sim.contact_count(), 24);
+      }
+      EXPECT_LT(sim.body_velocity(0).norm(), 1e-2);             // at rest
+      EXPECT_LT((sim.head_position() - settled).norm(), 1e-3);  // no drift, no sinking
+      double lowest = 1e9;
+      for (std::size_t i = 0; i < robot.size(); ++i)
+        for (int k = 0; k < 2; ++k)
+          for (int corner = 0; corner < 8; ++corner) {
+            const Eigen::Vector3d local((corner & 1) ? 0.5 : -0.5, (corner & 2) ? 0.5 : -0.5, (corner & 4) ? 0.5 : -0.5);
+            lowest = std::min(lowest, sim.cube_pose(i, k).apply(local).z());
+          }
+      EXPECT_NEAR(lowest, 0.0, 5e-3);
+      rest[reduce] = sim.head_position();
+    }
+    EXPECT_NEAR(rest[1].z(), rest[0].z(), 1e-4);
+    EXPECT_LT((rest[1] - rest[0]).head<2>().norm(), 1e-2) << rest[0].transpose() << " / " << rest[1].transpose();
+  }
+}
+
 TEST(Simulation, ContactsWithThePlaneAndBetweenBodiesNotJoinedByAHinge) {
   // A chain of three free hinges (elastic, k = c = 0): bodies B0..B3, a hinge between each
   // neighbour pair. Neighbours touch face to face across every hinge, so only the exclusion of
