@@ -72,11 +72,73 @@ std::array<double, 7> pose7(const Pose& p) {
   return {p.position.x(), p.position.y(), p.position.z(), q.w(), q.x(), q.y(), q.z()};
 }
 
+// MuJoCo's model of one robot, compiled once from its MJCF (under the loader's lock), the copy
+// the running trial edits (friction, terrain) and the one mjData its trials reset: MuJoCo's
+// model/data split. Measured before (issue 28): each trial wrote and parsed its MJCF and
+// allocated a fresh mjData under the lock, 28 % of MuJoCo's time in memset and page faults.
+struct CompiledModel {
+  std::string xml;          // the key: the MJCF it was compiled from
+  mjModel* base = nullptr;  // as compiled
+  mjModel* work = nullptr;  // the running trial's copy of base
+  mjData* d = nullptr;      // made for work, reset by every trial
+  bool busy = false;        // a MujocoSimulation runs on work and d
+  CompiledModel() = default;
+  CompiledModel(const CompiledModel&) = delete;
+  CompiledModel& operator=(const CompiledModel&) = delete;
+  ~CompiledModel() {
+    if (d) mj_deleteData(d);
+    if (work) mj_deleteModel(work);
+    if (base) mj_deleteModel(base);
+  }
+};
+
+std::shared_ptr<CompiledModel> compile_mjcf(const std::string& xml) {
+  auto c = std::make_shared<CompiledModel>();
+  c->xml = xml;
+  {
+    // The XML parser keeps global state in MuJoCo 2.2: one load at a time (once per robot
+    // and thread now, not per trial).
+    std::lock_guard<std::mutex> lock(loader_mutex());
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    const char* name = "adam.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
+      throw std::runtime_error("MuJoCo: cannot make its in-memory file");
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
+    char err[1000] = "";
+    c->base = mj_loadXML(name, vfs.get(), err, sizeof err);
+    mj_deleteVFS(vfs.get());
+    if (!c->base) throw std::runtime_error(std::string("MuJoCo rejected the model Adam wrote: ") + err);
+    // A model MuJoCo loads with a warning is not the model Adam meant: refuse it too (so every
+    // robot the tests build also proves that its MJCF loads without warnings).
+    if (err[0] != '\0') throw std::runtime_error(std::string("MuJoCo warned when loading the model Adam wrote: ") + err);
+  }
+  c->base->opt.enableflags |= mjENBL_ENERGY;
+  c->work = mj_copyModel(nullptr, c->base);
+  c->d = mj_makeData(c->work);
+  if (!c->work || !c->d) throw std::runtime_error("MuJoCo: cannot allocate the model's copy or its data");
+  return c;
+}
+
+// The model compiled last on this thread: an evaluation's trials (and fidelity's held-out
+// trials, which a thread runs one after another) share it. Never shared between threads.
+thread_local std::shared_ptr<CompiledModel> t_compiled;
+
+std::shared_ptr<CompiledModel> compiled_for(const std::string& xml) {
+  if (t_compiled && !t_compiled->busy && t_compiled->xml == xml) return t_compiled;
+  auto c = compile_mjcf(xml);
+  if (!t_compiled || !t_compiled->busy) t_compiled = c;  // a busy one stays until its trial ends
+  return c;
+}
+
 }  // namespace
+
+void clear_mujoco_model_cache() { t_compiled.reset(); }
 
 struct MujocoSimulation::Impl {
   SimModel model;
   SimulationOptions opt;
+  std::shared_ptr<CompiledModel> compiled;  // owns mm and d
   mjModel* mm = nullptr;
   mjData* d = nullptr;
   std::vector<int> body_id;     // [model bodies] MuJoCo body id
@@ -118,8 +180,7 @@ struct MujocoSimulation::Impl {
   void sense();
 
   ~Impl() {
-    if (d) mj_deleteData(d);
-    if (mm) mj_deleteModel(mm);
+    if (compiled) compiled->busy = false;
   }
   double time() const { return static_cast<double>(steps) * opt.dt_s; }
   int warnings() const {
@@ -137,40 +198,34 @@ struct MujocoSimulation::Impl {
     }
     return p;
   }
-  void build(const RobotSpec& robot, const Placement& pl);
+  void build(const RobotSpec& robot, const Placement& pl, const SimulationOptions& evaluation, double yaw_rad,
+             double lift_m);
   void control();
   double h = 0.01;              // MuJoCo's step: dt / substeps
   void after_substep();
   void record();
 };
 
-void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
+void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl, const SimulationOptions& evaluation,
+                                   double yaw_rad, double lift_m) {
   try {
-    model = compile(robot, pl, opt);
+    model = compile(robot, pl, evaluation);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
   }
   install_handlers();
+  // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
   const Terrain terrain = make_terrain(opt);
   sink_z = -(model.cube_size_m + terrain.depth_m);
-  const std::string xml = mjcf(model, opt, "adam", &terrain);
-  {
-    // The XML parser keeps global state in MuJoCo 2.2: one load at a time.
-    std::lock_guard<std::mutex> lock(loader_mutex());
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    const char* name = "adam.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
-      throw std::runtime_error("MuJoCo: cannot make its in-memory file");
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
-    char err[1000] = "";
-    mm = mj_loadXML(name, vfs.get(), err, sizeof err);
-    mj_deleteVFS(vfs.get());
-    if (!mm) throw std::runtime_error(std::string("MuJoCo rejected the model Adam wrote: ") + err);
-    // A model MuJoCo loads with a warning is not the model Adam meant: refuse it too (so every
-    // robot the tests build also proves that its MJCF loads without warnings).
-    if (err[0] != '\0') throw std::runtime_error(std::string("MuJoCo warned when loading the model Adam wrote: ") + err);
-  }
+  compiled = compiled_for(mjcf(model, evaluation, "adam", &terrain));
+  compiled->busy = true;
+  mm = compiled->work;
+  d = compiled->d;
+  mj_copyModel(mm, compiled->base);
+  // The trial's friction on every geom (the MJCF's default class gives all of them the
+  // evaluation's, friction="mu 0 0").
+  const double mu = detail::mujoco_settings(opt).friction;
+  for (int g = 0; g < mm->ngeom; ++g) mm->geom_friction[3 * g] = mu;
   if (!terrain.flat()) {
     // MuJoCo's hfield data: row r at y = -radius + r * spacing, column c at x likewise,
     // normalised to [0, 1] of the elevation (tested against ODE: tests/sim/terrain_test.cpp).
@@ -180,16 +235,28 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
       for (int c = 0; c < terrain.samples; ++c)
         data[r * terrain.samples + c] = static_cast<float>((terrain.sample(c, r) + terrain.depth_m) / terrain.depth_m);
   }
-  mm->opt.enableflags |= mjENBL_ENERGY;
   kv = detail::mujoco_settings(opt).servo_kv;
   h = opt.dt_s / opt.mujoco_substeps;
   implicit = opt.mujoco_integrator == MujocoIntegrator::Implicit;
-  d = mj_makeData(mm);
+  mj_resetData(mm, d);
   body_id.resize(model.bodies.size());
   for (std::size_t b = 0; b < model.bodies.size(); ++b)
     body_id[b] = mj_name2id(mm, mjOBJ_BODY, model.bodies[b].name.c_str());
   floor_geom = mj_name2id(mm, mjOBJ_GEOM, "floor");
-  root_dof = mm->jnt_dofadr[mj_name2id(mm, mjOBJ_JOINT, "root")];
+  const int root = mj_name2id(mm, mjOBJ_JOINT, "root");
+  root_dof = mm->jnt_dofadr[root];
+  // The trial's start: the root body turned about the vertical through the origin and lifted
+  // (the hinges' qpos are 0, their initial angles, in every trial).
+  const Eigen::AngleAxisd turn(yaw_rad, Eigen::Vector3d::UnitZ());
+  Eigen::Vector3d h0 = pl.hinge_anchor(0);
+  if (yaw_rad != 0 || lift_m != 0) {
+    mjtNum* q = d->qpos + mm->jnt_qposadr[root];
+    const Eigen::Vector3d p = turn * Eigen::Vector3d(q[0], q[1], q[2]) + Eigen::Vector3d(0, 0, lift_m);
+    const Eigen::Quaterniond r = Eigen::Quaterniond(turn) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]);
+    q[0] = p.x(), q[1] = p.y(), q[2] = p.z();
+    q[3] = r.w(), q[4] = r.x(), q[5] = r.y(), q[6] = r.z();
+    h0 = turn * h0 + Eigen::Vector3d(0, 0, lift_m);
+  }
   module_qadr.assign(model.module_count(), -1);
   for (const SimJoint& j : model.joints) {
     const int jid = mj_name2id(mm, mjOBJ_JOINT, j.name.c_str());
@@ -222,7 +289,6 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl) 
     traj.body_cubes.push_back(b.cubes);
     for (std::size_t k = 0; k < b.cubes.size(); ++k) traj.cube_local[b.cubes[k]] = pose7(b.cube_local[k]);
   }
-  const Eigen::Vector3d h0 = pl.hinge_anchor(0);
   head_start = {h0.x(), h0.y(), h0.z()};
   if (opt.record_rate_hz > 0) record();
   energy_start = mechanical_energy();
@@ -370,7 +436,16 @@ MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& plac
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = options;
-  m->build(robot, placement);
+  m->build(robot, placement, options, 0, 0);
+  m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options,
+                                   const SimulationOptions& trial, double yaw_rad, double lift_m)
+    : m(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  m->opt = trial;
+  m->build(robot, placement, options, yaw_rad, lift_m);
   m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -1048,6 +1048,7 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     po.cube_size_m = options.cube_size_m;
     Placement pl = place(robot, po);
     const double yaw = setup.yaw_deg * kDegToRad;
+    const Placement unmoved = options.engine == Engine::Mujoco ? pl : Placement{};
     move_placement(pl, yaw, setup.drop_m);
     SimulationOptions o = options;
     o.rng_seed = setup.rng_seed;
@@ -1059,8 +1060,17 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     const Eigen::Vector2d target(reach * std::cos(bearing), reach * std::sin(bearing));
     const Eigen::Vector2d world_target = Eigen::Rotation2Dd(yaw) * target;
     const Eigen::Vector2d* t = has_target ? &world_target : nullptr;
-    SimResult r = o.engine == Engine::Mujoco ? run_trial<MujocoSimulation>(robot, pl, o, t, trajectory)
-                                             : run_trial<Simulation>(robot, pl, o, t, trajectory);
+    // MuJoCo compiles the unmoved robot once (per robot and thread) and starts each trial
+    // from it turned and lifted; ODE builds its world from the trial's placement.
+    SimResult r;
+    if (o.engine == Engine::Mujoco) {
+      MujocoSimulation sim(robot, unmoved, options, o, yaw, setup.drop_m);
+      if (t) sim.set_target(*t);
+      r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
+      if (trajectory) *trajectory = sim.trajectory();
+    } else {
+      r = run_trial<Simulation>(robot, pl, o, t, trajectory);
+    }
     // Positions in the trial's own frame (turned back by its yaw), so that directional
     // fitness functions mean the same in every trial.
     r.head_start = unturn(r.head_start, yaw);

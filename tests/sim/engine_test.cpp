@@ -225,3 +225,65 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) 
 
 }  // namespace
 }  // namespace adam
+
+namespace adam {
+namespace {
+
+// MuJoCo's model is compiled once per robot and thread (issue 28): trial k of an evaluation,
+// run on the model and data its earlier trials used, equals trial k alone on a model compiled
+// for it, bit for bit; with friction varying per trial and on a terrain that each trial
+// redraws (the copy's friction and hfield are rewritten per trial).
+TEST(MujocoEngine, ATrialCompiledOnceEqualsATrialCompiledAnew) {
+  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  SimulationOptions flat = default_simulation_options();
+  flat.engine = Engine::Mujoco;
+  flat.settle_s = 0.1;
+  flat.time_s = 0.4;
+  flat.trials = 3;
+  flat.trial_friction = 2;
+  SimulationOptions rough = flat;
+  rough.terrain = TerrainKind::Rough;
+  rough.terrain_height_m = 0.2;
+  rough.trials = 2;  // MuJoCo's hfield contacts are slow: two trials show the rewrite
+  rough.time_s = 0.2;
+  for (const SimulationOptions& o : {flat, rough}) {
+    clear_mujoco_model_cache();
+    const SimResult once = simulate(worm, o);
+    ASSERT_TRUE(once.valid) << once.reason;
+    for (int k = 0; k < o.trials; ++k) {
+      clear_mujoco_model_cache();
+      const SimResult anew = simulate_trial(worm, o, trial_setup(o, k));
+      EXPECT_EQ(anew.state_hash, once.trials[static_cast<std::size_t>(k)].state_hash) << "trial " << k;
+      EXPECT_EQ(anew.fitness, once.trials[static_cast<std::size_t>(k)].fitness) << "trial " << k;
+    }
+  }
+}
+
+// A trial starts from the once-compiled model turned and lifted as a whole: in the air (no
+// contact yet) it moves as the model compiled at the turned and lifted placement does, to
+// round-off.
+TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
+  const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  SimulationOptions o = default_simulation_options();
+  o.engine = Engine::Mujoco;
+  const double yaw = 2.0, lift = 1.0;
+  const Placement pl = place(quad);
+  Placement moved = pl;
+  const Pose t{Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0, lift)};
+  for (Pose& p : moved.module_frames) p = t * p;
+  for (Pose& p : moved.cubes) p = t * p;
+  MujocoSimulation compiled_moved(quad, moved, o);
+  MujocoSimulation turned(quad, pl, o, o, yaw, lift);
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(compiled_moved.step());
+    ASSERT_TRUE(turned.step());
+  }
+  compiled_moved.run(0.3);  // still in the air: a fall of 0.44 m from 1 m
+  turned.run(0.3);
+  EXPECT_LT((compiled_moved.head_position() - turned.head_position()).norm(), 1e-9);
+  for (std::size_t i = 0; i < quad.size(); ++i)
+    EXPECT_LT((compiled_moved.cube_pose(i, 1).position - turned.cube_pose(i, 1).position).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace adam

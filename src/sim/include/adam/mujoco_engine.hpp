@@ -25,6 +25,14 @@ class MujocoSimulation {
   /// std::runtime_error when MuJoCo rejects the model.
   MujocoSimulation(const RobotSpec& robot, const Placement& placement,
                    const SimulationOptions& options = default_simulation_options());
+  /// One trial of an evaluation: the robot at `placement` with the evaluation's `options`,
+  /// turned by `yaw_rad` about the vertical through the world origin and lifted by `lift_m`,
+  /// with the trial's friction and terrain seed from `trial` (the rest of `trial` as
+  /// `options`). MuJoCo's model is compiled once per robot and thread (the last one is kept;
+  /// the MJCF is the key) and each trial copies it and resets one mjData: no XML is parsed
+  /// and nothing is allocated or locked per trial. Throws as the constructor above.
+  MujocoSimulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options,
+                   const SimulationOptions& trial, double yaw_rad, double lift_m);
   ~MujocoSimulation();
   MujocoSimulation(MujocoSimulation&&) noexcept;
   MujocoSimulation& operator=(MujocoSimulation&&) noexcept;
@@ -67,5 +75,9 @@ class MujocoSimulation {
   struct Impl;
   std::unique_ptr<Impl> m;
 };
+
+/// Forgets this thread's compiled MuJoCo model, so that the next trial compiles its own (for
+/// the test that a trial compiled once equals a trial compiled anew).
+void clear_mujoco_model_cache();
 
 }  // namespace adam
