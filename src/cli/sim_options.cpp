@@ -136,8 +136,9 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
       ->check(limit_or_inf(false))
       ->capture_default_str();
   app.add_option("--ground-contacts", f.ground_contacts,
-                 "ODE's contacts with the flat ground: reduced (each body's set cut to at most 4 points that span "
-                 "its support) or all (up to 4 per cube; docs/simulation.md, \"Ground contacts\"); default " +
+                 "ODE's contacts with the flat ground under the exact solver: reduced (each body's set cut to at most "
+                 "4 points that span its support) or all (up to 4 per cube; QuickStep always keeps all; "
+                 "docs/simulation.md, \"Ground contacts\"); default " +
                      std::string(o.reduce_ground_contacts ? "reduced" : "all"))
       ->check(CLI::IsMember({"reduced", "all"}));
   app.add_flag("--legacy-physics", f.legacy,

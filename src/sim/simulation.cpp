@@ -255,8 +255,12 @@ struct Simulation::Impl {
   double next_record_s = 0;
   Trajectory traj;
   dContact contact_buf[kMaxContactsCap];
-  // Reduced ground contacts (options.reduce_ground_contacts): each body's plane contacts of
+  // Reduced ground contacts (options.reduce_ground_contacts, with the exact solver only:
+  // QuickStep's cost is linear in the rows, and it is the legacy physics, whose runs on MPI
+  // workers and resumed from settings.json must not depend on a field those codecs do not
+  // carry yet). reduce_ground: both hold. Each body's plane contacts of
   // this step, before the reduction, and scratch for it.
+  bool reduce_ground = false;
   std::vector<std::vector<dContact>> ground_sets;  // [bodies]
   std::vector<Eigen::Vector3d> support_pos;
   std::vector<double> support_depth;
@@ -307,7 +311,7 @@ struct Simulation::Impl {
     }
     // Contacts with the plane wait in their body's set, to be reduced to its support
     // (flush_ground_contacts) once every cube has met the plane.
-    const bool defer = b == self->plane && self->opt.reduce_ground_contacts;
+    const bool defer = b == self->plane && self->reduce_ground;
     for (int i = 0; i < n; ++i) {
       c[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       c[i].surface.mu = self->opt.friction;
@@ -454,7 +458,8 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
     total_mass += mb.mass_kg;
   }
   prev_velocity.assign(bodies.size(), Eigen::Vector3d::Zero());
-  if (opt.reduce_ground_contacts) {
+  reduce_ground = opt.reduce_ground_contacts && opt.stepper == Stepper::Exact;
+  if (reduce_ground) {
     ground_sets.resize(nb);
     for (auto& set : ground_sets) set.reserve(2 * kMaxContactsCap);
   }
@@ -825,7 +830,7 @@ bool Simulation::Impl::step_once() {
   try {
     if (controller) std::fill(touch_now.begin(), touch_now.end(), std::uint8_t{0});
     dSpaceCollide2(reinterpret_cast<dGeomID>(space), plane, this, &Impl::near_callback);
-    if (opt.reduce_ground_contacts) flush_ground_contacts();
+    if (reduce_ground) flush_ground_contacts();
     if (hfield) dSpaceCollide2(reinterpret_cast<dGeomID>(space), hfield, this, &Impl::near_callback);
     if (self_contact_possible()) dSpaceCollide(space, this, &Impl::near_callback);
     stepped = opt.stepper == Stepper::Quick ? detail::quick_step(world, opt.dt_s, &rng_state)

@@ -87,18 +87,28 @@ TEST(Audit, DroppedRigidRobotGetsNoEnergyFromTheGround) {
 
 TEST(EnergyGuard, RejectsEnergyFromNowhereAndLetsPhysicsBe) {
   // data/energy_leak.adam: a champion evolved before the guard, which found an energy leak of
-  // the exact solver at dt 0.01. With the guard off, one trial gains thousands of joules that
-  // no motor gave; with it, that trial ends invalid, and so the evaluation.
+  // the exact solver at dt 0.01 with every ground contact (the default before issue 28). With
+  // the guard off, one trial gains thousands of joules that no motor gave; with it, that
+  // trial ends invalid, and so the evaluation.
   const RobotSpec leak = data("energy_leak.adam");
-  SimulationOptions off = default_simulation_options();
+  SimulationOptions full = default_simulation_options();
+  full.reduce_ground_contacts = false;
+  SimulationOptions off = full;
   off.max_energy_gain = std::numeric_limits<double>::infinity();
   off.audit = true;  // the running excess is measured with the guard off too
   const SimResult free_run = simulate(leak, off);
   ASSERT_TRUE(free_run.valid) << free_run.reason;
   EXPECT_GT(free_run.max_excess_energy_j, 1000.0);
-  const SimResult guarded = simulate(leak, default_simulation_options());
+  const SimResult guarded = simulate(leak, full);
   EXPECT_FALSE(guarded.valid);
   EXPECT_NE(guarded.reason.find("energy from nowhere"), std::string::npos) << guarded.reason;
+  // With each body's ground contacts reduced to its support (the default), the same trials
+  // make no energy: the leak came from the redundant contacts (coincident corners of cubes
+  // of one body), not from the robot.
+  off.reduce_ground_contacts = true;
+  const SimResult reduced = simulate(leak, off);
+  ASSERT_TRUE(reduced.valid) << reduced.reason;
+  EXPECT_LT(reduced.max_excess_energy_j, 0.005 * 9.81 * reduced.bodies);
 
   // Physics as it is: what the worm and the snake gain, their motors gave them (up to
   // round-off and a joint's settling), far from the guard's slack of 0.05 M g s.

@@ -82,13 +82,17 @@ struct SimulationOptions {
   Stepper stepper = Stepper::Exact;  ///< the exact LCP (was QuickStep: its champions did not survive the exact solver)
   Engine engine = Engine::Ode;      ///< which engine runs the evaluation (ODE's settings above apply to ODE only)
   MujocoIntegrator mujoco_integrator = MujocoIntegrator::Implicit;  ///< MuJoCo's integrator (engine mujoco)
-  /// ODE: each body's contacts with the flat ground reduced to at most 4 points that span its
-  /// support (the deepest, then the largest area), same friction; false: every contact ODE
-  /// gives, up to max_contacts per cube (the old physics). Not for terrains' heightfields or
-  /// contacts between bodies (docs/simulation.md, "Ground contacts"). Kept beside the enums,
-  /// in what was padding, so that the MPI wire format's size check still holds: that codec
-  /// (optim/mpi/wire_format.cpp) and settings.json (optim/evolution_run.cpp) do not carry it yet.
-  bool reduce_ground_contacts = false;
+  /// ODE's exact solver: each body's contacts with the flat ground reduced to at most 4 points
+  /// that span its support (the deepest, then the largest area), same friction (the default
+  /// since issue 28: half the cost for robots that lie on the ground, fidelity kept, and the
+  /// exact solver's energy leak gone); false: every contact ODE gives, up to max_contacts per
+  /// cube (the old physics). QuickStep (and so --legacy-physics) always keeps every contact.
+  /// Not for terrains' heightfields or contacts between bodies (docs/simulation.md, "Ground
+  /// contacts"). Kept beside the enums, in what was padding, so that the MPI wire format's
+  /// size check still holds: that codec (optim/mpi/wire_format.cpp) and settings.json
+  /// (optim/evolution_run.cpp) do not carry it yet, so `false` reaches neither MPI workers
+  /// nor a resumed run.
+  bool reduce_ground_contacts = true;
   int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
   std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator

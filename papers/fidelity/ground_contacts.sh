@@ -1,0 +1,49 @@
+#!/bin/sh
+# Does cutting each body's ground contacts to its support (docs/simulation.md, "Ground
+# contacts") keep every robot's fidelity? `adam fidelity` of every robot of data/ and every
+# champion of engines.sh, once with every contact and once reduced: verdict, training score,
+# held-out medians at dt, dt/2, dt/4, the lowest retention, the ground's and the motors' work.
+#
+#   papers/fidelity/ground_contacts.sh     # results/ground_contacts_all.csv and _reduced.csv
+#   ADAM=build/adam OUT=/tmp/x papers/fidelity/ground_contacts.sh
+set -eu
+cd "$(dirname "$0")/../.."
+ADAM=${ADAM:-build/adam}
+OUT=${OUT:-papers/fidelity/results}
+mkdir -p "$OUT"
+R="$(ls data/*.adam)
+   papers/fidelity/robots/champion_demo_seed1.adam
+   papers/fidelity/robots/champion_min_seed21.adam papers/fidelity/robots/champion_min_seed22.adam
+   papers/fidelity/robots/champion_min_seed23.adam papers/fidelity/robots/champion_min_seed24.adam
+   papers/evolution/results_min/seed1/best.adam papers/evolution/results_min/seed2/best.adam
+   papers/evolution/results_min/seed3/best.adam
+   papers/refinement/results_protocol_k8/quad_phase_trialseed1.adam
+   papers/refinement/results_protocol_k8/quad_phase_trialseed2.adam
+   papers/refinement/results_protocol_k8/quad_phase_trialseed3.adam
+   papers/refinement/results_protocol_k8/quad_phase_trialseed4.adam
+   papers/refinement/results_protocol_k8/quad_phase_trialseed5.adam"
+for MODE in all reduced; do
+  CSV="$OUT/ground_contacts_$MODE.csv"
+  echo "robot,score_m,heldout_median_m,dt2_median_m,dt4_median_m,min_retention,ground_work_j,motor_work_j,trustworthy,mujoco_median_m,wall_s" > "$CSV.tmp"
+  for f in $R; do
+    # The quadruped's phases were tuned with 8 training trials (optimize's default).
+    case "$f" in *quad_phase*) K=8 ;; *) K=4 ;; esac
+    t0=$(date +%s.%N)
+    "$ADAM" fidelity "$f" --json --protocol-trials "$K" --threads 1 --ground-contacts "$MODE" > "$OUT/gc_fidelity.json" || true
+    t1=$(date +%s.%N)
+    python3 - "$f" "$OUT/gc_fidelity.json" "$t0" "$t1" >> "$CSV.tmp" <<'PY'
+import json, sys
+name, path, t0, t1 = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
+r = json.load(open(path))
+v = {x["name"]: x for x in r["variants"]}
+ret = min(x["retention"] for x in r["variants"] if x.get("in_verdict", True))
+g = lambda k: v[k]["median_m"] if k in v else float("nan")
+print(f'{name},{r["score_m"]:.4f},{g("default"):.4f},{g("dt/2"):.4f},{g("dt/4"):.4f},{ret:.3f},'
+      f'{r["audit"]["ground_work_j"]:.1f},{r["audit"]["motor_work_j"]:.1f},{str(r["trustworthy"]).lower()},'
+      f'{g("mujoco"):.4f},{t1 - t0:.1f}')
+PY
+    echo "$MODE $f done" >&2
+  done
+  mv "$CSV.tmp" "$CSV"
+done
+rm -f "$OUT/gc_fidelity.json"
