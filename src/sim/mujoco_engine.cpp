@@ -160,7 +160,8 @@ struct MujocoSimulation::Impl {
   double energy = 0, motor_work = 0, motor_net_work = 0;
   double energy_start = 0, max_excess = 0, guard_slack_j = 0;
   double max_penetration = 0, max_speed2 = 0;
-  Eigen::Vector3d prev_root_v = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> prev_body_v;  // [MuJoCo bodies] centre-of-mass velocity after the last substep
+  std::vector<mjtNum> jac;                    // [3 x nv] scratch
   bool valid = true;
   std::string reason;
   double wall_s = 0;
@@ -391,13 +392,36 @@ void MujocoSimulation::Impl::after_substep() {
       valid = false;
       return;
     }
-  const Eigen::Vector3d v(d->qvel[root_dof], d->qvel[root_dof + 1], d->qvel[root_dof + 2]);
-  const double speed = v.norm();
-  if (speed > opt.max_speed_mps) {
-    reason = "body 0 speed " + num(speed) + " m/s above the bound " + num(opt.max_speed_mps) + " at t = " + num(time()) + " s";
-    valid = false;
-    return;
+  // Every body's centre of mass, as ODE's guard checks every body (issue 28: this engine
+  // checked the root's speed and acceleration only). The state after the step: its
+  // velocities with the kinematics of the step's forward pass (positions before the step;
+  // MuJoCo updates them in the next one), the centre's velocity from the body's Jacobian.
+  prev_body_v.resize(static_cast<std::size_t>(mm->nbody), Eigen::Vector3d::Zero());
+  jac.resize(static_cast<std::size_t>(3 * mm->nv));
+  for (std::size_t i = 0; i < body_id.size(); ++i) {  // Adam's bodies, named by their index as in ODE
+    const int b = body_id[i];
+    mj_jacBodyCom(mm, d, jac.data(), nullptr, b);
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < mm->nv; ++k) v[i] += jac[static_cast<std::size_t>(i * mm->nv + k)] * d->qvel[k];
+    const double speed = v.norm();
+    if (speed > opt.max_speed_mps) {
+      reason = "body " + std::to_string(i) + " speed " + num(speed) + " m/s above the bound " +
+               num(opt.max_speed_mps) + " at t = " + num(time()) + " s";
+      valid = false;
+      return;
+    }
+    const double accel = (v - prev_body_v[static_cast<std::size_t>(b)]).norm() / dt;
+    if (accel > opt.max_accel_mps2) {
+      reason = "body " + std::to_string(i) + " acceleration " + num(accel) + " m/s^2 above the bound " +
+               num(opt.max_accel_mps2) + " at t = " + num(time()) + " s";
+      valid = false;
+      return;
+    }
+    prev_body_v[static_cast<std::size_t>(b)] = v;
+    max_speed2 = std::max(max_speed2, speed * speed);
   }
+  // Angular speeds: of the free joint's body and of every hinge relative to its parent.
   for (int i = 0; i < mm->nv; ++i) {
     if (i >= root_dof && i < root_dof + 3) continue;  // the free joint's linear velocity
     if (std::fabs(d->qvel[i]) > opt.max_angular_speed_rps) {
@@ -407,15 +431,6 @@ void MujocoSimulation::Impl::after_substep() {
       return;
     }
   }
-  const double accel = (v - prev_root_v).norm() / dt;
-  if (accel > opt.max_accel_mps2) {
-    reason = "body 0 acceleration " + num(accel) + " m/s^2 above the bound " + num(opt.max_accel_mps2) + " at t = " +
-             num(time()) + " s";
-    valid = false;
-    return;
-  }
-  prev_root_v = v;
-  max_speed2 = std::max(max_speed2, speed * speed);
   for (int b = 1; b < mm->nbody; ++b)
     if (d->xipos[3 * b + 2] <= sink_z) {
       reason = "body " + std::to_string(b - 1) + " sank through the ground (centre at z = " + num(d->xipos[3 * b + 2]) +

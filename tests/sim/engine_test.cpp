@@ -287,3 +287,48 @@ TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
 
 }  // namespace
 }  // namespace adam
+
+namespace adam {
+namespace {
+
+// The sanity guard checks every body in both engines (issue 28: MuJoCo's checked the root's
+// speed only). A heavy rigid chain of 5 modules lying on the ground (the root body, 11
+// cubes) whips one cube about a powered hinge without speed or torque limits: the cube's
+// centre, half a metre from the axis, passes 2 m/s while the root, eleven times heavier and
+// held by friction, stays far below it. Both engines must end the trial on the whipping body.
+TEST(MujocoEngine, BothEnginesGuardTheSpeedOfEveryBody) {
+  std::vector<Module> ms(6);
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    ms[i].name = "H" + std::to_string(i);
+    ms[i].parent = static_cast<int>(i) - 1;
+    ms[i].at = kDefaultAtFace;
+    ms[i].with = kDefaultWithFace;
+  }
+  HingeParams& p = ms.back().params;
+  p.powered = true;
+  p.lo_stop_deg = p.hi_stop_deg = 150;
+  p.fmax = 1000;
+  p.amplitude_deg = 120;
+  p.frequency_hz = 2;
+  const RobotSpec whip = RobotSpec::from_modules(ms);
+  SimulationOptions o = default_simulation_options();
+  o.settle_s = 0;
+  o.time_s = 2;
+  o.trials = 1;
+  o.max_speed_mps = 2;
+  o.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  o.max_motor_torque_nm = std::numeric_limits<double>::infinity();
+  o.max_energy_gain = std::numeric_limits<double>::infinity();
+  const SimModel model = compile(whip, place(whip), o);
+  ASSERT_EQ(model.bodies.size(), 2u);
+  const std::string tip = "body " + std::to_string(1 - model.head_body) + " speed ";
+  for (Engine e : {Engine::Ode, Engine::Mujoco}) {
+    o.engine = e;
+    const SimResult r = simulate(whip, o);
+    EXPECT_FALSE(r.valid) << to_string(e);
+    EXPECT_NE(r.reason.find(tip), std::string::npos) << to_string(e) << ": " << r.reason;
+  }
+}
+
+}  // namespace
+}  // namespace adam
