@@ -63,6 +63,7 @@ json sim_json(const SimulationOptions& o) {
           {"engine", to_string(o.engine)},
           {"mujoco_integrator", to_string(o.mujoco_integrator)},
           {"mujoco_substeps", o.mujoco_substeps},
+          {"ground_contacts", o.reduce_ground_contacts ? "reduced" : "all"},
           {"quick_iterations", o.quick_iterations},
           {"quick_sor_w", o.quick_sor_w},
           {"rng_seed", o.rng_seed},
@@ -111,6 +112,10 @@ SimulationOptions sim_from(const json& j) {
   o.engine = parse_engine(j.value("engine", std::string("ode")));
   o.mujoco_integrator = parse_mujoco_integrator(j.value("mujoco_integrator", std::string("implicit")));
   o.mujoco_substeps = j.value("mujoco_substeps", 4);
+  // Runs made before reduced ground contacts had every contact.
+  const std::string gc = j.value("ground_contacts", std::string("all"));
+  if (gc != "reduced" && gc != "all") throw std::invalid_argument("settings: ground_contacts: expected reduced or all, got " + gc);
+  o.reduce_ground_contacts = gc == "reduced";
   o.quick_iterations = j.at("quick_iterations").get<int>();
   o.quick_sor_w = j.at("quick_sor_w").get<double>();
   o.rng_seed = j.at("rng_seed").get<std::uint64_t>();
@@ -568,6 +573,7 @@ const std::vector<std::pair<const char*, const char*>>& simulation_option_flags(
       {"engine", "--engine"},
       {"mujoco_integrator", "--mujoco-integrator"},
       {"mujoco_substeps", "--mujoco-substeps"},
+      {"ground_contacts", "--ground-contacts"},
       {"quick_iterations", "--iterations"},
       {"trials", "--trials"},
       {"trial_seed", "--trial-seed"},

@@ -93,6 +93,7 @@ void put(Writer& w, const SimulationOptions& o) {
   w.u8(static_cast<std::uint8_t>(o.stepper));
   w.u8(static_cast<std::uint8_t>(o.engine));
   w.u8(static_cast<std::uint8_t>(o.mujoco_integrator));
+  w.u8(o.reduce_ground_contacts ? 1 : 0);
   w.i32(o.quick_iterations);
   w.f64(o.quick_sor_w);
   w.u64(o.rng_seed);
@@ -157,6 +158,9 @@ SimulationOptions get_simulation_options(Reader& r) {
   if (in > static_cast<std::uint8_t>(MujocoIntegrator::Rk4))
     throw FormatError("MuJoCo integrator: expected 0..2, got " + std::to_string(in));
   o.mujoco_integrator = static_cast<MujocoIntegrator>(in);
+  const std::uint8_t reduce = r.u8();
+  if (reduce > 1) throw FormatError("reduce_ground_contacts: expected 0 or 1, got " + std::to_string(reduce));
+  o.reduce_ground_contacts = reduce == 1;
   o.quick_iterations = r.i32();
   o.quick_sor_w = r.f64();
   o.rng_seed = r.u64();

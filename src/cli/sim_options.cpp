@@ -64,6 +64,7 @@ void apply_legacy_physics(SimulationOptions& o) {
   o.trial_yaw_deg = 0;
   o.trial_drop_m = 0;
   o.max_energy_gain = inf;
+  o.reduce_ground_contacts = false;
 }
 
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
@@ -142,16 +143,22 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
                  "share of their positive work (plus 0.05 M g s); inf: off")
       ->check(limit_or_inf(false))
       ->capture_default_str();
+  app.add_option("--ground-contacts", f.ground_contacts,
+                 "ODE's contacts with the flat ground under the exact solver: reduced (each body's set cut to at most "
+                 "4 points that span its support) or all (up to 4 per cube; QuickStep always keeps all; "
+                 "docs/simulation.md, \"Ground contacts\"); default " +
+                     std::string(o.reduce_ground_contacts ? "reduced" : "all"))
+      ->check(CLI::IsMember({"reduced", "all"}));
   app.add_flag("--legacy-physics", f.legacy,
                "the physics before the fidelity protocol: QuickStep at 0.01 s, no actuator limits, no contact "
-               "correction cap, no settling, no energy guard, one unperturbed trial");
+               "correction cap, no settling, no energy guard, one unperturbed trial, every ground contact");
   // --help in groups, the same in every command (docs/cli.md).
   for (const char* name : {"--time", "--trials", "--trial-seed", "--statistic", "--trial-friction", "--settle",
                            "--sensor-noise", "--motor-noise"})
     app.get_option(name)->group(kGroupProtocol);
   for (const char* name : {"--target", "--target-bearing", "--terrain"}) app.get_option(name)->group(kGroupTask);
   for (const char* name : {"--engine", "--mujoco-integrator", "--mujoco-substeps", "--dt", "--exact", "--quick",
-                           "--iterations", "--max-torque", "--max-speed", "--control-hz", "--max-energy-gain",
+                           "--iterations", "--ground-contacts", "--max-torque", "--max-speed", "--control-hz", "--max-energy-gain",
                            "--legacy-physics"})
     app.get_option(name)->group(kGroupPhysics);
   return f;
@@ -174,6 +181,7 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
   if (f.quick) o.stepper = Stepper::Quick;
   if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
   if (!f.engine.empty()) o.engine = parse_engine(f.engine);
+  if (!f.ground_contacts.empty()) o.reduce_ground_contacts = f.ground_contacts == "reduced";
   if (!f.terrain.empty()) parse_terrain(f.terrain, o.terrain, o.terrain_height_m);
   if (!f.integrator.empty()) o.mujoco_integrator = parse_mujoco_integrator(f.integrator);
   if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);

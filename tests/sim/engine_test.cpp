@@ -225,3 +225,110 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) 
 
 }  // namespace
 }  // namespace adam
+
+namespace adam {
+namespace {
+
+// MuJoCo's model is compiled once per robot and thread (issue 28): trial k of an evaluation,
+// run on the model and data its earlier trials used, equals trial k alone on a model compiled
+// for it, bit for bit; with friction varying per trial and on a terrain that each trial
+// redraws (the copy's friction and hfield are rewritten per trial).
+TEST(MujocoEngine, ATrialCompiledOnceEqualsATrialCompiledAnew) {
+  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  SimulationOptions flat = default_simulation_options();
+  flat.engine = Engine::Mujoco;
+  flat.settle_s = 0.1;
+  flat.time_s = 0.4;
+  flat.trials = 3;
+  flat.trial_friction = 2;
+  SimulationOptions rough = flat;
+  rough.terrain = TerrainKind::Rough;
+  rough.terrain_height_m = 0.2;
+  rough.trials = 2;  // MuJoCo's hfield contacts are slow: two trials show the rewrite
+  rough.time_s = 0.2;
+  for (const SimulationOptions& o : {flat, rough}) {
+    clear_mujoco_model_cache();
+    const SimResult once = simulate(worm, o);
+    ASSERT_TRUE(once.valid) << once.reason;
+    for (int k = 0; k < o.trials; ++k) {
+      clear_mujoco_model_cache();
+      const SimResult anew = simulate_trial(worm, o, trial_setup(o, k));
+      EXPECT_EQ(anew.state_hash, once.trials[static_cast<std::size_t>(k)].state_hash) << "trial " << k;
+      EXPECT_EQ(anew.fitness, once.trials[static_cast<std::size_t>(k)].fitness) << "trial " << k;
+    }
+  }
+}
+
+// A trial starts from the once-compiled model turned and lifted as a whole: in the air (no
+// contact yet) it moves as the model compiled at the turned and lifted placement does, to
+// round-off.
+TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
+  const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  SimulationOptions o = default_simulation_options();
+  o.engine = Engine::Mujoco;
+  const double yaw = 2.0, lift = 1.0;
+  const Placement pl = place(quad);
+  Placement moved = pl;
+  const Pose t{Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0, lift)};
+  for (Pose& p : moved.module_frames) p = t * p;
+  for (Pose& p : moved.cubes) p = t * p;
+  MujocoSimulation compiled_moved(quad, moved, o);
+  MujocoSimulation turned(quad, pl, o, o, yaw, lift);
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(compiled_moved.step());
+    ASSERT_TRUE(turned.step());
+  }
+  compiled_moved.run(0.3);  // still in the air: a fall of 0.44 m from 1 m
+  turned.run(0.3);
+  EXPECT_LT((compiled_moved.head_position() - turned.head_position()).norm(), 1e-9);
+  for (std::size_t i = 0; i < quad.size(); ++i)
+    EXPECT_LT((compiled_moved.cube_pose(i, 1).position - turned.cube_pose(i, 1).position).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace adam
+
+namespace adam {
+namespace {
+
+// The sanity guard checks every body in both engines (issue 28: MuJoCo's checked the root's
+// speed only). A heavy rigid chain of 5 modules lying on the ground (the root body, 11
+// cubes) whips one cube about a powered hinge without speed or torque limits: the cube's
+// centre, half a metre from the axis, passes 2 m/s while the root, eleven times heavier and
+// held by friction, stays far below it. Both engines must end the trial on the whipping body.
+TEST(MujocoEngine, BothEnginesGuardTheSpeedOfEveryBody) {
+  std::vector<Module> ms(6);
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    ms[i].name = "H" + std::to_string(i);
+    ms[i].parent = static_cast<int>(i) - 1;
+    ms[i].at = kDefaultAtFace;
+    ms[i].with = kDefaultWithFace;
+  }
+  HingeParams& p = ms.back().params;
+  p.powered = true;
+  p.lo_stop_deg = p.hi_stop_deg = 150;
+  p.fmax = 1000;
+  p.amplitude_deg = 120;
+  p.frequency_hz = 2;
+  const RobotSpec whip = RobotSpec::from_modules(ms);
+  SimulationOptions o = default_simulation_options();
+  o.settle_s = 0;
+  o.time_s = 2;
+  o.trials = 1;
+  o.max_speed_mps = 2;
+  o.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  o.max_motor_torque_nm = std::numeric_limits<double>::infinity();
+  o.max_energy_gain = std::numeric_limits<double>::infinity();
+  const SimModel model = compile(whip, place(whip), o);
+  ASSERT_EQ(model.bodies.size(), 2u);
+  const std::string tip = "body " + std::to_string(1 - model.head_body) + " speed ";
+  for (Engine e : {Engine::Ode, Engine::Mujoco}) {
+    o.engine = e;
+    const SimResult r = simulate(whip, o);
+    EXPECT_FALSE(r.valid) << to_string(e);
+    EXPECT_NE(r.reason.find(tip), std::string::npos) << to_string(e) << ": " << r.reason;
+  }
+}
+
+}  // namespace
+}  // namespace adam

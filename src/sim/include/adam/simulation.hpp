@@ -82,6 +82,15 @@ struct SimulationOptions {
   Stepper stepper = Stepper::Exact;  ///< the exact LCP (was QuickStep: its champions did not survive the exact solver)
   Engine engine = Engine::Ode;      ///< which engine runs the evaluation (ODE's settings above apply to ODE only)
   MujocoIntegrator mujoco_integrator = MujocoIntegrator::Implicit;  ///< MuJoCo's integrator (engine mujoco)
+  /// ODE's exact solver: each body's contacts with the flat ground reduced to at most 4 points
+  /// that span its support (the deepest, then the largest area), same friction (the default
+  /// since issue 28: half the cost for robots that lie on the ground, fidelity kept, and the
+  /// exact solver's energy leak gone); false: every contact ODE gives, up to max_contacts per
+  /// cube (the old physics). QuickStep (and so --legacy-physics) always keeps every contact.
+  /// Not for terrains' heightfields or contacts between bodies (docs/simulation.md, "Ground
+  /// contacts"). The MPI wire format and settings.json carry it; a settings.json without it
+  /// (a run made before) resumes with every contact, the physics it was made with.
+  bool reduce_ground_contacts = true;
   int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
   std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator
