@@ -47,7 +47,9 @@ MPIRUN=(mpirun --oversubscribe --mca btl self,vader,tcp)
 # Small, quick generations (about 5 s for the whole run on one core).
 # The farm is what is tested here, not the physics: the old single-run physics keeps a run
 # short, and 2 trials per evaluation make the trials travel over the wire.
-ARGS=(--pop 30 --generations 40 --seed 3 --time 10 --legacy-physics --trials 2 --quiet --no-report)
+# The seed's GA (--mutate all --invalid random) evaluates most of its population every
+# generation, which keeps the farm busy (the default GA evaluates only its few children).
+ARGS=(--pop 30 --generations 40 --seed 3 --time 10 --legacy-physics --trials 2 --mutate all --invalid random --quiet --no-report)
 
 fail() {
   echo "mpi_test $CASE: FAILED: $*" >&2
