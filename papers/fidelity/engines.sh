@@ -10,17 +10,8 @@ cd "$(dirname "$0")/../.."
 ADAM=${ADAM:-build/adam}
 OUT=${OUT:-papers/fidelity/results}
 mkdir -p "$OUT"
-R="data/worm.adam data/snake.adam
-   papers/fidelity/robots/champion_demo_seed1.adam
-   papers/fidelity/robots/champion_min_seed21.adam papers/fidelity/robots/champion_min_seed22.adam
-   papers/fidelity/robots/champion_min_seed23.adam papers/fidelity/robots/champion_min_seed24.adam
-   papers/evolution/results_min/seed1/best.adam papers/evolution/results_min/seed2/best.adam
-   papers/evolution/results_min/seed3/best.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed1.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed2.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed3.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed4.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed5.adam"
+# The committed champions (one list for the fidelity scripts).
+R="data/worm.adam data/snake.adam $(cat papers/fidelity/champions.txt)"
 CSV="$OUT/engines.csv"
 echo "robot,score_m,ode_heldout_median_m,mujoco_heldout_median_m,mujoco_over_ode,mujoco_retention,mujoco_valid,trustworthy" > "$CSV.tmp"
 for f in $R; do

@@ -11,17 +11,8 @@ cd "$(dirname "$0")/../.."
 ADAM=${ADAM:-build/adam}
 OUT=${OUT:-papers/fidelity/results}
 mkdir -p "$OUT"
-R="$(ls data/*.adam)
-   papers/fidelity/robots/champion_demo_seed1.adam
-   papers/fidelity/robots/champion_min_seed21.adam papers/fidelity/robots/champion_min_seed22.adam
-   papers/fidelity/robots/champion_min_seed23.adam papers/fidelity/robots/champion_min_seed24.adam
-   papers/evolution/results_min/seed1/best.adam papers/evolution/results_min/seed2/best.adam
-   papers/evolution/results_min/seed3/best.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed1.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed2.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed3.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed4.adam
-   papers/refinement/results_protocol_k8/quad_phase_trialseed5.adam"
+# The committed champions (one list for the fidelity scripts).
+R="$(ls data/*.adam) $(cat papers/fidelity/champions.txt)"
 for MODE in all reduced; do
   CSV="$OUT/ground_contacts_$MODE.csv"
   echo "robot,score_m,heldout_median_m,dt2_median_m,dt4_median_m,min_retention,ground_work_j,motor_work_j,trustworthy,mujoco_median_m,wall_s" > "$CSV.tmp"
