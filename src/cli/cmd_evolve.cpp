@@ -134,7 +134,8 @@ int run_evolve(int argc, char** argv) {
   auto* gen_opt = app.add_option("--generations", generations, "generations after the initial population (with --resume: in all)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--algorithm", s.search.algorithm,
-                 "search algorithm: ga (the seed's tree GA), random (random sampling: the baseline), map-elites "
+                 "search algorithm: ga (the tree GA; --mutate all --invalid random make it the seed's), random (random "
+                 "sampling: the baseline), map-elites "
                  "(an archive of the best robot of each morphology) or afpo (age-fitness Pareto optimisation); "
                  "docs/quality-diversity.md")
       ->check(CLI::IsMember(search_algorithm_names()))->capture_default_str();
