@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "adam/descriptors.hpp"
+#include "adam/morphology.hpp"
 #include "adam/placement.hpp"
 #include "adam/script.hpp"
 #include "adam/viewer.hpp"
@@ -353,8 +354,15 @@ std::optional<ArchiveMap> read_archive_map(const std::string& dir) {
     a.qd_score = j.at("qd_score").get<double>();
     a.qd_score_held_out = j.at("qd_score_held_out").get<double>();
     a.coverage = j.at("coverage").get<double>();
-    for (const json& x : j.at("layout"))
-      a.axes.push_back({x.at("name").get<std::string>(), x.at("lo").get<double>(), x.at("hi").get<double>(), x.value("bins", 0)});
+    if (j.contains("layout")) {
+      for (const json& x : j.at("layout"))
+        a.axes.push_back({x.at("name").get<std::string>(), x.at("lo").get<double>(), x.at("hi").get<double>(), x.value("bins", 0)});
+    } else {  // archives written before the layout was recorded: each feature's own range and bins
+      for (const std::string& name : j.at("features").get<std::vector<std::string>>()) {
+        const MorphologyFeatureInfo& f = morphology_feature_table()[morphology_feature_index(name)];
+        a.axes.push_back({f.name, f.lo, f.hi, a.kind == "grid" ? f.default_bins : 0});
+      }
+    }
     std::string line;
     if (!std::getline(csv, line)) return std::nullopt;
     const std::vector<std::string> header = split_csv_line(line);
