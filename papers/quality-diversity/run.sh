@@ -7,7 +7,8 @@
 #   EVALS=1000 POP=60 SEEDS="101 102" METHODS="random ga map-elites" OUT=papers/quality-diversity/pilot \
 #     papers/quality-diversity/run.sh [extra adam evolve options, e.g. --terrain rough:0.6]
 #
-# Methods: random, ga (the seed's settings), ga-retry (--invalid retry), ga-mut05 (--mut 0.05),
+# Methods: random, ga (the seed's GA: --mutate all --invalid random, the defaults before the
+# pilot), ga-retry (--invalid retry alone), ga-mut05 (--mut 0.05 alone),
 # ga-children (--mutate children --invalid retry: parents survive unmutated), ga-children-random
 # (--mutate children alone), afpo (age-fitness Pareto),
 # map-elites (grid over modules x limbs), map-elites-cvt (CVT, 5 features, 200 cells).
@@ -23,9 +24,9 @@ THREADS="${THREADS:-2}"
 options_of() {
   case "$1" in
     random) echo "--algorithm random" ;;
-    ga) echo "--algorithm ga" ;;
-    ga-retry) echo "--algorithm ga --invalid retry" ;;
-    ga-mut05) echo "--algorithm ga --mut 0.05" ;;
+    ga) echo "--algorithm ga --mutate all --invalid random" ;;
+    ga-retry) echo "--algorithm ga --mutate all --invalid retry" ;;
+    ga-mut05) echo "--algorithm ga --mutate all --invalid random --mut 0.05" ;;
     ga-children) echo "--algorithm ga --mutate children --invalid retry" ;;
     ga-children-random) echo "--algorithm ga --mutate children --invalid random" ;;
     afpo) echo "--algorithm afpo" ;;
