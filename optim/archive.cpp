@@ -145,8 +145,14 @@ std::int64_t MorphologyArchive::cell_of(const std::vector<double>& f) const {
 
 bool MorphologyArchive::insert(std::vector<Elite>& elites, const Individual& ind, std::int64_t evaluation) const {
   if (!ind.evaluated || !ind.valid || !std::isfinite(ind.fitness)) return false;
+  return insert(elites, ind, evaluation, features(ind.robot));
+}
+
+bool MorphologyArchive::insert(std::vector<Elite>& elites, const Individual& ind, std::int64_t evaluation,
+                               std::vector<double> f) const {
+  if (!ind.evaluated || !ind.valid || !std::isfinite(ind.fitness)) return false;
   Elite e;
-  e.features = features(ind.robot);
+  e.features = std::move(f);
   e.cell = cell_of(e.features);
   auto it = std::lower_bound(elites.begin(), elites.end(), e.cell, [](const Elite& a, std::int64_t c) { return a.cell < c; });
   if (it != elites.end() && it->cell == e.cell && !(ind.fitness > it->individual.fitness)) return false;

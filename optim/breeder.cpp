@@ -93,7 +93,10 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
     ind.head_end = r.head_end;
     ind.state_hash = r.state_hash;
     const std::int64_t number = m_pop.evaluations + static_cast<std::int64_t>(k) + 1;
-    if (m_ctx.archive) m_ctx.archive->insert(m_pop.archive, ind, number);
+    // The robot is placed once for both the archive and the record of its cell.
+    std::vector<double> features;
+    if (m_ctx.archive) features = m_ctx.archive->features(ind.robot);
+    if (m_ctx.archive) m_ctx.archive->insert(m_pop.archive, ind, number, features);
     if (m_ctx.records) {
       EvaluationRecord rec;
       rec.evaluation = number;
@@ -102,7 +105,7 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
       rec.fitness = ind.fitness;
       rec.distance_m = ind.distance_m;
       rec.modules = static_cast<int>(ind.robot.size());
-      if (m_ctx.archive) rec.cell = m_ctx.archive->cell_of(m_ctx.archive->features(ind.robot));
+      if (m_ctx.archive) rec.cell = m_ctx.archive->cell_of(features);
       m_ctx.records->push_back(rec);
     }
   }

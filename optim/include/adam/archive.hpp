@@ -64,6 +64,9 @@ class MorphologyArchive {
   /// Places a valid, evaluated individual (found as the run's evaluation number
   /// `evaluation`) in `elites` (kept sorted by cell). Returns true when it became an elite.
   bool insert(std::vector<Elite>& elites, const Individual& ind, std::int64_t evaluation) const;
+  /// The same with the robot's features(ind.robot) already computed.
+  bool insert(std::vector<Elite>& elites, const Individual& ind, std::int64_t evaluation,
+              std::vector<double> features) const;
 
   /// Sum over the elites of max(0, score - qd_offset), score being the fitness or, with
   /// held_out, the held-out median.
