@@ -50,7 +50,9 @@ def read_run(d):
     n = len(ev)
     return {
         "held_out": float(row["best_held_out"]),
-        "training": float(row["best"]),
+        # log.csv's best is the generation's population's best: for map-elites and random
+        # the generation's new robots, so the run's training best is the maximum over rows.
+        "training": best,
         "evaluations": int(row["evaluations"]),
         "qd": arch["qd_score"],
         "qd_held_out": arch["qd_score_held_out"],
