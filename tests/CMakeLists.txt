@@ -48,6 +48,10 @@ add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_export_test
 find_program(ADAM_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME cli_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_suite_test.sh $<TARGET_FILE:adam>
                                 ${PROJECT_SOURCE_DIR}/data ${ADAM_SCIPY_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/suite_recompute.py)
+# papers/quality-diversity/figures.py: the study's SVG figures from the pilot's runs, well-formed,
+# one series per method (standard library only; no build of adam needed, ~2 s).
+add_test(NAME papers_qd_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/papers/qd_figures_test.sh ${ADAM_SCIPY_PYTHON}
+                                        ${PROJECT_SOURCE_DIR}/papers/quality-diversity)
 # adam evolve's search algorithms: --algorithm, --evals never exceeded, the archive's files.
 add_test(NAME cli_search COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_search_test.sh $<TARGET_FILE:adam>
                                  ${PROJECT_SOURCE_DIR}/data)
