@@ -1,5 +1,6 @@
 #include "detail/breeder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -71,6 +72,7 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
     }
   }
   m_pop.evaluated_last = static_cast<std::int64_t>(batch.size());
+  m_entered.assign(m_pop.individuals.size(), false);
   if (batch.empty()) return left;
   const std::vector<SimResult> results = m_ctx.problem.evaluate(batch);
   if (results.size() != batch.size())
@@ -96,7 +98,7 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
     // The robot is placed once for both the archive and the record of its cell.
     std::vector<double> features;
     if (m_ctx.archive) features = m_ctx.archive->features(ind.robot);
-    if (m_ctx.archive) m_ctx.archive->insert(m_pop.archive, ind, number, features);
+    if (m_ctx.archive) m_entered[idx[k]] = m_ctx.archive->insert(m_pop.archive, ind, number, features);
     if (m_ctx.records) {
       EvaluationRecord rec;
       rec.evaluation = number;
@@ -126,19 +128,29 @@ void Breeder::finish() {
   }
 }
 
-RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate, bool* fell_back) {
+RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate, bool* fell_back,
+                       const std::vector<double>* cumulative, std::size_t* first_parent) {
   constexpr int kMutationTries = 1000;  // per attempt, until the mutation changes the robot
   if (fell_back) *fell_back = false;
   if (pool.empty()) {
     if (fell_back) *fell_back = true;
     return b.random_individual();
   }
+  if (cumulative && cumulative->size() != pool.size())
+    throw std::invalid_argument("varied_child: expected one weight per robot of the pool, got " +
+                                std::to_string(cumulative->size()) + " for " + std::to_string(pool.size()));
   const int size = static_cast<int>(pool.size());
+  auto draw = [&]() -> std::size_t {
+    if (!cumulative) return static_cast<std::size_t>(b.rng().below(size));
+    const double u = b.rng().uniform01() * cumulative->back();
+    const auto it = std::upper_bound(cumulative->begin(), cumulative->end(), u);
+    return std::min(static_cast<std::size_t>(it - cumulative->begin()), pool.size() - 1);
+  };
   for (int a = 0; a < b.settings().max_attempts; ++a) {
-    RobotSpec r = *pool[static_cast<std::size_t>(b.rng().below(size))];
+    const std::size_t first = draw();
+    RobotSpec r = *pool[first];
     if (b.rng().bernoulli(crossover_rate))
-      r = crossover(r, *pool[static_cast<std::size_t>(b.rng().below(size))], b.rng(), b.operators(),
-                    b.population().name_counter);
+      r = crossover(r, *pool[draw()], b.rng(), b.operators(), b.population().name_counter);
     bool changed = false;
     for (int t = 0; t < kMutationTries && !changed; ++t) {
       RobotSpec m = r;
@@ -147,7 +159,10 @@ RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, do
         changed = true;
       }
     }
-    if (changed && b.passes(r)) return r;
+    if (changed && b.passes(r)) {
+      if (first_parent) *first_parent = first;
+      return r;
+    }
   }
   if (fell_back) *fell_back = true;
   return b.random_individual();

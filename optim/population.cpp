@@ -119,7 +119,11 @@ std::string population_to_json(const Population& pop) {
   if (!pop.archive.empty()) {
     json a = json::array();
     for (const Elite& e : pop.archive)
-      a.push_back({{"cell", e.cell}, {"features", e.features}, {"evaluation", e.evaluation}, {"individual", individual_json(e.individual)}});
+      a.push_back({{"cell", e.cell},
+                   {"features", e.features},
+                   {"evaluation", e.evaluation},
+                   {"curiosity", e.curiosity},
+                   {"individual", individual_json(e.individual)}});
     j["archive"] = a;
   }
   return j.dump(1);
@@ -147,6 +151,7 @@ Population population_from_json(const std::string& text) {
         e.cell = a.at("cell").get<std::int64_t>();
         e.features = a.at("features").get<std::vector<double>>();
         e.evaluation = a.at("evaluation").get<std::int64_t>();
+        e.curiosity = a.value("curiosity", 0.0);  // absent before curiosity selection
         e.individual = individual_from(a.at("individual"));
         pop.archive.push_back(std::move(e));
       }

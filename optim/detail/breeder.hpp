@@ -37,6 +37,9 @@ class Breeder {
   /// them, in index order. Each valid result is placed in the archive. Returns the indices
   /// left unevaluated by the budget.
   std::vector<std::size_t> evaluate_pending();
+  /// Whether individual i of the population entered the archive (a new cell or a better
+  /// elite) in the last evaluate_pending().
+  bool entered_archive(std::size_t i) const { return i < m_entered.size() && m_entered[i]; }
   /// End of a generation: the engine's state, the counts, the best so far.
   void finish();
 
@@ -46,14 +49,19 @@ class Breeder {
   Population& m_pop;
   Rng m_rng;
   InvalidCounts m_counts;
+  std::vector<bool> m_entered;
 };
 
-/// A valid child of parents drawn uniformly from `pool` (crossed with a second one with
-/// probability crossover_rate), mutated until it differs; a random robot when the pool is
-/// empty or settings().max_attempts attempts all failed the gate (then *fell_back is set
-/// when given).
+/// A valid child of parents drawn from `pool` (crossed with a second one with probability
+/// crossover_rate), mutated until it differs; a random robot when the pool is empty or
+/// settings().max_attempts attempts all failed the gate (then *fell_back is set when given).
+/// Parents are drawn uniformly, or with `cumulative` (the running sums of one positive
+/// weight per robot of the pool) in proportion to the weights. *first_parent, when given,
+/// receives the pool index of the (first) parent of the child returned (unchanged on a
+/// fall-back).
 RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate,
-                       bool* fell_back = nullptr);
+                       bool* fell_back = nullptr, const std::vector<double>* cumulative = nullptr,
+                       std::size_t* first_parent = nullptr);
 
 /// A new individual of generation `born`, not evaluated.
 Individual fresh(RobotSpec robot, std::int64_t born);

@@ -19,13 +19,14 @@ class RandomSearch : public SearchAlgorithm {
 class MapElites : public SearchAlgorithm {
  public:
   /// Throws std::invalid_argument for a frozen structure.
-  MapElites(GaSettings ga, double crossover_rate);
+  MapElites(GaSettings ga, double crossover_rate, bool curiosity = false);
   Population initial_population(const SearchContext& ctx, std::uint64_t seed) const override;
   Population evolve(Population pop, const SearchContext& ctx) const override;
 
  private:
   TreeGA m_ga;
   double m_crossover_rate;
+  bool m_curiosity;
 };
 
 class AgeFitnessPareto : public SearchAlgorithm {

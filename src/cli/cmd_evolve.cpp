@@ -154,6 +154,10 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--cells", s.archive.cells, "cvt: number of cells")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--crossover-rate", s.search.crossover_rate, "map-elites, afpo: chance a child crosses two parents")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--selection", s.search.selection,
+                 "map-elites: parents drawn from the archive uniformly, or by curiosity (elites whose children "
+                 "entered the archive more often)")
+      ->check(CLI::IsMember({"uniform", "curiosity"}))->capture_default_str();
   app.add_option("--qd-offset", s.archive.qd_offset,
                  "subtracted from each elite's fitness in the QD-score (0 suits distance and efficiency, which are "
                  "never negative)")

@@ -37,6 +37,13 @@ check "the same run again gives the same archive" 0 "$ADAM" evolve --algorithm m
   --features modules,limbs,symmetry --evals 8 --pop 4 "${FAST[@]}" --out cvt2
 ok "cvt runs are reproducible" cmp -s cvt/archive.csv cvt2/archive.csv
 
+check "map-elites with curiosity selection" 0 "$ADAM" evolve --algorithm map-elites --selection curiosity --evals 12 --pop 4 \
+  --seed 3 "${FAST[@]}" --out curious
+contains "settings.json records the selection" curious/settings.json '"selection": "curiosity"'
+contains "the checkpoint keeps each elite's curiosity" curious/checkpoint.json '"curiosity"'
+check "an unknown selection" 2 "$ADAM" evolve --algorithm map-elites --selection fittest "${FAST[@]}" --out sel
+contains "unknown selection: names the choices" "$T/err" "curiosity"
+
 # A finished budget is extended by --resume --evals; when the first budget ended with a whole
 # generation (12 = 3 x 4), the longer run equals one made whole.
 check "a budget of whole generations" 0 "$ADAM" evolve --algorithm map-elites --evals 12 --pop 4 --seed 3 "${FAST[@]}" --out part
@@ -45,6 +52,7 @@ contains "resume --evals: the new budget is spent" "$T/out" '"evaluations": 22,'
 check "the whole budget at once" 0 "$ADAM" evolve --algorithm map-elites --evals 22 --pop 4 --seed 3 "${FAST[@]}" --out whole
 ok "extended budget = whole budget (archive)" cmp -s part/archive.csv whole/archive.csv
 ok "extended budget = whole budget (evaluations)" cmp -s part/evaluations.csv whole/evaluations.csv
+ok "curiosity selection changes the run" sh -c '! cmp -s curious/evaluations.csv whole/evaluations.csv'
 check "resume of a spent budget" 0 "$ADAM" evolve --resume whole --quiet --no-report
 contains "a spent budget says how to go on" "$T/err" "--evals) continues it"
 

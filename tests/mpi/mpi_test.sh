@@ -7,7 +7,7 @@
 #   equals_local            adam evolve --mpi at 3 ranks, 1 rank (mpirun -np 1) and as a singleton
 #                           equals the local run bit for bit (log.csv without its two wall-clock
 #                           columns, best files, population/, checkpoint.json without wall_s)
-#   search_equals_local     adam evolve --algorithm map-elites and afpo with --evals over MPI at 3
+#   search_equals_local     adam evolve --algorithm map-elites (uniform and curiosity) and afpo with --evals over MPI at 3
 #                           ranks equal the local runs: the same run files, archive.csv and
 #                           evaluations.csv
 #   worker_killed           SIGKILL of rank 2 mid-run under plain mpirun: mpirun ends the job,
@@ -104,8 +104,9 @@ reference() { "$ADAM" evolve "${ARGS[@]}" --threads 2 --out ref >ref.out 2>&1 ||
 
 case "$CASE" in
 search_equals_local)
-  for a in map-elites afpo; do
-    S=(--algorithm "$a" --evals 90 --pop 15 --seed 5 --time 10 --legacy-physics --trials 2 --quiet --no-report)
+  for a in map-elites afpo curiosity; do
+    if [ "$a" = curiosity ]; then S=(--algorithm map-elites --selection curiosity); else S=(--algorithm "$a"); fi
+    S+=(--evals 90 --pop 15 --seed 5 --time 10 --legacy-physics --trials 2 --quiet --no-report)
     "$ADAM" evolve "${S[@]}" --threads 2 --out "ref-$a" >"ref-$a.out" 2>&1 || fail "the local $a run failed"
     timeout -k 10 120 "${MPIRUN[@]}" -np 3 "$ADAM" evolve "${S[@]}" --threads 1 --mpi --out "np3-$a" >"np3-$a.out" 2>&1 ||
       fail "mpirun -np 3 $a failed (exit $?)"

@@ -40,13 +40,33 @@ GaSettings small_ga() {
   return s;
 }
 
-/// One algorithm on the fake problem with the default archive and no budget.
-struct FakeSearch {
-  explicit FakeSearch(const std::string& name) {
+/// Every algorithm, and map-elites once more with curiosity selection.
+std::vector<SearchSettings> every_search() {
+  std::vector<SearchSettings> all;
+  for (const std::string& name : search_algorithm_names()) {
     SearchSettings s;
     s.algorithm = name;
-    algorithm = make_search_algorithm(s, small_ga());
+    all.push_back(s);
   }
+  SearchSettings curious;
+  curious.algorithm = "map-elites";
+  curious.selection = "curiosity";
+  all.push_back(curious);
+  return all;
+}
+
+std::string label(const SearchSettings& s) { return s.algorithm + (s.selection == "uniform" ? "" : "-" + s.selection); }
+
+SearchSettings named(const std::string& name) {
+  SearchSettings s;
+  s.algorithm = name;
+  return s;
+}
+
+/// One algorithm on the fake problem with the default archive and no budget.
+struct FakeSearch {
+  explicit FakeSearch(const std::string& name) : FakeSearch(named(name)) {}
+  explicit FakeSearch(const SearchSettings& s) { algorithm = make_search_algorithm(s, small_ga()); }
   RobotProblem problem = fake_problem();
   MorphologyArchive archive{ArchiveSettings{}, 1.0};
   SearchContext ctx{problem, &archive, 0};
@@ -138,15 +158,13 @@ TEST(Archive, SettingsAreChecked) {
 }
 
 TEST(SearchAlgorithms, NoAlgorithmExceedsItsBudget) {
-  for (const std::string& name : search_algorithm_names()) {
+  for (const SearchSettings& s : every_search()) {
     for (std::int64_t budget : {10, 17, 43}) {
-      SCOPED_TRACE(name + " budget " + std::to_string(budget));
+      SCOPED_TRACE(label(s) + " budget " + std::to_string(budget));
       std::int64_t simulated = 0;
       const RobotProblem problem = fake_problem(&simulated);
       const MorphologyArchive archive(ArchiveSettings{}, 1.0);
       const SearchContext ctx{problem, &archive, budget};
-      SearchSettings s;
-      s.algorithm = name;
       const auto algo = make_search_algorithm(s, small_ga());
       Population pop = algo->initial_population(ctx, 5);
       for (int g = 0; g < 30; ++g) pop = algo->evolve(std::move(pop), ctx);
@@ -162,9 +180,9 @@ TEST(SearchAlgorithms, NoAlgorithmExceedsItsBudget) {
 }
 
 TEST(SearchAlgorithms, SameSeedSameRun) {
-  for (const std::string& name : search_algorithm_names()) {
-    SCOPED_TRACE(name);
-    FakeSearch f(name);
+  for (const SearchSettings& s : every_search()) {
+    SCOPED_TRACE(label(s));
+    FakeSearch f(s);
     const SearchContext& ctx = f.ctx;
     const auto& algo = f.algorithm;
     auto run = [&](std::uint64_t seed) {
@@ -210,6 +228,32 @@ TEST(SearchAlgorithms, MapElitesOnlyEverImprovesItsArchive) {
   EXPECT_FALSE(r.archive.empty());
 }
 
+TEST(SearchAlgorithms, CuriosityRewardsTheParentsOfNewElitesAndSurvivesACheckpoint) {
+  SearchSettings curious = named("map-elites");
+  curious.selection = "curiosity";
+  FakeSearch me(curious), uniform("map-elites");
+  Population pop = me.algorithm->initial_population(me.ctx, 8);
+  Population upop = uniform.algorithm->initial_population(uniform.ctx, 8);
+  EXPECT_EQ(pop, upop);  // generation 0 is random robots either way
+  for (int g = 0; g < 12; ++g) {
+    pop = me.algorithm->evolve(std::move(pop), me.ctx);
+    upop = uniform.algorithm->evolve(std::move(upop), uniform.ctx);
+  }
+  const auto by_curiosity = [](const Elite& a, const Elite& b) { return a.curiosity < b.curiosity; };
+  const auto [least, most] = std::minmax_element(pop.archive.begin(), pop.archive.end(), by_curiosity);
+  EXPECT_GE(most->curiosity, 1.0);    // some elite's child entered the archive
+  EXPECT_LE(least->curiosity, -0.5);  // some elite's child did not
+  for (const Elite& e : upop.archive) EXPECT_EQ(e.curiosity, 0.0);  // uniform selection keeps no score
+  EXPECT_NE(pop.archive, upop.archive);
+  EXPECT_EQ(population_from_json(population_to_json(pop)), pop);
+  EXPECT_THROW(make_search_algorithm([] {
+                 SearchSettings s = named("map-elites");
+                 s.selection = "fittest";
+                 return s;
+               }(), small_ga()),
+               std::invalid_argument);
+}
+
 TEST(SearchAlgorithms, AgeFitnessParetoKeepsTheNewcomerAndTheFittest) {
   FakeSearch af("afpo");
   const SearchContext& ctx = af.ctx;
@@ -232,12 +276,12 @@ TEST(SearchAlgorithms, AgeFitnessParetoKeepsTheNewcomerAndTheFittest) {
   }
 }
 
-RunSettings small_run(const std::string& algorithm) {
+RunSettings small_run(const SearchSettings& search) {
   RunSettings s;
   s.ga = small_ga();
   s.ga.population_size = 6;
   s.ga.replace = 2;
-  s.search.algorithm = algorithm;
+  s.search = search;
   s.simulation.time_s = 1.0;
   s.generations = std::numeric_limits<std::int64_t>::max();
   s.max_evaluations = 40;
@@ -247,12 +291,13 @@ RunSettings small_run(const std::string& algorithm) {
 }
 
 TEST(SearchAlgorithms, EveryAlgorithmResumesBitIdenticallyAndWritesItsArchive) {
-  for (const std::string& name : search_algorithm_names()) {
+  for (const SearchSettings& search : every_search()) {
+    const std::string name = label(search);
     SCOPED_TRACE(name);
     const fs::path whole = test::fresh_dir("search_whole_" + name), split = test::fresh_dir("search_split_" + name);
     RunControl c;
     c.out_dir = whole.string();
-    const RunResult a = run_evolution(small_run(name), c);
+    const RunResult a = run_evolution(small_run(search), c);
     ASSERT_FALSE(a.interrupted);
     EXPECT_EQ(a.population.evaluations, 40);
 
@@ -263,7 +308,7 @@ TEST(SearchAlgorithms, EveryAlgorithmResumesBitIdenticallyAndWritesItsArchive) {
     cut.on_generation = [&stop](const ProgressReport& p) {
       if (p.stats.generation == 2) stop = true;
     };
-    const RunResult half = run_evolution(small_run(name), cut);
+    const RunResult half = run_evolution(small_run(search), cut);
     EXPECT_TRUE(half.interrupted);
     RunControl go;
     const RunResult b = resume_evolution(split.string(), std::nullopt, 1, go);  // and with one worker

@@ -45,6 +45,9 @@ struct Elite {
   std::int64_t evaluation = 0;      ///< the run's evaluation that found it, from 1
   bool held_out_scored = false;     ///< held_out below is set (after the run)
   double held_out = 0.0;            ///< median score on the held-out trials
+  /// map-elites --selection curiosity (Cully and Demiris 2018): +1 for each child of this
+  /// elite that entered the archive, -0.5 for each that did not; 0 for a new elite.
+  double curiosity = 0.0;
 
   friend bool operator==(const Elite&, const Elite&) = default;
 };

@@ -8,7 +8,8 @@
 //               baseline every method must beat at equal evaluations.
 //   map-elites  MAP-Elites (Mouret and Clune 2015) over the morphology archive
 //               (archive.hpp): each generation makes `population_size` children, each from
-//               an elite drawn uniformly from the archive, crossed with a second uniform
+//               an elite drawn from the archive (uniformly, or by curiosity: elites whose
+//               children entered the archive are drawn more often), crossed with a second
 //               elite with probability `crossover_rate`, then mutated until it differs;
 //               the population is the generation's children.
 //   afpo        age-fitness Pareto optimisation (Schmidt and Lipson 2011; age_fitness.cpp):
@@ -58,6 +59,10 @@ struct SearchContext {
 struct SearchSettings {
   std::string algorithm = "ga";  ///< a name of search_algorithm_names()
   double crossover_rate = 0.5;   ///< map-elites: chance a child is a crossover of two elites
+  /// map-elites: how parents are drawn from the archive: "uniform" (every elite alike) or
+  /// "curiosity" (in proportion to the elite's curiosity, Elite::curiosity, shifted so the
+  /// least curious elite weighs 1).
+  std::string selection = "uniform";
 
   /// Empty when usable, otherwise "field: expected X, got Y".
   std::string check() const;
