@@ -2,7 +2,9 @@
 # Runs the study of papers/quality-diversity/README.md: each method of METHODS on each seed
 # at an equal budget of evaluations, one `adam evolve` folder per run (OUT/METHOD/seedS).
 # Resumable: a complete run (archive.json written) is skipped, an interrupted one resumed,
-# so the same command continues a study stopped by Ctrl-C or a reboot. Niced.
+# so the same command continues a study stopped by Ctrl-C or a reboot. Niced. A complete
+# run's checkpoint.json and population/ are deleted (KEEP=1 keeps them): they are 60 % of a
+# run folder and only `--resume DIR --evals N`, extending a budget, needs them.
 #
 #   EVALS=1000 POP=60 SEEDS="101 102" METHODS="random ga map-elites" OUT=papers/quality-diversity/pilot \
 #     papers/quality-diversity/run.sh [extra adam evolve options, e.g. --terrain rough:0.6]
@@ -54,6 +56,7 @@ for s in $SEEDS; do
       nice "$ADAM" evolve $(options_of "$m") --evals "$EVALS" --pop "$POP" --seed "$s" --threads "$THREADS" \
         --out "$dir" --quiet --no-report "$@" >/dev/null
     fi
+    if [ "${KEEP:-0}" != 1 ]; then rm -rf "$dir/checkpoint.json" "$dir/population"; fi
   done
 done
 echo "done: $OUT"
