@@ -48,7 +48,12 @@ def read_run(d):
     top = max((e for e in ev if e["valid"] == "1"), key=lambda e: (float(e["fitness"]), -int(e["evaluation"])), default=None)
     modules = int(top["modules"]) if top else math.nan
     n = len(ev)
+    trustworthy = math.nan
+    if os.path.exists(os.path.join(d, "fidelity.json")):
+        with open(os.path.join(d, "fidelity.json")) as f:
+            trustworthy = 1.0 if json.load(f).get("trustworthy") else 0.0
     return {
+        "trustworthy": trustworthy,
         "held_out": float(row["best_held_out"]),
         # log.csv's best is the generation's population's best: for map-elites and random
         # the generation's new robots, so the run's training best is the maximum over rows.
@@ -103,8 +108,8 @@ def main():
     print(f"# {out}: medians over seeds [quartiles]; tests against {base} (Mann-Whitney, Holm per measure)\n")
     print("| method | runs | evaluations | held-out best (m) | training best (m) | modules of best | best found at gen | "
           "QD-score training | QD-score held-out | coverage | evals on robots < 2 m | evals invalid in sim | "
-          "self-intersecting children per run |")
-    print("|" + "---|" * 13)
+          "self-intersecting children per run | champions trustworthy |")
+    print("|" + "---|" * 14)
     for m, rs in runs.items():
         v = list(rs.values())
         def med(k, fmt="{:.2f}"):
@@ -113,7 +118,8 @@ def main():
         print(f"| {m} | {len(v)} | {int(np.median([r['evaluations'] for r in v]))} | {med('held_out')} | {med('training')} | "
               f"{med('modules_best', '{:.0f}')} | {med('best_generation', '{:.0f}')} | {med('qd', '{:.0f}')} | "
               f"{med('qd_held_out', '{:.0f}')} | {med('coverage', '{:.3f}')} | {med('stuck_share', '{:.2f}')} | "
-              f"{med('invalid_sim_share', '{:.3f}')} | {med('intersections', '{:.0f}')} |")
+              f"{med('invalid_sim_share', '{:.3f}')} | {med('intersections', '{:.0f}')} | "
+              f"{sum(1 for r in v if r['trustworthy'] == 1.0)} of {len(v)} |")
     print()
     print("| measure | method | median | baseline median | ratio | p | Holm p | A12 |")
     print("|---|---|---|---|---|---|---|---|")
@@ -129,6 +135,25 @@ def main():
         for (m, mx, mb, a), p, hp in zip(rows, ps, holm(ps)):
             ratio = mx / mb if mb else math.nan
             print(f"| {label} | {m} | {mx:.3f} | {mb:.3f} | {ratio:.2f} | {p:.3g} | {hp:.3g} | {a:.2f} |")
+    # The issue's second goal: MAP-Elites against the GAs' evaluated robots placed in the same
+    # archive (every run fills it), on the held-out QD-score, coverage and the best robot.
+    qd_methods = [m for m in runs if m.startswith("map-elites")]
+    ga_methods = [m for m in runs if m.startswith("ga")]
+    if qd_methods and ga_methods:
+        print()
+        print("| measure | MAP-Elites | GA | MAP-Elites median | GA median | ratio | p | Holm p | A12 |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for key, label in [("qd_held_out", "held-out QD-score"), ("coverage", "coverage"), ("held_out", "held-out best (m)")]:
+            pairs = [(q, g) for q in qd_methods for g in ga_methods]
+            ps, rows = [], []
+            for q, g in pairs:
+                x = [r[key] for r in runs[q].values()]
+                y = [r[key] for r in runs[g].values()]
+                ps.append(mannwhitneyu(x, y, alternative="two-sided").pvalue)
+                rows.append((q, g, np.median(x), np.median(y), a12(x, y)))
+            for (q, g, mx, my, a), p, hp in zip(rows, ps, holm(ps)):
+                ratio = mx / my if my else math.nan
+                print(f"| {label} | {q} | {g} | {mx:.3f} | {my:.3f} | {ratio:.2f} | {p:.3g} | {hp:.3g} | {a:.2f} |")
 
 
 if __name__ == "__main__":
