@@ -14,6 +14,19 @@ namespace {
 
 constexpr int kMaxRandomAttempts = 10000;
 
+/// Mutates r until the mutation changes it (at most 1000 tries); false if it never did.
+bool mutate_until_changed(Breeder& b, RobotSpec& r) {
+  constexpr int kMutationTries = 1000;
+  for (int t = 0; t < kMutationTries; ++t) {
+    RobotSpec m = r;
+    if (mutate(m, b.rng(), b.operators(), b.population().name_counter)) {
+      r = std::move(m);
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 Breeder::Breeder(const GaSettings& settings, const SearchContext& ctx, Population& pop)
@@ -73,6 +86,7 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
   }
   m_pop.evaluated_last = static_cast<std::int64_t>(batch.size());
   m_entered.assign(m_pop.individuals.size(), false);
+  m_cells.assign(m_pop.individuals.size(), -1);
   if (batch.empty()) return left;
   const std::vector<SimResult> results = m_ctx.problem.evaluate(batch);
   if (results.size() != batch.size())
@@ -98,7 +112,10 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
     // The robot is placed once for both the archive and the record of its cell.
     std::vector<double> features;
     if (m_ctx.archive) features = m_ctx.archive->features(ind.robot);
-    if (m_ctx.archive) m_entered[idx[k]] = m_ctx.archive->insert(m_pop.archive, ind, number, features);
+    if (m_ctx.archive) {
+      m_cells[idx[k]] = m_ctx.archive->cell_of(features);
+      m_entered[idx[k]] = m_ctx.archive->insert(m_pop.archive, ind, number, features);
+    }
     if (m_ctx.records) {
       EvaluationRecord rec;
       rec.evaluation = number;
@@ -107,7 +124,7 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
       rec.fitness = ind.fitness;
       rec.distance_m = ind.distance_m;
       rec.modules = static_cast<int>(ind.robot.size());
-      if (m_ctx.archive) rec.cell = m_ctx.archive->cell_of(features);
+      if (m_ctx.archive) rec.cell = m_cells[idx[k]];
       m_ctx.records->push_back(rec);
     }
   }
@@ -130,7 +147,6 @@ void Breeder::finish() {
 
 RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate, bool* fell_back,
                        const std::vector<double>* cumulative, std::size_t* first_parent) {
-  constexpr int kMutationTries = 1000;  // per attempt, until the mutation changes the robot
   if (fell_back) *fell_back = false;
   if (pool.empty()) {
     if (fell_back) *fell_back = true;
@@ -151,18 +167,27 @@ RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, do
     RobotSpec r = *pool[first];
     if (b.rng().bernoulli(crossover_rate))
       r = crossover(r, *pool[draw()], b.rng(), b.operators(), b.population().name_counter);
-    bool changed = false;
-    for (int t = 0; t < kMutationTries && !changed; ++t) {
-      RobotSpec m = r;
-      if (mutate(m, b.rng(), b.operators(), b.population().name_counter)) {
-        r = std::move(m);
-        changed = true;
-      }
-    }
+    const bool changed = mutate_until_changed(b, r);
     if (changed && b.passes(r)) {
       if (first_parent) *first_parent = first;
       return r;
     }
+  }
+  if (fell_back) *fell_back = true;
+  return b.random_individual();
+}
+
+RobotSpec varied_child_of(Breeder& b, const RobotSpec& parent, const std::vector<const RobotSpec*>& pool,
+                          double crossover_rate, bool* fell_back) {
+  if (fell_back) *fell_back = false;
+  const int size = static_cast<int>(pool.size());
+  for (int a = 0; a < b.settings().max_attempts; ++a) {
+    RobotSpec r = parent;
+    if (size > 0 && b.rng().bernoulli(crossover_rate))
+      r = crossover(r, *pool[static_cast<std::size_t>(b.rng().below(size))], b.rng(), b.operators(),
+                    b.population().name_counter);
+    const bool changed = mutate_until_changed(b, r);
+    if (changed && b.passes(r)) return r;
   }
   if (fell_back) *fell_back = true;
   return b.random_individual();

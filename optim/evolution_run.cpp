@@ -697,6 +697,7 @@ std::string settings_to_json(const RunSettings& s) {
   j["algorithm"] = s.search.algorithm;
   j["crossover_rate"] = s.search.crossover_rate;
   j["selection"] = s.search.selection;
+  j["emitters"] = s.search.emitters;
   j["max_evaluations"] = s.max_evaluations;
   j["archive"] = {{"kind", to_string(s.archive.kind)},
                   {"features", s.archive.features},
@@ -772,6 +773,7 @@ RunSettings settings_from_json(const std::string& text) {
     s.search.algorithm = j.value("algorithm", std::string("ga"));
     s.search.crossover_rate = j.value("crossover_rate", SearchSettings{}.crossover_rate);
     s.search.selection = j.value("selection", std::string("uniform"));  // absent: runs before the option
+    s.search.emitters = j.value("emitters", 0);
     s.max_evaluations = j.value("max_evaluations", std::int64_t{0});
     if (j.contains("archive")) {
       const json& a = j.at("archive");

@@ -8,8 +8,8 @@
 
 namespace adam::detail {
 
-MapElites::MapElites(GaSettings ga, double crossover_rate, bool curiosity)
-    : m_ga(ga), m_crossover_rate(crossover_rate), m_curiosity(curiosity) {
+MapElites::MapElites(GaSettings ga, double crossover_rate, bool curiosity, int emitters)
+    : m_ga(ga), m_crossover_rate(crossover_rate), m_curiosity(curiosity), m_emitters(emitters) {
   if (!ga.operators.mask.structure)
     throw std::invalid_argument("map-elites: expected an evolving structure (its archive is over morphology), got --evolve");
 }
@@ -18,6 +18,16 @@ Population MapElites::initial_population(const SearchContext& ctx, std::uint64_t
   if (!ctx.archive) throw std::invalid_argument("map-elites: expected an archive, got none");
   return m_ga.initial_population(ctx, seed);
 }
+
+namespace {
+
+/// The index of the elite of `cell` in the archive (sorted by cell), or -1.
+std::int64_t elite_index(const std::vector<Elite>& archive, std::int64_t cell) {
+  auto it = std::lower_bound(archive.begin(), archive.end(), cell, [](const Elite& a, std::int64_t c) { return a.cell < c; });
+  return it != archive.end() && it->cell == cell ? it - archive.begin() : -1;
+}
+
+}  // namespace
 
 Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   if (!ctx.archive) throw std::invalid_argument("map-elites: expected an archive, got none");
@@ -28,7 +38,7 @@ Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   const std::int64_t n = std::min<std::int64_t>(s.population_size, b.remaining());
   std::vector<const RobotSpec*> elites;
   for (const Elite& e : pop.archive) elites.push_back(&e.individual.robot);
-  if (!m_curiosity) {
+  if (!m_curiosity && m_emitters == 0) {
     for (std::int64_t i = 0; i < n; ++i) pop.individuals.push_back(fresh(varied_child(b, elites, m_crossover_rate), gen));
     pop.generation = gen;
     b.evaluate_pending();
@@ -40,24 +50,65 @@ Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   // entered the archive and loses 0.5 if not. A parent replaced in its cell by an earlier
   // child of the same batch passes the credit to the cell's new elite.
   std::vector<double> cumulative;
-  double least = 0.0;
-  for (const Elite& e : pop.archive) least = std::min(least, e.curiosity);
-  for (const Elite& e : pop.archive) cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + e.curiosity - least + 1.0);
+  if (m_curiosity) {
+    double least = 0.0;
+    for (const Elite& e : pop.archive) least = std::min(least, e.curiosity);
+    for (const Elite& e : pop.archive)
+      cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + e.curiosity - least + 1.0);
+  }
   std::vector<std::int64_t> parent_cell;
-  for (std::int64_t i = 0; i < n; ++i) {
-    std::size_t parent = 0;
-    bool fell_back = false;
-    pop.individuals.push_back(fresh(varied_child(b, elites, m_crossover_rate, &fell_back, &cumulative, &parent), gen));
-    parent_cell.push_back(fell_back || elites.empty() ? -1 : pop.archive[parent].cell);
+  if (m_emitters == 0) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      std::size_t parent = 0;
+      bool fell_back = false;
+      pop.individuals.push_back(fresh(varied_child(b, elites, m_crossover_rate, &fell_back, &cumulative, &parent), gen));
+      parent_cell.push_back(fell_back || elites.empty() ? -1 : pop.archive[parent].cell);
+    }
+  } else {
+    // Improvement emitters: child i belongs to emitter i mod K, which breeds from the elite
+    // of its cell (the cell's elite may have improved since the emitter moved there); an
+    // emitter without a cell restarts from an elite drawn by the selection.
+    const auto draw = [&]() -> std::size_t {
+      if (!m_curiosity) return static_cast<std::size_t>(b.rng().below(static_cast<int>(elites.size())));
+      const double u = b.rng().uniform01() * cumulative.back();
+      const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
+      return std::min(static_cast<std::size_t>(it - cumulative.begin()), elites.size() - 1);
+    };
+    pop.emitters.resize(static_cast<std::size_t>(m_emitters), -1);
+    for (std::int64_t& cell : pop.emitters)
+      if (!elites.empty() && elite_index(pop.archive, cell) < 0) cell = pop.archive[draw()].cell;
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t cell = pop.emitters[static_cast<std::size_t>(i % m_emitters)];
+      const std::int64_t at = elite_index(pop.archive, cell);
+      bool fell_back = at < 0;
+      RobotSpec child = at < 0 ? b.random_individual()
+                               : varied_child_of(b, pop.archive[static_cast<std::size_t>(at)].individual.robot, elites,
+                                                 m_crossover_rate, &fell_back);
+      pop.individuals.push_back(fresh(std::move(child), gen));
+      parent_cell.push_back(fell_back ? -1 : cell);
+    }
   }
   pop.generation = gen;
   b.evaluate_pending();
-  for (std::size_t i = 0; i < parent_cell.size(); ++i) {
-    if (parent_cell[i] < 0 || !pop.individuals[i].evaluated) continue;
-    auto it = std::lower_bound(pop.archive.begin(), pop.archive.end(), parent_cell[i],
-                               [](const Elite& a, std::int64_t c) { return a.cell < c; });
-    if (it == pop.archive.end() || it->cell != parent_cell[i]) continue;
-    it->curiosity += b.entered_archive(i) ? 1.0 : -0.5;
+  if (m_curiosity)
+    for (std::size_t i = 0; i < parent_cell.size(); ++i) {
+      if (parent_cell[i] < 0 || !pop.individuals[i].evaluated) continue;
+      const std::int64_t at = elite_index(pop.archive, parent_cell[i]);
+      if (at >= 0) pop.archive[static_cast<std::size_t>(at)].curiosity += b.entered_archive(i) ? 1.0 : -0.5;
+    }
+  if (m_emitters > 0) {
+    // Each emitter moves to its fittest child that entered the archive, or restarts.
+    for (std::size_t e = 0; e < pop.emitters.size(); ++e) {
+      std::int64_t next = -1;
+      double best = 0.0;
+      for (std::size_t i = e; i < pop.individuals.size(); i += pop.emitters.size()) {
+        const Individual& c = pop.individuals[i];
+        if (!b.entered_archive(i) || (next >= 0 && !(c.fitness > best))) continue;
+        next = b.cell(i);
+        best = c.fitness;
+      }
+      pop.emitters[e] = next;
+    }
   }
   b.finish();
   return pop;

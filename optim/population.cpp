@@ -116,6 +116,7 @@ std::string population_to_json(const Population& pop) {
             {"best_generation", pop.best_generation},
             {"individuals", inds}};
   if (!pop.refined.empty()) j["refined"] = pop.refined;
+  if (!pop.emitters.empty()) j["emitters"] = pop.emitters;
   if (!pop.archive.empty()) {
     json a = json::array();
     for (const Elite& e : pop.archive)
@@ -145,6 +146,7 @@ Population population_from_json(const std::string& text) {
     pop.best_generation = j.at("best_generation").get<std::int64_t>();
     for (const json& e : j.at("individuals")) pop.individuals.push_back(individual_from(e));
     if (j.contains("refined")) pop.refined = j.at("refined").get<std::vector<std::uint64_t>>();
+    if (j.contains("emitters")) pop.emitters = j.at("emitters").get<std::vector<std::int64_t>>();
     if (j.contains("archive"))  // absent: no robot was archived (and every run before archives)
       for (const json& a : j.at("archive")) {
         Elite e;

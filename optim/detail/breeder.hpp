@@ -40,6 +40,9 @@ class Breeder {
   /// Whether individual i of the population entered the archive (a new cell or a better
   /// elite) in the last evaluate_pending().
   bool entered_archive(std::size_t i) const { return i < m_entered.size() && m_entered[i]; }
+  /// The archive cell of individual i as placed in the last evaluate_pending() (-1: not
+  /// evaluated then, or no archive).
+  std::int64_t cell(std::size_t i) const { return i < m_cells.size() ? m_cells[i] : -1; }
   /// End of a generation: the engine's state, the counts, the best so far.
   void finish();
 
@@ -50,6 +53,7 @@ class Breeder {
   Rng m_rng;
   InvalidCounts m_counts;
   std::vector<bool> m_entered;
+  std::vector<std::int64_t> m_cells;
 };
 
 /// A valid child of parents drawn from `pool` (crossed with a second one with probability
@@ -62,6 +66,11 @@ class Breeder {
 RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate,
                        bool* fell_back = nullptr, const std::vector<double>* cumulative = nullptr,
                        std::size_t* first_parent = nullptr);
+
+/// The same with the first parent given (crossed with one drawn uniformly from `pool` with
+/// probability crossover_rate); a random robot when every attempt failed (*fell_back set).
+RobotSpec varied_child_of(Breeder& b, const RobotSpec& parent, const std::vector<const RobotSpec*>& pool,
+                          double crossover_rate, bool* fell_back = nullptr);
 
 /// A new individual of generation `born`, not evaluated.
 Individual fresh(RobotSpec robot, std::int64_t born);

@@ -19,7 +19,7 @@ class RandomSearch : public SearchAlgorithm {
 class MapElites : public SearchAlgorithm {
  public:
   /// Throws std::invalid_argument for a frozen structure.
-  MapElites(GaSettings ga, double crossover_rate, bool curiosity = false);
+  MapElites(GaSettings ga, double crossover_rate, bool curiosity = false, int emitters = 0);
   Population initial_population(const SearchContext& ctx, std::uint64_t seed) const override;
   Population evolve(Population pop, const SearchContext& ctx) const override;
 
@@ -27,6 +27,7 @@ class MapElites : public SearchAlgorithm {
   TreeGA m_ga;
   double m_crossover_rate;
   bool m_curiosity;
+  int m_emitters;
 };
 
 class AgeFitnessPareto : public SearchAlgorithm {

@@ -158,6 +158,10 @@ int run_evolve(int argc, char** argv) {
                  "map-elites: parents drawn from the archive uniformly, or by curiosity (elites whose children "
                  "entered the archive more often)")
       ->check(CLI::IsMember({"uniform", "curiosity"}))->capture_default_str();
+  app.add_option("--emitters", s.search.emitters,
+                 "map-elites: 0, or K improvement emitters: the children split among K parents, each kept while "
+                 "its children enter the archive (docs/quality-diversity.md)")
+      ->check(CLI::Range(0, 1000000))->capture_default_str();
   app.add_option("--qd-offset", s.archive.qd_offset,
                  "subtracted from each elite's fitness in the QD-score (0 suits distance and efficiency, which are "
                  "never negative)")

@@ -52,10 +52,17 @@ std::vector<SearchSettings> every_search() {
   curious.algorithm = "map-elites";
   curious.selection = "curiosity";
   all.push_back(curious);
+  SearchSettings emitters;
+  emitters.algorithm = "map-elites";
+  emitters.emitters = 3;
+  all.push_back(emitters);
   return all;
 }
 
-std::string label(const SearchSettings& s) { return s.algorithm + (s.selection == "uniform" ? "" : "-" + s.selection); }
+std::string label(const SearchSettings& s) {
+  return s.algorithm + (s.selection == "uniform" ? "" : "-" + s.selection) +
+         (s.emitters ? "-emitters" + std::to_string(s.emitters) : "");
+}
 
 SearchSettings named(const std::string& name) {
   SearchSettings s;
@@ -252,6 +259,42 @@ TEST(SearchAlgorithms, CuriosityRewardsTheParentsOfNewElitesAndSurvivesACheckpoi
                  return s;
                }(), small_ga()),
                std::invalid_argument);
+}
+
+TEST(SearchAlgorithms, EmittersFollowTheirChildrenIntoTheArchive) {
+  SearchSettings with = named("map-elites");
+  with.emitters = 3;
+  FakeSearch me(with);
+  Population pop = me.algorithm->initial_population(me.ctx, 8);
+  EXPECT_TRUE(pop.emitters.empty());
+  int moved = 0, restarted = 0;
+  for (int g = 0; g < 12; ++g) {
+    const std::size_t before = pop.archive.size();
+    pop = me.algorithm->evolve(std::move(pop), me.ctx);
+    ASSERT_EQ(pop.emitters.size(), 3u);
+    EXPECT_LE(pop.individuals.size(), 10u);
+    for (std::size_t e = 0; e < 3; ++e) {
+      const std::int64_t cell = pop.emitters[e];
+      if (cell < 0) {
+        ++restarted;
+        continue;
+      }
+      ++moved;
+      // An emitter sits on the cell of one of its own children that entered the archive.
+      bool own = false;
+      for (std::size_t i = e; i < pop.individuals.size(); i += 3)
+        own = own || (me.archive.cell_of(me.archive.features(pop.individuals[i].robot)) == cell);
+      EXPECT_TRUE(own) << "emitter " << e << " at cell " << cell;
+      EXPECT_TRUE(std::any_of(pop.archive.begin(), pop.archive.end(), [cell](const Elite& x) { return x.cell == cell; }));
+    }
+    EXPECT_GE(pop.archive.size(), before);
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_GT(restarted, 0);
+  EXPECT_EQ(population_from_json(population_to_json(pop)), pop);
+  SearchSettings ga = named("ga");
+  ga.emitters = 2;
+  EXPECT_THROW(make_search_algorithm(ga, small_ga()), std::invalid_argument);
 }
 
 TEST(SearchAlgorithms, AgeFitnessParetoKeepsTheNewcomerAndTheFittest) {

@@ -87,6 +87,9 @@ struct Population {
   /// The quality-diversity archive, sorted by cell: every algorithm's evaluated robots pass
   /// through it (archive.hpp).
   std::vector<Elite> archive;
+  /// map-elites --emitters K: the cell each emitter breeds from next generation (-1: it
+  /// restarts from an elite drawn from the archive).
+  std::vector<std::int64_t> emitters;
 
   friend bool operator==(const Population&, const Population&) = default;
 };

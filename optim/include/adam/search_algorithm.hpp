@@ -63,6 +63,11 @@ struct SearchSettings {
   /// "curiosity" (in proportion to the elite's curiosity, Elite::curiosity, shifted so the
   /// least curious elite weighs 1).
   std::string selection = "uniform";
+  /// map-elites: 0, or K improvement emitters (after Fontaine et al. 2020): the generation's
+  /// children are split among K emitters, each breeding from its own parent; an emitter whose
+  /// children entered the archive moves to the fittest of them, the others restart from an
+  /// elite drawn by `selection`.
+  int emitters = 0;
 
   /// Empty when usable, otherwise "field: expected X, got Y".
   std::string check() const;
