@@ -51,13 +51,13 @@ Config parse_config(const std::string& text) {
     else if (k == "cmcv") o.contact_max_correcting_vel = x;
     else if (k == "layer") o.contact_surface_layer = x;
     else if (k == "torque") o.max_motor_torque_nm = x;
-    else if (k == "speed") o.max_motor_speed_rps = x;
+    else if (k == "speed") o.max_motor_speed_rad_s = x;
     else if (k == "settle") o.settle_s = x;
     else if (k == "trials") o.trials = static_cast<int>(x);
     else if (k == "mu") o.friction = x;
     else if (k == "statistic") o.statistic = parse_trial_statistic(v);
     else if (k == "legacy" && x != 0) {
-      o.max_motor_torque_nm = o.max_motor_speed_rps = inf;
+      o.max_motor_torque_nm = o.max_motor_speed_rad_s = inf;
       o.settle_s = 0;
       o.trials = 1;
       o.trial_yaw_deg = o.trial_drop_m = 0;

@@ -341,7 +341,7 @@ std::vector<SimBenchRow> run_sim_bench(int steps, int repeats) {
   // solver, speed limit and energy guard), so the rates compare equal work.
   SimulationOptions opt = default_simulation_options();
   opt.stepper = Stepper::Quick;
-  opt.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  opt.max_motor_speed_rad_s = std::numeric_limits<double>::infinity();
   opt.max_motor_torque_nm = std::numeric_limits<double>::infinity();
   opt.max_energy_gain = std::numeric_limits<double>::infinity();
   std::vector<SimBenchRow> rows;

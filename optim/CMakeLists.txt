@@ -14,6 +14,7 @@ add_library(adam_optim
   age_fitness.cpp
   memetic.cpp
   evolution_run.cpp
+  protocol.cpp
 )
 target_include_directories(adam_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

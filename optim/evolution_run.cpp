@@ -21,6 +21,7 @@
 #include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/morphology.hpp"
+#include "adam/protocol.hpp"
 #include "adam/script.hpp"
 #include "adam/selection.hpp"
 #include "adam/validation.hpp"
@@ -81,14 +82,14 @@ json sim_json(const SimulationOptions& o) {
           {"contact_cfm", o.contact_cfm},
           {"max_contacts", o.max_contacts},
           {"max_speed_mps", o.max_speed_mps},
-          {"max_angular_speed_rps", o.max_angular_speed_rps},
+          {"max_angular_speed_rad_s", o.max_angular_speed_rad_s},
           {"max_accel_mps2", o.max_accel_mps2},
           {"max_energy_gain", finite_or_null(o.max_energy_gain)},
           {"energy_gain_slack", o.energy_gain_slack},
           {"contact_max_correcting_vel", o.contact_max_correcting_vel},
           {"contact_surface_layer", o.contact_surface_layer},
           {"max_motor_torque_nm", finite_or_null(o.max_motor_torque_nm)},
-          {"max_motor_speed_rps", finite_or_null(o.max_motor_speed_rps)},
+          {"max_motor_speed_rad_s", finite_or_null(o.max_motor_speed_rad_s)},
           {"settle_s", o.settle_s},
           {"trials", o.trials},
           {"trial_seed", o.trial_seed},
@@ -132,7 +133,9 @@ SimulationOptions sim_from(const json& j) {
   o.contact_cfm = j.at("contact_cfm").get<double>();
   o.max_contacts = j.at("max_contacts").get<int>();
   o.max_speed_mps = j.at("max_speed_mps").get<double>();
-  o.max_angular_speed_rps = j.at("max_angular_speed_rps").get<double>();
+  // Folders made before the keys named their unit (rad/s) call them *_rps.
+  o.max_angular_speed_rad_s = j.contains("max_angular_speed_rad_s") ? j.at("max_angular_speed_rad_s").get<double>()
+                                                                    : j.at("max_angular_speed_rps").get<double>();
   o.max_accel_mps2 = j.at("max_accel_mps2").get<double>();
   // Runs made before the fidelity protocol have none of the keys below: they resume with the
   // physics they were made with (no actuator limits, no settling, one unperturbed trial).
@@ -140,7 +143,9 @@ SimulationOptions sim_from(const json& j) {
   o.contact_max_correcting_vel = j.value("contact_max_correcting_vel", 1e30);
   o.contact_surface_layer = j.value("contact_surface_layer", 0.0);
   o.max_motor_torque_nm = j.contains("max_motor_torque_nm") ? number_or_inf(j.at("max_motor_torque_nm")) : inf;
-  o.max_motor_speed_rps = j.contains("max_motor_speed_rps") ? number_or_inf(j.at("max_motor_speed_rps")) : inf;
+  o.max_motor_speed_rad_s = j.contains("max_motor_speed_rad_s") ? number_or_inf(j.at("max_motor_speed_rad_s"))
+                            : j.contains("max_motor_speed_rps") ? number_or_inf(j.at("max_motor_speed_rps"))
+                                                                : inf;
   o.settle_s = j.value("settle_s", 0.0);
   o.trials = j.value("trials", 1);
   o.trial_seed = j.value("trial_seed", std::uint64_t{1});
@@ -203,7 +208,9 @@ std::string robot_file_text(const Individual& ind, std::int64_t generation, cons
   o << "distance " << rounded(ind.distance_m) << " m, motor energy " << rounded(ind.energy_j)
     << " J in " << format_number(s.simulation.time_s) << " s\n";
   if (!fidelity_line.empty()) o << "// fidelity: " << fidelity_line << "\n";
-  o << "// reproduce: " << simulate_command(s, "FILE") << "\n" << write_robot(ind.robot);
+  // The protocol that scored it, which adam fidelity and adam simulate read (adam/protocol.hpp).
+  o << "// reproduce: " << simulate_command(s, "FILE") << "\n"
+    << protocol_comment(s.fitness, s.simulation) << write_robot(ind.robot);
   return o.str();
 }
 
@@ -511,12 +518,19 @@ class Driver {
   /// The fidelity check of the final best robot: fidelity.json, and a line in best.adam.
   void write_fidelity(const Population& pop) {
     if (m_dir.empty() || !pop.best.valid) return;
-    const FidelityReport rep = check_fidelity(pop.best.robot, m_s.simulation, kHeldOutTrials, m_s.threads);
+    // Scored by the run's own fitness function (it scored distance before, whatever --fitness).
+    const FitnessFunction& f = find_fitness(m_s.fitness);
+    FidelityScore by;
+    by.trial = f.score;
+    by.name = f.name;
+    by.unit = f.unit;
+    const FidelityReport rep = check_fidelity(pop.best.robot, m_s.simulation, kHeldOutTrials, m_s.threads, {}, by);
     std::ostringstream line;
     line << "held-out median / score:";
     for (const FidelityVariant& v : rep.variants) line << " " << v.name << " " << rounded(v.retention) << ",";
     line << " ground work " << rounded(100 * rep.worst_ground_share) << " % of the motors'; "
-         << (rep.trustworthy ? "trustworthy" : "NOT trustworthy (adam fidelity FILE says why)");
+         << (rep.trustworthy ? "trustworthy" : "NOT trustworthy")
+         << "; the same check: adam fidelity FILE (it reads the protocol line below)";
     write_file_atomically((m_dir / "fidelity.json").string(), fidelity_json(rep, 1) + "\n");
     if (!m_held_known) update_held_out(pop.best);
     write_file_atomically((m_dir / kBestFile).string(),
@@ -581,7 +595,7 @@ const std::vector<std::pair<const char*, const char*>>& simulation_option_flags(
       {"trial_friction", "--trial-friction"},
       {"settle_s", "--settle"},
       {"max_motor_torque_nm", "--max-torque"},
-      {"max_motor_speed_rps", "--max-speed"},
+      {"max_motor_speed_rad_s", "--max-speed"},
       {"control_hz", "--control-hz"},
       {"sensor_noise", "--sensor-noise"},
       {"motor_noise_deg", "--motor-noise"},
@@ -602,6 +616,7 @@ const char* simulation_option_flag(const std::string& key) {
 std::string simulate_command(const RunSettings& s, const std::string& file) {
   const SimulationOptions d = default_simulation_options();
   std::string c = "adam simulate " + file + " --time " + format_number(s.simulation.time_s);
+  if (s.fitness != default_fitness(s.simulation)) c += " --fitness " + s.fitness;
   if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
   const json run = sim_json(s.simulation), def = sim_json(d);
   auto text = [](const json& v) {
@@ -642,6 +657,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }
 
 std::string simulation_options_to_json(const SimulationOptions& options) { return sim_json(options).dump(2); }
+
+SimulationOptions simulation_options_from_json(const std::string& text) { return sim_from(json::parse(text)); }
 
 std::string settings_to_json(const RunSettings& s) {
   const OperatorOptions& op = s.ga.operators;

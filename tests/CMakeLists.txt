@@ -55,6 +55,10 @@ add_test(NAME cli_search COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_search_test
 # output paths checked before the work, one message for an invalid robot (~20 s).
 add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_errors_test.sh $<TARGET_FILE:adam>
                                  ${PROJECT_SOURCE_DIR}/data)
+# A robot file carries its protocol: fidelity and simulate score by it, evolve says when its
+# champion failed the check; keys name their units (~15 s).
+add_test(NAME cli_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_protocol_test.sh $<TARGET_FILE:adam>
+                                   ${PROJECT_SOURCE_DIR}/data)
 # Every subcommand's --help: the shared options spelled and defaulted alike.
 add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 

@@ -47,7 +47,8 @@ def environments(adam, data_dir):
 FLAGS = {"time_s": "--time", "settle_s": "--settle", "trials": "--protocol-trials", "dt_s": "--dt",
          "control_hz": "--control-hz", "sensor_noise": "--sensor-noise", "motor_noise_deg": "--motor-noise",
          "statistic": "--statistic", "trial_friction": "--trial-friction", "max_motor_torque_nm": "--max-torque",
-         "max_motor_speed_rps": "--max-speed"}
+         "max_motor_speed_rad_s": "--max-speed",
+         "max_motor_speed_rps": "--max-speed"}  # its name in folders made before it named its unit (rad/s)
 # Set per task or per engine, not by the suite's record.
 OWN = {"engine", "trial_seed", "target_distance_m", "terrain"}
 

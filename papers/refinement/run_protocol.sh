@@ -52,7 +52,8 @@ p = json.load(open(out + "/pushups_fidelity.json"))
 rows.append(row("pushups (untuned)", out + "/pushups_fidelity.json", p["score_m"], ""))
 for s in seeds:
     j = json.load(open("%s/quad_phase_trialseed%s.json" % (out, s)))
-    training = j.get("fitness_m", j.get("best_fitness_m", j.get("best_fitness")))
+    # optimize --json's best_score_m; the names before the keys and units were made one (best_fitness_m, ...).
+    training = j.get("best_score_m", j.get("fitness_m", j.get("best_fitness_m", j.get("best_fitness"))))
     rows.append(row("trial seed " + s, "%s/quad_phase_trialseed%s.fidelity.json" % (out, s), training,
                     open("%s/quad_phase_trialseed%s.wall_s" % (out, s)).read().strip()))
 with open(out + "/summary.csv", "w") as f:

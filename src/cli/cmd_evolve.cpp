@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "adam/evolution_run.hpp"
+#include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/morphology.hpp"
 #include "adam/progress_line.hpp"
@@ -267,13 +268,15 @@ int run_evolve(int argc, char** argv) {
     const std::string report_dir = resume.empty() ? out : resume;
     auto last_report = std::chrono::steady_clock::now() - std::chrono::hours(1);
     bool report_failed = false;
+    const std::string progress_unit = resume.empty() ? find_fitness(s.fitness).unit : recorded_fitness_unit(resume);
     control.on_generation = [&](const ProgressReport& p) {
       if (show) {
         std::ostringstream line;
         line << "gen " << p.stats.generation;
         if (p.target_generations < std::numeric_limits<std::int64_t>::max()) line << "/" << p.target_generations;
         if (p.max_evaluations > 0) line << "  evals " << p.stats.evaluations << "/" << p.max_evaluations;
-        line << "  best " << std::setprecision(4) << p.stats.best << "  mean " << p.stats.mean << "  cells "
+        line << "  best " << std::setprecision(4) << p.stats.best << " " << progress_unit << "  mean " << p.stats.mean
+             << " " << progress_unit << "  cells "
              << std::setprecision(3) << 100 * p.stats.coverage << "%  " << std::fixed << std::setprecision(1)
              << p.evals_per_s << " evals/s  ETA " << duration_text(p.eta_s) << (p.improved ? "  *" : "");
         progress_line.update(line.str());
@@ -391,9 +394,29 @@ int run_evolve(int argc, char** argv) {
     std::string simulate_it = simulate_command(r.settings, dir + "/best.adam");
     const std::size_t note = simulate_it.find("  (");
     simulate_it.insert(note == std::string::npos ? simulate_it.size() : note, " --record best.html");
+    // The champion's fidelity check (fidelity.json, written at the end of a complete run).
+    nlohmann::json fidelity = nullptr;
+    if (!dir.empty() && !r.interrupted) {
+      std::ifstream in(dir + "/fidelity.json");
+      if (in) {
+        try {
+          const nlohmann::json f = nlohmann::json::parse(in);
+          fidelity = {{"trustworthy", f.at("trustworthy")}, {"reasons", f.at("reasons")},
+                      {"file", dir + "/fidelity.json"}, {"check", "adam fidelity " + dir + "/best.adam"}};
+        } catch (const nlohmann::json::exception&) {
+          fidelity = nullptr;  // being written by another process: no verdict to report
+        }
+      }
+    }
+    if (fidelity.is_object() && !fidelity["trustworthy"].get<bool>()) {
+      std::cerr << "adam evolve: the champion FAILED its fidelity check (NOT trustworthy):";
+      for (const auto& reason : fidelity["reasons"]) std::cerr << "\n  - " << reason.get<std::string>();
+      std::cerr << "\n  the same check: adam fidelity " << dir << "/best.adam (its protocol is recorded in the file)\n";
+    }
     if (json) {
-      nlohmann::json j = {{"best_fitness", pop.best.fitness},
-                          {"unit", unit},
+      // One score, its key naming its unit (docs/cli.md, "Keys and units").
+      nlohmann::json j = {{"fitness", r.settings.fitness},
+                          {"score_unit", unit},
                           {"best_generation", pop.best_generation},
                           {"generations", pop.generation},
                           {"target_generations", r.settings.generations == std::numeric_limits<std::int64_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(r.settings.generations)},
@@ -409,11 +432,14 @@ int run_evolve(int argc, char** argv) {
                           {"best_robot", dir + "/best.adam"},
                           {"report", dir + "/report.html"},
                           {"simulate", simulate_it}};
-      j["best_held_out_median"] = std::isnan(held) ? nlohmann::json(nullptr) : nlohmann::json(held);
+      j[key_with_unit("best_score", unit)] = pop.best.fitness;
+      j[key_with_unit("held_out_median", unit)] = std::isnan(held) ? nlohmann::json(nullptr) : nlohmann::json(held);
+      j["fidelity"] = fidelity;
       if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
       print_json(j);
     } else {
-      std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << unit << " (generation " << pop.best_generation
+      std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << unit << " (" << r.settings.fitness
+                << ", generation " << pop.best_generation
                 << ", " << pop.evaluations << " evaluation" << (pop.evaluations == 1 ? "" : "s") << ", "
                 << std::fixed << std::setprecision(1) << r.total_wall_s << " s)\n";
       std::cout.unsetf(std::ios::floatfield);
@@ -424,6 +450,9 @@ int run_evolve(int argc, char** argv) {
         std::cout << "archive: " << pop.archive.size() << " cells filled (" << sig(100 * r.rows.back().coverage, 3)
                   << " %), QD-score " << sig(r.rows.back().qd_score, 4) << " training, " << sig(r.qd_score_held_out, 4)
                   << " held-out: " << dir << "/archive.csv\n";
+      if (fidelity.is_object())
+        std::cout << "fidelity: " << (fidelity["trustworthy"].get<bool>() ? "trustworthy" : "NOT trustworthy") << " ("
+                  << dir << "/fidelity.json; the same check: adam fidelity " << dir << "/best.adam)\n";
       std::cout << "best robot: " << dir << "/best.adam\n"
                 << "report: " << dir << "/report.html\n"
                 << "simulate it: " << simulate_it << "\n";

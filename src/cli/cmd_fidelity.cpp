@@ -6,6 +6,8 @@
 
 #include "adam/evolution_run.hpp"
 #include "adam/fidelity.hpp"
+#include "adam/fitness.hpp"
+#include "adam/protocol.hpp"
 #include "adam/placement.hpp"
 #include "adam/validation.hpp"
 #include "cli/commands.hpp"
@@ -22,8 +24,13 @@ int run_fidelity(int argc, char** argv) {
   SimulationFlags flags;
   std::string file;
   int held = 8, threads = 0;
-  bool json = false;
+  bool json = false, ignore_protocol = false;
+  std::string fitness_name;
   app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
+  std::string fitness_help = "score every trial by this fitness function, as evolve --fitness does (default: the one "
+                             "FILE's protocol records, else progress with --target and distance without):";
+  for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
+  app.add_option("--fitness", fitness_name, fitness_help);
   add_simulation_options(app, opt, flags, /*seed_alias=*/true);
   // --trials here is the held-out count; the protocol's own K is --protocol-trials.
   app.remove_option(app.get_option("--trials"));
@@ -32,30 +39,51 @@ int run_fidelity(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option("--threads", threads, "worker threads (0: one per core)")->check(CLI::Range(0, 4096))->capture_default_str();
+  app.add_flag("--ignore-protocol", ignore_protocol,
+               "score by the defaults and the options given here, not by the protocol FILE records (its `// "
+               "protocol:` line, written by evolve and optimize)");
   app.add_flag("--json", json, "print one JSON object");
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
   return guarded("fidelity", [&] {
     try {
       if (flags.legacy && !app.count("--protocol-trials")) opt.trials = 1;
       finish_simulation_options(opt, flags, app);
+      if (!fitness_name.empty()) find_fitness(fitness_name);  // a known name, before any work
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(option_message(e.what()));
     }
+    // The protocol the robot's file records (evolve's best.adam, archive elites, optimize's
+    // output): the check is then the one the run made, unless options given here say otherwise.
+    const ProtocolUse use = apply_recorded_protocol(file, app, opt, fitness_name, ignore_protocol || flags.legacy,
+                                                    {{"trials", "--protocol-trials"}});
+    if (fitness_name.empty()) fitness_name = default_fitness(opt);
+    if (fitness_name == "progress" && !(opt.target_distance_m > 0))
+      throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
+    std::cerr << protocol_note("fidelity", file, use) << "\n";
     const RobotSpec robot = expand(load_script(file, false));
     require_valid_robot(robot, opt.cube_size_m);  // check's message, exit 1
-    const FidelityReport rep = check_fidelity(robot, opt, held, threads);
+    const FitnessFunction& f = find_fitness(fitness_name);
+    FidelityScore by;
+    by.trial = f.score;
+    by.name = f.name;
+    by.unit = f.unit;
+    const FidelityReport rep = check_fidelity(robot, opt, held, threads, {}, by);
+    const std::string unit = rep.score_unit;
     if (json) {
       std::vector<double> train;
-      for (const SimResult& t : rep.training.trials) train.push_back(t.fitness);
+      for (const SimResult& t : rep.training.trials) train.push_back(t.valid ? f.score(t) : t.fitness);
       nlohmann::json out = nlohmann::json::parse(fidelity_json(rep));
       out["file"] = file;
-      // Every option of the protocol checked, as a run folder's settings.json records them.
+      // Every option of the protocol checked, as a run folder's settings.json records them,
+      // and where it came from: FILE's protocol line (null: the defaults and the command line).
       out["protocol"] = nlohmann::json::parse(simulation_options_to_json(opt));
-      out["training_trials_m"] = train;
+      out["protocol_line"] = use.recorded ? nlohmann::json(use.line) : nlohmann::json(nullptr);
+      out[key_with_unit("training_trials", unit)] = train;
       out["held_out_trials"] = held;
       print_json(out);
     } else {
-      std::cout << input_name(file) << ": score " << sig(rep.score) << " m (" << to_string(opt.statistic) << " of "
+      std::cout << input_name(file) << ": score " << sig(rep.score) << " " << unit << " (fitness " << rep.fitness << ", "
+                << to_string(opt.statistic) << " of "
                 << opt.trials << " training trial" << (opt.trials == 1 ? "" : "s") << ", " << sig(opt.time_s)
                 << " s after " << sig(opt.settle_s) << " s of settling, "
                 << (opt.engine == Engine::Mujoco ? "MuJoCo"
@@ -65,8 +93,9 @@ int run_fidelity(int argc, char** argv) {
                 << "  variant          median      [q1, q3]           min    retention\n";
       for (const FidelityVariant& v : rep.variants) {
         char line[200];
-        std::snprintf(line, sizeof line, "  %-14s %8s m  [%7s, %7s]  %7s m  %7s %s%s\n", v.name.c_str(),
-                      sig(v.median, 4).c_str(), sig(v.q1, 4).c_str(), sig(v.q3, 4).c_str(), sig(v.min, 4).c_str(),
+        std::snprintf(line, sizeof line, "  %-14s %8s %s  [%7s, %7s]  %7s %s  %7s %s%s\n", v.name.c_str(),
+                      sig(v.median, 4).c_str(), unit.c_str(), sig(v.q1, 4).c_str(), sig(v.q3, 4).c_str(),
+                      sig(v.min, 4).c_str(), unit.c_str(),
                       sig(v.retention, 3).c_str(), v.result.valid ? (v.passes ? "ok" : "LOW") : "INVALID",
                       v.in_verdict ? "" : " (other engine: not in the verdict; ok at a retention of 0.6 or more)");
         std::cout << line;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "adam/evolution_run.hpp"
+#include "adam/protocol.hpp"
 #include "adam/parallel.hpp"
 #include "adam/progress_line.hpp"
 #include "adam/refine.hpp"
@@ -315,6 +316,7 @@ int run_optimize(int argc, char** argv) {
     {
       RunSettings as_run;
       as_run.simulation = ro.simulation;
+      as_run.fitness = default_fitness(ro.simulation);  // what optimize scores: distance, or progress with targets
       std::ostringstream head;
       head << "// refined by adam optimize --params " << params << " --algorithm " << ro.algorithm << " --seed "
            << ro.seed << " from " << valid_utf8(input_name(file)) << ": " << r.evaluations << " evaluation"
@@ -322,6 +324,7 @@ int run_optimize(int argc, char** argv) {
            << sig(r.best_fitness, 4) << " m (" << to_string(ro.simulation.statistic) << " of "
            << ro.simulation.trials << " trial" << (ro.simulation.trials == 1 ? "" : "s") << ")\n"
            << "// reproduce: " << simulate_command(as_run, "FILE") << "\n"
+           << protocol_comment(as_run.fitness, as_run.simulation)
            << (kept ? "// the comments below are the input's: they describe the robot before these values changed\n"
                     : "// the input's comments are not kept: these parameters cannot be written as overrides of "
                       "its script\n");
@@ -353,8 +356,10 @@ int run_optimize(int argc, char** argv) {
                           {"simulations", static_cast<long long>(r.evaluations) * ro.simulation.trials},
                           {"wall_time_s", wall},
                           {"threads", cores},
-                          {"start_fitness_m", r.start_fitness},
-                          {"best_fitness_m", r.best_fitness},
+                          {"fitness", default_fitness(ro.simulation)},
+                          {"score_unit", "m"},
+                          {"start_score_m", r.start_fitness},
+                          {"best_score_m", r.best_fitness},
                           {"held_out_median_m", held_median},
                           {"held_out_trials", 8},
                           {"status", r.status},

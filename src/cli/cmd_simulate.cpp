@@ -6,7 +6,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
+#include "adam/protocol.hpp"
 #include "adam/placement.hpp"
 #include "adam/simulation.hpp"
 #include "adam/validation.hpp"
@@ -22,13 +24,17 @@ int run_simulate(int argc, char** argv) {
   SimulationOptions opt = default_simulation_options();
   SimulationFlags flags;
   std::string file, record;
-  bool json = false, debug = false, force = false, record_json = false;
+  bool json = false, debug = false, force = false, record_json = false, ignore_protocol = false;
   double rate = 30;
-  std::string fitness_name = fitness_functions().front().name;
+  std::string fitness_name;  // empty: FILE's protocol's, else progress with a target, else distance
   app.add_option("FILE", file, "Adam script (- reads standard input)")->required();
-  std::string fitness_help = "also score the robot by this fitness function, as evolve --fitness would:";
+  std::string fitness_help = "score the robot by this fitness function, as evolve --fitness does (default: the one "
+                             "FILE's protocol records, else progress with --target and distance without):";
   for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
-  app.add_option("--fitness", fitness_name, fitness_help)->capture_default_str();
+  app.add_option("--fitness", fitness_name, fitness_help);
+  app.add_flag("--ignore-protocol", ignore_protocol,
+               "score by the defaults and the options given here, not by the protocol FILE records (its `// "
+               "protocol:` line, written by evolve and optimize)");
   add_simulation_options(app, opt, flags, /*seed_alias=*/true);
   auto* record_opt = app.add_option("--record,-o,--out", record, "write trial 0's body poses to this file: .json (raw trajectory) "
                                     "or .html (3-D replay page); no name: FILE's name with .html (-o/--out: aliases)")->expected(0, 1);
@@ -55,12 +61,18 @@ int run_simulate(int argc, char** argv) {
   }
   return guarded("simulate", [&] {
     const FitnessFunction* fitness = nullptr;
+    ProtocolUse use;
     try {
-      fitness = &find_fitness(fitness_name);
+      if (!fitness_name.empty()) find_fitness(fitness_name);  // a known name, before any work
       finish_simulation_options(opt, flags, app);
+      // The protocol the robot's file records, unless options given here say otherwise.
+      use = apply_recorded_protocol(file, app, opt, fitness_name, ignore_protocol || flags.legacy);
+      if (fitness_name.empty()) fitness_name = default_fitness(opt);
+      fitness = &find_fitness(fitness_name);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(option_message(e.what()));
     }
+    if (use.recorded || use.ignored) std::cerr << protocol_note("simulate", file, use) << "\n";
     // As evolve refuses it: progress without a target scores 0 for every robot.
     if (std::string(fitness->name) == "progress" && !(opt.target_distance_m > 0))
       throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
@@ -86,23 +98,18 @@ int run_simulate(int argc, char** argv) {
       else
         write_trajectory_json(traj, record);
     }
-    std::vector<double> trial_fitness, trial_scores;
-    for (const SimResult& t : r.trials) {
-      trial_fitness.push_back(t.fitness);
-      trial_scores.push_back(score(*fitness, t));
-    }
+    std::vector<double> trial_scores;
+    for (const SimResult& t : r.trials) trial_scores.push_back(score(*fitness, t));
     const double total_score = score(*fitness, r);
     if (json) {
+      // One score per evaluation, its key naming its unit (docs/cli.md, "Keys and units").
       nlohmann::json out = {{"file", file},
                             {"valid", r.valid},
-                            {"fitness_m", r.fitness},
                             {"statistic", to_string(opt.statistic)},
-                            {"trials_m", trial_fitness},
                             {"trial_seed", opt.trial_seed},
-                            {"fitness_function", fitness->name},
-                            {"score", total_score},
+                            {"fitness", fitness->name},
                             {"score_unit", fitness->unit},
-                            {"score_trials", trial_scores},
+                            {"protocol_line", use.recorded ? nlohmann::json(use.line) : nlohmann::json(nullptr)},
                             {"head_start_m", r.head_start},
                             {"head_end_m", r.head_end},
                             {"time_s", r.time_s},
@@ -125,16 +132,9 @@ int run_simulate(int argc, char** argv) {
                             {"joints", r.joints},
                             {"ode_messages", r.ode_messages},
                             {"state_hash", r.state_hash}};
-      // Old key names, kept for scripts written against them (docs/cli.md).
-      out["fitness"] = r.fitness;
-      out["trials"] = trial_fitness;
-      out["energy"] = r.energy_j;
-      if (r.has_target) {
-        out["target_m"] = r.target;  // trial 0's, in the frame of head_start_m and head_end_m
-        out["fitness_kind"] = "progress";
-      } else {
-        out["fitness_kind"] = "distance";
-      }
+      out[key_with_unit("score", fitness->unit)] = total_score;
+      out[key_with_unit("trial_scores", fitness->unit)] = trial_scores;
+      if (r.has_target) out["target_m"] = r.target;  // trial 0's, in the frame of head_start_m and head_end_m
       if (!r.valid) out["reason"] = r.reason;
       if (!record.empty()) out["record"] = record;
       print_json(out);
@@ -143,15 +143,13 @@ int run_simulate(int argc, char** argv) {
         return "(" + sig(p[0], 4) + ", " + sig(p[1], 4) + ", " + sig(p[2], 4) + ")";
       };
       std::string trials;
-      for (double f : trial_fitness) trials += (trials.empty() ? "" : " ") + sig(f, 4);
+      for (double f : trial_scores) trials += (trials.empty() ? "" : " ") + sig(f, 4);
       std::cout << input_name(file) << ": " << (r.valid ? "valid" : "INVALID: " + r.reason) << "\n"
-                << "  fitness     " << sig(r.fitness, 4) << " m " << (r.has_target ? "of progress towards the targets " : "")
-                << "(" << to_string(opt.statistic) << " of "
-                << opt.trials << " trial" << (opt.trials == 1 ? "" : "s") << ", trial seed " << opt.trial_seed << ")\n"
-                << "  trials      " << trials << " m\n";
-      if (fitness != &fitness_functions().front())
-        std::cout << "  score       " << sig(total_score, 4) << " " << fitness->unit << " (fitness " << fitness->name
-                  << ", as evolve --fitness " << fitness->name << " scores it)\n";
+                << "  score       " << sig(total_score, 4) << " " << fitness->unit << " (fitness " << fitness->name
+                << (std::string(fitness->name) == "progress" ? " towards the targets" : "") << ", "
+                << to_string(opt.statistic) << " of " << opt.trials << " trial" << (opt.trials == 1 ? "" : "s")
+                << ", trial seed " << opt.trial_seed << ")\n"
+                << "  trials      " << trials << " " << fitness->unit << "\n";
       if (r.has_target)
         std::cout << "  target (trial 0) (" << sig(r.target[0], 4) << ", " << sig(r.target[1], 4) << ") m, "
                   << sig(opt.target_distance_m * opt.cube_size_m, 4) << " m from the start, bearing drawn in +-"

@@ -97,7 +97,7 @@ std::string option_message(std::string e) {
       {"time_s", "--time"},          {"dt_s", "--dt"},
       {"quick_iterations", "--iterations"}, {"trials", "--trials"},
       {"settle_s", "--settle"},      {"max_motor_torque_nm", "--max-torque"},
-      {"max_motor_speed_rps", "--max-speed"}, {"cube_size_m", "--cube-size"},
+      {"max_motor_speed_rad_s", "--max-speed"}, {"cube_size_m", "--cube-size"},
       {"record_rate_hz", "--rate"},   {"terrain", "--terrain"},
   };
   // Only the field names before the first ':' (the message itself may hold numbers and units).

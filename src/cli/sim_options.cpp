@@ -2,7 +2,9 @@
 #include "cli/common.hpp"
 #include "adam/terrain.hpp"
 
+#include "adam/evolution_run.hpp"
 #include "adam/placement.hpp"
+#include "adam/protocol.hpp"
 #include "adam/validation.hpp"
 
 #include <cmath>
@@ -58,7 +60,7 @@ void apply_legacy_physics(SimulationOptions& o) {
   o.dt_s = 0.01;
   o.contact_max_correcting_vel = 1e30;
   o.max_motor_torque_nm = inf;
-  o.max_motor_speed_rps = inf;
+  o.max_motor_speed_rad_s = inf;
   o.settle_s = 0;
   o.trials = 1;
   o.trial_yaw_deg = 0;
@@ -107,7 +109,7 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, Sim
   app.add_option("--max-torque", o.max_motor_torque_nm, "servo stall torque, caps every Fmax (N m; inf: none)")
       ->check(limit_or_inf(false))
       ->capture_default_str();
-  app.add_option("--max-speed", o.max_motor_speed_rps, "servo no-load speed (rad/s; inf: none)")
+  app.add_option("--max-speed", o.max_motor_speed_rad_s, "servo no-load speed (rad/s; inf: none)")
       ->check(limit_or_inf(true))
       ->capture_default_str();
   app.add_option("--control-hz", o.control_hz,
@@ -172,7 +174,7 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
     if (app.count("--trials")) o.trials = given.trials;
     if (app.count("--settle")) o.settle_s = given.settle_s;
     if (app.count("--max-torque")) o.max_motor_torque_nm = given.max_motor_torque_nm;
-    if (app.count("--max-speed")) o.max_motor_speed_rps = given.max_motor_speed_rps;
+    if (app.count("--max-speed")) o.max_motor_speed_rad_s = given.max_motor_speed_rad_s;
     if (app.count("--dt")) o.dt_s = given.dt_s;
     if (app.count("--max-energy-gain")) o.max_energy_gain = given.max_energy_gain;
   }
@@ -189,6 +191,76 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
     std::cerr << "adam: warning: --dt " << o.dt_s << " is above " << kMaxStudiedDt
               << " s, the largest step of the convergence study (docs/simulation.md); "
                  "check the figures with `adam fidelity`\n";
+}
+
+ProtocolUse apply_recorded_protocol(const std::string& file, const CLI::App& app, SimulationOptions& o,
+                                    std::string& fitness, bool ignore,
+                                    const std::vector<std::pair<std::string, std::string>>& flag_names) {
+  ProtocolUse use;
+  const std::optional<RecordedProtocol> p = read_protocol(read_input(file), input_name(file));
+  if (!p) return use;
+  use.line = p->line;
+  use.fitness = p->fitness;
+  if (ignore) {
+    use.ignored = true;
+    return use;
+  }
+  use.recorded = true;
+  nlohmann::json rec = nlohmann::json::parse(simulation_options_to_json(p->simulation));
+  const nlohmann::json cur = nlohmann::json::parse(simulation_options_to_json(o));
+  auto given = [&](const std::string& flag) {
+    const CLI::Option* opt = app.get_option_no_throw(flag);
+    return opt && opt->count() > 0;
+  };
+  for (auto& [key, value] : rec.items()) {
+    std::string flag;
+    for (const auto& [k, f] : flag_names)
+      if (k == key) flag = f;
+    if (flag.empty())
+      if (const char* f = simulation_option_flag(key)) flag = f;
+    if (flag.empty()) continue;  // no option for it here: the recorded value
+    const bool from_line = key == "stepper" ? given("--exact") || given("--quick") : given(flag);
+    if (from_line && cur.contains(key)) {
+      if (value != cur.at(key)) use.replaced += (use.replaced.empty() ? "" : ", ") + flag;
+      value = cur.at(key);
+    }
+  }
+  SimulationOptions merged = simulation_options_from_json(rec.dump());
+  // Fields the record does not hold (the audit, a recording) stay the command's.
+  merged.audit = o.audit;
+  merged.record_rate_hz = o.record_rate_hz;
+  o = merged;
+  const bool default_task_fitness = p->fitness == default_fitness(p->simulation);
+  if (!given("--fitness")) fitness = default_task_fitness ? default_fitness(o) : p->fitness;
+  RunSettings shown;
+  shown.fitness = p->fitness;
+  shown.simulation = p->simulation;
+  std::string flags = simulate_command(shown, "FILE");
+  const std::string head = "adam simulate FILE";
+  flags = flags.substr(head.size());
+  for (const auto& [k, f] : flag_names)
+    if (const char* old = simulation_option_flag(k)) {
+      const std::string from = std::string(" ") + old + " ";
+      if (const std::size_t at = flags.find(from); at != std::string::npos) flags.replace(at, from.size(), " " + f + " ");
+    }
+  // The fitness is named apart ("fitness efficiency; --target 5 ...").
+  const std::string named = " --fitness " + p->fitness;
+  if (const std::size_t at = flags.find(named); at != std::string::npos) flags.erase(at, named.size());
+  use.options = flags.empty() ? std::string() : flags.substr(1);
+  return use;
+}
+
+std::string protocol_note(const std::string& command, const std::string& file, const ProtocolUse& use) {
+  const std::string name = input_name(file);
+  if (use.ignored)
+    return "adam " + command + ": the protocol " + name + " records (line " + std::to_string(use.line) +
+           ") is set aside (--ignore-protocol or --legacy-physics): the defaults and the options given here apply";
+  if (!use.recorded)
+    return "adam " + command + ": " + name + " records no protocol: scored by the defaults and the options given here";
+  return "adam " + command + ": scored by the protocol " + name + " records (line " + std::to_string(use.line) +
+         "): fitness " + use.fitness + (use.options.empty() ? std::string() : "; " + use.options) +
+         (use.replaced.empty() ? std::string() : "; given here instead: " + use.replaced) +
+         " (options given here win; --ignore-protocol: the defaults)";
 }
 
 }  // namespace adam::cli

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "adam/simulation.hpp"
 
@@ -32,6 +34,30 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& option
 /// Applies the flags after parsing (legacy physics first, so that explicit options given with
 /// it still win) and checks the result; throws std::invalid_argument with the option's name.
 void finish_simulation_options(SimulationOptions& options, const SimulationFlags& flags, const CLI::App& app);
+
+/// What a command did with the protocol a robot file records (adam/protocol.hpp).
+struct ProtocolUse {
+  bool recorded = false;   ///< the file records a protocol and it was applied
+  bool ignored = false;    ///< the file records one, but --ignore-protocol or --legacy-physics set it aside
+  int line = 0;            ///< its line in the file
+  std::string fitness;     ///< the fitness it records
+  std::string options;     ///< the recorded options that differ from the defaults, as flags ("--target 5 ...")
+  std::string replaced;    ///< options of the command line that replaced recorded values ("--time, --dt")
+};
+
+/// Applies the protocol FILE records (its `// protocol:` comment) to `options` and, when
+/// --fitness was not given, to `fitness`: every option not given on the command line takes
+/// the recorded value (options given win). `flag_names` renames a key's flag for a command
+/// whose option differs (fidelity's protocol trials are --protocol-trials). Without a
+/// recorded protocol, or with `ignore`, nothing changes. Call after finish_simulation_options.
+/// A protocol comment that cannot be read throws ParseError at its place (exit 2).
+ProtocolUse apply_recorded_protocol(const std::string& file, const CLI::App& app, SimulationOptions& options,
+                                    std::string& fitness, bool ignore,
+                                    const std::vector<std::pair<std::string, std::string>>& flag_names = {});
+/// The line a command prints on stderr about the protocol it used: "adam fidelity: scored by
+/// the protocol best.adam records (line 5): --fitness efficiency --target 5; given here:
+/// --time" (or that the file records none, so the defaults and the command line apply).
+std::string protocol_note(const std::string& command, const std::string& file, const ProtocolUse& use);
 
 /// The old physics (before the fidelity protocol): QuickStep at dt 0.01, no actuator limits,
 /// no contact correction cap, no settling, one unperturbed trial, every ground contact. Scripts and runs made

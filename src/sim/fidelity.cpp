@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -9,28 +10,39 @@
 
 namespace adam {
 
+std::string key_with_unit(const std::string& key, const std::string& unit) {
+  if (unit.empty()) return key;
+  std::string suffix;
+  for (char c : unit) {
+    if (c == '/') suffix += "_per_";
+    else suffix += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return key + "_" + suffix;
+}
+
 std::string fidelity_json(const FidelityReport& rep, int indent) {
   using nlohmann::json;
   json variants = json::array();
+  const auto k = [&](const char* key) { return key_with_unit(key, rep.score_unit); };
   for (const FidelityVariant& v : rep.variants) {
-    std::vector<double> f;
-    for (const SimResult& t : v.result.trials) f.push_back(t.fitness);
-    variants.push_back({{"name", v.name},
+    json one = {{"name", v.name},
                         {"dt_s", v.options.dt_s},
                         {"engine", to_string(v.options.engine)},
                         {"stepper", v.options.stepper == Stepper::Exact ? "exact" : "quick"},
                         {"iterations", v.options.quick_iterations},
                         {"valid", v.result.valid},
-                        {"median_m", v.median},
-                        {"q1_m", v.q1},
-                        {"q3_m", v.q3},
-                        {"min_m", v.min},
                         {"retention", v.retention},
                         {"passes", v.passes},
-                        {"in_verdict", v.in_verdict},
-                        {"trials_m", f}});
+                        {"in_verdict", v.in_verdict}};
+    one[k("median")] = v.median;
+    one[k("q1")] = v.q1;
+    one[k("q3")] = v.q3;
+    one[k("min")] = v.min;
+    one[k("trials")] = v.trial_scores;
+    variants.push_back(one);
   }
-  const json out = {{"score_m", rep.score},
+  json out = {{"fitness", rep.fitness},
+                    {"score_unit", rep.score_unit},
                     {"variants", variants},
                     {"audit", {{"motor_work_j", rep.motor_work_j},
                                {"ground_work_j", rep.ground_work_j},
@@ -44,6 +56,7 @@ std::string fidelity_json(const FidelityReport& rep, int indent) {
                                {"ground_audited", rep.ground_audited}}},
                     {"trustworthy", rep.trustworthy},
                     {"reasons", rep.reasons}};
+  out[k("score")] = rep.score;
   return out.dump(indent);
 }
 
@@ -73,8 +86,13 @@ std::string fmt(double v) {
 }  // namespace
 
 FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials, int threads,
-                              const FidelityCriteria& c) {
+                              const FidelityCriteria& c, const FidelityScore& score) {
   FidelityReport rep;
+  rep.fitness = !score.name.empty() ? score.name : options.target_distance_m > 0 ? "progress" : "distance";
+  rep.score_unit = score.unit;
+  // A valid trial's score; an invalid one keeps its fitness (0, or the floor under every
+  // progress), as the GA scores it (optim/fitness.cpp).
+  const auto trial_score = [&](const SimResult& t) { return t.valid && score.trial ? score.trial(t) : t.fitness; };
   SimulationOptions train = options;
   train.audit = true;
   const SimulationOptions held = held_out(train, held_out_trials);
@@ -121,16 +139,25 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
     trials[j.variant][j.trial] = simulate_trial(robot, o, trial_setup(o, j.trial));
   });
 
-  rep.score = rep.training.fitness;
+  if (!score.trial || !rep.training.valid) {
+    rep.score = rep.training.fitness;
+  } else {
+    std::vector<double> per;
+    for (const SimResult& t : rep.training.trials) per.push_back(trial_score(t));
+    rep.score = per.empty() ? score.trial(rep.training) : apply_statistic(rep.training.statistic, std::move(per));
+  }
   if (!rep.training.valid) rep.reasons.push_back("the protocol's own evaluation is invalid: " + rep.training.reason);
-  const double slack = c.retention_slack_cubes * options.cube_size_m;
+  // The slack is a length: it applies to scores in metres only.
+  const double slack = rep.score_unit == "m" ? c.retention_slack_cubes * options.cube_size_m : 0.0;
   for (std::size_t v = 0; v < rep.variants.size(); ++v) {
     FidelityVariant& fv = rep.variants[v];
     SimResult& agg = fv.result;
     agg = aggregate_trials(trials[v], TrialStatistic::Median);
     if (!agg.valid) agg.reason = "held-out " + agg.reason;
     std::vector<double> fit;
-    for (const SimResult& t : agg.trials) fit.push_back(t.valid ? t.fitness : 0.0);
+    for (const SimResult& t : agg.trials) fit.push_back(t.valid ? trial_score(t) : 0.0);
+    fv.trial_scores.clear();
+    for (const SimResult& t : agg.trials) fv.trial_scores.push_back(trial_score(t));
     fv.median = quantile(fit, 0.5);
     fv.q1 = quantile(fit, 0.25);
     fv.q3 = quantile(fit, 0.75);
@@ -142,8 +169,9 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
     if (!fv.in_verdict) continue;
     if (!agg.valid) rep.reasons.push_back(fv.name + ": " + agg.reason);
     else if (!fv.passes)
-      rep.reasons.push_back(fv.name + ": held-out median " + fmt(fv.median) + " m keeps " + fmt(fv.retention) +
-                            " of the score " + fmt(rep.score) + " m (at least " + fmt(c.min_retention) + " needed)");
+      rep.reasons.push_back(fv.name + ": held-out median " + fmt(fv.median) + " " + rep.score_unit + " keeps " +
+                            fmt(fv.retention) + " of the score " + fmt(rep.score) + " " + rep.score_unit + " (at least " +
+                            fmt(c.min_retention) + " needed)");
   }
 
   // Audit on the default variant's held-out trials.

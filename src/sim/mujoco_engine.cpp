@@ -322,7 +322,7 @@ void MujocoSimulation::Impl::control() {
   // Adam's servo (docs/simulation.md, "The MuJoCo engine"): MuJoCo's velocity actuator, a
   // damper of gain kv toward the commanded speed u, its torque clamped to the stall torque.
   const double t = time();
-  const double vmax = opt.max_motor_speed_rps;
+  const double vmax = opt.max_motor_speed_rad_s;
   const bool closed = controller && !holding;
   const bool tick = !holding && steps % control_period == 0;  // a control step
   if (closed && tick) {
@@ -424,9 +424,9 @@ void MujocoSimulation::Impl::after_substep() {
   // Angular speeds: of the free joint's body and of every hinge relative to its parent.
   for (int i = 0; i < mm->nv; ++i) {
     if (i >= root_dof && i < root_dof + 3) continue;  // the free joint's linear velocity
-    if (std::fabs(d->qvel[i]) > opt.max_angular_speed_rps) {
+    if (std::fabs(d->qvel[i]) > opt.max_angular_speed_rad_s) {
       reason = "angular speed " + num(std::fabs(d->qvel[i])) + " rad/s above the bound " +
-               num(opt.max_angular_speed_rps) + " at t = " + num(time()) + " s";
+               num(opt.max_angular_speed_rad_s) + " at t = " + num(time()) + " s";
       valid = false;
       return;
     }

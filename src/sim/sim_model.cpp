@@ -165,7 +165,7 @@ SimModel compile(const RobotSpec& robot, const Placement& pl, const SimulationOp
       j.lo_rad = p.lo_stop_deg * kDegToRad;
       j.hi_rad = p.hi_stop_deg * kDegToRad;
       j.max_torque_nm = std::min(p.fmax, opt.max_motor_torque_nm);
-      j.max_speed_rps = opt.max_motor_speed_rps;
+      j.max_speed_rps = opt.max_motor_speed_rad_s;
       j.amplitude_rad = p.amplitude_deg * kDegToRad;
       j.omega_rps = 2 * kPi * p.frequency_hz;
       j.phase_rad = p.phase_deg * kDegToRad;

@@ -157,7 +157,7 @@ std::string check_options(const SimulationOptions& o) {
     return bad("contact_surface_layer", "a finite depth >= 0", o.contact_surface_layer);
   if (o.max_contacts < 1 || o.max_contacts > kMaxContactsCap) return bad("max_contacts", "1..16", o.max_contacts);
   if (!(o.max_speed_mps > 0)) return bad("max_speed_mps", "> 0", o.max_speed_mps);
-  if (!(o.max_angular_speed_rps > 0)) return bad("max_angular_speed_rps", "> 0", o.max_angular_speed_rps);
+  if (!(o.max_angular_speed_rad_s > 0)) return bad("max_angular_speed_rad_s", "> 0", o.max_angular_speed_rad_s);
   if (!(o.max_accel_mps2 > 0)) return bad("max_accel_mps2", "> 0", o.max_accel_mps2);
   if (!(o.max_energy_gain >= 0)) return bad("max_energy_gain", ">= 0 (infinity: no energy guard)", o.max_energy_gain);
   if (!(o.energy_gain_slack >= 0 && std::isfinite(o.energy_gain_slack)))
@@ -166,7 +166,7 @@ std::string check_options(const SimulationOptions& o) {
   if (!(o.record_rate_hz >= 0 && std::isfinite(o.record_rate_hz)))
     return bad("record_rate_hz", "a finite rate >= 0", o.record_rate_hz);
   if (!(o.max_motor_torque_nm >= 0)) return bad("max_motor_torque_nm", ">= 0 (infinity: no limit)", o.max_motor_torque_nm);
-  if (!(o.max_motor_speed_rps > 0)) return bad("max_motor_speed_rps", "> 0 (infinity: no limit)", o.max_motor_speed_rps);
+  if (!(o.max_motor_speed_rad_s > 0)) return bad("max_motor_speed_rad_s", "> 0 (infinity: no limit)", o.max_motor_speed_rad_s);
   if (!(o.settle_s >= 0 && std::isfinite(o.settle_s))) return bad("settle_s", "a finite time >= 0", o.settle_s);
   if (o.trials < 1 || o.trials > kMaxTrials) return bad("trials", "1..1000", o.trials);
   if (o.mujoco_substeps < 1 || o.mujoco_substeps > 1000) return bad("mujoco_substeps", "1..1000", o.mujoco_substeps);
@@ -596,7 +596,7 @@ void Simulation::Impl::control() {
     dJointAddHingeTorque(h.joint, -h.spec.spring * h.angle_rad - h.spec.damping * dJointGetHingeAngleRate(h.joint));
   }
   const double t = time();
-  const double vmax = opt.max_motor_speed_rps;
+  const double vmax = opt.max_motor_speed_rad_s;
   const bool closed = controller && !holding;
   const bool tick = !holding && steps % control_period == 0;  // a control step
   if (closed && tick) {
@@ -685,7 +685,7 @@ void Simulation::Impl::after_step() {
   // on a sum and on squared norms; anything near a bound takes the exact tests below, so
   // the decisions and their messages are those of the plain tests.
   const double max_v2 = opt.max_speed_mps * opt.max_speed_mps * (1 - 1e-9);
-  const double max_w2 = opt.max_angular_speed_rps * opt.max_angular_speed_rps * (1 - 1e-9);
+  const double max_w2 = opt.max_angular_speed_rad_s * opt.max_angular_speed_rad_s * (1 - 1e-9);
   const double max_dv2 = (opt.max_accel_mps2 * dt) * (opt.max_accel_mps2 * dt) * (1 - 1e-9);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const dReal* pp = dBodyGetPosition(bodies[b]);
@@ -714,9 +714,9 @@ void Simulation::Impl::after_step() {
       valid = false;
       return;
     }
-    if (w.norm() > opt.max_angular_speed_rps) {
+    if (w.norm() > opt.max_angular_speed_rad_s) {
       reason = "body " + std::to_string(b) + " angular speed " + num(w.norm()) + " rad/s above the bound " +
-               num(opt.max_angular_speed_rps) + " at t = " + num(time()) + " s";
+               num(opt.max_angular_speed_rad_s) + " at t = " + num(time()) + " s";
       valid = false;
       return;
     }

@@ -91,7 +91,8 @@ SimulationOptions simulation_from_settings(const fs::path& file, SimulationOptio
     get("contact_cfm", base.contact_cfm);
     get("max_contacts", base.max_contacts);
     get("max_speed_mps", base.max_speed_mps);
-    get("max_angular_speed_rps", base.max_angular_speed_rps);
+    get("max_angular_speed_rad_s", base.max_angular_speed_rad_s);
+    get("max_angular_speed_rps", base.max_angular_speed_rad_s);  // its name before (the unit was rad/s)
     get("max_accel_mps2", base.max_accel_mps2);
     get("contact_max_correcting_vel", base.contact_max_correcting_vel);
     get("settle_s", base.settle_s);
@@ -99,12 +100,15 @@ SimulationOptions simulation_from_settings(const fs::path& file, SimulationOptio
     get("trial_yaw_deg", base.trial_yaw_deg);
     get("trial_drop_m", base.trial_drop_m);
     get("max_motor_torque_nm", base.max_motor_torque_nm);
-    get("max_motor_speed_rps", base.max_motor_speed_rps);
+    get("max_motor_speed_rad_s", base.max_motor_speed_rad_s);
+    // Folders made before the key named its unit: max_motor_speed_rps (it was rad/s too).
+    const char* speed_key = s.contains("max_motor_speed_rad_s") ? "max_motor_speed_rad_s" : "max_motor_speed_rps";
+    get(speed_key, base.max_motor_speed_rad_s);
     // Runs made before the protocol: no limits, no settling (null: a limit that is off).
     const double inf = std::numeric_limits<double>::infinity();
     if (!s.contains("settle_s")) base.settle_s = 0, base.trial_yaw_deg = 0, base.trial_drop_m = 0;
     if (!s.contains("max_motor_torque_nm") || s["max_motor_torque_nm"].is_null()) base.max_motor_torque_nm = inf;
-    if (!s.contains("max_motor_speed_rps") || s["max_motor_speed_rps"].is_null()) base.max_motor_speed_rps = inf;
+    if (!s.contains(speed_key) || s[speed_key].is_null()) base.max_motor_speed_rad_s = inf;
     if (!s.contains("contact_max_correcting_vel")) base.contact_max_correcting_vel = 1e30;
     if (s.contains("stepper") && s["stepper"].is_string())
       base.stepper = s["stepper"].get<std::string>() == "exact" ? Stepper::Exact : Stepper::Quick;

@@ -108,9 +108,11 @@ json_ok "simulate --fitness --json is JSON" "$T/out"
 if python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1]))
-per = [t for t in d["score_trials"]]
-ok = (d["fitness_function"] == "efficiency" and d["score_unit"] == "m/J" and len(per) == 3
-      and abs(d["score"] - min(per)) < 1e-12 and 0 < d["score"] < d["fitness_m"])
+per = [t for t in d["trial_scores_m_per_j"]]
+# One score, its key naming its unit: no second "fitness" number beside it.
+ok = (d["fitness"] == "efficiency" and d["score_unit"] == "m/J" and len(per) == 3
+      and abs(d["score_m_per_j"] - min(per)) < 1e-12 and 0 < d["score_m_per_j"] < 1
+      and not any(k in d for k in ("score", "score_m", "fitness_m", "trials_m", "score_trials")))
 sys.exit(0 if ok else 1)' "$T/out"; then pass=$((pass + 1)); else
   fail=$((fail + 1)); echo "FAIL simulate --fitness efficiency: score is not the min of the trials' m/J"; fi
 check "simulate --fitness nope" 2 "$ADAM" simulate "$DATA/worm.adam" --time 1 --fitness nope

@@ -57,12 +57,12 @@ cp "$DATA/worm.adam" "$T/$BAD"
 check "check --json, non-UTF-8 name" 0 "$ADAM" check --json "$T/$BAD"
 json_is "check --json, non-UTF-8 name: valid" "$T/out" 'd["valid"] is True and d["file"].endswith("n\ufffdpas.adam")'
 check "simulate --json, non-UTF-8 name" 0 "$ADAM" simulate --json "$T/$BAD" "${FAST[@]}"
-json_is "simulate --json, non-UTF-8 name: a result" "$T/out" 'd["valid"] is True and "fitness_m" in d'
+json_is "simulate --json, non-UTF-8 name: a result" "$T/out" 'd["valid"] is True and "score_m" in d'
 check "fidelity --json, non-UTF-8 name" 0 "$ADAM" fidelity --json "$T/$BAD" --time 0.5 --settle 0 --trials 1 --protocol-trials 1
 json_is "fidelity --json, non-UTF-8 name: a verdict" "$T/out" '"trustworthy" in d'
 check "optimize --json --out, non-UTF-8 name" 0 "$ADAM" optimize "$T/$BAD" --json --out "$T/opt.adam" --evals 2 \
   "${FAST[@]}" --quiet
-json_is "optimize --json, non-UTF-8 name: the summary" "$T/out" '"best_fitness_m" in d'
+json_is "optimize --json, non-UTF-8 name: the summary" "$T/out" '"best_score_m" in d'
 check "evolve --from a non-UTF-8 name" 0 "$ADAM" evolve --from "$T/$BAD" --pop 2 --generations 0 "${FAST[@]}" \
   --out "$T/ev-bad" --quiet --no-report
 json_is "evolve: settings.json names the file" "$T/ev-bad/settings.json" 'd["from_file"].endswith("n\ufffdpas.adam")'
@@ -141,7 +141,7 @@ contains "simulate: check's message" "$T/err" "$WHERE"
 lacks "simulate: no block of figures" "$T/out" "fitness"
 check "simulate --json an invalid robot" 1 "$ADAM" simulate --json "$T/folded.adam" "${FAST[@]}"
 json_is "simulate --json, invalid robot: where" "$T/out" \
-  'd["valid"] is False and d["error"]["line"] == 4 and d["error"]["column"] == 8 and "fitness_m" not in d'
+  'd["valid"] is False and d["error"]["line"] == 4 and d["error"]["column"] == 8 and "score_m" not in d'
 check "fidelity an invalid robot" 1 "$ADAM" fidelity "$T/folded.adam" "${FAST[@]}"
 contains "fidelity: check's message" "$T/err" "$WHERE"
 check "evolve --from an invalid robot" 1 "$ADAM" evolve --from "$T/folded.adam" --pop 2 --generations 0 "${FAST[@]}" \

@@ -58,7 +58,7 @@ check "evolve without --out" 0 "$ADAM" evolve --pop 4 --generations 1 "${FAST[@]
 contains "evolve says where the run goes" "$T/err" "no --out given; the run goes to runs/evolve-"
 RUN=$(ls -d runs/evolve-* 2>/dev/null | head -1)
 ok "evolve made runs/evolve-*" test -n "$RUN" -a -f "$RUN/checkpoint.json"
-ok "best fitness rounded, with its unit" grep -qE '^best fitness [0-9.e+-]{1,10} m \(generation [0-9]+, [0-9]+ evaluations, ' "$T/out"
+ok "best fitness rounded, with its unit and fitness" grep -qE '^best fitness [0-9.e+-]{1,10} m \(distance, generation [0-9]+, [0-9]+ evaluations, ' "$T/out"
 contains "held-out median" "$T/out" "held-out median "
 contains "record hint" "$T/out" "--record best.html"
 lacks "no run.json hint" "$T/out" "run.json"
@@ -74,7 +74,7 @@ contains "fewer generations: said" "$T/err" "(--generations 0 is not above that)
 ok "settings.json not lowered" cmp -s "$RUN/settings.json" "$T/settings.before"
 check "resume --json" 0 "$ADAM" evolve --resume "$RUN" --generations 2 --quiet --no-report --json
 if command -v python3 >/dev/null; then
-  ok "evolve --json is one JSON object" python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["generations"] == 2 and d["unit"] == "m"' "$T/out"
+  ok "evolve --json is one JSON object" python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["generations"] == 2 and d["score_unit"] == "m" and "best_score_m" in d and "best_fitness" not in d' "$T/out"
 fi
 # A folder without a checkpoint: said, then the run starts again from generation 0.
 rm "$RUN/checkpoint.json"

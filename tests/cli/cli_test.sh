@@ -90,10 +90,10 @@ contains "range message" "$T/err" "inside the script's range [0, 10000]"
 
 # Directed task and noise (docs/simulation.md "Targets", docs/controllers.md "Noise").
 check "simulate --target" 0 "$ADAM" simulate "$DATA/cpg_worm.adam" --target 10 --time 2 --trials 2
-contains "the fitness is progress" "$T/out" "of progress towards the targets"
+contains "the fitness is progress" "$T/out" "(fitness progress towards the targets"
 contains "the target is named" "$T/out" "target (trial 0)"
 check "simulate --target --json" 0 "$ADAM" simulate --json "$DATA/cpg_worm.adam" --target 10 --time 2 --trials 1
-contains "json says progress" "$T/out" '"fitness_kind": "progress"'
+contains "json says progress" "$T/out" '"fitness": "progress"'
 contains "json has the target" "$T/out" '"target_m"'
 check "simulate with noise" 0 "$ADAM" simulate "$DATA/cpg_worm.adam" --sensor-noise 0.05 --motor-noise 2 --time 2 --trials 1
 check "negative target distance" 2 "$ADAM" simulate "$DATA/worm.adam" --target -1
@@ -134,7 +134,7 @@ contains "the reproduce line names the new options" "$T/repro/best.adam" "--tria
 WANT=$(sed -n 's|^// fitness (progress) \([^ ]*\) m.*|\1|p' "$T/repro/best.adam")
 # shellcheck disable=SC2086
 check "the reproduce line runs" 0 "$ADAM" $REPRO --json
-contains "it reproduces the fitness" "$T/out" "\"fitness_m\": $WANT,"
+contains "it reproduces the fitness" "$T/out" "\"score_m\": $WANT,"
 
 # Each controller kind in a script written by hand (comments, odd spacing, genes off their
 # defaults): it parses, fmt is a fixed point, and the formatted script simulates exactly as

@@ -192,7 +192,7 @@ TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
   opt.engine = Engine::Mujoco;
   opt.dt_s = 0.05;
   opt.max_motor_torque_nm = std::numeric_limits<double>::infinity();
-  opt.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  opt.max_motor_speed_rad_s = std::numeric_limits<double>::infinity();
   const SimResult r = simulate(worm, opt);
   if (!r.valid) {
     EXPECT_FALSE(r.reason.empty());
@@ -316,7 +316,7 @@ TEST(MujocoEngine, BothEnginesGuardTheSpeedOfEveryBody) {
   o.time_s = 2;
   o.trials = 1;
   o.max_speed_mps = 2;
-  o.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  o.max_motor_speed_rad_s = std::numeric_limits<double>::infinity();
   o.max_motor_torque_nm = std::numeric_limits<double>::infinity();
   o.max_energy_gain = std::numeric_limits<double>::infinity();
   const SimModel model = compile(whip, place(whip), o);

@@ -303,7 +303,7 @@ TEST(Export, InfiniteServoSpeedIsALargeFiniteLimit) {
   for (Module& m : modules) m.params.powered = true;
   robot = RobotSpec::from_modules(modules);
   SimulationOptions opt = default_simulation_options();
-  opt.max_motor_speed_rps = std::numeric_limits<double>::infinity();
+  opt.max_motor_speed_rad_s = std::numeric_limits<double>::infinity();
   const std::string text = urdf(compile(robot, place(robot), opt));
   EXPECT_EQ(text.find("\"inf"), std::string::npos);
   EXPECT_EQ(count(text, "velocity=\"1000000\""), modules.size());

@@ -26,7 +26,7 @@ TEST(Actuator, PoweredHingeNeverExceedsItsSpeedLimit) {
   // would backdrive a real servo: the limit is on what the motor commands).
   RobotSpec r = parse_robot("STRUCTURE H1 H2 PARAMETERS H.powered(true, 90, 90, 200, 60, 2, 0)", "<test>");
   SimulationOptions o = default_simulation_options();
-  o.max_motor_speed_rps = 1.0;
+  o.max_motor_speed_rad_s = 1.0;
   o.gravity_mps2 = 0;
   Placement pl = place(r);
   for (Pose& p : pl.module_frames) p.position.z() += 3;

@@ -142,7 +142,7 @@ TEST(Simulation, PoweredHingeFollowsFirstOrderMotorLaw) {
   const RobotSpec robot = RobotSpec::from_modules(ms);
   SimulationOptions opt = default_simulation_options();
   opt.gravity_mps2 = 0;
-  opt.max_motor_speed_rps = std::numeric_limits<double>::infinity();  // the law itself; the limit: fidelity_test
+  opt.max_motor_speed_rad_s = std::numeric_limits<double>::infinity();  // the law itself; the limit: fidelity_test
   Placement in_the_air = place(robot);  // no ground contact (its correction would load the motor)
   for (Pose& p : in_the_air.module_frames) p.position.z() += 2;
   for (Pose& p : in_the_air.cubes) p.position.z() += 2;
@@ -388,7 +388,7 @@ TEST(Simulation, GuardFlagsNonFiniteStateWithoutThrowing) {
   const RobotSpec robot = RobotSpec::from_modules({hinge("Ha"), hinge("Hb", 0)});
   SimulationOptions opt = default_simulation_options();
   opt.gravity_mps2 = 1e308;  // overflows to infinity within a few steps
-  opt.max_speed_mps = opt.max_angular_speed_rps = opt.max_accel_mps2 = std::numeric_limits<double>::infinity();
+  opt.max_speed_mps = opt.max_angular_speed_rad_s = opt.max_accel_mps2 = std::numeric_limits<double>::infinity();
   Simulation sim(robot, lifted(place(robot), 5.0), opt);
   SimResult r;
   ASSERT_NO_THROW(r = sim.run(1.0));

@@ -71,6 +71,9 @@ RunSettings settings_from_json(const std::string& text);
 /// fields' names (time_s, dt_s, stepper, trials, trial_seed, ...; an actuator limit that is
 /// off is null). Also the record of `adam bench suite` (OUT/settings.json).
 std::string simulation_options_to_json(const SimulationOptions& options);
+/// The options of such an object (as settings.json's "simulation" is read on --resume; keys
+/// of older folders accepted). Throws nlohmann::json::exception or std::invalid_argument.
+SimulationOptions simulation_options_from_json(const std::string& text);
 /// The shared command-line options (src/cli/sim_options.cpp, `adam simulate`'s --cube-size)
 /// of the keys of simulation_options_to_json(), in the order commands print them: {key,
 /// option}. "stepper" is "--exact/--quick". Keys not listed have no option (--legacy-physics

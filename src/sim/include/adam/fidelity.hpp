@@ -37,7 +37,8 @@ struct FidelityVariant {
   std::string name;                  ///< "default", "dt/2", "dt/4", "exact", "4x iterations"
   SimulationOptions options;
   SimResult result;                  ///< aggregated over the held-out trials
-  double median = 0, q1 = 0, q3 = 0, min = 0;  ///< of the trials' fitness (m)
+  double median = 0, q1 = 0, q3 = 0, min = 0;  ///< of the trials' scores (FidelityReport::score_unit)
+  std::vector<double> trial_scores;  ///< each held-out trial's score (invalid: its fitness)
   double retention = 0;              ///< retention(median, training score)
   bool passes = false;
   bool in_verdict = true;            ///< false for the other engine's row: reported beside the verdict
@@ -50,9 +51,25 @@ struct FidelityVariant {
 /// 0.8. For a score of 0: 1 when the median is not below it, else 0.
 double retention(double held_out_median, double score);
 
+/// What a trial scores in the check: by default its fitness (the planar distance, or the
+/// progress towards its target), or one of the GA's fitness functions (optim/fitness.hpp),
+/// which adam_sim does not link: the caller passes it in.
+struct FidelityScore {
+  double (*trial)(const SimResult&) = nullptr;  ///< a valid trial's score; nullptr: SimResult::fitness
+  std::string name;                             ///< the fitness function's name (empty: distance or progress)
+  std::string unit = "m";                       ///< its unit
+};
+
+/// `key` with the unit of a score appended as every JSON key that has a unit is written
+/// (docs/cli.md, "Keys and units"): "score" and "m" give "score_m", "m/J" gives
+/// "score_m_per_j"; no unit gives `key` itself.
+std::string key_with_unit(const std::string& key, const std::string& unit);
+
 struct FidelityReport {
   SimResult training;                ///< the protocol's own evaluation (training trial seed)
-  double score = 0;                  ///< its fitness (m)
+  double score = 0;                  ///< its score (score_unit): the statistic of its trials' scores
+  std::string fitness;               ///< the fitness function scored ("distance" or "progress" by default)
+  std::string score_unit = "m";      ///< the unit of score and of every variant's figures
   std::vector<FidelityVariant> variants;
   // Audit, over the default variant's held-out trials.
   double motor_work_j = 0;           ///< mean positive motor work per trial
@@ -71,13 +88,16 @@ struct FidelityReport {
 
 /// Runs the fidelity check: `options` is the protocol (its trial_seed the training one),
 /// `held_out_trials` the trials per variant, `threads` workers (<= 0: one per core).
+/// `score` says what a trial scores (its fitness by default); the slack of a retention in
+/// cube edges applies only to scores in metres.
 FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& options, int held_out_trials = kHeldOutTrials,
-                              int threads = 0, const FidelityCriteria& criteria = {});
+                              int threads = 0, const FidelityCriteria& criteria = {}, const FidelityScore& score = {});
 
-/// The report as one JSON object: score_m, variants (name, dt_s, stepper, iterations, valid,
-/// median_m, q1_m, q3_m, min_m, retention, passes, trials_m), audit (motor_work_j,
+/// The report as one JSON object: fitness, score_unit, score_m, variants (name, dt_s, stepper,
+/// iterations, valid, median_m, q1_m, q3_m, min_m, retention, passes, trials_m), audit (motor_work_j,
 /// ground_work_j, worst_ground_share, unexplained_work_j, worst_unexplained_share,
-/// max_penetration_m, airborne_fraction, max_body_speed_mps), trustworthy, reasons.
+/// max_penetration_m, airborne_fraction, max_body_speed_mps), trustworthy, reasons. The
+/// score's keys carry its unit (key_with_unit): score_m_per_j, median_m_per_j, ... for m/J.
 std::string fidelity_json(const FidelityReport& report, int indent = 2);
 
 /// Quantile q in [0, 1] of values (linear interpolation; empty: 0).

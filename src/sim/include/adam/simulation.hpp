@@ -125,7 +125,7 @@ struct SimulationOptions {
 
   // Sanity guard: exceeding a bound makes the run invalid.
   double max_speed_mps = 100.0;         ///< linear speed of any body's centre of mass
-  double max_angular_speed_rps = 500.0; ///< angular speed of any body (rad/s)
+  double max_angular_speed_rad_s = 500.0; ///< angular speed of any body (rad/s)
   double max_accel_mps2 = 1.0e5;        ///< |change of linear velocity| / dt of any body (m/s^2)
   // Energy guard (docs/simulation.md, "Energy guard"): a robot's mechanical energy (kinetic,
   // potential, its springs') can grow only by what its motors put in; the ground, friction,
@@ -140,9 +140,9 @@ struct SimulationOptions {
 
   // Actuator (docs/simulation.md, "Actuator"): the servo every powered hinge is. The torque
   // a hinge applies is at most min(Fmax of its script, max_motor_torque_nm); its commanded
-  // speed at most max_motor_speed_rps. Infinity turns a limit off (the old behaviour).
+  // speed at most max_motor_speed_rad_s. Infinity turns a limit off (the old behaviour).
   double max_motor_torque_nm = 200.0;  ///< stall torque of the module's servo (N m)
-  double max_motor_speed_rps = 1.6;    ///< no-load speed of the module's servo (rad/s)
+  double max_motor_speed_rad_s = 1.6;    ///< no-load speed of the module's servo (rad/s)
 
   // Protocol of simulate() (not of a bare Simulation): settle, then K perturbed trials.
   double settle_s = 1.0;            ///< motors hold the initial angles this long before the measured time
