@@ -97,12 +97,35 @@ int run_export(int argc, char** argv) {
     throw_if_invalid(robot, validate(placement));
     const SimModel model = compile(robot, placement, opt);
     const std::string name = file == "-" ? std::string("stdin") : std::filesystem::path(file).stem().string();
-    const std::string text = format == "mjcf" ? mjcf(model, opt, name) : urdf(model, name);
+    const std::string text = format == "mjcf" ? mjcf(model, opt, name, nullptr, &robot) : urdf(model, name);
+    // A closed-loop controller is not what either format runs: say what is lost, and write
+    // its genes where they can go (MJCF's custom fields, a sidecar JSON beside -o).
+    const std::string controller = controller_json(robot, opt);
+    std::string sidecar;
+    if (!controller.empty()) {
+      const std::string kind = robot.controller() == ControllerKind::Cpg ? "cpg" : "neural";
+      if (!out.empty()) sidecar = std::filesystem::path(out).replace_extension(".controller.json").string();
+      std::string where;
+      if (format == "mjcf")
+        where = std::string("in the MJCF's custom fields adam.controller and adam.") + (kind == "cpg" ? "cpg" : "neuron") + ".<joint>";
+      if (!sidecar.empty()) where += (where.empty() ? "in " : " and in ") + sidecar;
+      if (sidecar.empty()) where += std::string(where.empty() ? "nowhere" : "") + " (-o FILE also writes them as JSON in FILE's .controller.json)";
+      std::cerr << "adam export: warning: " << input_name(file) << " has CONTROLLER(" << kind << "), which "
+                << (format == "mjcf" ? "MJCF" : "URDF") << " cannot run: its motors describe only each hinge's "
+                << "open-loop sine, so a program that loads it gets that gait, not Adam's. Lost: the "
+                << (kind == "cpg" ? "CPG's couplings, phase biases and touch feedback"
+                                  : "neurons' time constants, biases and sensor weights")
+                << ", and the sensing every " << sig(1 / opt.control_hz, 3) << " s. The genes are written " << where
+                << " (docs/export.md)\n";
+      if (!sidecar.empty() && !force && std::filesystem::exists(sidecar))
+        throw std::invalid_argument(sidecar + " exists; give --force to overwrite it, or another --out");
+    }
     if (out.empty()) {
       std::cout << text << std::flush;
       if (!std::cout) throw std::runtime_error("cannot write standard output");
     } else {
       write_file_atomically(out, text);
+      if (!sidecar.empty()) write_file_atomically(sidecar, controller);
     }
     return kExitOk;
   });

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "adam/export.hpp"
+#include <nlohmann/json.hpp>
 #include "adam/terrain.hpp"
 #include "adam/xml_escape.hpp"
 #include "mujoco_settings.hpp"
@@ -38,7 +39,7 @@ std::string quat(const Eigen::Matrix3d& r) {
 }  // namespace
 
 std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std::string& model_name,
-                 const Terrain* terrain) {
+                 const Terrain* terrain, const RobotSpec* robot) {
   const detail::MujocoSettings ms = detail::mujoco_settings(opt);
   const double h = model.cube_size_m / 2;
   // The bodies form a tree over the hinges (the module tree with rigid joins contracted);
@@ -76,6 +77,23 @@ std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std:
     if (j.kind == JointKind::Powered)
       xml << "    <numeric name=\"adam." << xml_escape(j.name) << "\" data=\"" << Num{j.amplitude_rad} << ' '
           << Num{j.omega_rps} << ' ' << Num{j.phase_rad} << "\"/>\n";
+  // A closed-loop controller: its genes, for a program that implements it (docs/controllers.md).
+  if (robot && robot->controller() != ControllerKind::Sine) {
+    const bool cpg = robot->controller() == ControllerKind::Cpg;
+    xml << "    <text name=\"adam.controller\" data=\"" << (cpg ? "cpg" : "neural") << "\"/>\n";
+    for (const SimJoint& j : model.joints) {
+      if (j.kind != JointKind::Powered || j.module < 0) continue;
+      const HingeParams& p = (*robot)[static_cast<std::size_t>(j.module)].params;
+      xml << "    <numeric name=\"adam." << (cpg ? "cpg." : "neuron.") << xml_escape(j.name) << "\" data=\"";
+      if (cpg) {
+        xml << Num{p.cpg_coupling} << ' ' << Num{p.cpg_phase_bias_deg * M_PI / 180} << ' ' << Num{p.cpg_feedback};
+      } else {
+        xml << Num{p.neuron_tau_s} << ' ' << Num{p.neuron_bias};
+        for (double w : p.neuron_weights) xml << ' ' << Num{w};
+      }
+      xml << "\"/>\n";
+    }
+  }
   xml << "  </custom>\n";
   if (terrain && !terrain->flat()) {
     // MuJoCo's hfield: size = (x radius, y radius, elevation of data 1, base depth); the geom
@@ -156,6 +174,39 @@ std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std:
   }
   xml << "  </worldbody>\n  <actuator>\n" << act.str() << "  </actuator>\n</mujoco>\n";
   return xml.str();
+}
+
+std::string controller_json(const RobotSpec& robot, const SimulationOptions& options) {
+  if (robot.controller() == ControllerKind::Sine) return {};
+  const bool cpg = robot.controller() == ControllerKind::Cpg;
+  nlohmann::json hinges = nlohmann::json::array();
+  for (std::size_t i = 0; i < robot.size(); ++i) {
+    const Module& m = robot[i];
+    if (!m.params.powered) continue;
+    // The nearest powered ancestor: the hinge this one's oscillator couples to, a neuron's
+    // neighbour (docs/controllers.md); none for a root.
+    int a = m.parent;
+    while (a >= 0 && !robot[static_cast<std::size_t>(a)].params.powered) a = robot[static_cast<std::size_t>(a)].parent;
+    const HingeParams& p = m.params;
+    nlohmann::json h = {{"joint", m.name},
+                        {"ancestor", a >= 0 ? nlohmann::json(robot[static_cast<std::size_t>(a)].name) : nlohmann::json(nullptr)},
+                        {"sine", {{"amplitude_deg", p.amplitude_deg}, {"frequency_hz", p.frequency_hz}, {"phase_deg", p.phase_deg}}},
+                        {"lo_stop_deg", p.lo_stop_deg},
+                        {"hi_stop_deg", p.hi_stop_deg}};
+    if (cpg)
+      h["cpg"] = {{"coupling_per_s", p.cpg_coupling}, {"phase_bias_deg", p.cpg_phase_bias_deg}, {"feedback_rad_s", p.cpg_feedback}};
+    else
+      h["neuron"] = {{"tau_s", p.neuron_tau_s}, {"bias", p.neuron_bias},
+                     {"weights", std::vector<double>(p.neuron_weights.begin(), p.neuron_weights.end())}};
+    hinges.push_back(h);
+  }
+  const nlohmann::json j = {{"format", "adam-controller"},
+                            {"version", 1},
+                            {"controller", cpg ? "cpg" : "neural"},
+                            {"control_hz", options.control_hz},
+                            {"docs", "docs/controllers.md (the equations, the sensors and their order)"},
+                            {"hinges", hinges}};
+  return j.dump(2) + "\n";
 }
 
 }  // namespace adam

@@ -135,5 +135,42 @@ PY
   then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL $name: export and check disagree"; fi
 done
 
+
+# A closed-loop controller (issue 29, finding 10): a warning naming what is lost, the genes in
+# MJCF's custom fields and in a sidecar JSON beside -o; URDF: the sidecar only.
+check "export a CPG robot, mjcf" 0 "$ADAM" export "$DATA/cpg_worm.adam" --format mjcf -o "$T/cw.xml"
+contains "cpg: warned" "$T/err" "has CONTROLLER(cpg), which MJCF cannot run"
+contains "cpg: what is lost" "$T/err" "Lost: the CPG's couplings, phase biases and touch feedback"
+contains "cpg: where the genes are" "$T/err" "custom fields adam.controller and adam.cpg.<joint> and in $T/cw.controller.json"
+contains "cpg: the MJCF names the controller" "$T/cw.xml" '<text name="adam.controller" data="cpg"/>'
+contains "cpg: a hinge's genes in the MJCF" "$T/cw.xml" '<numeric name="adam.cpg.H2" data="'
+ok "cpg: the sidecar holds every powered hinge's genes" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+h = {x["joint"]: x for x in d["hinges"]}
+assert d["format"] == "adam-controller" and d["controller"] == "cpg" and d["control_hz"] == 50
+assert h["H1"]["ancestor"] is None and h["H2"]["ancestor"] == "H1"
+assert h["H2"]["cpg"]["coupling_per_s"] == 2 and h["H2"]["cpg"]["phase_bias_deg"] == 60
+' "$T/cw.controller.json"
+cp "$T/cw.controller.json" "$T/cw2.controller.json"
+check "a sidecar in the way" 2 "$ADAM" export "$DATA/cpg_worm.adam" --format mjcf -o "$T/cw2.xml"
+contains "a sidecar in the way: named" "$T/err" "cw2.controller.json exists; give --force"
+ok "nothing written when the sidecar is in the way" test ! -e "$T/cw2.xml"
+check "a sidecar in the way, --force" 0 "$ADAM" export "$DATA/cpg_worm.adam" --format mjcf -o "$T/cw2.xml" --force
+check "export a neural robot, urdf" 0 "$ADAM" export "$DATA/neural_snake.adam" --format urdf -o "$T/ns.urdf"
+contains "neural: warned" "$T/err" "has CONTROLLER(neural), which URDF cannot run"
+contains "neural: what is lost" "$T/err" "neurons' time constants, biases and sensor weights"
+ok "neural: the sidecar holds the weights" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["controller"] == "neural" and all(len(h["neuron"]["weights"]) == 14 for h in d["hinges"]) and d["hinges"]
+' "$T/ns.controller.json"
+check "export a neural robot to stdout" 0 "$ADAM" export "$DATA/neural_snake.adam" --format mjcf
+contains "stdout: where to get the sidecar" "$T/err" "-o FILE also writes them as JSON in FILE's .controller.json"
+contains "stdout: the genes in the MJCF" "$T/out" '<numeric name="adam.neuron.'
+check "an open-loop robot: no warning" 0 "$ADAM" export "$DATA/worm.adam" --format mjcf -o "$T/plain.xml"
+lacks "open loop: no warning" "$T/err" "CONTROLLER"
+ok "open loop: no sidecar" test ! -e "$T/plain.controller.json"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -18,9 +18,20 @@ namespace adam {
 /// With `terrain` (not flat) the floor is an hfield named "floor" of the terrain's grid
 /// (its heights are set in the compiled model, not in the document: MuJoCo 2.2's hfield has
 /// no inline data) above a fallback plane "floor_below".
+/// With `robot` (the robot `model` was compiled from) and a closed-loop controller, the custom
+/// section also holds the controller: a text adam.controller ("cpg" or "neural") and per
+/// powered hinge a numeric adam.cpg.<joint> (coupling, phase bias in rad, feedback) or
+/// adam.neuron.<joint> (tau, bias, the 14 weights); MuJoCo runs none of it.
 struct Terrain;
 std::string mjcf(const SimModel& model, const SimulationOptions& options, const std::string& model_name = "adam",
-                 const Terrain* terrain = nullptr);
+                 const Terrain* terrain = nullptr, const RobotSpec* robot = nullptr);
+
+/// The closed-loop controller of `robot` (CONTROLLER(cpg) or CONTROLLER(neural)) as one JSON
+/// object, the sidecar `adam export` writes beside its output (docs/export.md): format,
+/// version, controller, control_hz, and per powered hinge (in module order) its joint, its
+/// nearest powered ancestor (the CPG's coupling and a neuron's neighbour), its sine and its
+/// cpg or neuron genes in the script's units. Empty for the open-loop sine.
+std::string controller_json(const RobotSpec& robot, const SimulationOptions& options);
 
 /// A URDF document: one link per rigid group (inertial, box visual and collision per cube),
 /// one revolute joint per powered hinge (limits with effort and velocity) and one continuous
