@@ -70,7 +70,7 @@ nlohmann::json geometry_json(const RobotSpec& robot, const GeometryCheck& check)
   for (std::size_t i = 0; i < robot.size(); ++i)
     for (int k = 0; k < 2; ++k) {
       const Pose& p = check.placement.cube(i, k);
-      // "center" is the key of DESIGN.md; "center_m" names the unit (docs/cli.md): both are written.
+      // "center" is the older key; "center_m" names the unit (docs/cli.md): both are written.
       cubes.push_back({{"module", robot[i].name},
                        {"cube", k},
                        {"center_m", vec3(p.position)},

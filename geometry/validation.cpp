@@ -203,7 +203,31 @@ void throw_if_invalid(const RobotSpec& robot, const ValidationReport& report) {
   if (report.valid) return;
   const std::string message = validation_message(robot, report);
   const auto& [a, b] = report.intersections.front();
-  const SourceLocation& loc = robot[b].loc.known() || !robot[a].loc.known() ? robot[b].loc : robot[a].loc;
+  const Module& ma = robot[a];
+  const Module& mb = robot[b];
+  const SourceLocation& loc = mb.loc.known() || !ma.loc.known() ? mb.loc : ma.loc;
+  // Two copies of a body part (or a copy and a module of the section that uses the part):
+  // the fault is where the part is used, not in its definition, which is fine on its own.
+  // The first use that differs between the two, outermost first.
+  const auto same = [](const SourceLocation& x, const SourceLocation& y) {
+    return x.file == y.file && x.line == y.line && x.column == y.column;
+  };
+  std::size_t level = 0;
+  while (level < ma.uses.size() && level < mb.uses.size() && same(ma.uses[level], mb.uses[level])) ++level;
+  const Module& later = level < mb.uses.size() ? mb : ma;  // the one with a use of its own at that level
+  if (level < later.uses.size() && later.uses[level].known()) {
+    const Module& other = &later == &mb ? ma : mb;
+    std::string where = message + "; '" + later.name + "' is written at " + later.loc.str() +
+                        " in a body part used here";
+    if (level < other.uses.size() && other.uses[level].known())
+      where += ", '" + other.name + "' comes from the use at " + other.uses[level].str();
+    else if (other.loc.known())
+      where += ", '" + other.name + "' is written at " + other.loc.str();
+    throw ValidationError(later.uses[level], where);
+  }
+  // Inside one copy of a part: at the module, and where that copy is used.
+  if (!mb.uses.empty() && mb.uses.back().known())
+    throw ValidationError(loc, message + " (in the body part used at " + mb.uses.back().str() + ")");
   throw ValidationError(loc, message);
 }
 

@@ -1,4 +1,4 @@
-// Expansion of body parts into one robot (DESIGN.md, "Body parts").
+// Expansion of body parts into one robot (docs/script.md, "Structure and body parts").
 //
 // Each use of a part copies it; its modules are renamed `<module>__<part><n>`, n counting
 // the part's uses from 1 over the whole expansion, depth first in text order, names
@@ -21,6 +21,54 @@ namespace adam {
 namespace {
 
 [[noreturn]] void fail(const SourceLocation& loc, const std::string& message) { throw ParseError(loc, message); }
+
+/// Edit distance of two names (insertions, deletions, substitutions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// What to suggest for a name no module has, from the expanded `names`: the expansions of
+/// its base name (the part before "__": "H_leg" for "H_leg__leg2", which a body part copies
+/// as H_leg__leg1, H_leg__leg2, ...), else the nearest name. Empty when nothing is close.
+std::string suggest_module(const std::string& name, const std::vector<std::string>& names) {
+  const std::string base = name.substr(0, name.find("__"));
+  std::vector<std::string> copies;
+  for (const std::string& n : names)
+    if (n != name && n.size() > base.size() + 2 && n.compare(0, base.size() + 2, base + "__") == 0) copies.push_back(n);
+  std::sort(copies.begin(), copies.end());
+  if (!copies.empty()) {
+    std::string out = " (did you mean " + copies.front() + "?";
+    if (copies.size() > 1) {
+      out += " the copies of " + base + " are";
+      for (std::size_t i = 0; i < copies.size() && i < 8; ++i) out += (i ? ", " : " ") + copies[i];
+      if (copies.size() > 8) out += " and " + std::to_string(copies.size() - 8) + " more";
+    }
+    return out + "; docs/script.md, \"Structure and body parts\")";
+  }
+  // Short names (Ha, Hb) are all one edit apart: no nearest name for them.
+  if (name.size() < 4) return {};
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(1, name.size() / 4) + 1;
+  for (const std::string& n : names) {
+    const std::size_t d = edit_distance(name, n);
+    if (d < best_d || (d == best_d && !best.empty() && n < best)) {
+      best_d = d;
+      best = n;
+    }
+  }
+  return best.empty() ? std::string() : " (did you mean " + best + "?)";
+}
 
 /// One function call's effect on a module's parameters.
 void apply(HingeParams& p, const ParamCall& c) {
@@ -153,7 +201,12 @@ RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
     for (const ParamCall& c : sec.params) {
       if (c.args.size() != arity(c.function)) fail(c.loc, "internal: wrong number of arguments");
       if (c.target != "H" && self >= 0 && !names.count(c.target))
-        fail(c.loc, "unknown module '" + c.target + "' in body part '" + sec.name + "'");
+        fail(c.loc, "unknown module '" + c.target + "' in body part '" + sec.name + "'" +
+                        suggest_module(c.target, [&] {
+                          std::vector<std::string> v;
+                          for (const auto& [k, node] : names) v.push_back(k);
+                          return v;
+                        }()));
     }
     return total;
   };
@@ -241,6 +294,7 @@ RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
     m.with = parent >= 0 ? with : kDefaultWithFace;
     m.orient = parent >= 0 ? orient : Orientation::N;
     m.loc = n.loc;
+    for (int i = inst_id; i > 0; i = instances[i].parent) m.uses.insert(m.uses.begin(), instances[i].use_loc);
     modules.push_back(std::move(m));
     used.push_back(parent >= 0 ? static_cast<std::uint16_t>(1u << with) : 0);
     module_instance.push_back(inst_id);
@@ -258,7 +312,12 @@ RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
 
   // Parameters: built-in < main H. < part H. (outer to inner) < part settings < main settings.
   for (const ParamCall& c : script.main.params)
-    if (c.target != "H" && !lookup.count(c.target)) fail(c.loc, "unknown module '" + c.target + "'");
+    if (c.target != "H" && !lookup.count(c.target)) {
+      std::vector<std::string> names;
+      names.reserve(modules.size());
+      for (const Module& m : modules) names.push_back(m.name);
+      fail(c.loc, "unknown module '" + c.target + "'" + suggest_module(c.target, names));
+    }
   for (std::size_t i = 0; i < modules.size(); ++i) {
     HingeParams p;
     for (const ParamCall& c : script.main.params)

@@ -1,4 +1,4 @@
-// Recursive-descent parser of the Adam script (DESIGN.md, "The Adam script").
+// Recursive-descent parser of the Adam script (docs/script.md, "Grammar").
 //
 // The structure is parsed by iteration (an explicit stack of open limbs), so no input can
 // overflow the stack; nesting is still bounded by ScriptLimits::max_nesting. Values are range-checked here, where their source

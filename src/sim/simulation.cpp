@@ -483,7 +483,7 @@ void Simulation::Impl::build(const RobotSpec& robot, const Placement& pl) {
   // Hinge joints. ODE 0.16's hinge angle is the rotation of body 1 relative to body 2 about
   // the joint axis (measured: tests/sim/simulation_test.cpp, HingeAngleSignAgreesWithPlacement).
   // With body 1 = cube 0, body 2 = cube 1 and axis +y of the module it is the rotation of
-  // cube 1 about -y, which is DESIGN.md's q.
+  // cube 1 about -y, which is the q of docs/script.md.
   hinges.resize(n);
   for (const SimJoint& j : model.joints) {
     const auto i = static_cast<std::size_t>(j.module);

@@ -221,5 +221,40 @@ done
 "$ADAM" simulate --help >"$T/help.txt" 2>&1
 ok "simulate --help: --time under Protocol" test "$(awk '/^Protocol/{p=1} /^Task:/{p=0} p && /--time /' "$T/help.txt" | wc -l)" -eq 1
 
+
+# ---- 8. writing a robot by hand: names of copies, intersections at the use -------------
+printf 'leg {\n  STRUCTURE\n    H_l\n  PARAMETERS\n    H_l.initAngle(90)\n}\nSTRUCTURE\n  H_body\n    P1(leg)\n    P5(leg)\nPARAMETERS\n' >two.adam
+check "two uses of a part intersect" 1 "$ADAM" check two.adam
+contains "reported at the second use" "$T/err" "two.adam:10:8: modules 'H_l__leg1' and 'H_l__leg2' intersect (depth 0.5 m)"
+contains "the part's module named" "$T/err" "'H_l__leg2' is written at two.adam:3:5 in a body part used here"
+contains "the other use named" "$T/err" "'H_l__leg1' comes from the use at two.adam:9:8"
+check "simulate: the same place" 1 "$ADAM" simulate two.adam "${FAST[@]}"
+contains "simulate: at the use" "$T/err" "two.adam:10:8: modules 'H_l__leg1' and 'H_l__leg2' intersect"
+check "check --json: the use's line and column" 1 "$ADAM" check --json two.adam
+json_is "check --json: at the use" "$T/out" 'd["error"]["line"] == 10 and d["error"]["column"] == 8'
+# Inside one copy: at the module of the part, and the use named.
+printf 'leg {\n  STRUCTURE\n    Ha\n      P1(Hc)\n      P5(Hb)\n  PARAMETERS\n    Hb.initAngle(-90)\n}\nSTRUCTURE\n  H_body\n    P5(leg)\nPARAMETERS\n' >inside.adam
+check "an intersection inside one copy" 1 "$ADAM" check inside.adam
+contains "inside one copy: at the part's module" "$T/err" "inside.adam:5:10: modules 'Hc__leg1' and 'Hb__leg1' intersect"
+contains "inside one copy: the use" "$T/err" "(in the body part used at inside.adam:11:8)"
+printf 'leg {\n  STRUCTURE\n    H_l\n  PARAMETERS\n}\nSTRUCTURE\n  H_body\n    P1(leg)\n    P5(leg)\nPARAMETERS\n  H_l__leg3.initAngle(0)\n' >names.adam
+check "an expanded name that does not exist" 2 "$ADAM" check names.adam
+contains "did you mean: the copies" "$T/err" "names.adam:11:3: unknown module 'H_l__leg3' (did you mean H_l__leg1? the copies of H_l are H_l__leg1, H_l__leg2"
+sed -i 's/H_l__leg3/H_l/' names.adam
+check "a part's own name in the main section" 2 "$ADAM" check names.adam
+contains "did you mean: the copies of the bare name" "$T/err" "unknown module 'H_l' (did you mean H_l__leg1?"
+sed -i 's/H_l\.initAngle/H_bdy.initAngle/' names.adam
+check "a misspelt module" 2 "$ADAM" check names.adam
+contains "did you mean: the nearest" "$T/err" "unknown module 'H_bdy' (did you mean H_body?)"
+sed -i 's/H_bdy\.initAngle/Hzzzzzz.initAngle/' names.adam
+check "a name far from every module" 2 "$ADAM" check names.adam
+lacks "nothing far-fetched" "$T/err" "did you mean"
+printf 'leg {\n  STRUCTURE\n    H_leg H_mid\n  PARAMETERS\n    H_lag.initAngle(0)\n}\nSTRUCTURE\n  H_body\n    P1(leg)\nPARAMETERS\n' >inpart.adam
+check "an unknown module in a part" 2 "$ADAM" check inpart.adam
+contains "did you mean, in a part" "$T/err" "inpart.adam:5:5: unknown module 'H_lag' in body part 'leg' (did you mean H_leg?)"
+# The docs the repository points at are in it.
+ok "no DESIGN.md cited" test -z "$(grep -rl 'DESIGN\.md' "$DATA/../docs" "$DATA/../src" "$DATA/../geometry" "$DATA" 2>/dev/null)"
+contains "docs/script.md draws the faces" "$DATA/../docs/script.md" "## The hinge module and its faces"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -39,7 +39,7 @@ TEST(GeometryJson, ValidChainLayout) {
 }
 
 TEST(GeometryJson, VectorsNameTheirUnitAndKeepTheOldNames) {
-  // docs/cli.md: a key with a unit names it; the old names stay as aliases (DESIGN.md's "center").
+  // docs/cli.md: a key with a unit names it; the old names stay as aliases ("center", the older key).
   const RobotSpec robot = RobotSpec::from_modules({mod("Ha"), mod("Hb", 0)});
   const nlohmann::json j = geometry_json(robot, check_geometry(robot));
   for (const nlohmann::json& c : j["cubes"]) {

@@ -1,4 +1,4 @@
-// Placement against DESIGN.md "Geometry of the hinge module": expected poses are written
+// Placement against docs/script.md, "The hinge module and its faces": expected poses are written
 // out by hand from the face table, not recomputed with the code under test.
 #include "adam/placement.hpp"
 
@@ -68,7 +68,7 @@ TEST(Placement, RestsLowestCornerOnGround) {
   expect_near(p.cube(1, 1).position, V(s / 2, 0, 0.5 * s));
 }
 
-/// Hand-written DESIGN.md face table: centre (in Ha's frame at angle 0, s = 1), outward
+/// Hand-written face table of docs/script.md: centre (in Ha's frame at angle 0, s = 1), outward
 /// normal and reference direction of each face of a single module.
 struct FaceCase {
   Face face;

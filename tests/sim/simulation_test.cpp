@@ -1,4 +1,4 @@
-// Physical behaviour of the ODE simulation (DESIGN.md "Control and physics"). Tolerances
+// Physical behaviour of the ODE simulation (docs/simulation.md). Tolerances
 // come from physics (a model the hinge must obey, a size of the robot), not from runs.
 #include "adam/simulation.hpp"
 

@@ -14,7 +14,7 @@
 // - axis-aligned bounding box of all corners;
 // - limbs: modules attached AT a face other than the default chain face P9. A chain
 //   `Ha Hb` continues the body; `Ha P5(Hb)` starts a limb. Since `Ha P9(Hb)` is the same
-//   robot as `Ha Hb` (DESIGN.md), a limb written at P9 counts as a chain. The head is no
+//   robot as `Ha Hb` (docs/script.md), a limb written at P9 counts as a chain. The head is no
 //   limb. tree_depth is the largest number of attachments from the head to a module.
 // CGAL (exact predicates, inexact constructions) lives in descriptors.cpp only.
 #pragma once

@@ -1,5 +1,5 @@
 // The geometry part of `adam check`: place, validate and describe a robot, and the JSON
-// object of DESIGN.md ("Command line").
+// object of `adam check --json` (docs/geometry.md).
 //
 // geometry_json() gives
 //   { "valid": bool, "modules": n, "cube_size_m": s,

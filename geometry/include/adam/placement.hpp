@@ -1,4 +1,4 @@
-// Exact placement of every cube of a robot (DESIGN.md, "Geometry of the hinge module").
+// Exact placement of every cube of a robot (docs/script.md, "The hinge module and its faces").
 //
 // A module's frame has its origin at the centre of the face its two cubes share: x from
 // cube 0 to cube 1, z up, y left; the hinge axis is the frame's y axis. Cube 0 is fixed in
@@ -38,7 +38,7 @@ struct FaceAxes {
   Eigen::Vector3d normal;
   Eigen::Vector3d up;
 };
-/// The DESIGN.md face table. Throws std::invalid_argument for f outside 0..9.
+/// The face table of docs/script.md. Throws std::invalid_argument for f outside 0..9.
 FaceAxes face_axes(Face f);
 
 /// Pose of cube k (0 or 1) in its module's frame at hinge angle q (rad), cube edge s (m).

@@ -1,4 +1,4 @@
-// Self-intersection validation of a placed robot (DESIGN.md "Validity", seed chapter 4.1).
+// Self-intersection validation of a placed robot (docs/geometry.md "Validity", seed chapter 4.1).
 //
 // Every pair of cubes is tested except the two cubes of one module. A pair intersects when
 // its penetration depth exceeds `tolerance_rel · s`; touching faces (depth 0) are valid.

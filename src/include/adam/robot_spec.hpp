@@ -20,7 +20,7 @@
 
 namespace adam {
 
-/// Face of a hinge module, P0..P9 (DESIGN.md table: P0-P4 on cube 0, P5-P9 on cube 1).
+/// Face of a hinge module, P0..P9 (docs/script.md's face table: P0-P4 on cube 0, P5-P9 on cube 1).
 using Face = int;
 inline constexpr int kFaceCount = 10;
 inline constexpr Face kDefaultAtFace = 9;    ///< limbs and chains attach AT P9 by default
@@ -83,6 +83,11 @@ struct Module {
   HingeParams params;
   int subtree_size = 1;             ///< modules in the subtree rooted here, itself included
   SourceLocation loc;               ///< where the module was written (not part of equality)
+  /// For a module of a body part: where each use of a part that made it is written, outermost
+  /// first (the use in the main section, then the use inside that part, ...); empty for a
+  /// module of the main section. Not part of equality. Errors between two copies of a part
+  /// are reported at the uses (validation's message).
+  std::vector<SourceLocation> uses;
 
   /// Equality of the robot's content; the source location is ignored.
   friend bool operator==(const Module& a, const Module& b) {

@@ -3,7 +3,7 @@
 // parse_script() reads text into a ScriptSpec, which keeps the body parts, the text order
 // of limbs and every source location, so that `adam fmt` can write the same script back
 // in canonical form. expand() turns a ScriptSpec into one RobotSpec: body parts are
-// copied at each use and renamed (DESIGN.md: `<module>__<part><n>`), parameters are
+// copied at each use and renamed (docs/script.md: `<module>__<part><n>`), parameters are
 // layered (built-in < main H. < part H. < part settings < main settings) and ranges,
 // names and faces are checked. write_script() and write_robot() follow the seed's
 // formatting rules (chapter 3.6).

@@ -8,7 +8,7 @@
 // (export.cpp) and the raw-ODE benchmark anchor read this model and nothing else of the
 // robot, so that they cannot disagree about what the robot is.
 //
-// Frames and signs (DESIGN.md, "Geometry of the hinge module"): a body's origin is its
+// Frames and signs (docs/script.md, "The hinge module and its faces"): a body's origin is its
 // centre of mass, its axes those of its first cube. A joint's body1 carries cube 0 of its
 // module, body2 cube 1; the hinge angle q (positive lifts the front of cube 1) turns body2
 // relative to body1 by -q about `axis` (the module frame's y axis, world coordinates, at the

@@ -1,10 +1,10 @@
-// ODE simulation of a placed robot (DESIGN.md, "Control and physics"; seed chapters 3.1, 5.2, 6).
+// ODE simulation of a placed robot (docs/simulation.md; seed chapters 3.1, 5.2, 6).
 //
 // A Simulation is one evaluation: it owns its ODE world, space and contact group (RAII) and
 // is built from a const robot and its placement, which it never changes. Cubes joined
 // rigidly (attachments, rigid hinges) are merged by union-find into one ODE body with one box
 // geom per cube; every powered or elastic hinge becomes a dHingeJoint at the module's hinge
-// axis, oriented so that the ODE hinge angle equals the DESIGN.md hinge angle q (positive q
+// axis, oriented so that the ODE hinge angle equals the hinge angle q of docs/script.md (positive q
 // lifts the front of cube 1), measured from the initial angle.
 //
 // Determinism: the same robot and options give bit-identical results, in any thread and
