@@ -59,6 +59,10 @@ add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_errors_test
 # champion failed the check; keys name their units (~15 s).
 add_test(NAME cli_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_protocol_test.sh $<TARGET_FILE:adam>
                                    ${PROJECT_SOURCE_DIR}/data)
+# The README's "Using it" block and docs/cli.md's examples, run from a folder outside the
+# clone with tiny budgets (~20 s).
+add_test(NAME cli_docs_examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_docs_examples_test.sh $<TARGET_FILE:adam>
+                                        ${PROJECT_SOURCE_DIR})
 # Every subcommand's --help: the shared options spelled and defaulted alike.
 add_test(NAME cli_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options_test.sh $<TARGET_FILE:adam>)
 
