@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -768,8 +769,15 @@ std::string settings_difference(const std::string& recorded, const SimulationOpt
   if (was.value("trial_seeds", std::string()) != now["trial_seeds"].get<std::string>())
     add("trial seeds: recorded '" + was.value("trial_seeds", std::string("(none)")) + "', now '" +
         now["trial_seeds"].get<std::string>() + "'");
-  const nlohmann::json& a = was["simulation"];
+  nlohmann::json a = was["simulation"];
   const nlohmann::json& b = now["simulation"];
+  // Suites recorded before the keys named their unit call the speeds *_rps (they were rad/s).
+  for (const char* old : {"max_motor_speed_rps", "max_angular_speed_rps"})
+    if (a.is_object() && a.contains(old)) {
+      const std::string key = std::string(old, std::strlen(old) - 3) + "rad_s";
+      if (!a.contains(key)) a[key] = a[old];
+      a.erase(old);
+    }
   // An option newer than the recorded suite, at its default, is the physics the suite ran
   // with (an option is added with a default that keeps every old result).
   const nlohmann::json defaults = nlohmann::json::parse(settings_json(default_simulation_options()))["simulation"];

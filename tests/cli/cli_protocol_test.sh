@@ -146,5 +146,21 @@ PY
 check "resume a folder with the old key" 0 "$ADAM" evolve --resume run --quiet --no-report
 contains "resumed: complete" "$T/err" "is complete"
 
+# A bench suite recorded with the old keys continues (its physics is the same).
+SUITE=(bench suite --tasks quad_phase --methods random --seeds 1 --evals 2 --time 0.5 --trials 1 --settle 0
+       --data "$DATA" --out suite --quiet)
+check "a small suite" 0 "$ADAM" "${SUITE[@]}"
+python3 - suite/settings.json <<'PY'
+import json, sys
+p = sys.argv[1]
+d = json.load(open(p))
+d["simulation"]["max_motor_speed_rps"] = d["simulation"].pop("max_motor_speed_rad_s")
+d["simulation"]["max_angular_speed_rps"] = d["simulation"].pop("max_angular_speed_rad_s")
+json.dump(d, open(p, "w"), indent=2)
+PY
+SUITE[7]=2  # --seeds 2: one more run in the same folder
+check "the suite with old keys continues" 0 "$ADAM" "${SUITE[@]}"
+lacks "no difference claimed" "$T/err" "max_motor_speed"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
