@@ -57,12 +57,12 @@ cp "$DATA/worm.adam" "$T/$BAD"
 check "check --json, non-UTF-8 name" 0 "$ADAM" check --json "$T/$BAD"
 json_is "check --json, non-UTF-8 name: valid" "$T/out" 'd["valid"] is True and d["file"].endswith("n\ufffdpas.adam")'
 check "simulate --json, non-UTF-8 name" 0 "$ADAM" simulate --json "$T/$BAD" "${FAST[@]}"
-json_is "simulate --json, non-UTF-8 name: a result" "$T/out" 'd["valid"] is True and "fitness_m" in d'
+json_is "simulate --json, non-UTF-8 name: a result" "$T/out" 'd["valid"] is True and "score_m" in d'
 check "fidelity --json, non-UTF-8 name" 0 "$ADAM" fidelity --json "$T/$BAD" --time 0.5 --settle 0 --trials 1 --protocol-trials 1
 json_is "fidelity --json, non-UTF-8 name: a verdict" "$T/out" '"trustworthy" in d'
 check "optimize --json --out, non-UTF-8 name" 0 "$ADAM" optimize "$T/$BAD" --json --out "$T/opt.adam" --evals 2 \
   "${FAST[@]}" --quiet
-json_is "optimize --json, non-UTF-8 name: the summary" "$T/out" '"best_fitness_m" in d'
+json_is "optimize --json, non-UTF-8 name: the summary" "$T/out" '"best_score_m" in d'
 check "evolve --from a non-UTF-8 name" 0 "$ADAM" evolve --from "$T/$BAD" --pop 2 --generations 0 "${FAST[@]}" \
   --out "$T/ev-bad" --quiet --no-report
 json_is "evolve: settings.json names the file" "$T/ev-bad/settings.json" 'd["from_file"].endswith("n\ufffdpas.adam")'
@@ -141,7 +141,7 @@ contains "simulate: check's message" "$T/err" "$WHERE"
 lacks "simulate: no block of figures" "$T/out" "fitness"
 check "simulate --json an invalid robot" 1 "$ADAM" simulate --json "$T/folded.adam" "${FAST[@]}"
 json_is "simulate --json, invalid robot: where" "$T/out" \
-  'd["valid"] is False and d["error"]["line"] == 4 and d["error"]["column"] == 8 and "fitness_m" not in d'
+  'd["valid"] is False and d["error"]["line"] == 4 and d["error"]["column"] == 8 and "score_m" not in d'
 check "fidelity an invalid robot" 1 "$ADAM" fidelity "$T/folded.adam" "${FAST[@]}"
 contains "fidelity: check's message" "$T/err" "$WHERE"
 check "evolve --from an invalid robot" 1 "$ADAM" evolve --from "$T/folded.adam" --pop 2 --generations 0 "${FAST[@]}" \
@@ -220,6 +220,41 @@ for cmd in simulate evolve optimize fidelity view render; do
 done
 "$ADAM" simulate --help >"$T/help.txt" 2>&1
 ok "simulate --help: --time under Protocol" test "$(awk '/^Protocol/{p=1} /^Task:/{p=0} p && /--time /' "$T/help.txt" | wc -l)" -eq 1
+
+
+# ---- 8. writing a robot by hand: names of copies, intersections at the use -------------
+printf 'leg {\n  STRUCTURE\n    H_l\n  PARAMETERS\n    H_l.initAngle(90)\n}\nSTRUCTURE\n  H_body\n    P1(leg)\n    P5(leg)\nPARAMETERS\n' >two.adam
+check "two uses of a part intersect" 1 "$ADAM" check two.adam
+contains "reported at the second use" "$T/err" "two.adam:10:8: modules 'H_l__leg1' and 'H_l__leg2' intersect (depth 0.5 m)"
+contains "the part's module named" "$T/err" "'H_l__leg2' is written at two.adam:3:5 in a body part used here"
+contains "the other use named" "$T/err" "'H_l__leg1' comes from the use at two.adam:9:8"
+check "simulate: the same place" 1 "$ADAM" simulate two.adam "${FAST[@]}"
+contains "simulate: at the use" "$T/err" "two.adam:10:8: modules 'H_l__leg1' and 'H_l__leg2' intersect"
+check "check --json: the use's line and column" 1 "$ADAM" check --json two.adam
+json_is "check --json: at the use" "$T/out" 'd["error"]["line"] == 10 and d["error"]["column"] == 8'
+# Inside one copy: at the module of the part, and the use named.
+printf 'leg {\n  STRUCTURE\n    Ha\n      P1(Hc)\n      P5(Hb)\n  PARAMETERS\n    Hb.initAngle(-90)\n}\nSTRUCTURE\n  H_body\n    P5(leg)\nPARAMETERS\n' >inside.adam
+check "an intersection inside one copy" 1 "$ADAM" check inside.adam
+contains "inside one copy: at the part's module" "$T/err" "inside.adam:5:10: modules 'Hc__leg1' and 'Hb__leg1' intersect"
+contains "inside one copy: the use" "$T/err" "(in the body part used at inside.adam:11:8)"
+printf 'leg {\n  STRUCTURE\n    H_l\n  PARAMETERS\n}\nSTRUCTURE\n  H_body\n    P1(leg)\n    P5(leg)\nPARAMETERS\n  H_l__leg3.initAngle(0)\n' >names.adam
+check "an expanded name that does not exist" 2 "$ADAM" check names.adam
+contains "did you mean: the copies" "$T/err" "names.adam:11:3: unknown module 'H_l__leg3' (did you mean H_l__leg1? the copies of H_l are H_l__leg1, H_l__leg2"
+sed -i 's/H_l__leg3/H_l/' names.adam
+check "a part's own name in the main section" 2 "$ADAM" check names.adam
+contains "did you mean: the copies of the bare name" "$T/err" "unknown module 'H_l' (did you mean H_l__leg1?"
+sed -i 's/H_l\.initAngle/H_bdy.initAngle/' names.adam
+check "a misspelt module" 2 "$ADAM" check names.adam
+contains "did you mean: the nearest" "$T/err" "unknown module 'H_bdy' (did you mean H_body?)"
+sed -i 's/H_bdy\.initAngle/Hzzzzzz.initAngle/' names.adam
+check "a name far from every module" 2 "$ADAM" check names.adam
+lacks "nothing far-fetched" "$T/err" "did you mean"
+printf 'leg {\n  STRUCTURE\n    H_leg H_mid\n  PARAMETERS\n    H_lag.initAngle(0)\n}\nSTRUCTURE\n  H_body\n    P1(leg)\nPARAMETERS\n' >inpart.adam
+check "an unknown module in a part" 2 "$ADAM" check inpart.adam
+contains "did you mean, in a part" "$T/err" "inpart.adam:5:5: unknown module 'H_lag' in body part 'leg' (did you mean H_leg?)"
+# The docs the repository points at are in it.
+ok "no DESIGN.md cited" test -z "$(grep -rl 'DESIGN\.md' "$DATA/../docs" "$DATA/../src" "$DATA/../geometry" "$DATA" 2>/dev/null)"
+contains "docs/script.md draws the faces" "$DATA/../docs/script.md" "## The hinge module and its faces"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
