@@ -220,7 +220,7 @@ void put(Writer& w, const SimResult& s) {
   w.u64(s.state_hash);
   w.i32(s.bodies);
   w.i32(s.joints);
-  w.i32(s.ode_messages);
+  w.i32(s.engine_warnings);
   w.f64(s.motor_work_j);
   w.f64(s.ground_work_j);
   w.f64(s.unexplained_work_j);
@@ -251,7 +251,7 @@ SimResult get_sim_result(Reader& r) {
   s.state_hash = r.u64();
   s.bodies = r.i32();
   s.joints = r.i32();
-  s.ode_messages = r.i32();
+  s.engine_warnings = r.i32();
   s.motor_work_j = r.f64();
   s.ground_work_j = r.f64();
   s.unexplained_work_j = r.f64();

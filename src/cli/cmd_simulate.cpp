@@ -123,12 +123,13 @@ int run_simulate(int argc, char** argv) {
                             {"modules", robot.size()},
                             {"bodies", r.bodies},
                             {"joints", r.joints},
-                            {"ode_messages", r.ode_messages},
+                            {"engine_warnings", r.engine_warnings},
                             {"state_hash", r.state_hash}};
       // Old key names, kept for scripts written against them (docs/cli.md).
       out["fitness"] = r.fitness;
       out["trials"] = trial_fitness;
       out["energy"] = r.energy_j;
+      out["ode_messages"] = r.engine_warnings;  // counted MuJoCo's warnings too under --engine mujoco
       if (r.has_target) {
         out["target_m"] = r.target;  // trial 0's, in the frame of head_start_m and head_end_m
         out["fitness_kind"] = "progress";
@@ -174,8 +175,8 @@ int run_simulate(int argc, char** argv) {
                               " % of steps\n  unexplained " + sig(r.unexplained_work_j, 4) +
                               " J (change of kinetic + potential energy not done by the motors or the ground)\n")
                 << "  bodies      " << r.bodies << ", hinge joints " << r.joints << "\n";
-      if (r.ode_messages > 0)
-        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.ode_messages
+      if (r.engine_warnings > 0)
+        std::cout << (opt.engine == Engine::Mujoco ? "  MuJoCo warnings " : "  ODE warnings ") << r.engine_warnings
                   << " (the engine's own messages, e.g. a solver that did not converge, over all trials: counted, "
                      "their text is not kept; adam fidelity says whether the figures hold)\n";
       if (!record.empty()) std::cout << "  recorded    " << record << " (trial 0)\n";

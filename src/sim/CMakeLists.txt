@@ -7,6 +7,8 @@ add_library(adam_sim
   mjcf.cpp
   urdf.cpp
   mujoco_engine.cpp
+  ode_engine.cpp
+  rollout.cpp
   fidelity.cpp
   ode_runtime.cpp
   evaluation.cpp

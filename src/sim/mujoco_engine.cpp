@@ -15,16 +15,12 @@
 #include <stdexcept>
 
 #include "adam/export.hpp"
+#include "detail/engine.hpp"
+#include "detail/rollout.hpp"
 #include "mujoco_settings.hpp"
 
 namespace adam {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 // MuJoCo's default handlers print on standard output (and append to MUJOCO_LOG.TXT in the
 // working folder), and its error handler exits the process. Adam counts warnings from
@@ -57,19 +53,6 @@ const char* warning_name(int w) {
     case mjWARN_BADCTRL: return "bad number in ctrl";
     default: return "warning";
   }
-}
-
-void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-}
-
-std::array<double, 7> pose7(const Pose& p) {
-  const Eigen::Quaterniond q(p.rotation);
-  return {p.position.x(), p.position.y(), p.position.z(), q.w(), q.x(), q.y(), q.z()};
 }
 
 // MuJoCo's model of one robot, compiled once from its MJCF (under the loader's lock), the copy
@@ -131,67 +114,40 @@ std::shared_ptr<CompiledModel> compiled_for(const std::string& xml) {
   return c;
 }
 
-}  // namespace
-
-void clear_mujoco_model_cache() { t_compiled.reset(); }
-
-struct MujocoSimulation::Impl {
-  SimModel model;
-  SimulationOptions opt;
-  std::shared_ptr<CompiledModel> compiled;  // owns mm and d
-  mjModel* mm = nullptr;
-  mjData* d = nullptr;
-  std::vector<int> body_id;     // [model bodies] MuJoCo body id
-  struct Motor {
-    const SimJoint* joint;
-    int qadr, dadr, actuator;   // actuator -1: no torque (Fmax 0)
-    double v_before = 0;        // hinge speed before the step (rad/s)
-  };
-  double kv = 0;                // the servo's gain (N m s/rad)
-  bool implicit = true;         // MuJoCo's implicit integrator
-  std::vector<Motor> motors;    // powered hinges
-  std::vector<int> module_qadr;  // [modules] qpos address of the module's hinge, -1 rigid
-  int floor_geom = 0;
-  double sink_z = -1.0;         // a body's centre below this sank through the ground
-  int root_dof = 0;             // dof address of the free joint (linear part first)
-
-  std::int64_t steps = 0;
-  bool holding = false;
-  double energy = 0, motor_work = 0, motor_net_work = 0;
-  double energy_start = 0, max_excess = 0, guard_slack_j = 0;
-  double max_penetration = 0, max_speed2 = 0;
-  std::vector<Eigen::Vector3d> prev_body_v;  // [MuJoCo bodies] centre-of-mass velocity after the last substep
-  std::vector<mjtNum> jac;                    // [3 x nv] scratch
-  bool valid = true;
-  std::string reason;
-  double wall_s = 0;
-  int warnings_at_start = 0;
-  std::array<double, 3> head_start{};
-  Trajectory traj;
-  double next_record_s = 0;
-
-  // Closed loop (docs/controllers.md), as in the ODE engine; nullptr for the open-loop sine.
-  std::unique_ptr<Controller> controller;
-  Sensors sensors;
-  std::vector<int> joint_qadr, joint_dadr;  // [SimModel joints]
-  std::vector<int> geom_cube;               // [MuJoCo geoms] cube index, -1 for the floor
-  std::int64_t control_period = 1;
-  Imu imu;
-  std::unique_ptr<Noise> noise;              // sensor and motor noise; nullptr without (the default)
-  void sense();
-
-  ~Impl() {
+// MuJoCo behind the engine interface (detail/engine.hpp): physics only. One trial's copy of
+// the compiled model and its data; the servo's speed command as MuJoCo's velocity actuator;
+// `substeps` MuJoCo steps per control step; the servos' power, the ground contacts' power
+// (the audit), each body's state for the guard. After mj_step MuJoCo's derived quantities
+// (positions of bodies and contacts, the energy, the contact forces) are those of the step's
+// forward pass, the state before the step; the new velocities are qvel.
+class MujocoEngine final : public detail::PhysicsEngine {
+ public:
+  MujocoEngine(const SimModel& model, const SimulationOptions& evaluation, const SimulationOptions& trial,
+               const Terrain& terrain, double yaw_rad, double lift_m, bool touch);
+  ~MujocoEngine() override {
     if (compiled) compiled->busy = false;
   }
-  double time() const { return static_cast<double>(steps) * opt.dt_s; }
-  int warnings() const {
-    int n = 0;
-    for (int w = 0; w < mjNWARNING; ++w) n += d->warning[w].number;
-    return n;
+
+  int substeps() const override { return opt.mujoco_substeps; }
+  double substep_s() const override { return h; }
+  void set_motor_speed(int joint, double speed_rps) override {
+    if (const int a = joint_actuator[static_cast<std::size_t>(joint)]; a >= 0) d->ctrl[a] = speed_rps;
   }
-  double mechanical_energy() const { return d->energy[0] + d->energy[1]; }
-  Pose body_pose(int b) const {
-    const int id = body_id[b];
+  std::string substep() override;
+  void refresh_poses() override { mj_kinematics(mm, d); }
+  void refresh() override {
+    try {
+      mj_forward(mm, d);
+    } catch (const std::runtime_error&) {
+      mj_kinematics(mm, d);  // a state MuJoCo cannot take forward is already an invalid trial
+    }
+  }
+
+  int body_count() const override { return mm->nbody - 1; }
+  double joint_angle(int joint) const override { return d->qpos[joint_qadr[static_cast<std::size_t>(joint)]]; }
+  double joint_rate(int joint) const override { return d->qvel[joint_dadr[static_cast<std::size_t>(joint)]]; }
+  Pose body_pose(int b) const override {
+    const int id = body_id[static_cast<std::size_t>(b)];
     Pose p;
     for (int i = 0; i < 3; ++i) {
       p.position[i] = d->xpos[3 * id + i];
@@ -199,25 +155,70 @@ struct MujocoSimulation::Impl {
     }
     return p;
   }
-  void build(const RobotSpec& robot, const Placement& pl, const SimulationOptions& evaluation, double yaw_rad,
-             double lift_m);
-  void control();
-  double h = 0.01;              // MuJoCo's step: dt / substeps
-  void after_substep();
-  void record();
+  Eigen::Vector3d body_velocity(int b) const override;
+  Eigen::Vector3d head_position() const override { return body_pose(head_body).apply(head_local); }
+  detail::PointState head_state() const override;
+  void body_states(std::vector<detail::BodyState>& out) override;
+  double mechanical_energy() const override { return d->energy[0] + d->energy[1]; }
+  bool energy_lags_step() const override { return true; }
+  // RK4 applies the servos' torques at four stages; their work is not known from the one
+  // actuator_force MuJoCo keeps, so the energy guard is off there (docs/simulation.md).
+  bool motor_power_exact() const override { return opt.mujoco_integrator != MujocoIntegrator::Rk4; }
+  double motor_power(int joint) const override { return joint_power[static_cast<std::size_t>(joint)]; }
+
+  int contact_count() const override { return d->ncon; }
+  int ground_contact_count() const override { return ground_contacts; }
+  double ground_depth() const override { return step_depth; }
+  const std::vector<double>& ground_powers() const override { return ground_power; }
+  double lowest_point_z() const override;
+  void touching(std::vector<std::uint8_t>& cubes) const override;
+  std::uint64_t state_hash() const override {
+    std::uint64_t hash = 14695981039346656037ull;
+    detail::hash_bytes(hash, d->qpos, sizeof(mjtNum) * static_cast<std::size_t>(mm->nq));
+    detail::hash_bytes(hash, d->qvel, sizeof(mjtNum) * static_cast<std::size_t>(mm->nv));
+    return hash;
+  }
+  int warnings() const override { return total_warnings() - warnings_at_start; }
+
+  mjModel* mm = nullptr;
+  mjData* d = nullptr;
+
+ private:
+  int total_warnings() const {
+    int n = 0;
+    for (int w = 0; w < mjNWARNING; ++w) n += d->warning[w].number;
+    return n;
+  }
+  bool is_ground(int geom) const { return geom == floor_geom || geom == floor_below_geom; }
+  void audit_ground();
+
+  SimulationOptions opt;
+  std::shared_ptr<CompiledModel> compiled;  // owns mm and d
+  std::vector<int> body_id;                  // [model bodies] MuJoCo body id
+  std::vector<int> joint_qadr, joint_dadr, joint_actuator;  // [model joints]; actuator -1: none (Fmax 0, or elastic)
+  std::vector<double> joint_power;           // [model joints] the servo's power over the last step (W)
+  std::vector<double> v_before;              // [model joints] hinge speed before the step (rad/s)
+  std::vector<int> geom_cube;                // [MuJoCo geoms] cube index, -1 for the ground
+  double kv = 0;                             // the servo's gain (N m s/rad)
+  bool implicit = true;                      // MuJoCo's implicit integrator
+  double h = 0.01;                           // MuJoCo's step: dt / substeps
+  int floor_geom = -1, floor_below_geom = -1;
+  int head_body = 0;
+  Eigen::Vector3d head_local = Eigen::Vector3d::Zero();
+  int warnings_at_start = 0;
+  bool audit = false;
+  int ground_contacts = 0;                   // of the last step
+  double step_depth = 0;
+  std::vector<double> ground_power;          // [ground contacts of the last step] (audit)
+  std::vector<mjtNum> qvel_before, qvel_mean;  // [nv] (audit)
+  std::vector<mjtNum> jacp, jacr;            // [3 x nv] scratch
 };
 
-void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl, const SimulationOptions& evaluation,
-                                   double yaw_rad, double lift_m) {
-  try {
-    model = compile(robot, pl, evaluation);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
-  }
+MujocoEngine::MujocoEngine(const SimModel& model, const SimulationOptions& evaluation, const SimulationOptions& trial,
+                           const Terrain& terrain, double yaw_rad, double lift_m, bool touch)
+    : opt(trial), audit(trial.audit) {
+  (void)touch;  // contacts are MuJoCo's own: touching() reads them whenever asked
   install_handlers();
-  // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
-  const Terrain terrain = make_terrain(opt);
-  sink_z = -(model.cube_size_m + terrain.depth_m);
   compiled = compiled_for(mjcf(model, evaluation, "adam", &terrain));
   compiled->busy = true;
   mm = compiled->work;
@@ -244,358 +245,234 @@ void MujocoSimulation::Impl::build(const RobotSpec& robot, const Placement& pl, 
   for (std::size_t b = 0; b < model.bodies.size(); ++b)
     body_id[b] = mj_name2id(mm, mjOBJ_BODY, model.bodies[b].name.c_str());
   floor_geom = mj_name2id(mm, mjOBJ_GEOM, "floor");
+  floor_below_geom = mj_name2id(mm, mjOBJ_GEOM, "floor_below");
   const int root = mj_name2id(mm, mjOBJ_JOINT, "root");
-  root_dof = mm->jnt_dofadr[root];
   // The trial's start: the root body turned about the vertical through the origin and lifted
   // (the hinges' qpos are 0, their initial angles, in every trial).
-  const Eigen::AngleAxisd turn(yaw_rad, Eigen::Vector3d::UnitZ());
-  Eigen::Vector3d h0 = pl.hinge_anchor(0);
   if (yaw_rad != 0 || lift_m != 0) {
+    const Eigen::AngleAxisd turn(yaw_rad, Eigen::Vector3d::UnitZ());
     mjtNum* q = d->qpos + mm->jnt_qposadr[root];
     const Eigen::Vector3d p = turn * Eigen::Vector3d(q[0], q[1], q[2]) + Eigen::Vector3d(0, 0, lift_m);
     const Eigen::Quaterniond r = Eigen::Quaterniond(turn) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]);
     q[0] = p.x(), q[1] = p.y(), q[2] = p.z();
     q[3] = r.w(), q[4] = r.x(), q[5] = r.y(), q[6] = r.z();
-    h0 = turn * h0 + Eigen::Vector3d(0, 0, lift_m);
   }
-  module_qadr.assign(model.module_count(), -1);
   for (const SimJoint& j : model.joints) {
     const int jid = mj_name2id(mm, mjOBJ_JOINT, j.name.c_str());
     if (jid < 0) throw std::runtime_error("MuJoCo: joint " + j.name + " missing from the compiled model");
-    module_qadr[static_cast<std::size_t>(j.module)] = mm->jnt_qposadr[jid];
-    if (j.kind == JointKind::Powered)
-      motors.push_back({&j, mm->jnt_qposadr[jid], mm->jnt_dofadr[jid], mj_name2id(mm, mjOBJ_ACTUATOR, j.name.c_str())});
+    joint_qadr.push_back(mm->jnt_qposadr[jid]);
+    joint_dadr.push_back(mm->jnt_dofadr[jid]);
+    joint_actuator.push_back(j.kind == JointKind::Powered ? mj_name2id(mm, mjOBJ_ACTUATOR, j.name.c_str()) : -1);
   }
-  controller = Controller::make(robot, model);
-  control_period = control_period_steps(opt);
-  if (Noise::wanted(opt)) noise = std::make_unique<Noise>(opt, model.joints.size());
-  if (controller) {
-    sensors = Sensors::for_model(model);
-    for (const SimJoint& j : model.joints) {
-      const int jid = mj_name2id(mm, mjOBJ_JOINT, j.name.c_str());
-      joint_qadr.push_back(mm->jnt_qposadr[jid]);
-      joint_dadr.push_back(mm->jnt_dofadr[jid]);
-    }
-    geom_cube.assign(static_cast<std::size_t>(mm->ngeom), -1);
-    for (std::size_t c = 0; c < model.cube_names.size(); ++c)
-      if (const int g = mj_name2id(mm, mjOBJ_GEOM, model.cube_names[c].c_str()); g >= 0)
-        geom_cube[static_cast<std::size_t>(g)] = static_cast<int>(c);
-  }
+  joint_power.assign(model.joints.size(), 0.0);
+  v_before.assign(model.joints.size(), 0.0);
+  geom_cube.assign(static_cast<std::size_t>(mm->ngeom), -1);
+  for (std::size_t c = 0; c < model.cube_names.size(); ++c)
+    if (const int g = mj_name2id(mm, mjOBJ_GEOM, model.cube_names[c].c_str()); g >= 0)
+      geom_cube[static_cast<std::size_t>(g)] = static_cast<int>(c);
+  head_body = model.head_body;
+  head_local = model.head_local;
+  jacp.resize(static_cast<std::size_t>(3 * mm->nv));
+  jacr.resize(static_cast<std::size_t>(3 * mm->nv));
   mj_forward(mm, d);
-  warnings_at_start = warnings();
-  traj.cube_size_m = model.cube_size_m;
-  if (opt.record_rate_hz > 0) record_terrain(traj, terrain);  // the ground of a recording, for the replay page
-  traj.cube_local.resize(model.cube_body.size());
-  for (const SimBody& b : model.bodies) {
-    traj.body_cubes.push_back(b.cubes);
-    for (std::size_t k = 0; k < b.cubes.size(); ++k) traj.cube_local[b.cubes[k]] = pose7(b.cube_local[k]);
-  }
-  head_start = {h0.x(), h0.y(), h0.z()};
-  if (opt.record_rate_hz > 0) record();
-  energy_start = mechanical_energy();
-  // A microjoule at least: without gravity the slack would be 0 and round-off alone would trip it.
-  guard_slack_j = std::max(1e-6, opt.energy_gain_slack * model.total_mass_kg * opt.gravity_mps2 * model.cube_size_m);
+  warnings_at_start = total_warnings();
 }
 
-void MujocoSimulation::Impl::sense() {
-  Sensors& s = sensors;
-  s.t_s = time();
-  for (std::size_t j = 0; j < joint_qadr.size(); ++j) {
-    s.angle_rad[j] = d->qpos[joint_qadr[j]];
-    s.rate_rps[j] = d->qvel[joint_dadr[j]];
+std::string MujocoEngine::substep() {
+  for (std::size_t j = 0; j < joint_actuator.size(); ++j)
+    if (joint_actuator[j] >= 0) v_before[j] = d->qvel[joint_dadr[j]];
+  if (audit) qvel_before.assign(d->qvel, d->qvel + mm->nv);
+  try {
+    mj_step(mm, d);
+  } catch (const std::runtime_error& e) {
+    return e.what();
   }
-  std::fill(s.touch.begin(), s.touch.end(), std::uint8_t{0});
-  for (int i = 0; i < d->ncon; ++i)
-    for (int g : {d->contact[i].geom1, d->contact[i].geom2})
-      if (const int c = geom_cube[static_cast<std::size_t>(g)]; c >= 0) s.touch[static_cast<std::size_t>(c)] = 1;
-  const int id = body_id[static_cast<std::size_t>(model.head_body)];
-  const Pose head = body_pose(model.head_body);
-  mjtNum v6[6];
-  mj_objectVelocity(mm, d, mjOBJ_BODY, id, v6, 0);  // world frame: angular, then linear at the body origin
-  const Eigen::Vector3d w(v6[0], v6[1], v6[2]), v0(v6[3], v6[4], v6[5]);
-  imu.read(s, head.rotation, w, head.apply(model.head_local), v0 + w.cross(head.rotation * model.head_local),
-           static_cast<double>(control_period) * opt.dt_s, steps == 0);
-  if (noise) noise->perturb(s, model.cube_size_m);
-}
-
-void MujocoSimulation::Impl::control() {
-  // Adam's servo (docs/simulation.md, "The MuJoCo engine"): MuJoCo's velocity actuator, a
-  // damper of gain kv toward the commanded speed u, its torque clamped to the stall torque.
-  const double t = time();
-  const double vmax = opt.max_motor_speed_rps;
-  const bool closed = controller && !holding;
-  const bool tick = !holding && steps % control_period == 0;  // a control step
-  if (closed && tick) {
-    sense();
-    controller->step(sensors);
-  }
-  if (noise && tick) noise->draw_motors();
-  for (Motor& mo : motors) {
-    if (mo.actuator < 0) continue;
-    const auto joint = static_cast<int>(mo.joint - model.joints.data());
-    double target = holding ? 0.0 : closed ? controller->target_rad(joint, t) : mo.joint->target_rad(t);
-    if (noise && !holding) target += noise->motor_rad(static_cast<std::size_t>(joint));
-    d->ctrl[mo.actuator] = std::clamp(opt.motor_gain_per_s * (target - d->qpos[mo.qadr]), -vmax, vmax);
-  }
-}
-
-void MujocoSimulation::Impl::after_substep() {
-  const double dt = h;
-  if (const int w = warnings(); w > warnings_at_start) {
+  if (total_warnings() > warnings_at_start) {
     int which = 0;
     for (int k = 0; k < mjNWARNING; ++k)
       if (d->warning[k].number > 0) which = k;
-    reason = std::string("MuJoCo: ") + warning_name(which) + " at t = " + num(time()) + " s";
-    valid = false;
-    return;
+    return std::string("MuJoCo: ") + warning_name(which);
   }
-  // Quantities of the step's forward pass (the state before the step): the energy, the
-  // actuators' force and velocity, the contacts.
-  const double excess = mechanical_energy() - energy_start - motor_net_work;
-  max_excess = std::max(max_excess, excess);
-  // RK4 applies the servos' torques at four stages; their work is not known from the one
-  // actuator_force MuJoCo keeps, so the guard is off there (docs/simulation.md).
-  if (opt.max_energy_gain < std::numeric_limits<double>::infinity() && opt.mujoco_integrator != MujocoIntegrator::Rk4 &&
-      excess > opt.max_energy_gain * motor_work + guard_slack_j) {
-    reason = "energy from nowhere: the robot has " + num(excess) + " J more than its motors gave it (" +
-             num(motor_work) + " J of positive work) at t = " + num(time()) + " s, an integrator or contact error (energy guard)";
-    valid = false;
-    return;
-  }
-  // The torque each servo applied over the step times the hinge's new speed (ODE's audit
+  // The torque each servo applied over the step times the hinge's mean speed (ODE's audit
   // takes its motor's feedback the same way). MuJoCo reports the torque at the old velocity;
   // the implicit integrator applied the servo's damping at the new one: kv (v1 - v0) less.
-  for (const Motor& mo : motors) {
-    if (mo.actuator < 0) continue;
-    const double v = d->qvel[mo.dadr];
-    double torque = d->actuator_force[mo.actuator];
-    if (implicit) torque -= kv * (v - mo.v_before);
-    const double power = torque * 0.5 * (v + mo.v_before);
-    energy += std::fabs(power) * dt;
-    motor_work += std::max(0.0, power) * dt;
-    motor_net_work += power * dt;
+  for (std::size_t j = 0; j < joint_actuator.size(); ++j) {
+    if (joint_actuator[j] < 0) continue;
+    const double v = d->qvel[joint_dadr[j]];
+    double torque = d->actuator_force[joint_actuator[j]];
+    if (implicit) torque -= kv * (v - v_before[j]);
+    joint_power[j] = torque * 0.5 * (v + v_before[j]);
   }
+  ground_contacts = 0;
+  step_depth = 0;
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& k = d->contact[c];
-    if (k.geom1 == floor_geom || k.geom2 == floor_geom) max_penetration = std::max(max_penetration, -k.dist);
+    if (!is_ground(k.geom1) && !is_ground(k.geom2)) continue;
+    ++ground_contacts;
+    step_depth = std::max(step_depth, -k.dist);
   }
-  // Sanity guard on the new state.
-  for (int i = 0; i < mm->nq; ++i)
-    if (!std::isfinite(d->qpos[i])) {
-      reason = "non-finite (NaN or infinite) position at t = " + num(time()) + " s";
-      valid = false;
-      return;
-    }
-  for (int i = 0; i < mm->nv; ++i)
-    if (!std::isfinite(d->qvel[i])) {
-      reason = "non-finite (NaN or infinite) velocity at t = " + num(time()) + " s";
-      valid = false;
-      return;
-    }
-  // Every body's centre of mass, as ODE's guard checks every body (issue 28: this engine
-  // checked the root's speed and acceleration only). The state after the step: its
-  // velocities with the kinematics of the step's forward pass (positions before the step;
-  // MuJoCo updates them in the next one), the centre's velocity from the body's Jacobian.
-  prev_body_v.resize(static_cast<std::size_t>(mm->nbody), Eigen::Vector3d::Zero());
-  jac.resize(static_cast<std::size_t>(3 * mm->nv));
-  for (std::size_t i = 0; i < body_id.size(); ++i) {  // Adam's bodies, named by their index as in ODE
-    const int b = body_id[i];
-    mj_jacBodyCom(mm, d, jac.data(), nullptr, b);
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < mm->nv; ++k) v[i] += jac[static_cast<std::size_t>(i * mm->nv + k)] * d->qvel[k];
-    const double speed = v.norm();
-    if (speed > opt.max_speed_mps) {
-      reason = "body " + std::to_string(i) + " speed " + num(speed) + " m/s above the bound " +
-               num(opt.max_speed_mps) + " at t = " + num(time()) + " s";
-      valid = false;
-      return;
-    }
-    const double accel = (v - prev_body_v[static_cast<std::size_t>(b)]).norm() / dt;
-    if (accel > opt.max_accel_mps2) {
-      reason = "body " + std::to_string(i) + " acceleration " + num(accel) + " m/s^2 above the bound " +
-               num(opt.max_accel_mps2) + " at t = " + num(time()) + " s";
-      valid = false;
-      return;
-    }
-    prev_body_v[static_cast<std::size_t>(b)] = v;
-    max_speed2 = std::max(max_speed2, speed * speed);
-  }
-  // Angular speeds: of the free joint's body and of every hinge relative to its parent.
-  for (int i = 0; i < mm->nv; ++i) {
-    if (i >= root_dof && i < root_dof + 3) continue;  // the free joint's linear velocity
-    if (std::fabs(d->qvel[i]) > opt.max_angular_speed_rps) {
-      reason = "angular speed " + num(std::fabs(d->qvel[i])) + " rad/s above the bound " +
-               num(opt.max_angular_speed_rps) + " at t = " + num(time()) + " s";
-      valid = false;
-      return;
-    }
-  }
-  for (int b = 1; b < mm->nbody; ++b)
-    if (d->xipos[3 * b + 2] <= sink_z) {
-      reason = "body " + std::to_string(b - 1) + " sank through the ground (centre at z = " + num(d->xipos[3 * b + 2]) +
-               " m) at t = " + num(time()) + " s";
-      valid = false;
-      return;
-    }
+  if (audit) audit_ground();
+  return {};
 }
 
-void MujocoSimulation::Impl::record() {
-  traj.times_s.push_back(time());
-  auto& frame = traj.frames.emplace_back();
-  for (std::size_t b = 0; b < body_id.size(); ++b) frame.push_back(pose7(body_pose(static_cast<int>(b))));
-  next_record_s = static_cast<double>(traj.times_s.size()) / opt.record_rate_hz;
+void MujocoEngine::audit_ground() {
+  // Each ground contact's force and torque on the robot's body (mj_contactForce: in the
+  // contact frame, whose rows are the normal, pointing from geom1 to geom2, and two tangents;
+  // the force geom1 exerts on geom2) times the velocity of the body at the contact point, at
+  // the step's mean velocity as in ODE's audit (F dt (v0 + v1) / 2 is the kinetic energy the
+  // impulse changes).
+  ground_power.clear();
+  qvel_mean.resize(static_cast<std::size_t>(mm->nv));
+  for (int i = 0; i < mm->nv; ++i) qvel_mean[static_cast<std::size_t>(i)] = 0.5 * (qvel_before[static_cast<std::size_t>(i)] + d->qvel[i]);
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& k = d->contact[c];
+    const bool robot_second = is_ground(k.geom1);
+    if (!robot_second && !is_ground(k.geom2)) continue;
+    mjtNum local[6];
+    mj_contactForce(mm, d, c, local);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i < 3; ++i) {
+        f[i] += local[a] * k.frame[3 * a + i];
+        t[i] += local[3 + a] * k.frame[3 * a + i];
+      }
+    if (!robot_second) f = -f, t = -t;  // the ground is geom2: the robot feels the reaction
+    const int body = mm->geom_bodyid[robot_second ? k.geom2 : k.geom1];
+    mj_jac(mm, d, jacp.data(), jacr.data(), k.pos, body);
+    Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      for (int n = 0; n < mm->nv; ++n) {
+        v[i] += jacp[static_cast<std::size_t>(i * mm->nv + n)] * qvel_mean[static_cast<std::size_t>(n)];
+        w[i] += jacr[static_cast<std::size_t>(i * mm->nv + n)] * qvel_mean[static_cast<std::size_t>(n)];
+      }
+    ground_power.push_back(f.dot(v) + t.dot(w));
+  }
 }
+
+Eigen::Vector3d MujocoEngine::body_velocity(int b) const {
+  mjtNum v6[6];
+  mj_objectVelocity(mm, d, mjOBJ_BODY, body_id[static_cast<std::size_t>(b)], v6, 0);
+  return {v6[3], v6[4], v6[5]};
+}
+
+detail::PointState MujocoEngine::head_state() const {
+  const int id = body_id[static_cast<std::size_t>(head_body)];
+  const Pose head = body_pose(head_body);
+  mjtNum v6[6];
+  mj_objectVelocity(mm, d, mjOBJ_BODY, id, v6, 0);  // world frame: angular, then linear at the body origin
+  const Eigen::Vector3d w(v6[0], v6[1], v6[2]), v0(v6[3], v6[4], v6[5]);
+  return {head.rotation, w, head.apply(head_local), v0 + w.cross(head.rotation * head_local)};
+}
+
+void MujocoEngine::body_states(std::vector<detail::BodyState>& out) {
+  // Every body's centre of mass after the step: its velocities from the body's Jacobians
+  // (the kinematics of the step's forward pass) and the new qvel.
+  out.resize(body_id.size());
+  for (std::size_t i = 0; i < body_id.size(); ++i) {
+    const int b = body_id[i];
+    mj_jacBodyCom(mm, d, jacp.data(), jacr.data(), b);
+    detail::BodyState& s = out[i];
+    s.velocity.setZero();
+    s.angular_velocity.setZero();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < mm->nv; ++k) {
+        s.velocity[r] += jacp[static_cast<std::size_t>(r * mm->nv + k)] * d->qvel[k];
+        s.angular_velocity[r] += jacr[static_cast<std::size_t>(r * mm->nv + k)] * d->qvel[k];
+      }
+    s.position = {d->xipos[3 * b], d->xipos[3 * b + 1], d->xipos[3 * b + 2]};
+    s.quaternion = {d->xquat[4 * b], d->xquat[4 * b + 1], d->xquat[4 * b + 2], d->xquat[4 * b + 3]};
+  }
+}
+
+double MujocoEngine::lowest_point_z() const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < mm->ngeom; ++g) {
+    if (geom_cube[static_cast<std::size_t>(g)] < 0) continue;
+    const mjtNum* r = d->geom_xmat + 9 * g + 6;  // the z row
+    const mjtNum* size = mm->geom_size + 3 * g;  // half extents
+    lowest = std::min(lowest, d->geom_xpos[3 * g + 2] -
+                                  (std::fabs(r[0]) * size[0] + std::fabs(r[1]) * size[1] + std::fabs(r[2]) * size[2]));
+  }
+  return lowest;
+}
+
+void MujocoEngine::touching(std::vector<std::uint8_t>& cubes) const {
+  std::fill(cubes.begin(), cubes.end(), std::uint8_t{0});
+  for (int i = 0; i < d->ncon; ++i)
+    for (int g : {d->contact[i].geom1, d->contact[i].geom2})
+      if (const int c = geom_cube[static_cast<std::size_t>(g)]; c >= 0) cubes[static_cast<std::size_t>(c)] = 1;
+}
+
+}  // namespace
+
+struct MujocoSimulation::Impl {
+  std::unique_ptr<detail::Rollout> rollout;
+  MujocoEngine* engine = nullptr;  // owned by rollout
+};
+
+void clear_mujoco_model_cache() { t_compiled.reset(); }
 
 MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options)
-    : m(std::make_unique<Impl>()) {
-  const auto t0 = std::chrono::steady_clock::now();
-  m->opt = options;
-  m->build(robot, placement, options, 0, 0);
-  m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+    : MujocoSimulation(robot, placement, options, options, 0, 0) {}
 
 MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options,
                                    const SimulationOptions& trial, double yaw_rad, double lift_m)
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
-  m->opt = trial;
-  m->build(robot, placement, options, yaw_rad, lift_m);
-  m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  SimModel model;
+  try {
+    model = compile(robot, placement, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
+  }
+  // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
+  const Terrain terrain = make_terrain(trial);
+  Eigen::Vector3d h0 = placement.hinge_anchor(0);
+  if (yaw_rad != 0 || lift_m != 0) h0 = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * h0 + Eigen::Vector3d(0, 0, lift_m);
+  Impl& s = *m;
+  s.rollout = std::make_unique<detail::Rollout>(
+      robot, std::move(model), trial, terrain,
+      [&](const SimModel& compiled, bool touch) {
+        auto e = std::make_unique<MujocoEngine>(compiled, options, trial, terrain, yaw_rad, lift_m, touch);
+        s.engine = e.get();
+        return e;
+      },
+      h0);
+  s.rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 MujocoSimulation::~MujocoSimulation() = default;
 MujocoSimulation::MujocoSimulation(MujocoSimulation&&) noexcept = default;
 MujocoSimulation& MujocoSimulation::operator=(MujocoSimulation&&) noexcept = default;
 
-bool MujocoSimulation::step() {
-  Impl& s = *m;
-  if (!s.valid) return false;
-  // Controls are set once per step dt (as in ODE); MuJoCo takes `substeps` steps of dt / substeps.
-  s.control();
-  for (int k = 0; k < s.opt.mujoco_substeps && s.valid; ++k) {
-    for (Impl::Motor& mo : s.motors) mo.v_before = s.d->qvel[mo.dadr];
-    try {
-      mj_step(s.mm, s.d);
-    } catch (const std::runtime_error& e) {
-      s.valid = false;
-      s.reason = std::string(e.what()) + " at t = " + num(s.time()) + " s";
-      break;
-    }
-    s.after_substep();
-  }
-  ++s.steps;
-  if (s.valid && s.opt.record_rate_hz > 0 && s.time() + 0.5 * s.opt.dt_s >= s.next_record_s) {
-    mj_kinematics(s.mm, s.d);
-    s.record();
-  }
-  return s.valid;
-}
-
-SimResult MujocoSimulation::run(double time_s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto target = static_cast<std::int64_t>(std::llround(time_s / m->opt.dt_s));
-  while (m->steps < target && step()) {
-  }
-  mj_kinematics(m->mm, m->d);
-  m->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result();
-}
-
-bool MujocoSimulation::settle(double seconds) {
-  Impl& s = *m;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto target = s.steps + static_cast<std::int64_t>(std::llround(seconds / s.opt.dt_s));
-  s.holding = true;
-  while (s.steps < target && step()) {
-  }
-  s.holding = false;
-  s.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!s.valid) return false;
-  mj_forward(s.mm, s.d);  // kinematics and energy of the settled state
-  s.steps = 0;
-  s.energy = s.motor_work = s.motor_net_work = s.max_penetration = s.max_speed2 = s.max_excess = 0;
-  s.energy_start = s.mechanical_energy();
-  const Eigen::Vector3d h = head_position();
-  s.head_start = {h.x(), h.y(), h.z()};
-  if (s.opt.record_rate_hz > 0) {
-    s.traj.times_s.clear();
-    s.traj.frames.clear();
-    s.record();
-  }
-  return true;
-}
-
-SimResult MujocoSimulation::result() const {
-  const Impl& s = *m;
-  SimResult r;
-  r.valid = s.valid;
-  r.reason = s.reason;
-  r.head_start = s.head_start;
-  const Eigen::Vector3d h = head_position();
-  r.head_end = {h.x(), h.y(), h.z()};
-  r.fitness = s.valid ? std::hypot(h.x(), h.y()) : 0.0;
-  r.time_s = s.time();
-  r.steps = s.steps;
-  r.energy_j = s.energy;
-  r.wall_time_s = s.wall_s;
-  std::uint64_t hash = 14695981039346656037ull;
-  hash_bytes(hash, s.d->qpos, sizeof(mjtNum) * static_cast<std::size_t>(s.mm->nq));
-  hash_bytes(hash, s.d->qvel, sizeof(mjtNum) * static_cast<std::size_t>(s.mm->nv));
-  r.state_hash = hash;
-  r.bodies = s.mm->nbody - 1;
-  r.joints = static_cast<int>(s.model.joints.size());
-  r.ode_messages = s.warnings() - s.warnings_at_start;
-  r.motor_work_j = s.motor_work;
-  r.max_penetration_m = s.max_penetration;
-  r.max_body_speed_mps = std::sqrt(s.max_speed2);
-  r.max_excess_energy_j = s.max_excess;
-  return r;
-}
-
-bool MujocoSimulation::valid() const { return m->valid; }
-const std::string& MujocoSimulation::invalid_reason() const { return m->reason; }
-const Trajectory& MujocoSimulation::trajectory() const { return m->traj; }
-const SimModel& MujocoSimulation::model() const { return m->model; }
-
-Eigen::Vector3d MujocoSimulation::head_position() const {
-  return m->body_pose(m->model.head_body).apply(m->model.head_local);
-}
-
-const Sensors* MujocoSimulation::sensors() const { return m->controller ? &m->sensors : nullptr; }
-
-void MujocoSimulation::set_target(const Eigen::Vector2d& world_xy) {
-  m->imu.set_target(world_xy);
-  m->traj.has_target = true;
-  m->traj.target_xy = {world_xy.x(), world_xy.y()};
-}
-
-double MujocoSimulation::hinge_angle_rad(std::size_t module) const {
-  const int a = m->module_qadr.at(module);
-  return a < 0 ? 0.0 : m->d->qpos[a];
-}
-
-Pose MujocoSimulation::cube_pose(std::size_t module, int k) const {
-  const std::size_t c = 2 * module + static_cast<std::size_t>(k);
-  const int b = m->model.cube_body.at(c);
-  const SimBody& body = m->model.bodies[static_cast<std::size_t>(b)];
-  const auto at = std::find(body.cubes.begin(), body.cubes.end(), static_cast<int>(c)) - body.cubes.begin();
-  return m->body_pose(b) * body.cube_local[static_cast<std::size_t>(at)];
-}
+bool MujocoSimulation::step() { return m->rollout->step(); }
+SimResult MujocoSimulation::run(double time_s) { return m->rollout->run(time_s); }
+bool MujocoSimulation::settle(double seconds) { return m->rollout->settle(seconds); }
+SimResult MujocoSimulation::result() const { return m->rollout->result(); }
+bool MujocoSimulation::valid() const { return m->rollout->valid(); }
+const std::string& MujocoSimulation::invalid_reason() const { return m->rollout->reason(); }
+const Trajectory& MujocoSimulation::trajectory() const { return m->rollout->trajectory(); }
+const SimModel& MujocoSimulation::model() const { return m->rollout->model(); }
+Eigen::Vector3d MujocoSimulation::head_position() const { return m->engine->head_position(); }
+const Sensors* MujocoSimulation::sensors() const { return m->rollout->sensors(); }
+void MujocoSimulation::set_target(const Eigen::Vector2d& world_xy) { m->rollout->set_target(world_xy); }
+double MujocoSimulation::hinge_angle_rad(std::size_t module) const { return m->rollout->hinge_angle_rad(module); }
+Pose MujocoSimulation::cube_pose(std::size_t module, int k) const { return m->rollout->cube_pose(module, k); }
 
 std::vector<MujocoSimulation::BodyInfo> MujocoSimulation::bodies() const {
-  const Impl& s = *m;
+  const mjModel* mm = m->engine->mm;
+  const mjData* d = m->engine->d;
   std::vector<BodyInfo> out;
-  for (int b = 1; b < s.mm->nbody; ++b) {
+  for (int b = 1; b < mm->nbody; ++b) {
     BodyInfo info;
-    info.name = mj_id2name(s.mm, mjOBJ_BODY, b);
-    info.mass_kg = s.mm->body_mass[b];
+    info.name = mj_id2name(mm, mjOBJ_BODY, b);
+    info.mass_kg = mm->body_mass[b];
     Eigen::Matrix3d r;
     for (int i = 0; i < 3; ++i) {
-      info.com[i] = s.d->xipos[3 * b + i];
-      for (int j = 0; j < 3; ++j) r(i, j) = s.d->ximat[9 * b + 3 * i + j];
+      info.com[i] = d->xipos[3 * b + i];
+      for (int j = 0; j < 3; ++j) r(i, j) = d->ximat[9 * b + 3 * i + j];
     }
-    const Eigen::Vector3d principal(s.mm->body_inertia[3 * b], s.mm->body_inertia[3 * b + 1], s.mm->body_inertia[3 * b + 2]);
+    const Eigen::Vector3d principal(mm->body_inertia[3 * b], mm->body_inertia[3 * b + 1], mm->body_inertia[3 * b + 2]);
     info.inertia = r * principal.asDiagonal() * r.transpose();
     out.push_back(std::move(info));
   }
@@ -603,19 +480,20 @@ std::vector<MujocoSimulation::BodyInfo> MujocoSimulation::bodies() const {
 }
 
 std::vector<MujocoSimulation::JointInfo> MujocoSimulation::joints() const {
-  const Impl& s = *m;
+  const mjModel* mm = m->engine->mm;
+  const mjData* d = m->engine->d;
   std::vector<JointInfo> out;
-  for (int j = 0; j < s.mm->njnt; ++j) {
-    if (s.mm->jnt_type[j] != mjJNT_HINGE) continue;
+  for (int j = 0; j < mm->njnt; ++j) {
+    if (mm->jnt_type[j] != mjJNT_HINGE) continue;
     JointInfo info;
-    info.name = mj_id2name(s.mm, mjOBJ_JOINT, j);
+    info.name = mj_id2name(mm, mjOBJ_JOINT, j);
     for (int i = 0; i < 3; ++i) {
-      info.anchor[i] = s.d->xanchor[3 * j + i];
-      info.axis[i] = s.d->xaxis[3 * j + i];
+      info.anchor[i] = d->xanchor[3 * j + i];
+      info.axis[i] = d->xaxis[3 * j + i];
     }
-    if (s.mm->jnt_limited[j]) {
-      info.lo_rad = -s.mm->jnt_range[2 * j];
-      info.hi_rad = s.mm->jnt_range[2 * j + 1];
+    if (mm->jnt_limited[j]) {
+      info.lo_rad = -mm->jnt_range[2 * j];
+      info.hi_rad = mm->jnt_range[2 * j + 1];
     }
     out.push_back(std::move(info));
   }

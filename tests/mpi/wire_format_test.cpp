@@ -97,7 +97,7 @@ TEST(WireFormat, ResultsRoundTripBitForBit) {
   a.state_hash = 0x0123456789abcdefull;
   a.bodies = 3;
   a.joints = 2;
-  a.ode_messages = 1;
+  a.engine_warnings = 1;
   a.has_target = true;
   a.target = {1.5, -2.25};
   SimResult b;

@@ -185,7 +185,7 @@ struct SimResult {
   std::uint64_t state_hash = 0;          ///< FNV-1a over the bits of every body's final state
   int bodies = 0;                        ///< ODE bodies
   int joints = 0;                        ///< ODE hinge joints
-  int ode_messages = 0;                  ///< ODE warnings (e.g. LCP trouble) during the run, counted not printed
+  int engine_warnings = 0;               ///< the engine's warnings during the run (ODE's messages, e.g. LCP trouble; MuJoCo's warnings), counted not printed
 
   // Energy audit of the measured time (after settling).
   double motor_work_j = 0.0;             ///< positive work of the motors: integral of max(0, tau * omega) dt (J)
