@@ -229,35 +229,7 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) 
 namespace adam {
 namespace {
 
-// MuJoCo's model is compiled once per robot and thread (issue 28): trial k of an evaluation,
-// run on the model and data its earlier trials used, equals trial k alone on a model compiled
-// for it, bit for bit; with friction varying per trial and on a terrain that each trial
-// redraws (the copy's friction and hfield are rewritten per trial).
-TEST(MujocoEngine, ATrialCompiledOnceEqualsATrialCompiledAnew) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
-  SimulationOptions flat = default_simulation_options();
-  flat.engine = Engine::Mujoco;
-  flat.settle_s = 0.1;
-  flat.time_s = 0.4;
-  flat.trials = 3;
-  flat.trial_friction = 2;
-  SimulationOptions rough = flat;
-  rough.terrain = TerrainKind::Rough;
-  rough.terrain_height_m = 0.2;
-  rough.trials = 2;  // MuJoCo's hfield contacts are slow: two trials show the rewrite
-  rough.time_s = 0.2;
-  for (const SimulationOptions& o : {flat, rough}) {
-    clear_mujoco_model_cache();
-    const SimResult once = simulate(worm, o);
-    ASSERT_TRUE(once.valid) << once.reason;
-    for (int k = 0; k < o.trials; ++k) {
-      clear_mujoco_model_cache();
-      const SimResult anew = simulate_trial(worm, o, trial_setup(o, k));
-      EXPECT_EQ(anew.state_hash, once.trials[static_cast<std::size_t>(k)].state_hash) << "trial " << k;
-      EXPECT_EQ(anew.fitness, once.trials[static_cast<std::size_t>(k)].fitness) << "trial " << k;
-    }
-  }
-}
+// A trial compiled once equals a trial compiled anew: tests/sim/rollout_test.cpp, in both engines.
 
 // A trial starts from the once-compiled model turned and lifted as a whole: in the air (no
 // contact yet) it moves as the model compiled at the turned and lifted placement does, to
