@@ -155,9 +155,9 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   rep.max_body_speed_mps = d.result.max_body_speed_mps;
   rep.max_excess_energy_j = d.result.max_excess_energy_j;
   rep.unexplained_work_j = d.result.unexplained_work_j;
-  // The MuJoCo engine does not audit the ground: its zeros would pass the two energy criteria
-  // without having measured anything, so they are not applied (and reported as not audited).
-  rep.ground_audited = options.engine == Engine::Ode;
+  // Both engines audit the ground (since the one rollout, issue 28; MuJoCo's from its contact
+  // forces), so the two energy criteria apply under either.
+  rep.ground_audited = true;
   for (const SimResult& t : d.result.trials) {
     const double work = std::max(t.motor_work_j, c.ground_work_floor_j);
     if (t.ground_work_j > c.ground_work_floor_j)

@@ -1,7 +1,8 @@
 // The second engine: one evaluation of a placed robot in MuJoCo 2.2 (docs/simulation.md,
 // "The MuJoCo engine"). Built from the same compiled model as the ODE world (adam::compile)
-// through its MJCF (adam::mjcf), with the same controller, settling, trials, guards and
-// result as adam::Simulation, so that simulate_trial() can run either engine.
+// through its MJCF (adam::mjcf). MuJoCo does the physics behind the engine interface
+// (src/sim/detail/engine.hpp); the controller, settling, guards, audit and result are the one
+// rollout's (detail/rollout.hpp), the same code as adam::Simulation's.
 //
 // Deterministic: MuJoCo's step uses no random numbers and no threads; the same robot and
 // options give bit-identical results.

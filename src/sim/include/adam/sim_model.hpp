@@ -4,7 +4,7 @@
 // compile() turns a RobotSpec and its Placement into plain data, once: the rigid groups of
 // cubes as bodies (frame, mass, inertia, one box per cube), the hinges that join them (axis,
 // anchor, stops, actuator, spring), and the body pairs that may collide. The ODE world
-// (simulation.cpp), the MuJoCo world (mujoco_engine.cpp), the MJCF and URDF writers
+// (ode_engine.cpp), the MuJoCo world (mujoco_engine.cpp), the MJCF and URDF writers
 // (export.cpp) and the raw-ODE benchmark anchor read this model and nothing else of the
 // robot, so that they cannot disagree about what the robot is.
 //

@@ -1,7 +1,9 @@
 // ODE simulation of a placed robot (DESIGN.md, "Control and physics"; seed chapters 3.1, 5.2, 6).
 //
 // A Simulation is one evaluation: it owns its ODE world, space and contact group (RAII) and
-// is built from a const robot and its placement, which it never changes. Cubes joined
+// is built from a const robot and its placement, which it never changes. ODE does the physics
+// behind the engine interface (src/sim/detail/engine.hpp, ode_engine.cpp); control, guards,
+// audit and result are the one rollout's (detail/rollout.hpp), shared with MuJoCo. Cubes joined
 // rigidly (attachments, rigid hinges) are merged by union-find into one ODE body with one box
 // geom per cube; every powered or elastic hinge becomes a dHingeJoint at the module's hinge
 // axis, oriented so that the ODE hinge angle equals the DESIGN.md hinge angle q (positive q
