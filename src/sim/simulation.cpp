@@ -272,10 +272,9 @@ TrialSetup trial_setup(const SimulationOptions& o, int k) {
 
 namespace {
 
-template <class Engine>
-SimResult run_trial(const RobotSpec& robot, const Placement& pl, const SimulationOptions& o, const Eigen::Vector2d* target,
-                    Trajectory* trajectory) {
-  Engine sim(robot, pl, o);
+/// Settles and runs one trial of either engine's wrapper (the same rollout underneath).
+template <class Sim>
+SimResult settle_and_run(Sim& sim, const SimulationOptions& o, const Eigen::Vector2d* target, Trajectory* trajectory) {
   if (target) sim.set_target(*target);
   SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
   if (trajectory) *trajectory = sim.trajectory();
@@ -308,11 +307,10 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     SimResult r;
     if (o.engine == Engine::Mujoco) {
       MujocoSimulation sim(robot, unmoved, options, o, yaw, setup.drop_m);
-      if (t) sim.set_target(*t);
-      r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
-      if (trajectory) *trajectory = sim.trajectory();
+      r = settle_and_run(sim, o, t, trajectory);
     } else {
-      r = run_trial<Simulation>(robot, pl, o, t, trajectory);
+      Simulation sim(robot, pl, o);
+      r = settle_and_run(sim, o, t, trajectory);
     }
     // Positions in the trial's own frame (turned back by its yaw), so that directional
     // fitness functions mean the same in every trial.
