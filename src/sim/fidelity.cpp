@@ -155,9 +155,12 @@ FidelityReport check_fidelity(const RobotSpec& robot, const SimulationOptions& o
   rep.max_body_speed_mps = d.result.max_body_speed_mps;
   rep.max_excess_energy_j = d.result.max_excess_energy_j;
   rep.unexplained_work_j = d.result.unexplained_work_j;
-  // Both engines audit the ground (since the one rollout, issue 28; MuJoCo's from its contact
-  // forces), so the two energy criteria apply under either.
-  rep.ground_audited = true;
+  // Both engines measure the ground's work (MuJoCo's from its contact forces since the one
+  // rollout), but the two energy criteria are applied to ODE's only: MuJoCo's audit is not yet
+  // shown to hold through impacts (the champion: one trial "gains" 10 % of its motors' work
+  // in the audit while the energy guard's excess, which needs no ground work, stays at 0.6 J),
+  // and a criterion on a figure not validated would change verdicts without a finding.
+  rep.ground_audited = options.engine == Engine::Ode;
   for (const SimResult& t : d.result.trials) {
     const double work = std::max(t.motor_work_j, c.ground_work_floor_j);
     if (t.ground_work_j > c.ground_work_floor_j)

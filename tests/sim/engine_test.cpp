@@ -206,9 +206,10 @@ TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
 namespace adam {
 namespace {
 
-// Under --engine mujoco the fidelity check's last row is ODE's, and the ground's audit is
-// MuJoCo's own (it was reported as not done before the one rollout: MuJoCo audited no ground).
-TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndAuditsTheGround) {
+// Under --engine mujoco the fidelity check's last row is ODE's; the ground's work is measured
+// (it was 0 before the one rollout) but its two criteria are applied to ODE only, and the
+// report says so (src/sim/fidelity.cpp: why).
+TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotApply) {
   const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
   SimulationOptions o = default_simulation_options();
   o.engine = Engine::Mujoco;
@@ -217,8 +218,8 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndAuditsTheGround) {
   ASSERT_EQ(rep.variants.back().name, "ode");
   EXPECT_FALSE(rep.variants.back().in_verdict);
   EXPECT_EQ(rep.variants.front().options.engine, Engine::Mujoco);
-  EXPECT_TRUE(rep.ground_audited);
-  EXPECT_NE(fidelity_json(rep).find("\"ground_audited\": true"), std::string::npos);
+  EXPECT_FALSE(rep.ground_audited);
+  EXPECT_NE(fidelity_json(rep).find("\"ground_audited\": false"), std::string::npos);
   EXPECT_LT(rep.ground_work_j, 0.0);  // measured: the ground takes energy from the worm
   EXPECT_NE(rep.unexplained_work_j, 0.0);
   o.engine = Engine::Ode;

@@ -64,7 +64,7 @@ struct FidelityReport {
   double airborne_fraction = 0;
   double max_body_speed_mps = 0;
   double max_excess_energy_j = 0;  ///< most energy beyond the motors' net work in a trial (J)
-  bool ground_audited = true;      ///< the ground's work, the airborne share and the unexplained energy were measured (both engines since issue 28; MuJoCo's were not before)
+  bool ground_audited = true;      ///< the criteria on the ground's work and the unexplained energy were applied: ODE only (MuJoCo's figures are measured but not yet validated through impacts)
   bool trustworthy = false;
   std::vector<std::string> reasons;  ///< why not (empty when trustworthy)
 };
