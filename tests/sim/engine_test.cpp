@@ -206,9 +206,10 @@ TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
 namespace adam {
 namespace {
 
-// Under --engine mujoco the fidelity check's last row is ODE's, and the ground's audit (ODE
-// only) is reported as not done instead of as zeros that would pass.
-TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) {
+// Under --engine mujoco the fidelity check's last row is ODE's; the ground's work is measured
+// (it was 0 before the one rollout) but its two criteria are applied to ODE only, and the
+// report says so (src/sim/fidelity.cpp: why).
+TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotApply) {
   const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
   SimulationOptions o = default_simulation_options();
   o.engine = Engine::Mujoco;
@@ -219,6 +220,8 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) 
   EXPECT_EQ(rep.variants.front().options.engine, Engine::Mujoco);
   EXPECT_FALSE(rep.ground_audited);
   EXPECT_NE(fidelity_json(rep).find("\"ground_audited\": false"), std::string::npos);
+  EXPECT_LT(rep.ground_work_j, 0.0);  // measured: the ground takes energy from the worm
+  EXPECT_NE(rep.unexplained_work_j, 0.0);
   o.engine = Engine::Ode;
   EXPECT_TRUE(check_fidelity(worm, o, 2, 2).ground_audited);
 }
@@ -229,35 +232,7 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotAudit) 
 namespace adam {
 namespace {
 
-// MuJoCo's model is compiled once per robot and thread (issue 28): trial k of an evaluation,
-// run on the model and data its earlier trials used, equals trial k alone on a model compiled
-// for it, bit for bit; with friction varying per trial and on a terrain that each trial
-// redraws (the copy's friction and hfield are rewritten per trial).
-TEST(MujocoEngine, ATrialCompiledOnceEqualsATrialCompiledAnew) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
-  SimulationOptions flat = default_simulation_options();
-  flat.engine = Engine::Mujoco;
-  flat.settle_s = 0.1;
-  flat.time_s = 0.4;
-  flat.trials = 3;
-  flat.trial_friction = 2;
-  SimulationOptions rough = flat;
-  rough.terrain = TerrainKind::Rough;
-  rough.terrain_height_m = 0.2;
-  rough.trials = 2;  // MuJoCo's hfield contacts are slow: two trials show the rewrite
-  rough.time_s = 0.2;
-  for (const SimulationOptions& o : {flat, rough}) {
-    clear_mujoco_model_cache();
-    const SimResult once = simulate(worm, o);
-    ASSERT_TRUE(once.valid) << once.reason;
-    for (int k = 0; k < o.trials; ++k) {
-      clear_mujoco_model_cache();
-      const SimResult anew = simulate_trial(worm, o, trial_setup(o, k));
-      EXPECT_EQ(anew.state_hash, once.trials[static_cast<std::size_t>(k)].state_hash) << "trial " << k;
-      EXPECT_EQ(anew.fitness, once.trials[static_cast<std::size_t>(k)].fitness) << "trial " << k;
-    }
-  }
-}
+// A trial compiled once equals a trial compiled anew: tests/sim/rollout_test.cpp, in both engines.
 
 // A trial starts from the once-compiled model turned and lifted as a whole: in the air (no
 // contact yet) it moves as the model compiled at the turned and lifted placement does, to

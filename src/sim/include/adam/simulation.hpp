@@ -1,7 +1,9 @@
 // ODE simulation of a placed robot (docs/simulation.md; seed chapters 3.1, 5.2, 6).
 //
 // A Simulation is one evaluation: it owns its ODE world, space and contact group (RAII) and
-// is built from a const robot and its placement, which it never changes. Cubes joined
+// is built from a const robot and its placement, which it never changes. ODE does the physics
+// behind the engine interface (src/sim/detail/engine.hpp, ode_engine.cpp); control, guards,
+// audit and result are the one rollout's (detail/rollout.hpp), shared with MuJoCo. Cubes joined
 // rigidly (attachments, rigid hinges) are merged by union-find into one ODE body with one box
 // geom per cube; every powered or elastic hinge becomes a dHingeJoint at the module's hinge
 // axis, oriented so that the ODE hinge angle equals the hinge angle q of docs/script.md (positive q
@@ -185,7 +187,7 @@ struct SimResult {
   std::uint64_t state_hash = 0;          ///< FNV-1a over the bits of every body's final state
   int bodies = 0;                        ///< ODE bodies
   int joints = 0;                        ///< ODE hinge joints
-  int ode_messages = 0;                  ///< ODE warnings (e.g. LCP trouble) during the run, counted not printed
+  int engine_warnings = 0;               ///< the engine's warnings during the run (ODE's messages, e.g. LCP trouble; MuJoCo's warnings), counted not printed
 
   // Energy audit of the measured time (after settling).
   double motor_work_j = 0.0;             ///< positive work of the motors: integral of max(0, tau * omega) dt (J)
