@@ -37,8 +37,13 @@ sed -n '/^## Using it/,/^The whole refinement suite/p' "$SRC/README.md" | grep '
 n=$(wc -l <"$T/readme_commands")
 ok "the README block has its commands ($n)" test "$n" -ge 15
 
+# A build without benchmarks (the sanitizer build) has no `adam bench`: its lines are skipped.
+HAS_BENCH=1
+"$ADAM" bench suite --help >/dev/null 2>&1 || HAS_BENCH=0
+[ "$HAS_BENCH" = 1 ] || echo "this adam was built without benchmarks: the README's bench lines skipped"
 while IFS= read -r line; do
   read -r -a CMD <<<"$line"
+  [ "$HAS_BENCH" = 0 ] && [ "${CMD[1]}" = bench ] && continue
   CMD[0]=$ADAM
   for i in "${!CMD[@]}"; do CMD[$i]=${CMD[$i]/#data\//$SRC/data/}; done
   sub=${CMD[1]}
@@ -75,8 +80,11 @@ done <"$T/readme_commands"
 # "every command below writes only under runs/": nothing else appeared in the folder.
 ok "the README block wrote only runs/ ($(ls -A | tr '\n' ' '))" test "$(ls -A)" = runs
 ok "the block's outputs are there" test -f runs/first/best.adam -a -f runs/worm.html -a -f runs/quadruped.urdf \
-  -a -f runs/tuned.adam -a -f runs/accuracy.svg -a -f runs/map/archive.csv
-ok "bench suite went under runs/" test -n "$(ls -d runs/suite-* 2>/dev/null)"
+  -a -f runs/tuned.adam -a -f runs/map/archive.csv
+if [ "$HAS_BENCH" = 1 ]; then
+  ok "bench accuracy's figure is there" test -f runs/accuracy.svg
+  ok "bench suite went under runs/" test -n "$(ls -d runs/suite-* 2>/dev/null)"
+fi
 # The README's next step: continue the first run.
 check "README: --resume runs/first continues" 0 "$ADAM" evolve --resume runs/first --generations 3 --quiet --no-report
 
