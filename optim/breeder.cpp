@@ -110,11 +110,10 @@ std::vector<std::size_t> Breeder::evaluate_pending() {
     ind.state_hash = r.state_hash;
     const std::int64_t number = m_pop.evaluations + static_cast<std::int64_t>(k) + 1;
     // The robot is placed once for both the archive and the record of its cell.
-    std::vector<double> features;
-    if (m_ctx.archive) features = m_ctx.archive->features(ind.robot);
     if (m_ctx.archive) {
+      std::vector<double> features = m_ctx.archive->features(ind.robot);
       m_cells[idx[k]] = m_ctx.archive->cell_of(features);
-      m_entered[idx[k]] = m_ctx.archive->insert(m_pop.archive, ind, number, features);
+      m_entered[idx[k]] = m_ctx.archive->insert(m_pop.archive, ind, number, std::move(features));
     }
     if (m_ctx.records) {
       EvaluationRecord rec;
@@ -145,52 +144,64 @@ void Breeder::finish() {
   }
 }
 
-RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate, bool* fell_back,
-                       const std::vector<double>* cumulative, std::size_t* first_parent) {
+std::size_t draw_index(Rng& rng, std::size_t size, const std::vector<double>* cumulative) {
+  if (!cumulative) return static_cast<std::size_t>(rng.below(static_cast<int>(size)));
+  if (cumulative->size() != size)
+    throw std::invalid_argument("draw_index: expected one weight per robot of the pool, got " +
+                                std::to_string(cumulative->size()) + " for " + std::to_string(size));
+  const double u = rng.uniform01() * cumulative->back();
+  const auto it = std::upper_bound(cumulative->begin(), cumulative->end(), u);
+  return std::min(static_cast<std::size_t>(it - cumulative->begin()), size - 1);
+}
+
+namespace {
+
+/// The attempts both child makers share: the first parent from first() (drawn again at each
+/// attempt), crossed with second() with probability crossover_rate when `can_cross`, mutated
+/// until it differs; the first that passes the gate, else a random robot (*fell_back set).
+template <class First, class Second>
+RobotSpec child_attempts(Breeder& b, First first, Second second, bool can_cross, double crossover_rate,
+                         bool* fell_back) {
   if (fell_back) *fell_back = false;
-  if (pool.empty()) {
-    if (fell_back) *fell_back = true;
-    return b.random_individual();
-  }
-  if (cumulative && cumulative->size() != pool.size())
-    throw std::invalid_argument("varied_child: expected one weight per robot of the pool, got " +
-                                std::to_string(cumulative->size()) + " for " + std::to_string(pool.size()));
-  const int size = static_cast<int>(pool.size());
-  auto draw = [&]() -> std::size_t {
-    if (!cumulative) return static_cast<std::size_t>(b.rng().below(size));
-    const double u = b.rng().uniform01() * cumulative->back();
-    const auto it = std::upper_bound(cumulative->begin(), cumulative->end(), u);
-    return std::min(static_cast<std::size_t>(it - cumulative->begin()), pool.size() - 1);
-  };
   for (int a = 0; a < b.settings().max_attempts; ++a) {
-    const std::size_t first = draw();
-    RobotSpec r = *pool[first];
-    if (b.rng().bernoulli(crossover_rate))
-      r = crossover(r, *pool[draw()], b.rng(), b.operators(), b.population().name_counter);
-    const bool changed = mutate_until_changed(b, r);
-    if (changed && b.passes(r)) {
-      if (first_parent) *first_parent = first;
-      return r;
-    }
+    RobotSpec r = first();
+    if (can_cross && b.rng().bernoulli(crossover_rate))
+      r = crossover(r, second(), b.rng(), b.operators(), b.population().name_counter);
+    if (mutate_until_changed(b, r) && b.passes(r)) return r;
   }
   if (fell_back) *fell_back = true;
   return b.random_individual();
 }
 
+}  // namespace
+
+RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate, bool* fell_back,
+                       const std::vector<double>* cumulative, std::size_t* first_parent) {
+  if (pool.empty()) {
+    if (fell_back) *fell_back = true;
+    return b.random_individual();
+  }
+  std::size_t first = 0;
+  const auto pick = [&](std::size_t* at) -> const RobotSpec& {
+    const std::size_t k = draw_index(b.rng(), pool.size(), cumulative);
+    if (at) *at = k;
+    return *pool[k];
+  };
+  bool fell = false;
+  RobotSpec r = child_attempts(
+      b, [&]() -> RobotSpec { return pick(&first); }, [&]() -> const RobotSpec& { return pick(nullptr); }, true,
+      crossover_rate, &fell);
+  if (fell_back) *fell_back = fell;
+  if (!fell && first_parent) *first_parent = first;
+  return r;
+}
+
 RobotSpec varied_child_of(Breeder& b, const RobotSpec& parent, const std::vector<const RobotSpec*>& pool,
                           double crossover_rate, bool* fell_back) {
-  if (fell_back) *fell_back = false;
-  const int size = static_cast<int>(pool.size());
-  for (int a = 0; a < b.settings().max_attempts; ++a) {
-    RobotSpec r = parent;
-    if (size > 0 && b.rng().bernoulli(crossover_rate))
-      r = crossover(r, *pool[static_cast<std::size_t>(b.rng().below(size))], b.rng(), b.operators(),
-                    b.population().name_counter);
-    const bool changed = mutate_until_changed(b, r);
-    if (changed && b.passes(r)) return r;
-  }
-  if (fell_back) *fell_back = true;
-  return b.random_individual();
+  return child_attempts(
+      b, [&]() -> RobotSpec { return parent; },
+      [&]() -> const RobotSpec& { return *pool[draw_index(b.rng(), pool.size(), nullptr)]; }, !pool.empty(),
+      crossover_rate, fell_back);
 }
 
 Individual fresh(RobotSpec robot, std::int64_t born) {

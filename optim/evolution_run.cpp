@@ -519,12 +519,8 @@ class Driver {
   void write_fidelity(const Population& pop) {
     if (m_dir.empty() || !pop.best.valid) return;
     // Scored by the run's own fitness function (it scored distance before, whatever --fitness).
-    const FitnessFunction& f = find_fitness(m_s.fitness);
-    FidelityScore by;
-    by.trial = f.score;
-    by.name = f.name;
-    by.unit = f.unit;
-    const FidelityReport rep = check_fidelity(pop.best.robot, m_s.simulation, kHeldOutTrials, m_s.threads, {}, by);
+    const FidelityReport rep = check_fidelity(pop.best.robot, m_s.simulation, kHeldOutTrials, m_s.threads, {},
+                                              fidelity_score(find_fitness(m_s.fitness)));
     std::ostringstream line;
     line << "held-out median / score:";
     for (const FidelityVariant& v : rep.variants) line << " " << v.name << " " << rounded(v.retention) << ",";

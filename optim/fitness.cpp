@@ -51,4 +51,12 @@ const FitnessFunction& find_fitness(const std::string& name) {
   throw std::invalid_argument("unknown fitness function '" + name + "', expected one of " + known);
 }
 
+FidelityScore fidelity_score(const FitnessFunction& f) {
+  FidelityScore by;
+  by.trial = f.score;
+  by.name = f.name;
+  by.unit = f.unit;
+  return by;
+}
+
 }  // namespace adam

@@ -38,45 +38,33 @@ Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   const std::int64_t n = std::min<std::int64_t>(s.population_size, b.remaining());
   std::vector<const RobotSpec*> elites;
   for (const Elite& e : pop.archive) elites.push_back(&e.individual.robot);
-  if (!m_curiosity && m_emitters == 0) {
-    for (std::int64_t i = 0; i < n; ++i) pop.individuals.push_back(fresh(varied_child(b, elites, m_crossover_rate), gen));
-    pop.generation = gen;
-    b.evaluate_pending();
-    b.finish();
-    return pop;
-  }
   // Curiosity (Cully and Demiris 2018): parents in proportion to curiosity - least + 1,
   // fixed for the generation; after the batch each child's parent gains 1 if the child
   // entered the archive and loses 0.5 if not. A parent replaced in its cell by an earlier
   // child of the same batch passes the credit to the cell's new elite.
-  std::vector<double> cumulative;
+  std::vector<double> cumulative;  // empty: uniform selection
   if (m_curiosity) {
     double least = 0.0;
     for (const Elite& e : pop.archive) least = std::min(least, e.curiosity);
     for (const Elite& e : pop.archive)
       cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + e.curiosity - least + 1.0);
   }
-  std::vector<std::int64_t> parent_cell;
+  const std::vector<double>* weights = m_curiosity ? &cumulative : nullptr;
+  std::vector<std::int64_t> parent_cell;  // of each child (-1: a random robot)
   if (m_emitters == 0) {
     for (std::int64_t i = 0; i < n; ++i) {
       std::size_t parent = 0;
       bool fell_back = false;
-      pop.individuals.push_back(fresh(varied_child(b, elites, m_crossover_rate, &fell_back, &cumulative, &parent), gen));
+      pop.individuals.push_back(fresh(varied_child(b, elites, m_crossover_rate, &fell_back, weights, &parent), gen));
       parent_cell.push_back(fell_back || elites.empty() ? -1 : pop.archive[parent].cell);
     }
   } else {
     // Improvement emitters: child i belongs to emitter i mod K, which breeds from the elite
     // of its cell (the cell's elite may have improved since the emitter moved there); an
     // emitter without a cell restarts from an elite drawn by the selection.
-    const auto draw = [&]() -> std::size_t {
-      if (!m_curiosity) return static_cast<std::size_t>(b.rng().below(static_cast<int>(elites.size())));
-      const double u = b.rng().uniform01() * cumulative.back();
-      const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
-      return std::min(static_cast<std::size_t>(it - cumulative.begin()), elites.size() - 1);
-    };
     pop.emitters.resize(static_cast<std::size_t>(m_emitters), -1);
     for (std::int64_t& cell : pop.emitters)
-      if (!elites.empty() && elite_index(pop.archive, cell) < 0) cell = pop.archive[draw()].cell;
+      if (!elites.empty() && elite_index(pop.archive, cell) < 0) cell = pop.archive[draw_index(b.rng(), elites.size(), weights)].cell;
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t cell = pop.emitters[static_cast<std::size_t>(i % m_emitters)];
       const std::int64_t at = elite_index(pop.archive, cell);

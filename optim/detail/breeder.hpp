@@ -56,11 +56,15 @@ class Breeder {
   std::vector<std::int64_t> m_cells;
 };
 
+/// An index in [0, size): uniform, or with `cumulative` (running sums of one positive weight
+/// per index) in proportion to the weights. Throws std::invalid_argument for a weight count
+/// other than size.
+std::size_t draw_index(Rng& rng, std::size_t size, const std::vector<double>* cumulative);
+
 /// A valid child of parents drawn from `pool` (crossed with a second one with probability
 /// crossover_rate), mutated until it differs; a random robot when the pool is empty or
 /// settings().max_attempts attempts all failed the gate (then *fell_back is set when given).
-/// Parents are drawn uniformly, or with `cumulative` (the running sums of one positive
-/// weight per robot of the pool) in proportion to the weights. *first_parent, when given,
+/// Parents are drawn by draw_index (uniformly, or in proportion to `cumulative`'s weights). *first_parent, when given,
 /// receives the pool index of the (first) parent of the child returned (unchanged on a
 /// fall-back).
 RobotSpec varied_child(Breeder& b, const std::vector<const RobotSpec*>& pool, double crossover_rate,

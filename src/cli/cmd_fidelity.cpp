@@ -63,11 +63,7 @@ int run_fidelity(int argc, char** argv) {
     const RobotSpec robot = expand(load_script(file, false));
     require_valid_robot(robot, opt.cube_size_m);  // check's message, exit 1
     const FitnessFunction& f = find_fitness(fitness_name);
-    FidelityScore by;
-    by.trial = f.score;
-    by.name = f.name;
-    by.unit = f.unit;
-    const FidelityReport rep = check_fidelity(robot, opt, held, threads, {}, by);
+    const FidelityReport rep = check_fidelity(robot, opt, held, threads, {}, fidelity_score(f));
     const std::string unit = rep.score_unit;
     if (json) {
       std::vector<double> train;

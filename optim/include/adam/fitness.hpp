@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "adam/fidelity.hpp"
 #include "adam/simulation.hpp"
 
 namespace adam {
@@ -26,6 +27,9 @@ const std::vector<FitnessFunction>& fitness_functions();
 
 /// The function called `name`. Throws std::invalid_argument listing the known names.
 const FitnessFunction& find_fitness(const std::string& name);
+
+/// What adam fidelity scores a trial by, for the fitness function f.
+FidelityScore fidelity_score(const FitnessFunction& f);
 
 /// Positive motor work (J) below which "efficiency" scores 0: a robot that does no work
 /// does not walk (before settling, such robots won by toppling for free).
