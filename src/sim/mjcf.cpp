@@ -49,6 +49,17 @@ std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std:
     edges[model.joints[j].body1].push_back(static_cast<int>(j));
     edges[model.joints[j].body2].push_back(static_cast<int>(j));
   }
+  // MuJoCo 2.2 preallocates contacts and constraint rows (its default of 100 overflows for
+  // worms of 20 modules), and its data holds a dense njmax x njmax matrix, allocated and
+  // cleared at every compile. Room for 8 contacts per cube on flat ground (box-plane and
+  // box-box give at most 4) and 50 on a terrain (MuJoCo's mjMAXCONPAIR per geom pair: a
+  // cube on a terrace of steps:0.4 made 25), 4 rows each (pyramidal cone, condim 3) and a
+  // row for every hinge's limit. It had been 6 rows per contact: 0.6 GB and 5 s of page
+  // faults per 12-module robot on a terrain, 18 MB on flat ground (issue 28). Overflowing
+  // is MuJoCo's warning, which makes the trial invalid, never silent.
+  const bool rough = terrain && !terrain->flat();
+  const std::size_t nconmax = (rough ? 100 : 16) * model.module_count() + 8;
+  const std::size_t njmax = 4 * nconmax + model.joints.size() + 50;
   std::ostringstream xml;
   xml << "<mujoco model=\"" << xml_escape(model_name) << "\">\n"
       << "  <!-- Written by adam (docs/export.md). Controller: every powered hinge's velocity\n"
@@ -62,11 +73,7 @@ std::string mjcf(const SimModel& model, const SimulationOptions& opt, const std:
       << "  <option timestep=\"" << Num{opt.dt_s / opt.mujoco_substeps} << "\" gravity=\"0 0 " << Num{-opt.gravity_mps2}
       << "\" integrator=\"" << ms.integrator << "\" cone=\"" << ms.cone << "\" iterations=\"" << ms.iterations
       << "\"/>\n"
-      // MuJoCo 2.2 preallocates contacts and constraint rows (its default of 100 overflows for
-      // worms of 20 modules): 8 contacts per cube, 6 rows per contact and the joints' limits.
-      // An hfield gives up to 50 contacts per geom (MuJoCo's mjMAXCONPAIR): more room on a terrain.
-      << "  <size nconmax=\"" << (terrain && !terrain->flat() ? 100 : 16) * model.module_count() + 8 << "\" njmax=\""
-      << (terrain && !terrain->flat() ? 600 : 100) * model.module_count() + 50 << "\"/>\n"
+      << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << njmax << "\"/>\n"
       << "  <default>\n"
       << "    <geom condim=\"3\" friction=\"" << Num{ms.friction} << " 0 0\" solref=\"" << Num{ms.solref_timeconst_s}
       << ' ' << Num{ms.solref_dampratio} << "\"/>\n"
