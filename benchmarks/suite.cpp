@@ -23,7 +23,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -33,6 +32,7 @@
 
 #include "adam/evolution_run.hpp"
 #include "adam/fidelity.hpp"
+#include "adam/parallel.hpp"
 #include "adam/progress_line.hpp"
 #include "adam/refine.hpp"
 #include "adam/script.hpp"
@@ -381,8 +381,8 @@ ProgressLine& progress_line() {
   return line;
 }
 
-/// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core), each index once;
-/// a thread stops taking jobs when `stop` is set or its job returns no result (interrupted).
+/// Runs job(0) .. job(count - 1) on `workers` threads (<= 0: one per core; parallel_for),
+/// each index once; no job starts once `stop` is set or a job returned no result (interrupted).
 /// Each result goes to record(result) under one lock; then, when `show` is set, the progress
 /// line progress(result, finished so far) is printed with the ETA. The first exception, its
 /// message prefixed with name(i), is thrown after every thread has ended.
@@ -393,38 +393,36 @@ void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop,
                   const std::function<std::string(const Result&, int)>& progress,
                   const std::function<std::string(std::size_t)>& name) {
   std::mutex mu;
-  std::atomic<std::size_t> next{0};
   int finished = 0;
   std::string first_error;
   const auto t0 = std::chrono::steady_clock::now();
-  if (workers <= 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  workers = std::min<int>(workers, static_cast<int>(std::max<std::size_t>(1, count)));
-  auto work = [&] {
-    for (;;) {
-      if (stop && stop->load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= count) return;
-      try {
-        const std::optional<Result> r = job(i);
-        if (!r) return;
-        std::lock_guard<std::mutex> lock(mu);
-        record(*r);
-        const int n = ++finished;
-        if (show) {
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          char eta[64];
-          std::snprintf(eta, sizeof eta, "  ETA %.0f s", el / n * static_cast<double>(count - static_cast<std::size_t>(n)));
-          progress_line().update(progress(*r, n) + eta);
-        }
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (first_error.empty()) first_error = name(i) + ": " + e.what();
-      }
+  // Ends taking jobs at Ctrl-C (stop) or once a job says it was interrupted (nullopt).
+  std::atomic<bool> halt{false};
+  parallel_for(count, workers, [&](std::size_t i) {
+    if (stop && stop->load()) {
+      halt = true;
+      return;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
+    try {
+      const std::optional<Result> r = job(i);
+      if (!r) {
+        halt = true;
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      record(*r);
+      const int n = ++finished;
+      if (show) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        char eta[64];
+        std::snprintf(eta, sizeof eta, "  ETA %.0f s", el / n * static_cast<double>(count - static_cast<std::size_t>(n)));
+        progress_line().update(progress(*r, n) + eta);
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (first_error.empty()) first_error = name(i) + ": " + e.what();
+    }
+  }, &halt);
   progress_line().end();
   if (!first_error.empty()) throw std::runtime_error(first_error);
 }

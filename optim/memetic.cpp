@@ -5,8 +5,8 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "adam/parallel.hpp"
 #include "adam/refine.hpp"
 #include "adam/rng.hpp"
 #include "adam/script.hpp"
@@ -107,23 +107,13 @@ MemeticStep refine_population(Population& pop, const MemeticSettings& s, const S
     }
   }
 
-  int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  workers = std::min<int>(workers, static_cast<int>(runnable.size()));
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < runnable.size();) {
-      Job& job = *runnable[i];
-      run_job(job, pop.individuals[static_cast<std::size_t>(job.index)], s, simulation, fitness,
-              refine_seed(pop.seed, pop.generation, job.row.rank), stop);
-    }
-  };
-  if (workers <= 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
+  // An exception of one job (it had none to catch on its own thread before) reaches the
+  // caller after every thread ended.
+  parallel_for(runnable.size(), threads, [&](std::size_t i) {
+    Job& job = *runnable[i];
+    run_job(job, pop.individuals[static_cast<std::size_t>(job.index)], s, simulation, fitness,
+            refine_seed(pop.seed, pop.generation, job.row.rank), stop);
+  });
 
   for (Job& job : jobs) {
     if (job.ran && job.result.status == "FORCED_STOP") step.interrupted = true;

@@ -10,6 +10,7 @@ add_executable(adam_core_tests
   src/controller_script_test.cpp
   src/limits_test.cpp
   src/data_files_test.cpp
+  src/parallel_test.cpp
 )
 target_link_libraries(adam_core_tests PRIVATE adam_core GTest::gtest_main Threads::Threads)
 target_include_directories(adam_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "adam/parallel.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #if ADAM_HAVE_SIM_MEASURE
@@ -116,7 +116,7 @@ int run_bench(int argc, char** argv) {
         std::vector<std::string> notes;
         const auto robots = bench::accuracy_robots(&notes);
         for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";
-        const int threads = acc_threads > 0 ? acc_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        const int threads = thread_count(acc_threads);
         // The first robot's line comes after a minute or so: say what runs meanwhile.
         std::cerr << "adam bench accuracy: " << robots.size() << " robots x " << bench::accuracy_configs().size()
                   << " configurations, " << acc_trials << " trials of " << acc_time << " s each, on " << threads
