@@ -1,6 +1,7 @@
 // MAP-Elites over the morphology archive (search_algorithm.hpp, archive.hpp).
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "adam/archive.hpp"
 #include "detail/breeder.hpp"
@@ -8,8 +9,14 @@
 
 namespace adam::detail {
 
-MapElites::MapElites(GaSettings ga, double crossover_rate, bool curiosity, int emitters)
-    : m_ga(ga), m_crossover_rate(crossover_rate), m_curiosity(curiosity), m_emitters(emitters) {
+MapElites::MapElites(GaSettings ga, double crossover_rate, const std::string& selection, int emitters)
+    : m_ga(ga),
+      m_crossover_rate(crossover_rate),
+      m_curiosity(selection == "curiosity"),
+      m_rank(selection == "rank"),
+      m_emitters(emitters) {
+  if (selection != "uniform" && !m_curiosity && !m_rank)
+    throw std::invalid_argument("map-elites: expected selection uniform, curiosity or rank, got '" + selection + "'");
   if (!ga.operators.mask.structure)
     throw std::invalid_argument("map-elites: expected an evolving structure (its archive is over morphology), got --evolve");
 }
@@ -28,6 +35,25 @@ std::int64_t elite_index(const std::vector<Elite>& archive, std::int64_t cell) {
 }
 
 }  // namespace
+
+// Rank (fitness-biased selection): parents in proportion to the square of the elite's rank
+// by training fitness (the least fit 1, the fittest N^2; about a tournament of 3), so that a
+// good gait is carried into neighbouring bodies, as the GA's few children per generation do
+// (papers/quality-diversity: uniform draws spread the budget over ~75 mostly weak elites).
+// Ties rank by cell, so the draw is deterministic.
+std::vector<double> rank_cumulative(const std::vector<Elite>& archive) {
+  std::vector<std::size_t> order(archive.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) {
+    const double fa = archive[a].individual.fitness, fc = archive[c].individual.fitness;
+    return fa != fc ? fa < fc : archive[a].cell < archive[c].cell;
+  });
+  std::vector<double> weight(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r) weight[order[r]] = static_cast<double>((r + 1) * (r + 1));
+  std::vector<double> cumulative;
+  for (double w : weight) cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + w);
+  return cumulative;
+}
 
 Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   if (!ctx.archive) throw std::invalid_argument("map-elites: expected an archive, got none");
@@ -49,7 +75,8 @@ Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
     for (const Elite& e : pop.archive)
       cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + e.curiosity - least + 1.0);
   }
-  const std::vector<double>* weights = m_curiosity ? &cumulative : nullptr;
+  if (m_rank) cumulative = rank_cumulative(pop.archive);
+  const std::vector<double>* weights = m_curiosity || m_rank ? &cumulative : nullptr;
   std::vector<std::int64_t> parent_cell;  // of each child (-1: a random robot)
   if (m_emitters == 0) {
     for (std::int64_t i = 0; i < n; ++i) {

@@ -24,15 +24,15 @@ std::string SearchSettings::check() const {
   if (emitters < 0) return "emitters: expected 0 or more, got " + std::to_string(emitters);
   if (emitters > 0 && algorithm != "map-elites")
     return "emitters: expected 0 for " + algorithm + " (emitters are map-elites'), got " + std::to_string(emitters);
-  if (selection != "uniform" && selection != "curiosity")
-    return "selection: expected uniform or curiosity, got '" + selection + "'";
+  if (selection != "uniform" && selection != "curiosity" && selection != "rank")
+    return "selection: expected uniform, curiosity or rank, got '" + selection + "'";
   return {};
 }
 
 std::unique_ptr<SearchAlgorithm> make_search_algorithm(const SearchSettings& search, const GaSettings& ga) {
   if (const std::string e = search.check(); !e.empty()) throw std::invalid_argument(e);
   if (search.algorithm == "random") return std::make_unique<detail::RandomSearch>(ga);
-  if (search.algorithm == "map-elites") return std::make_unique<detail::MapElites>(ga, search.crossover_rate, search.selection == "curiosity",
+  if (search.algorithm == "map-elites") return std::make_unique<detail::MapElites>(ga, search.crossover_rate, search.selection,
                                                                                    search.emitters);
   if (search.algorithm == "afpo") return std::make_unique<detail::AgeFitnessPareto>(ga, search.crossover_rate);
   return std::make_unique<TreeGA>(ga);

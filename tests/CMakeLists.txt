@@ -111,7 +111,7 @@ add_executable(adam_optim_tests
 )
 target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTest::gtest_main)
 target_compile_definitions(adam_optim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_include_directories(adam_optim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(adam_optim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/optim)
 gtest_discover_tests(adam_optim_tests DISCOVERY_TIMEOUT 60)
 
 # ---- Hardening (issue 9; docs/reliability.md): soak, crash safety, fault injection -------

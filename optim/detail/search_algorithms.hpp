@@ -18,8 +18,9 @@ class RandomSearch : public SearchAlgorithm {
 
 class MapElites : public SearchAlgorithm {
  public:
-  /// Throws std::invalid_argument for a frozen structure.
-  MapElites(GaSettings ga, double crossover_rate, bool curiosity = false, int emitters = 0);
+  /// `selection`: "uniform", "curiosity" or "rank" (SearchSettings::selection). Throws
+  /// std::invalid_argument for a frozen structure or another selection.
+  MapElites(GaSettings ga, double crossover_rate, const std::string& selection = "uniform", int emitters = 0);
   Population initial_population(const SearchContext& ctx, std::uint64_t seed) const override;
   Population evolve(Population pop, const SearchContext& ctx) const override;
 
@@ -27,8 +28,13 @@ class MapElites : public SearchAlgorithm {
   TreeGA m_ga;
   double m_crossover_rate;
   bool m_curiosity;
+  bool m_rank;
   int m_emitters;
 };
+
+/// map-elites' rank selection: the running sums of the weights of `archive`'s elites, each
+/// the square of its rank by training fitness (1 for the least fit; ties by cell).
+std::vector<double> rank_cumulative(const std::vector<Elite>& archive);
 
 class AgeFitnessPareto : public SearchAlgorithm {
  public:

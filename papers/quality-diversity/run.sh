@@ -14,7 +14,7 @@
 # ga-children (--mutate children --invalid retry: parents survive unmutated), ga-children-random
 # (--mutate children alone), afpo (age-fitness Pareto),
 # map-elites (grid over modules x limbs), map-elites-mut05 (--mut 0.05), map-elites-cx0 (mutation
-# only), map-elites-curiosity (parents by curiosity),
+# only), map-elites-curiosity (parents by curiosity), map-elites-rank (parents by fitness rank),
 # map-elites-emitters (8 improvement emitters), map-elites-cvt (CVT, 5 features, 200 cells).
 set -euo pipefail
 ADAM="${ADAM:-build/adam}"
@@ -38,6 +38,7 @@ options_of() {
     map-elites-mut05) echo "--algorithm map-elites --mut 0.05" ;;
     map-elites-cx0) echo "--algorithm map-elites --crossover-rate 0" ;;
     map-elites-curiosity) echo "--algorithm map-elites --selection curiosity" ;;
+    map-elites-rank) echo "--algorithm map-elites --selection rank" ;;
     map-elites-emitters) echo "--algorithm map-elites --emitters 8" ;;
     map-elites-cvt) echo "--algorithm map-elites --archive cvt --cells 200 --features modules,limbs,powered,proportion,height" ;;
     *) echo "run.sh: unknown method '$1'" >&2; exit 2 ;;

@@ -41,8 +41,12 @@ check "map-elites with curiosity selection" 0 "$ADAM" evolve --algorithm map-eli
   --seed 3 "${FAST[@]}" --out curious
 contains "settings.json records the selection" curious/settings.json '"selection": "curiosity"'
 contains "the checkpoint keeps each elite's curiosity" curious/checkpoint.json '"curiosity"'
+check "map-elites with rank selection" 0 "$ADAM" evolve --algorithm map-elites --selection rank --evals 12 --pop 4 \
+  --seed 3 "${FAST[@]}" --out ranked
+contains "settings.json records rank selection" ranked/settings.json '"selection": "rank"'
 check "an unknown selection" 2 "$ADAM" evolve --algorithm map-elites --selection fittest "${FAST[@]}" --out sel
 contains "unknown selection: names the choices" "$T/err" "curiosity"
+contains "unknown selection: names rank" "$T/err" "rank"
 
 # A finished budget is extended by --resume --evals; when the first budget ended with a whole
 # generation (12 = 3 x 4), the longer run equals one made whole.
@@ -53,6 +57,7 @@ check "the whole budget at once" 0 "$ADAM" evolve --algorithm map-elites --evals
 ok "extended budget = whole budget (archive)" cmp -s part/archive.csv whole/archive.csv
 ok "extended budget = whole budget (evaluations)" cmp -s part/evaluations.csv whole/evaluations.csv
 ok "curiosity selection changes the run" sh -c '! cmp -s curious/evaluations.csv whole/evaluations.csv'
+ok "rank selection changes the run" sh -c '! cmp -s ranked/evaluations.csv whole/evaluations.csv'
 check "resume of a spent budget" 0 "$ADAM" evolve --resume whole --quiet --no-report
 contains "a spent budget says how to go on" "$T/err" "--evals) continues it"
 

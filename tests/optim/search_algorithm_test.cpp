@@ -14,6 +14,7 @@
 #include "adam/morphology.hpp"
 #include "adam/script.hpp"
 #include "adam/tree_ga.hpp"
+#include "detail/search_algorithms.hpp"
 #include "optim/fake_problem.hpp"
 #include "optim/run_files.hpp"
 
@@ -40,7 +41,7 @@ GaSettings small_ga() {
   return s;
 }
 
-/// Every algorithm, and map-elites once more with curiosity selection.
+/// Every algorithm, and map-elites once more with each other selection and with emitters.
 std::vector<SearchSettings> every_search() {
   std::vector<SearchSettings> all;
   for (const std::string& name : search_algorithm_names()) {
@@ -56,6 +57,10 @@ std::vector<SearchSettings> every_search() {
   emitters.algorithm = "map-elites";
   emitters.emitters = 3;
   all.push_back(emitters);
+  SearchSettings ranked;
+  ranked.algorithm = "map-elites";
+  ranked.selection = "rank";
+  all.push_back(ranked);
   return all;
 }
 
@@ -259,6 +264,30 @@ TEST(SearchAlgorithms, CuriosityRewardsTheParentsOfNewElitesAndSurvivesACheckpoi
                  return s;
                }(), small_ga()),
                std::invalid_argument);
+}
+
+TEST(SearchAlgorithms, RankSelectionWeighsEachEliteByTheSquareOfItsFitnessRank) {
+  std::vector<Elite> archive(3);
+  const double fitness[] = {5.0, 1.0, 5.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    archive[i].cell = 10 * static_cast<std::int64_t>(i + 1);
+    archive[i].individual = scored("STRUCTURE Ha Hb PARAMETERS", fitness[i]);
+  }
+  // Ranks: cell 20 (1.0) first, then the tie at 5.0 by cell: 10, then 30. Weights 4, 1, 9.
+  EXPECT_EQ(detail::rank_cumulative(archive), (std::vector<double>{4.0, 5.0, 14.0}));
+  EXPECT_TRUE(detail::rank_cumulative({}).empty());
+  // A run with it differs from uniform's after generation 0 and is its own run.
+  SearchSettings ranked = named("map-elites");
+  ranked.selection = "rank";
+  FakeSearch me(ranked), uniform("map-elites");
+  Population pop = me.algorithm->initial_population(me.ctx, 8);
+  Population upop = uniform.algorithm->initial_population(uniform.ctx, 8);
+  EXPECT_EQ(pop, upop);
+  for (int g = 0; g < 6; ++g) {
+    pop = me.algorithm->evolve(std::move(pop), me.ctx);
+    upop = uniform.algorithm->evolve(std::move(upop), uniform.ctx);
+  }
+  EXPECT_NE(pop.archive, upop.archive);
 }
 
 TEST(SearchAlgorithms, EmittersFollowTheirChildrenIntoTheArchive) {

@@ -8,8 +8,9 @@
 //               baseline every method must beat at equal evaluations.
 //   map-elites  MAP-Elites (Mouret and Clune 2015) over the morphology archive
 //               (archive.hpp): each generation makes `population_size` children, each from
-//               an elite drawn from the archive (uniformly, or by curiosity: elites whose
-//               children entered the archive are drawn more often), crossed with a second
+//               an elite drawn from the archive (uniformly; by curiosity: elites whose
+//               children entered the archive are drawn more often; or by fitness rank),
+//               crossed with a second
 //               elite with probability `crossover_rate`, then mutated until it differs;
 //               the population is the generation's children.
 //   afpo        age-fitness Pareto optimisation (Schmidt and Lipson 2011; age_fitness.cpp):
@@ -59,9 +60,10 @@ struct SearchContext {
 struct SearchSettings {
   std::string algorithm = "ga";  ///< a name of search_algorithm_names()
   double crossover_rate = 0.5;   ///< map-elites: chance a child is a crossover of two elites
-  /// map-elites: how parents are drawn from the archive: "uniform" (every elite alike) or
+  /// map-elites: how parents are drawn from the archive: "uniform" (every elite alike),
   /// "curiosity" (in proportion to the elite's curiosity, Elite::curiosity, shifted so the
-  /// least curious elite weighs 1).
+  /// least curious elite weighs 1) or "rank" (in proportion to the square of the elite's
+  /// rank by training fitness: the least fit 1, the fittest N^2).
   std::string selection = "uniform";
   /// map-elites: 0, or K improvement emitters (after Fontaine et al. 2020): the generation's
   /// children are split among K emitters, each breeding from its own parent; an emitter whose
