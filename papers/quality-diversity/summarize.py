@@ -85,14 +85,18 @@ def quart(v):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    argv = sys.argv[1:]
+    base = "random"
+    if "--baseline" in argv:
+        at = argv.index("--baseline")
+        if at + 1 >= len(argv):
+            sys.exit("summarize: --baseline: expected a method name")
+        base = argv[at + 1]
+        del argv[at:at + 2]  # its value is not the folder (it was taken for one before)
+    args = [a for a in argv if not a.startswith("--")]
     if len(args) != 1:
         sys.exit(__doc__)
     out = args[0]
-    base = "random"
-    if "--baseline" in sys.argv:
-        base = sys.argv[sys.argv.index("--baseline") + 1]
-        args = [a for a in args if a != base]
     runs = {}
     for m in sorted(os.listdir(out)):
         md = os.path.join(out, m)
