@@ -1,5 +1,6 @@
 # adam_optim: the tree GA, NLopt refinement and the evaluation farm. Depends on adam_sim.
 add_library(adam_optim
+  genes.cpp
   refine.cpp
   fitness.cpp
   selection.cpp

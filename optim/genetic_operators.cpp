@@ -601,22 +601,15 @@ bool same_structure(const RobotSpec& a, const RobotSpec& b) {
 }
 
 const std::vector<GeneRangeInfo>& gene_range_table() {
-  static const std::vector<GeneRangeInfo> kTable = {
-      {"init_angle", &GeneRanges::init_angle_deg, -150, 150, "degrees"},
-      {"stop", &GeneRanges::stop_deg, 0, 150, "degrees"},
-      {"fmax", &GeneRanges::fmax, 0, 10000, "N·m"},
-      {"amplitude", &GeneRanges::amplitude_deg, 0, 180, "degrees"},
-      {"frequency", &GeneRanges::frequency_hz, 0, 100, "Hz"},
-      {"phase", &GeneRanges::phase_deg, -360, 360, "degrees"},
-      {"spring", &GeneRanges::spring, 0, 100000, "N·m/rad"},
-      {"damping", &GeneRanges::damping, 0, 100000, "N·m·s/rad"},
-      {"coupling", &GeneRanges::coupling, 0, 100, "1/s"},
-      {"phase_bias", &GeneRanges::phase_bias_deg, -360, 360, "degrees"},
-      {"feedback", &GeneRanges::feedback, -100, 100, "rad/s"},
-      {"tau", &GeneRanges::tau_s, 0.01, 10, "s"},
-      {"bias", &GeneRanges::bias, -10, 10, ""},
-      {"weight", &GeneRanges::weight, -10, 10, ""},
-  };
+  static const std::vector<GeneRangeInfo> kTable = [] {
+    std::vector<GeneRangeInfo> t;
+    for (const GeneInfo& g : kGenes) {
+      // Rows that share a range (the two stops) are adjacent and give it once.
+      if (!g.range_name || (!t.empty() && t.back().field == g.ga_field)) continue;
+      t.push_back({g.range_name, g.ga_field, g.script.lo, g.script.hi, g.unit});
+    }
+    return t;
+  }();
   return kTable;
 }
 

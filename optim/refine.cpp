@@ -13,39 +13,10 @@
 namespace adam {
 namespace {
 
-struct ParamInfo {
-  TunedParam param;
-  const char* name;
-  double lower, upper;
-};
-
-// Bounds in script units. Phases are periodic: [-180, 180) covers every value once.
-// Frequencies are bounded to [0, 5] Hz, well inside the script's [0, 100], because faster
-// oscillations of cube-sized modules only shake them (docs/refinement.md).
-const ParamInfo kParams[] = {
-    {TunedParam::Phase, "phase", -180, 180},
-    {TunedParam::Amplitude, "amplitude", 0, 180},
-    {TunedParam::Frequency, "frequency", 0, 5},
-    {TunedParam::InitAngle, "initAngle", -150, 150},
-    {TunedParam::LoStop, "loStop", 0, 150},
-    {TunedParam::HiStop, "hiStop", 0, 150},
-    {TunedParam::Fmax, "fmax", 0, 10000},
-    // Closed-loop genes: search bounds inside the script's ranges (docs/refinement.md).
-    {TunedParam::Coupling, "coupling", 0, 10},
-    {TunedParam::PhaseBias, "phase_bias", -180, 180},
-    {TunedParam::Feedback, "feedback", -10, 10},
-    {TunedParam::Tau, "tau", 0.02, 2},
-    {TunedParam::Bias, "bias", -3, 3},
-    {TunedParam::Weight, "weights", -5, 5},
-};
-
 bool periodic(TunedParam p) { return p == TunedParam::Phase || p == TunedParam::PhaseBias; }
 
-const ParamInfo& info(TunedParam p) {
-  for (const auto& i : kParams)
-    if (i.param == p) return i;
-  throw std::invalid_argument("unknown tuned parameter");
-}
+// Bounds in script units: kGenes' `refine` column (genes.hpp, docs/refinement.md).
+const Interval& bounds(TunedParam p) { return gene_of(p).refine; }
 
 double& field(HingeParams& h, TunedParam p, int index) {
   switch (p) {
@@ -79,32 +50,34 @@ std::vector<TunedParam> parse_tuned_params(const std::string& list) {
   std::vector<TunedParam> out;
   std::stringstream ss(list);
   std::string item;
+  auto add = [&out](const char* name) {
+    // The convention's snake-case names (docs/cli.md); the script's camel case stays an alias.
+    for (const GeneInfo& g : kGenes)
+      if (g.tunable && names_gene(g, name)) {
+        if (std::find(out.begin(), out.end(), g.param) == out.end()) out.push_back(g.param);
+        return true;
+      }
+    return false;
+  };
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
-    // The convention's snake-case names (docs/cli.md); the script's camel case stays an alias.
-    if (item == "init_angle") item = "initAngle";
-    else if (item == "lo_stop") item = "loStop";
-    else if (item == "hi_stop") item = "hiStop";
-    std::vector<std::string> names = {item};
-    if (item == "couplings") names = {"coupling", "phase_bias"};
-    if (item == "weights") names = {"bias", "weights"};
     bool found = false;
-    for (const std::string& name : names)
-    for (const auto& i : kParams)
-      if (name == i.name) {
-        if (std::find(out.begin(), out.end(), i.param) == out.end()) out.push_back(i.param);
+    for (const GeneGroup& group : kGeneGroups)
+      if (item == group.name) {
+        for (const char* member : group.members) add(member);
         found = true;
       }
-    if (!found)
-      throw std::invalid_argument("unknown parameter '" + item +
-                                  "': expected phase, amplitude, frequency, init_angle, lo_stop, hi_stop, fmax, "
-                                  "coupling, phase_bias, couplings, feedback, tau, bias or weights");
+    if (!found) found = add(item.c_str());
+    if (!found) throw std::invalid_argument("unknown parameter '" + item + "': expected one of " + tuned_param_names());
   }
   if (out.empty()) throw std::invalid_argument("expected at least one parameter to tune, got '" + list + "'");
   return out;
 }
 
-const char* tuned_param_name(TunedParam p) { return info(p).name; }
+const char* tuned_param_name(TunedParam p) {
+  const GeneInfo& g = gene_of(p);
+  return g.alias ? g.alias : g.name;
+}
 
 ParameterMap::ParameterMap(const RobotSpec& robot, const std::vector<TunedParam>& params,
                            const std::vector<std::string>& modules) {
@@ -134,10 +107,10 @@ ParameterMap::ParameterMap(const RobotSpec& robot, const std::vector<TunedParam>
       if (p == TunedParam::Phase && m == m_reference) continue;
       if ((p == TunedParam::Coupling || p == TunedParam::PhaseBias) && !has_powered_ancestor(m)) continue;
       if (p == TunedParam::Weight) {
-        for (int k = 0; k < kNeuronInputs; ++k) m_slots.push_back({m, p, k, info(p).lower, info(p).upper});
+        for (int k = 0; k < kNeuronInputs; ++k) m_slots.push_back({m, p, k, bounds(p).lo, bounds(p).hi});
         continue;
       }
-      m_slots.push_back({m, p, 0, info(p).lower, info(p).upper});
+      m_slots.push_back({m, p, 0, bounds(p).lo, bounds(p).hi});
     }
   if (m_slots.empty())
     throw std::invalid_argument("nothing to tune: one powered hinge keeps the reference phase; tune more hinges or "

@@ -104,6 +104,7 @@ add_executable(adam_optim_tests
   optim/rng_test.cpp
   optim/selection_test.cpp
   optim/genetic_operators_test.cpp
+  optim/genes_test.cpp
   optim/tree_ga_test.cpp
   optim/evolution_run_test.cpp
   optim/memetic_test.cpp

@@ -196,10 +196,7 @@ int run_evolve(int argc, char** argv) {
   std::vector<std::string> ranges;
   std::string range_help = "range a gene is drawn from by initialisation and mutation, NAME=LO:HI (repeatable; initial "
                            "frequencies are --frequency and initial phases multiples of 30 degrees); defaults:";
-  for (const GeneRangeInfo& g : gene_range_table()) {
-    const Interval& r = s.ga.operators.ranges.*(g.field);
-    range_help += std::string("\n  ") + g.name + "=" + format_number(r.lo) + ":" + format_number(r.hi) + " " + g.unit;
-  }
+  range_help += gene_ranges_help(s.ga.operators.ranges);  // every GA row of kGenes (genes.hpp)
   app.add_option("--range", ranges, range_help);
   app.add_option("--from", from, "seed the population with this script's robot and its mutants");
   app.add_option("--evolve", evolve,
@@ -215,8 +212,8 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--refine-top", s.refine.top, "how many of the fittest robots are refined")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   app.add_option("--refine-params", s.refine.params,
-                 "parameters refined: comma-separated phase, amplitude, frequency, init_angle, lo_stop, hi_stop, fmax "
-                 "(initAngle, loStop, hiStop: aliases)")
+                 "parameters refined, comma-separated, as adam optimize --params (bounds in its --help): " +
+                     tuned_param_names() + " (initAngle, loStop, hiStop: aliases)")
       ->capture_default_str();
   app.add_option("--out,-o", out,
                  "output folder (settings.json, log.csv, best.adam, checkpoint.json, population/); default: a new "

@@ -104,9 +104,9 @@ int run_optimize(int argc, char** argv) {
   bool list = false, quiet = false, progress = false, force = false, debug = false;
   app.add_option("FILE", file, "Adam script of the robot to refine");
   app.add_option("--params", params,
-                 "parameters to tune, comma-separated: phase, amplitude (deg), frequency (Hz), init_angle, lo_stop, "
-                 "hi_stop (deg), fmax (N m); initAngle, loStop, hiStop: aliases; closed loop (docs/controllers.md): "
-                 "couplings (coupling, phase_bias), feedback, tau, weights (bias and the 14 weights)")
+                 "parameters to tune, comma-separated, with their search bounds (script units; closed-loop genes: "
+                 "docs/controllers.md):" +
+                     tuned_params_help())
       ->capture_default_str();
   app.add_option("--modules", modules, "comma-separated powered hinges to tune (default: all powered hinges)");
   app.add_option("--algorithm", ro.algorithm, "NLopt algorithm (see --list-algorithms)")->capture_default_str();

@@ -105,6 +105,33 @@ for cmd in "${MPI_CMDS[@]}"; do
   has "$cmd" --mpi-timeout 60
 done
 
+# The gene table (optim/include/adam/genes.hpp, issue 30 item 4): adam evolve --range lists
+# every GA range with its default interval, adam optimize --params every tunable gene with
+# its search bounds and the groups. Today's numbers, written out.
+help_names() {  # help_names COMMAND ENTRY...: each ENTRY is a fixed string of the help
+  local cmd=$1 entry
+  shift
+  for entry in "$@"; do
+    if grep -qF -- "$entry" "$T/help.txt"; then
+      pass=$((pass + 1))
+    else
+      fail=$((fail + 1))
+      echo "FAIL adam $cmd --help does not name '$entry'"
+    fi
+  done
+}
+help_of evolve
+help_names evolve "init_angle=-150:150 degrees" "stop=0:150 degrees" "fmax=0:200 N·m" "amplitude=0:180 degrees" \
+  "frequency=0.1:3 Hz" "phase=0:360 degrees" "spring=0:1000 N·m/rad" "damping=0:100 N·m·s/rad" \
+  "coupling=0:10 1/s" "phase_bias=-180:180 degrees" "feedback=-10:10 rad/s" "tau=0.02:1 s" "bias=-2:2" \
+  "weight=-3:3"
+help_of optimize
+help_names optimize "init_angle [-150, 150] degrees" "lo_stop [0, 150] degrees" "hi_stop [0, 150] degrees" \
+  "fmax [0, 10000] N·m" "amplitude [0, 180] degrees" "frequency [0, 5] Hz" "phase [-180, 180) degrees, periodic" \
+  "coupling [0, 10] 1/s" "phase_bias [-180, 180) degrees, periodic" "feedback [-10, 10] rad/s" "tau [0.02, 2] s" \
+  "bias [-3, 3]" "weight [-5, 5]" "couplings = coupling,phase_bias" "weights = bias,weight" "initAngle" "loStop" \
+  "hiStop"
+
 # The rest of the subcommands answer --help without naming issues.
 for cmd in check fmt bench "bench sim" "bench mpi"; do
   # shellcheck disable=SC2086

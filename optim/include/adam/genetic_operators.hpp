@@ -27,40 +27,13 @@
 #include <string>
 #include <vector>
 
+#include "adam/genes.hpp"  // Interval, GeneRanges and their defaults (kGenes)
 #include "adam/rng.hpp"
 #include "adam/robot_spec.hpp"
 
 namespace adam {
 
-/// A closed interval [lo, hi] numbers are drawn from (uniformly, hi itself has probability 0).
-struct Interval {
-  double lo = 0.0;
-  double hi = 0.0;
-};
-
-/// Intervals of the evolved numbers, in script units. Defaults: the script's ranges
-/// (docs/script.md) where they make physical sense for 1 m, 1 kg cubes, narrower where the
-/// script's range is far outside what a hinge of that size does (docs/evolution.md).
-struct GeneRanges {
-  Interval init_angle_deg{-150.0, 150.0};
-  Interval stop_deg{0.0, 150.0};        ///< low and high stop
-  Interval fmax{0.0, 200.0};            ///< N·m, up to the servo's stall torque (was 500; script range [0, 10000])
-  Interval amplitude_deg{0.0, 180.0};
-  Interval frequency_hz{0.1, 3.0};      ///< (script range [0, 100])
-  Interval phase_deg{0.0, 360.0};
-  Interval spring{0.0, 1000.0};         ///< N·m/rad (script range [0, 100000])
-  Interval damping{0.0, 100.0};         ///< N·m·s/rad (script range [0, 100000])
-  // Closed-loop genes (docs/controllers.md), drawn and mutated only in robots whose
-  // controller reads them: the CPG's three, the neuron's tau, bias and weights.
-  Interval coupling{0.0, 10.0};         ///< 1/s (script range [0, 100])
-  Interval phase_bias_deg{-180.0, 180.0};  ///< (script range [-360, 360])
-  Interval feedback{-10.0, 10.0};       ///< rad/s (script range [-100, 100])
-  Interval tau_s{0.02, 1.0};            ///< s (script range [0.01, 10])
-  Interval bias{-2.0, 2.0};             ///< (script range [-10, 10])
-  Interval weight{-3.0, 3.0};           ///< each of the 14 (script range [-10, 10])
-};
-
-/// One row of the table of gene ranges: its name (for --range NAME=LO:HI and messages), the
+/// One GA range of kGenes (genes.hpp): its name (for --range NAME=LO:HI and messages), the
 /// field, and the script's own limits that a range must stay inside (docs/script.md).
 struct GeneRangeInfo {
   const char* name;
@@ -68,8 +41,9 @@ struct GeneRangeInfo {
   double script_lo, script_hi;
   const char* unit;
 };
-/// init_angle, stop, fmax, amplitude, frequency, phase, spring, damping, coupling,
-/// phase_bias, feedback, tau, bias, weight.
+/// The rows of kGenes with a GA range, in its order, the two stops once as "stop": init_angle,
+/// stop, fmax, amplitude, frequency, phase, spring, damping, coupling, phase_bias, feedback,
+/// tau, bias, weight.
 const std::vector<GeneRangeInfo>& gene_range_table();
 /// Applies "NAME=LO:HI" to `ranges`. Throws std::invalid_argument naming what is wrong.
 void set_gene_range(GeneRanges& ranges, const std::string& assignment);

@@ -2,9 +2,9 @@
 //
 // The structure of the robot stays as it is; chosen continuous parameters of its powered
 // hinges become one vector x that NLopt maximises the fitness over. A ParameterMap is the
-// vector <-> robot mapping: bounds come from the script's ranges (docs/script.md), phases
-// are periodic (wrapped into [-180, 180)) and one reference phase stays fixed because only
-// relative phases matter. Candidates that move geometry (initial angles) pass the FCL gate
+// vector <-> robot mapping: bounds are the `refine` column of kGenes (genes.hpp), inside the
+// script's ranges (docs/script.md), phases are periodic (wrapped into [-180, 180)) and one
+// reference phase stays fixed because only relative phases matter. Candidates that move geometry (initial angles) pass the FCL gate
 // before they are simulated; an invalid or failed simulation scores a finite penalty.
 #pragma once
 
@@ -15,24 +15,19 @@
 #include <string>
 #include <vector>
 
+#include "adam/genes.hpp"  // TunedParam and its bounds (kGenes)
 #include "adam/robot_spec.hpp"
 #include "adam/simulation.hpp"
 
 namespace adam {
 
-/// A continuous hinge parameter that refinement can tune.
-/// The closed-loop genes (docs/controllers.md): Coupling and PhaseBias of a CPG edge (tuned
-/// only on hinges with a powered ancestor), Feedback, and a neuron's Tau, Bias and Weight k.
-enum class TunedParam {
-  Phase, Amplitude, Frequency, InitAngle, LoStop, HiStop, Fmax, Coupling, PhaseBias, Feedback, Tau, Bias, Weight
-};
-
-/// Parses "phase,amplitude,..." (names: phase, amplitude, frequency, init_angle, lo_stop,
-/// hi_stop, fmax, coupling, phase_bias, feedback, tau, bias, weights; initAngle, loStop,
-/// hiStop are aliases; couplings = coupling,phase_bias; weights = bias and the 14 weights).
+/// Parses "phase,amplitude,..." (the tunable rows of kGenes by name or alias: init_angle,
+/// lo_stop, hi_stop, fmax, amplitude, frequency, phase, coupling, phase_bias, feedback, tau,
+/// bias, weight; initAngle, loStop, hiStop are aliases; the groups of kGeneGroups:
+/// couplings = coupling,phase_bias; weights = bias and the 14 weights).
 /// Throws std::invalid_argument naming the unknown entry.
 std::vector<TunedParam> parse_tuned_params(const std::string& list);
-/// The script's name of a parameter ("phase", "initAngle", ...).
+/// The refinement's name of a parameter, its row's alias or name ("phase", "initAngle", ...).
 const char* tuned_param_name(TunedParam p);
 
 /// One coordinate of the vector.
