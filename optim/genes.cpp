@@ -41,9 +41,9 @@ std::string tuned_params_help() {
   std::string out, aliases;
   for (const GeneInfo& g : kGenes) {
     if (!g.tunable) continue;
-    const bool periodic = g.param == TunedParam::Phase || g.param == TunedParam::PhaseBias;
+    const bool wraps = periodic(g.param);
     out += std::string("\n  ") + g.name + " [" + format_number(g.refine.lo) + ", " + format_number(g.refine.hi) +
-           (periodic ? ")" : "]") + unit_suffix(g) + (periodic ? ", periodic" : "");
+           (wraps ? ")" : "]") + unit_suffix(g) + (wraps ? ", periodic" : "");
     if (g.param == TunedParam::Weight) out += ", each of the 14";
     if (g.alias)
       aliases += (aliases.empty() ? "" : ", ") + std::string(g.alias) + " (" + g.name + ")";

@@ -15,8 +15,8 @@ MapElites::MapElites(GaSettings ga, double crossover_rate, const std::string& se
       m_curiosity(selection == "curiosity"),
       m_rank(selection == "rank"),
       m_emitters(emitters) {
-  if (selection != "uniform" && !m_curiosity && !m_rank)
-    throw std::invalid_argument("map-elites: expected selection uniform, curiosity or rank, got '" + selection + "'");
+  if (const std::string e = SearchSettings{"map-elites", crossover_rate, selection, emitters}.check(); !e.empty())
+    throw std::invalid_argument("map-elites: " + e);
   if (!ga.operators.mask.structure)
     throw std::invalid_argument("map-elites: expected an evolving structure (its archive is over morphology), got --evolve");
 }
@@ -29,6 +29,12 @@ Population MapElites::initial_population(const SearchContext& ctx, std::uint64_t
 namespace {
 
 /// The index of the elite of `cell` in the archive (sorted by cell), or -1.
+/// Each weight replaced by the sum of it and those before it (draw_index's `cumulative`).
+std::vector<double> running_sums(std::vector<double> w) {
+  for (std::size_t i = 1; i < w.size(); ++i) w[i] += w[i - 1];
+  return w;
+}
+
 std::int64_t elite_index(const std::vector<Elite>& archive, std::int64_t cell) {
   auto it = std::lower_bound(archive.begin(), archive.end(), cell, [](const Elite& a, std::int64_t c) { return a.cell < c; });
   return it != archive.end() && it->cell == cell ? it - archive.begin() : -1;
@@ -50,9 +56,7 @@ std::vector<double> rank_cumulative(const std::vector<Elite>& archive) {
   });
   std::vector<double> weight(order.size());
   for (std::size_t r = 0; r < order.size(); ++r) weight[order[r]] = static_cast<double>((r + 1) * (r + 1));
-  std::vector<double> cumulative;
-  for (double w : weight) cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + w);
-  return cumulative;
+  return running_sums(std::move(weight));
 }
 
 Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
@@ -72,8 +76,8 @@ Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   if (m_curiosity) {
     double least = 0.0;
     for (const Elite& e : pop.archive) least = std::min(least, e.curiosity);
-    for (const Elite& e : pop.archive)
-      cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + e.curiosity - least + 1.0);
+    for (const Elite& e : pop.archive) cumulative.push_back(e.curiosity - least + 1.0);
+    cumulative = running_sums(std::move(cumulative));
   }
   if (m_rank) cumulative = rank_cumulative(pop.archive);
   const std::vector<double>* weights = m_curiosity || m_rank ? &cumulative : nullptr;

@@ -13,8 +13,6 @@
 namespace adam {
 namespace {
 
-bool periodic(TunedParam p) { return p == TunedParam::Phase || p == TunedParam::PhaseBias; }
-
 // Bounds in script units: kGenes' `refine` column (genes.hpp, docs/refinement.md).
 const Interval& bounds(TunedParam p) { return gene_of(p).refine; }
 

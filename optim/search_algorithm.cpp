@@ -1,5 +1,6 @@
 #include "adam/search_algorithm.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "detail/search_algorithms.hpp"
@@ -8,6 +9,11 @@ namespace adam {
 
 const std::vector<std::string>& search_algorithm_names() {
   static const std::vector<std::string> kNames = {"ga", "random", "map-elites", "afpo"};
+  return kNames;
+}
+
+const std::vector<std::string>& selection_names() {
+  static const std::vector<std::string> kNames = {"uniform", "curiosity", "rank"};
   return kNames;
 }
 
@@ -24,7 +30,8 @@ std::string SearchSettings::check() const {
   if (emitters < 0) return "emitters: expected 0 or more, got " + std::to_string(emitters);
   if (emitters > 0 && algorithm != "map-elites")
     return "emitters: expected 0 for " + algorithm + " (emitters are map-elites'), got " + std::to_string(emitters);
-  if (selection != "uniform" && selection != "curiosity" && selection != "rank")
+  const auto& sel = selection_names();
+  if (std::find(sel.begin(), sel.end(), selection) == sel.end())
     return "selection: expected uniform, curiosity or rank, got '" + selection + "'";
   return {};
 }

@@ -158,7 +158,7 @@ int run_evolve(int argc, char** argv) {
   app.add_option("--selection", s.search.selection,
                  "map-elites: parents drawn from the archive uniformly, by curiosity (elites whose children "
                  "entered the archive more often) or by rank (in proportion to the square of the elite's fitness rank)")
-      ->check(CLI::IsMember({"uniform", "curiosity", "rank"}))->capture_default_str();
+      ->check(CLI::IsMember(selection_names()))->capture_default_str();
   app.add_option("--emitters", s.search.emitters,
                  "map-elites: 0, or K improvement emitters: the children split among K parents, each kept while "
                  "its children enter the archive (docs/quality-diversity.md)")

@@ -26,6 +26,9 @@ enum class TunedParam {
   Phase, Amplitude, Frequency, InitAngle, LoStop, HiStop, Fmax, Coupling, PhaseBias, Feedback, Tau, Bias, Weight
 };
 
+/// Phases are periodic: [-180, 180) covers every value once (the refinement wraps them).
+constexpr bool periodic(TunedParam p) { return p == TunedParam::Phase || p == TunedParam::PhaseBias; }
+
 struct GeneRanges;
 
 /// One gene: one number of a hinge (the 14 neuron weights share one row).

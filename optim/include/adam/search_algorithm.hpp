@@ -87,6 +87,8 @@ class SearchAlgorithm {
 
 /// ga, random, map-elites.
 const std::vector<std::string>& search_algorithm_names();
+/// map-elites' parent selections, the values of SearchSettings::selection.
+const std::vector<std::string>& selection_names();
 /// The algorithm called `search.algorithm`. Throws std::invalid_argument for an unknown name
 /// (listing the names) or unusable settings.
 std::unique_ptr<SearchAlgorithm> make_search_algorithm(const SearchSettings& search, const GaSettings& ga);
