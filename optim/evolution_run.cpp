@@ -1,5 +1,6 @@
 #include "adam/evolution_run.hpp"
 #include "adam/terrain.hpp"
+#include "adam/option_table.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -53,118 +54,6 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 json interval_json(const Interval& i) { return json::array({i.lo, i.hi}); }
 Interval interval_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
 
-// JSON has no infinity: an actuator limit that is off is written as null.
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double number_or_inf(const json& j) { return j.is_null() ? std::numeric_limits<double>::infinity() : j.get<double>(); }
-
-json sim_json(const SimulationOptions& o) {
-  return {{"time_s", o.time_s},
-          {"dt_s", o.dt_s},
-          {"stepper", o.stepper == Stepper::Quick ? "quick" : "exact"},
-          {"engine", to_string(o.engine)},
-          {"mujoco_integrator", to_string(o.mujoco_integrator)},
-          {"mujoco_substeps", o.mujoco_substeps},
-          {"ground_contacts", o.reduce_ground_contacts ? "reduced" : "all"},
-          {"quick_iterations", o.quick_iterations},
-          {"quick_sor_w", o.quick_sor_w},
-          {"rng_seed", o.rng_seed},
-          {"gravity_mps2", o.gravity_mps2},
-          {"cube_size_m", o.cube_size_m},
-          {"cube_mass_kg", o.cube_mass_kg},
-          {"world_erp", o.world_erp},
-          {"world_cfm", o.world_cfm},
-          {"motor_gain_per_s", o.motor_gain_per_s},
-          {"control_hz", o.control_hz},
-          {"sensor_noise", o.sensor_noise},
-          {"motor_noise_deg", o.motor_noise_deg},
-          {"friction", o.friction},
-          {"contact_erp", o.contact_erp},
-          {"contact_cfm", o.contact_cfm},
-          {"max_contacts", o.max_contacts},
-          {"max_speed_mps", o.max_speed_mps},
-          {"max_angular_speed_rad_s", o.max_angular_speed_rad_s},
-          {"max_accel_mps2", o.max_accel_mps2},
-          {"max_energy_gain", finite_or_null(o.max_energy_gain)},
-          {"energy_gain_slack", o.energy_gain_slack},
-          {"contact_max_correcting_vel", o.contact_max_correcting_vel},
-          {"contact_surface_layer", o.contact_surface_layer},
-          {"max_motor_torque_nm", finite_or_null(o.max_motor_torque_nm)},
-          {"max_motor_speed_rad_s", finite_or_null(o.max_motor_speed_rad_s)},
-          {"settle_s", o.settle_s},
-          {"trials", o.trials},
-          {"trial_seed", o.trial_seed},
-          {"statistic", to_string(o.statistic)},
-          {"trial_yaw_deg", o.trial_yaw_deg},
-          {"trial_drop_m", o.trial_drop_m},
-          {"trial_friction", o.trial_friction},
-          {"target_distance_m", o.target_distance_m},
-          {"target_bearing_deg", o.target_bearing_deg},
-          {"terrain", terrain_name(o.terrain, o.terrain_height_m)}};
-}
-
-SimulationOptions sim_from(const json& j) {
-  SimulationOptions o = default_simulation_options();
-  o.time_s = j.at("time_s").get<double>();
-  o.dt_s = j.at("dt_s").get<double>();
-  const std::string st = j.at("stepper").get<std::string>();
-  if (st != "quick" && st != "exact") throw std::invalid_argument("settings: stepper: expected quick or exact, got " + st);
-  o.stepper = st == "quick" ? Stepper::Quick : Stepper::Exact;
-  // Runs made before the second engine ran in ODE.
-  o.engine = parse_engine(j.value("engine", std::string("ode")));
-  o.mujoco_integrator = parse_mujoco_integrator(j.value("mujoco_integrator", std::string("implicit")));
-  o.mujoco_substeps = j.value("mujoco_substeps", 4);
-  // Runs made before reduced ground contacts had every contact.
-  const std::string gc = j.value("ground_contacts", std::string("all"));
-  if (gc != "reduced" && gc != "all") throw std::invalid_argument("settings: ground_contacts: expected reduced or all, got " + gc);
-  o.reduce_ground_contacts = gc == "reduced";
-  o.quick_iterations = j.at("quick_iterations").get<int>();
-  o.quick_sor_w = j.at("quick_sor_w").get<double>();
-  o.rng_seed = j.at("rng_seed").get<std::uint64_t>();
-  o.gravity_mps2 = j.at("gravity_mps2").get<double>();
-  o.cube_size_m = j.at("cube_size_m").get<double>();
-  o.cube_mass_kg = j.at("cube_mass_kg").get<double>();
-  o.world_erp = j.at("world_erp").get<double>();
-  o.world_cfm = j.at("world_cfm").get<double>();
-  o.motor_gain_per_s = j.at("motor_gain_per_s").get<double>();
-  // Runs made before closed-loop controllers had open-loop robots only, which it does not touch.
-  o.control_hz = j.value("control_hz", default_simulation_options().control_hz);
-  o.friction = j.at("friction").get<double>();
-  o.contact_erp = j.at("contact_erp").get<double>();
-  o.contact_cfm = j.at("contact_cfm").get<double>();
-  o.max_contacts = j.at("max_contacts").get<int>();
-  o.max_speed_mps = j.at("max_speed_mps").get<double>();
-  // Folders made before the keys named their unit (rad/s) call them *_rps.
-  o.max_angular_speed_rad_s = j.contains("max_angular_speed_rad_s") ? j.at("max_angular_speed_rad_s").get<double>()
-                                                                    : j.at("max_angular_speed_rps").get<double>();
-  o.max_accel_mps2 = j.at("max_accel_mps2").get<double>();
-  // Runs made before the fidelity protocol have none of the keys below: they resume with the
-  // physics they were made with (no actuator limits, no settling, one unperturbed trial).
-  const double inf = std::numeric_limits<double>::infinity();
-  o.contact_max_correcting_vel = j.value("contact_max_correcting_vel", 1e30);
-  o.contact_surface_layer = j.value("contact_surface_layer", 0.0);
-  o.max_motor_torque_nm = j.contains("max_motor_torque_nm") ? number_or_inf(j.at("max_motor_torque_nm")) : inf;
-  o.max_motor_speed_rad_s = j.contains("max_motor_speed_rad_s") ? number_or_inf(j.at("max_motor_speed_rad_s"))
-                            : j.contains("max_motor_speed_rps") ? number_or_inf(j.at("max_motor_speed_rps"))
-                                                                : inf;
-  o.settle_s = j.value("settle_s", 0.0);
-  o.trials = j.value("trials", 1);
-  o.trial_seed = j.value("trial_seed", std::uint64_t{1});
-  o.statistic = parse_trial_statistic(j.value("statistic", std::string("mean")));
-  o.trial_yaw_deg = j.value("trial_yaw_deg", 0.0);
-  o.trial_drop_m = j.value("trial_drop_m", 0.0);
-  o.trial_friction = j.value("trial_friction", 1.0);
-  // Runs made before targets and noise had neither.
-  o.target_distance_m = j.value("target_distance_m", 0.0);
-  o.target_bearing_deg = j.value("target_bearing_deg", default_simulation_options().target_bearing_deg);
-  o.sensor_noise = j.value("sensor_noise", 0.0);
-  o.motor_noise_deg = j.value("motor_noise_deg", 0.0);
-  parse_terrain(j.value("terrain", std::string("flat")), o.terrain, o.terrain_height_m);
-  // Runs made before the energy guard resume without it.
-  o.max_energy_gain = j.contains("max_energy_gain") ? number_or_inf(j.at("max_energy_gain")) : inf;
-  o.energy_gain_slack = j.value("energy_gain_slack", 0.05);
-  return o;
-}
-
 std::string csv_row(const GenerationStats& s, double sim_wall_s, double wall_s, std::int64_t evaluated,
                     double best_held_out) {
   std::ostringstream o;
@@ -204,7 +93,7 @@ std::string robot_file_text(const Individual& ind, std::int64_t generation, cons
   o << "// evolved by adam evolve --seed " << s.seed << ", generation " << generation << "\n"
     << "// fitness (" << f.name << ") " << format_number(ind.fitness) << " " << f.unit << " (" << to_string(s.simulation.statistic)
     << " of " << s.simulation.trials << " training trials); ";
-  if (!std::isnan(held_out_median)) o << "held-out median " << rounded(held_out_median) << " " << f.unit << " over 8 trials; ";
+  if (!std::isnan(held_out_median)) o << "held-out median " << rounded(held_out_median) << " " << f.unit << " over " << kHeldOutTrials << " trials; ";
   o << "distance " << rounded(ind.distance_m) << " m, motor energy " << rounded(ind.energy_j)
     << " J in " << format_number(s.simulation.time_s) << " s\n";
   if (!fidelity_line.empty()) o << "// fidelity: " << fidelity_line << "\n";
@@ -436,7 +325,7 @@ class Driver {
   MorphologyArchive m_archive;
   double m_sim_wall_gen = 0.0;
   bool m_held_known = false;
-  double m_best_held_out = 0.0;  // the best robot's score on 8 held-out trials (median)
+  double m_best_held_out = 0.0;  // the best robot's score on kHeldOutTrials held-out trials (median)
 
   /// Re-checks the best robot on held-out trials (their median), so that log.csv shows its
   /// training score next to what it does on trials it was never selected on.
@@ -575,31 +464,12 @@ void start_folder(const fs::path& dir, const RunSettings& s) {
 }  // namespace
 
 const std::vector<std::pair<const char*, const char*>>& simulation_option_flags() {
-  static const std::vector<std::pair<const char*, const char*>> kFlags = {
-      {"time_s", "--time"},
-      {"stepper", "--exact/--quick"},
-      {"dt_s", "--dt"},
-      {"cube_size_m", "--cube-size"},
-      {"engine", "--engine"},
-      {"mujoco_integrator", "--mujoco-integrator"},
-      {"mujoco_substeps", "--mujoco-substeps"},
-      {"ground_contacts", "--ground-contacts"},
-      {"quick_iterations", "--iterations"},
-      {"trials", "--trials"},
-      {"trial_seed", "--trial-seed"},
-      {"statistic", "--statistic"},
-      {"trial_friction", "--trial-friction"},
-      {"settle_s", "--settle"},
-      {"max_motor_torque_nm", "--max-torque"},
-      {"max_motor_speed_rad_s", "--max-speed"},
-      {"control_hz", "--control-hz"},
-      {"sensor_noise", "--sensor-noise"},
-      {"motor_noise_deg", "--motor-noise"},
-      {"target_distance_m", "--target"},
-      {"target_bearing_deg", "--target-bearing"},
-      {"terrain", "--terrain"},
-      {"max_energy_gain", "--max-energy-gain"},
-  };
+  static const std::vector<std::pair<const char*, const char*>> kFlags = [] {
+    std::vector<std::pair<const char*, const char*>> v;
+    for (const OptionField& f : option_fields())
+      if (f.saved && !f.flag.empty()) v.emplace_back(f.key.c_str(), f.flag.c_str());
+    return v;
+  }();
   return kFlags;
 }
 
@@ -614,7 +484,7 @@ std::string simulate_command(const RunSettings& s, const std::string& file) {
   std::string c = "adam simulate " + file + " --time " + format_number(s.simulation.time_s);
   if (s.fitness != default_fitness(s.simulation)) c += " --fitness " + s.fitness;
   if (s.simulation.stepper != d.stepper) c += s.simulation.stepper == Stepper::Exact ? " --exact" : " --quick";
-  const json run = sim_json(s.simulation), def = sim_json(d);
+  const json run = options_to_json(s.simulation), def = options_to_json(d);
   auto text = [](const json& v) {
     if (v.is_null()) return std::string("inf");  // the JSON of an unlimited bound
     if (v.is_string()) return v.get<std::string>();
@@ -652,9 +522,9 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-std::string simulation_options_to_json(const SimulationOptions& options) { return sim_json(options).dump(2); }
+std::string simulation_options_to_json(const SimulationOptions& options) { return options_to_json(options).dump(2); }
 
-SimulationOptions simulation_options_from_json(const std::string& text) { return sim_from(json::parse(text)); }
+SimulationOptions simulation_options_from_json(const std::string& text) { return options_from_json(json::parse(text)); }
 
 std::string settings_to_json(const RunSettings& s) {
   const OperatorOptions& op = s.ga.operators;
@@ -703,7 +573,7 @@ std::string settings_to_json(const RunSettings& s) {
         {"frequency_hz", in.frequency_hz},
         {"phase_step_deg", in.phase_step_deg},
         {"controller", controller_name(in.controller)}}},
-      {"simulation", sim_json(s.simulation)},
+      {"simulation", options_to_json(s.simulation)},
       {"from_file", s.from_file},
       {"from_robot", s.ga.seed_robot ? write_robot(*s.ga.seed_robot) : std::string()},
   };
@@ -777,7 +647,7 @@ RunSettings settings_from_json(const std::string& text) {
     op.init.frequency_hz = in.at("frequency_hz").get<double>();
     op.init.phase_step_deg = in.at("phase_step_deg").get<int>();
     op.init.controller = parse_controller_name(in.value("controller", std::string("sine")));
-    s.simulation = sim_from(j.at("simulation"));
+    s.simulation = options_from_json(j.at("simulation"));
     s.from_file = j.at("from_file").get<std::string>();
     const std::string from = j.at("from_robot").get<std::string>();
     if (!from.empty()) s.ga.seed_robot = parse_robot(from, "<settings.json from_robot>");

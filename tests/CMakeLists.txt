@@ -83,9 +83,11 @@ add_executable(adam_sim_tests
   sim/terrain_test.cpp
   sim/support_points_test.cpp
   sim/rollout_test.cpp
+  sim/option_table_test.cpp
 )
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
-target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                                  ADAM_PAPERS_DIR="${PROJECT_SOURCE_DIR}/papers")
 # export_test uses the deterministic random robots of geometry/detail/random_robot.hpp.
 target_include_directories(adam_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
 gtest_discover_tests(adam_sim_tests DISCOVERY_TIMEOUT 60)

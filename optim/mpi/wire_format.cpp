@@ -2,16 +2,16 @@
 
 #include <cstring>
 
+#include "adam/option_table.hpp"
 #include "adam/script.hpp"
 
 namespace adam::wire {
 
-// A field added to SimResult or SimulationOptions must travel too, or MPI runs would stop
-// being bit-identical to local ones: these fire so that put()/get() below get updated.
+// A field added to SimResult must travel too, or MPI runs would stop being bit-identical to
+// local ones: this fires so that put()/get() below get updated. SimulationOptions travels by
+// the option table (adam/option_table.hpp), which guards its own size.
 #if defined(__x86_64__) && defined(__linux__)
 static_assert(sizeof(SimResult) == 264, "SimResult changed: update put/get_sim_result in wire_format.cpp");
-static_assert(sizeof(SimulationOptions) == 320,
-              "SimulationOptions changed: update put/get_simulation_options in wire_format.cpp");
 #endif
 
 void Writer::u32(std::uint32_t v) {
@@ -87,52 +87,42 @@ void Reader::expect_end() const {
     throw FormatError("message has " + std::to_string(m_size - m_pos) + " unexpected trailing bytes");
 }
 
+// Every field of the option table, in its order (both ends run the same build).
 void put(Writer& w, const SimulationOptions& o) {
-  w.f64(o.time_s);
-  w.f64(o.dt_s);
-  w.u8(static_cast<std::uint8_t>(o.stepper));
-  w.u8(static_cast<std::uint8_t>(o.engine));
-  w.u8(static_cast<std::uint8_t>(o.mujoco_integrator));
-  w.u8(o.reduce_ground_contacts ? 1 : 0);
-  w.i32(o.quick_iterations);
-  w.f64(o.quick_sor_w);
-  w.u64(o.rng_seed);
-  w.f64(o.gravity_mps2);
-  w.f64(o.cube_size_m);
-  w.f64(o.cube_mass_kg);
-  w.f64(o.world_erp);
-  w.f64(o.world_cfm);
-  w.f64(o.motor_gain_per_s);
-  w.f64(o.control_hz);
-  w.f64(o.sensor_noise);
-  w.f64(o.motor_noise_deg);
-  w.f64(o.friction);
-  w.f64(o.contact_erp);
-  w.f64(o.contact_cfm);
-  w.i32(o.max_contacts);
-  w.i32(o.mujoco_substeps);
-  w.f64(o.contact_max_correcting_vel);
-  w.f64(o.contact_surface_layer);
-  w.f64(o.max_speed_mps);
-  w.f64(o.max_angular_speed_rad_s);
-  w.f64(o.max_accel_mps2);
-  w.f64(o.max_energy_gain);
-  w.f64(o.energy_gain_slack);
-  w.f64(o.record_rate_hz);
-  w.f64(o.max_motor_torque_nm);
-  w.f64(o.max_motor_speed_rad_s);
-  w.f64(o.settle_s);
-  w.i32(o.trials);
-  w.u64(o.trial_seed);
-  w.u8(static_cast<std::uint8_t>(o.statistic));
-  w.f64(o.trial_yaw_deg);
-  w.f64(o.trial_drop_m);
-  w.f64(o.trial_friction);
-  w.f64(o.target_distance_m);
-  w.f64(o.target_bearing_deg);
-  w.u8(static_cast<std::uint8_t>(o.terrain));
-  w.f64(o.terrain_height_m);
-  w.u8(o.audit ? 1 : 0);
+  for (const OptionField& f : option_fields()) {
+    switch (f.type) {
+      case OptionType::Real: w.f64(o.*f.real); break;
+      case OptionType::Integer: w.i32(o.*f.integer); break;
+      case OptionType::Seed: w.u64(o.*f.seed); break;
+      case OptionType::Switch: w.u8(o.*f.on ? 1 : 0); break;
+      case OptionType::Choice: w.u8(static_cast<std::uint8_t>(f.code(o))); break;
+    }
+  }
+}
+
+SimulationOptions get_simulation_options(Reader& r) {
+  SimulationOptions o;
+  for (const OptionField& f : option_fields()) {
+    switch (f.type) {
+      case OptionType::Real: o.*f.real = r.f64(); break;
+      case OptionType::Integer: o.*f.integer = r.i32(); break;
+      case OptionType::Seed: o.*f.seed = r.u64(); break;
+      case OptionType::Switch: {
+        const std::uint8_t v = r.u8();
+        if (v > 1) throw FormatError(f.key + ": expected 0 or 1, got " + std::to_string(v));
+        o.*f.on = v == 1;
+        break;
+      }
+      case OptionType::Choice: {
+        const std::uint8_t v = r.u8();
+        if (v >= f.names.size())
+          throw FormatError(f.key + ": expected 0.." + std::to_string(f.names.size() - 1) + ", got " + std::to_string(v));
+        f.set_code(o, v);
+        break;
+      }
+    }
+  }
+  return o;
 }
 
 namespace {
@@ -143,69 +133,6 @@ TrialStatistic get_statistic(Reader& r) {
   return static_cast<TrialStatistic>(st);
 }
 }  // namespace
-
-SimulationOptions get_simulation_options(Reader& r) {
-  SimulationOptions o;
-  o.time_s = r.f64();
-  o.dt_s = r.f64();
-  const std::uint8_t st = r.u8();
-  if (st > static_cast<std::uint8_t>(Stepper::Exact)) throw FormatError("stepper: expected 0 or 1, got " + std::to_string(st));
-  o.stepper = static_cast<Stepper>(st);
-  const std::uint8_t en = r.u8();
-  if (en > static_cast<std::uint8_t>(Engine::Mujoco)) throw FormatError("engine: expected 0 or 1, got " + std::to_string(en));
-  o.engine = static_cast<Engine>(en);
-  const std::uint8_t in = r.u8();
-  if (in > static_cast<std::uint8_t>(MujocoIntegrator::Rk4))
-    throw FormatError("MuJoCo integrator: expected 0..2, got " + std::to_string(in));
-  o.mujoco_integrator = static_cast<MujocoIntegrator>(in);
-  const std::uint8_t reduce = r.u8();
-  if (reduce > 1) throw FormatError("reduce_ground_contacts: expected 0 or 1, got " + std::to_string(reduce));
-  o.reduce_ground_contacts = reduce == 1;
-  o.quick_iterations = r.i32();
-  o.quick_sor_w = r.f64();
-  o.rng_seed = r.u64();
-  o.gravity_mps2 = r.f64();
-  o.cube_size_m = r.f64();
-  o.cube_mass_kg = r.f64();
-  o.world_erp = r.f64();
-  o.world_cfm = r.f64();
-  o.motor_gain_per_s = r.f64();
-  o.control_hz = r.f64();
-  o.sensor_noise = r.f64();
-  o.motor_noise_deg = r.f64();
-  o.friction = r.f64();
-  o.contact_erp = r.f64();
-  o.contact_cfm = r.f64();
-  o.max_contacts = r.i32();
-  o.mujoco_substeps = r.i32();
-  o.contact_max_correcting_vel = r.f64();
-  o.contact_surface_layer = r.f64();
-  o.max_speed_mps = r.f64();
-  o.max_angular_speed_rad_s = r.f64();
-  o.max_accel_mps2 = r.f64();
-  o.max_energy_gain = r.f64();
-  o.energy_gain_slack = r.f64();
-  o.record_rate_hz = r.f64();
-  o.max_motor_torque_nm = r.f64();
-  o.max_motor_speed_rad_s = r.f64();
-  o.settle_s = r.f64();
-  o.trials = r.i32();
-  o.trial_seed = r.u64();
-  o.statistic = get_statistic(r);
-  o.trial_yaw_deg = r.f64();
-  o.trial_drop_m = r.f64();
-  o.trial_friction = r.f64();
-  o.target_distance_m = r.f64();
-  o.target_bearing_deg = r.f64();
-  const std::uint8_t terrain = r.u8();
-  if (terrain > static_cast<std::uint8_t>(TerrainKind::Steps)) throw FormatError("terrain: expected 0..2, got " + std::to_string(terrain));
-  o.terrain = static_cast<TerrainKind>(terrain);
-  o.terrain_height_m = r.f64();
-  const std::uint8_t audit = r.u8();
-  if (audit > 1) throw FormatError("audit: expected 0 or 1, got " + std::to_string(audit));
-  o.audit = audit == 1;
-  return o;
-}
 
 void put(Writer& w, const SimResult& s) {
   w.u8(s.valid ? 1 : 0);
@@ -265,7 +192,8 @@ SimResult get_sim_result(Reader& r) {
   for (double& v : s.target) v = r.f64();
   s.statistic = get_statistic(r);
   const std::uint64_t n = r.u64();
-  if (n > 1000) throw FormatError("trials: expected at most 1000, got " + std::to_string(n));
+  if (n > static_cast<std::uint64_t>(kMaxTrials))
+    throw FormatError("trials: expected at most " + std::to_string(kMaxTrials) + ", got " + std::to_string(n));
   s.trials.reserve(n);
   for (std::uint64_t i = 0; i < n; ++i) s.trials.push_back(get_sim_result(r));
   return s;

@@ -1,4 +1,5 @@
 #include "cli/common.hpp"
+#include "adam/option_table.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -93,19 +94,15 @@ std::string short_number(const std::string& s) {
 /// check_options() names the fields of SimulationOptions; a command line names its options
 /// ("time_s / dt_s: expected at most 1e+09 steps" becomes "--time / --dt: ...").
 std::string option_message(std::string e) {
-  static const std::pair<const char*, const char*> kNames[] = {
-      {"time_s", "--time"},          {"dt_s", "--dt"},
-      {"quick_iterations", "--iterations"}, {"trials", "--trials"},
-      {"settle_s", "--settle"},      {"max_motor_torque_nm", "--max-torque"},
-      {"max_motor_speed_rad_s", "--max-speed"}, {"cube_size_m", "--cube-size"},
-      {"record_rate_hz", "--rate"},   {"terrain", "--terrain"},
-  };
   // Only the field names before the first ':' (the message itself may hold numbers and units).
   const std::size_t colon = e.find(':');
   std::string head = e.substr(0, colon), tail = colon == std::string::npos ? std::string() : e.substr(colon);
-  for (const auto& [field, option] : kNames) {
+  for (const OptionField& f : option_fields()) {
+    if (f.flag.empty() || f.cli == OptionCli::None) continue;
+    const std::string& field = f.key;
+    const std::string& option = f.flag;
     for (std::size_t at = head.find(field); at != std::string::npos; at = head.find(field, at + 1)) {
-      const std::size_t end = at + std::string(field).size();
+      const std::size_t end = at + field.size();
       const bool whole = (at == 0 || head[at - 1] == ' ') && (end == head.size() || head[end] == ' ');
       if (whole) head.replace(at, end - at, option);
     }

@@ -1,5 +1,6 @@
 #include "cli/sim_options.hpp"
 #include "cli/common.hpp"
+#include "adam/option_table.hpp"
 #include "adam/terrain.hpp"
 
 #include "adam/evolution_run.hpp"
@@ -38,19 +39,26 @@ std::string sig(double v, int digits) {
 }
 
 namespace {
-/// A limit: a number >= 0 (> 0 when `positive`), or `inf` for none. CLI11's ranges stop at
-/// the largest finite double, so `--max-torque inf`, which the help offers, needs this.
-CLI::Validator limit_or_inf(bool positive) {
+/// The range of an option table field as a CLI11 check, in the words of check_options():
+/// "--dt: 0 is out of range: expected a step in (0, 1] s". CLI11's own ranges stop at the
+/// largest finite double, so a limit whose help offers `inf` needs this.
+CLI::Validator range_of(const OptionField& field) {
   return CLI::Validator(
-      [positive](std::string& v) -> std::string {
+      [&field](std::string& v) -> std::string {
         char* end = nullptr;
         const double x = std::strtod(v.c_str(), &end);
         if (v.empty() || end != v.c_str() + v.size() || std::isnan(x)) return "'" + v + "' is not a number";
-        if (positive ? !(x > 0) : !(x >= 0))
-          return v + " is out of range: expected a number " + (positive ? "> 0" : ">= 0") + " (inf: no limit)";
+        if (field.finite && !std::isfinite(x)) return v + " is not a finite number";
+        if (!field.admits(x)) return v + " is out of range: expected " + field.expected;
         return std::string();
       },
-      positive ? "POSITIVE" : "NONNEGATIVE");
+      field.expected);
+}
+
+const char* group_of(const OptionField& field) {
+  if (field.concern == "protocol") return kGroupProtocol;
+  if (field.concern == "task") return kGroupTask;
+  return kGroupPhysics;
 }
 }  // namespace
 
@@ -70,99 +78,35 @@ void apply_legacy_physics(SimulationOptions& o) {
 }
 
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
-  app.add_option("--engine", f.engine,
-                 "physics engine: ode (Adam's own, the default) or mujoco (the same robot, controller and trials in "
-                 "MuJoCo 2.2; ODE's solver options do not apply)")
-      ->transform(CLI::IsMember({"ode", "mujoco"}, CLI::ignore_case));
-  app.add_option("--mujoco-integrator", f.integrator, "MuJoCo's integrator: implicit (the default), euler or rk4")
-      ->transform(CLI::IsMember({"implicit", "euler", "rk4"}, CLI::ignore_case));
-  app.add_option("--mujoco-substeps", o.mujoco_substeps, "MuJoCo steps per control step --dt (engine mujoco)")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  f.time = app.add_option("--time", o.time_s, "measured simulated time per trial (s), after settling")
-               ->check(CLI::NonNegativeNumber)
-               ->capture_default_str();
-  app.add_option("--dt", o.dt_s, "step size (s); above 0.01 is outside the convergence study")
-      ->check(CLI::Range(1e-6, 1.0))
-      ->capture_default_str();
-  app.add_flag("--exact", f.exact, "ODE's dWorldStep (Dantzig LCP; the default)");
-  app.add_flag("--quick", f.quick, "ODE's QuickStep (iterative, cheaper for large robots; its gaits may not survive the exact solver)");
-  app.add_option("--iterations", o.quick_iterations, "QuickStep iterations per step")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
-  app.add_option("--trials", o.trials, "trials per evaluation (K), each with its own perturbation")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  app.add_option(seed_alias ? "--trial-seed,--seed" : "--trial-seed", o.trial_seed, "seed of the trials' perturbations")
-      ->check(CLI::NonNegativeNumber)  // an unsigned -1 would silently be 18446744073709551615
-      ->capture_default_str();
-  app.add_option("--statistic", f.statistic, "how K trials score: mean, median or min (default " +
-                                                 std::string(to_string(o.statistic)) + ")")
-      ->transform(CLI::IsMember({"mean", "median", "min"}, CLI::ignore_case));
-  app.add_option("--trial-friction", o.trial_friction,
-                 "each trial's friction is mu times a factor drawn log-uniformly in [1/F, F] (1: every trial at mu)")
-      ->check(CLI::Range(1.0, 100.0))
-      ->capture_default_str();
-  app.add_option("--settle", o.settle_s, "seconds the motors hold the initial angles before the measured time")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--max-torque", o.max_motor_torque_nm, "servo stall torque, caps every Fmax (N m; inf: none)")
-      ->check(limit_or_inf(false))
-      ->capture_default_str();
-  app.add_option("--max-speed", o.max_motor_speed_rad_s, "servo no-load speed (rad/s; inf: none)")
-      ->check(limit_or_inf(true))
-      ->capture_default_str();
-  app.add_option("--control-hz", o.control_hz,
-                 "how often a closed-loop controller (CONTROLLER(cpg|neural)) senses and updates (Hz; "
-                 "docs/controllers.md); the open-loop sine is evaluated every step")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--sensor-noise", o.sensor_noise,
-                 "Gaussian noise on every reading of a closed-loop controller, as a share of the sensor's scale "
-                 "(docs/controllers.md, \"Noise\"); 0: none")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
-  app.add_option("--motor-noise", o.motor_noise_deg,
-                 "Gaussian noise on every powered hinge's target (standard deviation, degrees), drawn anew at each "
-                 "control step, for every controller; 0: none")
-      ->check(CLI::Range(0.0, 360.0))
-      ->capture_default_str();
-  app.add_option("--target", o.target_distance_m,
-                 "directed task: each trial has a target this far from the head's start (m, times the cube size) "
-                 "and scores the progress towards it (docs/simulation.md, \"Targets\"); 0: no target")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--target-bearing", o.target_bearing_deg,
-                 "each trial's target bearing from the script's +x axis is drawn uniformly in [-B, B] degrees")
-      ->check(CLI::Range(0.0, 180.0))
-      ->capture_default_str();
-  app.add_option("--terrain", f.terrain,
-                 "the ground: flat (the default), rough:H (random bumps a cube across) or steps:H (terraces two "
-                 "cubes across), H in cube sizes below z = 0; each trial draws its own (docs/simulation.md, "
-                 "\"Terrains\")");
-  app.add_option("--max-energy-gain", o.max_energy_gain,
-                 "energy guard: a trial is invalid once the robot has more energy than its motors gave it, by this "
-                 "share of their positive work (plus 0.05 M g s); inf: off")
-      ->check(limit_or_inf(false))
-      ->capture_default_str();
-  app.add_option("--ground-contacts", f.ground_contacts,
-                 "ODE's contacts with the flat ground under the exact solver: reduced (each body's set cut to at most "
-                 "4 points that span its support) or all (up to 4 per cube; QuickStep always keeps all; "
-                 "docs/simulation.md, \"Ground contacts\"); default " +
-                     std::string(o.reduce_ground_contacts ? "reduced" : "all"))
-      ->check(CLI::IsMember({"reduced", "all"}));
+  // Every shared flag from the option table (adam/option_table.hpp), in its order; --help
+  // shows them in groups, the same in every command (docs/cli.md).
+  for (const OptionField& field : option_fields()) {
+    if (field.cli != OptionCli::Shared) continue;
+    const std::string name = seed_alias && field.key == "trial_seed" ? field.flag + ",--seed" : field.flag;
+    CLI::Option* opt = nullptr;
+    switch (field.type) {
+      case OptionType::Real: opt = app.add_option(name, o.*field.real, field.help); break;
+      case OptionType::Integer: opt = app.add_option(name, o.*field.integer, field.help); break;
+      case OptionType::Seed: opt = app.add_option(name, o.*field.seed, field.help); break;
+      case OptionType::Switch: opt = app.add_flag(name, o.*field.on, field.help); break;
+      case OptionType::Choice: {
+        opt = app.add_option(name, f.choices[field.key], field.help + " (default " + field.to_json(o).get<std::string>() + ")");
+        if (!field.read_text) opt->transform(CLI::IsMember(field.names, CLI::ignore_case));
+        break;
+      }
+    }
+    if (field.type != OptionType::Choice && field.type != OptionType::Switch)
+      opt->check(range_of(field))->capture_default_str();
+    opt->group(group_of(field));
+    if (field.key == "time_s") f.time = opt;
+  }
+  app.add_flag("--exact", f.exact, "ODE's dWorldStep (Dantzig LCP; the default)")->group(kGroupPhysics);
+  app.add_flag("--quick", f.quick, "ODE's QuickStep (iterative, cheaper for large robots; its gaits may not survive the exact solver)")
+      ->group(kGroupPhysics);
   app.add_flag("--legacy-physics", f.legacy,
                "the physics before the fidelity protocol: QuickStep at 0.01 s, no actuator limits, no contact "
-               "correction cap, no settling, no energy guard, one unperturbed trial, every ground contact");
-  // --help in groups, the same in every command (docs/cli.md).
-  for (const char* name : {"--time", "--trials", "--trial-seed", "--statistic", "--trial-friction", "--settle",
-                           "--sensor-noise", "--motor-noise"})
-    app.get_option(name)->group(kGroupProtocol);
-  for (const char* name : {"--target", "--target-bearing", "--terrain"}) app.get_option(name)->group(kGroupTask);
-  for (const char* name : {"--engine", "--mujoco-integrator", "--mujoco-substeps", "--dt", "--exact", "--quick",
-                           "--iterations", "--ground-contacts", "--max-torque", "--max-speed", "--control-hz", "--max-energy-gain",
-                           "--legacy-physics"})
-    app.get_option(name)->group(kGroupPhysics);
+               "correction cap, no settling, no energy guard, one unperturbed trial, every ground contact")
+      ->group(kGroupPhysics);
   return f;
 }
 
@@ -181,11 +125,8 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
   if (f.exact && f.quick) throw std::invalid_argument("--exact and --quick: expected one stepper, got both");
   if (f.exact) o.stepper = Stepper::Exact;
   if (f.quick) o.stepper = Stepper::Quick;
-  if (!f.statistic.empty()) o.statistic = parse_trial_statistic(f.statistic);
-  if (!f.engine.empty()) o.engine = parse_engine(f.engine);
-  if (!f.ground_contacts.empty()) o.reduce_ground_contacts = f.ground_contacts == "reduced";
-  if (!f.terrain.empty()) parse_terrain(f.terrain, o.terrain, o.terrain_height_m);
-  if (!f.integrator.empty()) o.mujoco_integrator = parse_mujoco_integrator(f.integrator);
+  for (const auto& [key, value] : f.choices)
+    if (!value.empty()) find_option_field(key)->set_text(o, value);
   if (std::string e = check_options(o); !e.empty()) throw std::invalid_argument(e);
   if (o.dt_s > kMaxStudiedDt * (1 + 1e-9))
     std::cerr << "adam: warning: --dt " << o.dt_s << " is above " << kMaxStudiedDt

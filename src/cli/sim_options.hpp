@@ -5,6 +5,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,21 +14,18 @@
 
 namespace adam::cli {
 
-/// What add_simulation_options() adds to a command.
+/// What add_simulation_options() adds to a command beside the fields it sets directly.
 struct SimulationFlags {
   bool exact = false;           ///< --exact
   bool quick = false;           ///< --quick
   bool legacy = false;          ///< --legacy-physics
-  std::string statistic;        ///< --statistic (empty: keep)
-  std::string engine;           ///< --engine (empty: keep)
-  std::string integrator;       ///< --mujoco-integrator (empty: keep)
-  std::string terrain;          ///< --terrain (empty: keep)
-  std::string ground_contacts;  ///< --ground-contacts (empty: keep)
+  std::map<std::string, std::string> choices;  ///< a Choice field's key -> the value given (empty: keep)
   CLI::Option* time = nullptr;  ///< --time, for commands that need to know whether it was given
 };
 
-/// Adds --engine, --mujoco-integrator, --time, --dt, --exact, --iterations, --trials, --trial-seed (--seed alias where
-/// `seed_alias`), --statistic, --settle, --max-torque, --max-speed, --legacy-physics.
+/// Adds the option table's shared flags (adam/option_table.hpp: --time, --dt, --trials,
+/// --trial-seed with a --seed alias where `seed_alias`, --engine, --terrain, ...), --exact,
+/// --quick and --legacy-physics.
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& options, SimulationFlags& flags,
                                         bool seed_alias = false);
 
@@ -74,7 +72,5 @@ void require_valid_robot(const RobotSpec& robot, double cube_size_m);
 /// `v` rounded to `digits` significant digits, for figures people read (not for files read back).
 std::string sig(double v, int digits = 4);
 
-/// A dt above this is outside the convergence study (docs/simulation.md): a warning is printed.
-inline constexpr double kMaxStudiedDt = 0.01;
 
 }  // namespace adam::cli

@@ -1,6 +1,7 @@
 # adam_sim: simulation of placed robots in ODE (and MuJoCo, the second engine). Depends on adam_geometry.
 add_library(adam_sim
   simulation.cpp
+  option_table.cpp
   sim_model.cpp
   controller.cpp
   terrain.cpp
@@ -18,5 +19,5 @@ add_library(adam_sim
 target_include_directories(adam_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adam_sim
-  PUBLIC adam_geometry
-  PRIVATE PkgConfig::ODE adam_mujoco nlohmann_json::nlohmann_json Threads::Threads)
+  PUBLIC adam_geometry nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::ODE adam_mujoco Threads::Threads)

@@ -24,7 +24,6 @@ namespace adam::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxContactsCap = 16;
 
 Eigen::Matrix3d from_ode(const dReal* r) {
   Eigen::Matrix3d m;
@@ -124,7 +123,7 @@ class OdeEngine final : public PhysicsEngine {
 
   std::uint32_t rng_state = 0;
   std::int64_t messages_at_start = 0;
-  dContact contact_buf[kMaxContactsCap];
+  dContact contact_buf[kMaxContactsPerPair];
   int contacts_made = 0;     // contact joints of the last step
   int plane_contacts = 0;    // ground contact points of the last step
   double step_depth = 0;     // deepest ground contact of the last step
@@ -215,7 +214,7 @@ OdeEngine::OdeEngine(const SimModel& model, const SimulationOptions& options, co
   reduce_ground = opt.reduce_ground_contacts && opt.stepper == Stepper::Exact;
   if (reduce_ground) {
     ground_sets.resize(nb);
-    for (auto& set : ground_sets) set.reserve(2 * kMaxContactsCap);
+    for (auto& set : ground_sets) set.reserve(2 * kMaxContactsPerPair);
   }
 
   // The bounding box of each body's cubes in its own frame. The margin covers round-off

@@ -2,6 +2,7 @@
 #include "adam/controller.hpp"
 #include "adam/sim_model.hpp"
 #include "adam/mujoco_engine.hpp"
+#include "adam/option_table.hpp"
 #include "adam/splitmix.hpp"
 #include "adam/terrain.hpp"
 
@@ -23,8 +24,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
-constexpr int kMaxContactsCap = 16;
-constexpr int kMaxTrials = 1000;
 constexpr double kMaxSteps = 1e9;
 
 std::string num(double v) {
@@ -95,60 +94,18 @@ double apply_statistic(TrialStatistic s, std::vector<double> v) {
 }
 
 std::string check_options(const SimulationOptions& o) {
-  auto bad = [](const char* field, const char* expected, double got) {
-    return std::string(field) + ": expected " + expected + ", got " + num(got);
+  auto bad = [](const std::string& field, const std::string& expected, double got) {
+    return field + ": expected " + expected + ", got " + num(got);
   };
-  if (!(o.time_s >= 0 && std::isfinite(o.time_s))) return bad("time_s", "a finite time >= 0", o.time_s);
-  if (!(o.dt_s > 0 && o.dt_s <= 1)) return bad("dt_s", "a step in (0, 1] s", o.dt_s);
-  if (o.quick_iterations < 1) return bad("quick_iterations", ">= 1", o.quick_iterations);
-  if (!(o.quick_sor_w > 0 && o.quick_sor_w < 2)) return bad("quick_sor_w", "a value in (0, 2)", o.quick_sor_w);
-  if (!std::isfinite(o.gravity_mps2)) return bad("gravity_mps2", "a finite value", o.gravity_mps2);
-  if (!(o.cube_size_m > 0 && std::isfinite(o.cube_size_m))) return bad("cube_size_m", "> 0", o.cube_size_m);
-  if (!(o.cube_mass_kg > 0 && std::isfinite(o.cube_mass_kg))) return bad("cube_mass_kg", "> 0", o.cube_mass_kg);
-  if (!(o.world_erp >= 0 && o.world_erp <= 1)) return bad("world_erp", "a value in [0, 1]", o.world_erp);
-  if (!(o.world_cfm >= 0 && std::isfinite(o.world_cfm))) return bad("world_cfm", ">= 0", o.world_cfm);
-  if (!(o.motor_gain_per_s >= 0 && std::isfinite(o.motor_gain_per_s)))
-    return bad("motor_gain_per_s", "a finite gain >= 0", o.motor_gain_per_s);
-  if (!(o.friction >= 0)) return bad("friction", ">= 0 (infinity allowed)", o.friction);
-  if (!(o.contact_erp >= 0 && o.contact_erp <= 1)) return bad("contact_erp", "a value in [0, 1]", o.contact_erp);
-  if (!(o.contact_cfm >= 0 && std::isfinite(o.contact_cfm))) return bad("contact_cfm", ">= 0", o.contact_cfm);
-  if (!(o.contact_max_correcting_vel > 0)) return bad("contact_max_correcting_vel", "> 0", o.contact_max_correcting_vel);
-  if (!(o.contact_surface_layer >= 0 && std::isfinite(o.contact_surface_layer)))
-    return bad("contact_surface_layer", "a finite depth >= 0", o.contact_surface_layer);
-  if (o.max_contacts < 1 || o.max_contacts > kMaxContactsCap) return bad("max_contacts", "1..16", o.max_contacts);
-  if (!(o.max_speed_mps > 0)) return bad("max_speed_mps", "> 0", o.max_speed_mps);
-  if (!(o.max_angular_speed_rad_s > 0)) return bad("max_angular_speed_rad_s", "> 0", o.max_angular_speed_rad_s);
-  if (!(o.max_accel_mps2 > 0)) return bad("max_accel_mps2", "> 0", o.max_accel_mps2);
-  if (!(o.max_energy_gain >= 0)) return bad("max_energy_gain", ">= 0 (infinity: no energy guard)", o.max_energy_gain);
-  if (!(o.energy_gain_slack >= 0 && std::isfinite(o.energy_gain_slack)))
-    return bad("energy_gain_slack", "a finite share >= 0", o.energy_gain_slack);
-  if (!(o.control_hz > 0 && std::isfinite(o.control_hz))) return bad("control_hz", "a finite rate > 0", o.control_hz);
-  if (!(o.record_rate_hz >= 0 && std::isfinite(o.record_rate_hz)))
-    return bad("record_rate_hz", "a finite rate >= 0", o.record_rate_hz);
-  if (!(o.max_motor_torque_nm >= 0)) return bad("max_motor_torque_nm", ">= 0 (infinity: no limit)", o.max_motor_torque_nm);
-  if (!(o.max_motor_speed_rad_s > 0)) return bad("max_motor_speed_rad_s", "> 0 (infinity: no limit)", o.max_motor_speed_rad_s);
-  if (!(o.settle_s >= 0 && std::isfinite(o.settle_s))) return bad("settle_s", "a finite time >= 0", o.settle_s);
-  if (o.trials < 1 || o.trials > kMaxTrials) return bad("trials", "1..1000", o.trials);
-  if (o.mujoco_substeps < 1 || o.mujoco_substeps > 1000) return bad("mujoco_substeps", "1..1000", o.mujoco_substeps);
-  if (static_cast<int>(o.engine) > static_cast<int>(Engine::Mujoco))
-    return bad("engine", "ode or mujoco", static_cast<int>(o.engine));
-  if (static_cast<int>(o.mujoco_integrator) > static_cast<int>(MujocoIntegrator::Rk4))
-    return bad("mujoco_integrator", "implicit, euler or rk4", static_cast<int>(o.mujoco_integrator));
-  if (static_cast<int>(o.statistic) > static_cast<int>(TrialStatistic::Min))
-    return bad("statistic", "mean, median or min", static_cast<int>(o.statistic));
-  if (!(o.trial_yaw_deg >= 0 && o.trial_yaw_deg <= 180)) return bad("trial_yaw_deg", "a range in [0, 180] degrees", o.trial_yaw_deg);
-  if (!(o.trial_drop_m >= 0 && std::isfinite(o.trial_drop_m))) return bad("trial_drop_m", "a finite height >= 0", o.trial_drop_m);
-  if (!(o.trial_friction >= 1 && o.trial_friction <= 100)) return bad("trial_friction", "a factor in [1, 100]", o.trial_friction);
-  if (!(o.target_distance_m >= 0 && std::isfinite(o.target_distance_m)))
-    return bad("target_distance_m", "a finite distance >= 0 (0: no target)", o.target_distance_m);
-  if (!(o.target_bearing_deg >= 0 && o.target_bearing_deg <= 180))
-    return bad("target_bearing_deg", "a range in [0, 180] degrees", o.target_bearing_deg);
-  if (static_cast<int>(o.terrain) > static_cast<int>(TerrainKind::Steps))
-    return bad("terrain", "flat, rough or steps", static_cast<int>(o.terrain));
+  for (const OptionField& f : option_fields()) {
+    if (f.expected.empty()) continue;
+    const double v = f.number(o);
+    const bool ok = f.type == OptionType::Choice ? v >= 0 && v < static_cast<double>(f.names.size())
+                                                 : f.type == OptionType::Switch || f.admits(v);
+    if (!ok) return bad(f.key, f.expected, v);
+  }
   if (o.terrain != TerrainKind::Flat && !(o.terrain_height_m > 0 && o.terrain_height_m <= 10))
     return bad("terrain_height_m", "a height in (0, 10] cube sizes for rough and steps", o.terrain_height_m);
-  if (!(o.sensor_noise >= 0 && o.sensor_noise <= 10)) return bad("sensor_noise", "a share of each sensor's scale in [0, 10]", o.sensor_noise);
-  if (!(o.motor_noise_deg >= 0 && o.motor_noise_deg <= 360)) return bad("motor_noise_deg", "a deviation in [0, 360] degrees", o.motor_noise_deg);
   // A run is a count of steps: refuse what no machine could step (and what overflows the count).
   if (o.time_s / o.dt_s > kMaxSteps || o.settle_s / o.dt_s > kMaxSteps)
     return "time_s / dt_s: expected at most " + num(kMaxSteps) + " steps, got " + num(std::max(o.time_s, o.settle_s) / o.dt_s);

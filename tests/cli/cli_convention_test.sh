@@ -131,7 +131,7 @@ contains "--time abc not a number" "$T/err" "--time: 'abc' is not a number"
 check "--time=abc" 2 "$ADAM" simulate "$DATA/worm.adam" --time=abc
 contains "--time=abc not a number" "$T/err" "is not a number"
 check "--time -5" 2 "$ADAM" simulate "$DATA/worm.adam" --time -5
-contains "--time -5 bound" "$T/err" "expected a number >= 0"
+contains "--time -5 bound" "$T/err" "expected a finite time >= 0"
 if awk 'length($0) > 200 { exit 1 }' "$T/err"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL --time -5 prints a 309-digit bound"; fi
 check "--cube-size 0" 2 "$ADAM" check "$DATA/worm.adam" --cube-size 0
 contains "--cube-size 0 positive" "$T/err" "expected a number > 0"

@@ -94,9 +94,9 @@ documented() {  # documented TEXT: the example is in docs/cli.md as written here
     fail=$((fail + 1)); echo "FAIL docs/cli.md no longer says: $1"; fi
 }
 W="$SRC/data/worm.adam"
-documented 'adam simulate: --time: -1 is out of range: expected a number >= 0'
+documented 'adam simulate: --time: -1 is out of range: expected a finite time >= 0'
 check "cli.md: simulate --json --time -1" 2 "$ADAM" simulate --json --time -1 "$W"
-contains "cli.md: the --json error" "$T/out" '"message": "adam simulate: --time: -1 is out of range: expected a number >= 0"'
+contains "cli.md: the --json error" "$T/out" '"message": "adam simulate: --time: -1 is out of range: expected a finite time >= 0"'
 documented "unknown option '--tim' (did you mean --time?)"
 check "cli.md: --tim" 2 "$ADAM" simulate "$W" --tim 1
 contains "cli.md: --tim hint" "$T/err" "unknown option '--tim' (did you mean --time?)"
@@ -111,9 +111,9 @@ check "cli.md: --format MJCF" 0 "$ADAM" export "$W" --format MJCF
 documented '`--trial-seed: -1 is out of range: expected a number >= 0`'
 check "cli.md: --trial-seed -1" 2 "$ADAM" simulate "$W" --trial-seed -1
 contains "cli.md: --trial-seed -1 message" "$T/err" "--trial-seed: -1 is out of range: expected a number >= 0"
-documented '`--time: inf is not a finite number (a run must end: give the simulated seconds)`'
+documented '`--time: inf is not a finite number`'
 check "cli.md: --time inf" 2 "$ADAM" simulate "$W" --time inf
-contains "cli.md: --time inf message" "$T/err" "--time: inf is not a finite number (a run must end: give the simulated seconds)"
+contains "cli.md: --time inf message" "$T/err" "--time: inf is not a finite number"
 documented '`--time: '"'"'abc'"'"' is not a number`'
 check "cli.md: --time abc" 2 "$ADAM" simulate "$W" --time abc
 contains "cli.md: --time abc message" "$T/err" "--time: 'abc' is not a number"

@@ -27,7 +27,7 @@ struct FidelityCriteria {
   double ground_work_floor_j = 1.0;  ///< ground work below this (J, per trial) passes whatever the share
   double max_unexplained_share = 0.05; ///< energy gained from nowhere (kinetic + potential change beyond the motors' and the ground's work) over the motors' positive work, worst trial
   double max_penetration_cubes = 0.1;  ///< deepest ground contact, in cube edges (one impact step at ~10 m/s)
-  double max_dt_s = 0.01;            ///< the largest step the convergence study covers
+  double max_dt_s = kMaxStudiedDt;   ///< the largest step the convergence study covers
   double min_engine_retention = 0.6; ///< held-out median in the other engine / training score (reported, not part of the verdict)
   bool other_engine = true;          ///< add the other engine's row
 };

@@ -73,59 +73,69 @@ enum class TerrainKind : std::uint8_t {
 const char* to_string(TrialStatistic s);
 TrialStatistic parse_trial_statistic(const std::string& name);
 
-/// Everything that sets up one evaluation. Get the documented defaults from
-/// default_simulation_options() (the same values as a value-initialised struct).
+/// Everything that sets up one evaluation, by concern: each part is a small struct with its
+/// defaults, and SimulationOptions is all of them (so `options.dt_s` reads as before, and a
+/// function that needs one concern can take just that part). Every field has one entry in
+/// the option table (adam/option_table.hpp): its settings.json key, range, message, flag
+/// and help come from there. Get the documented defaults from default_simulation_options()
+/// (the same values as a value-initialised struct).
 struct Sensors;  // adam/controller.hpp
 
-struct SimulationOptions {
-  // Run.
-  double time_s = 10.0;             ///< simulated duration of run() (s)
+/// Step and solver: how each engine integrates (docs/simulation.md, "Convergence study").
+struct SolverOptions {
   double dt_s = 0.01;               ///< step size (s); docs/simulation.md, "Convergence study"
   Stepper stepper = Stepper::Exact;  ///< the exact LCP (was QuickStep: its champions did not survive the exact solver)
   Engine engine = Engine::Ode;      ///< which engine runs the evaluation (ODE's settings above apply to ODE only)
   MujocoIntegrator mujoco_integrator = MujocoIntegrator::Implicit;  ///< MuJoCo's integrator (engine mujoco)
+  int mujoco_substeps = 4;          ///< MuJoCo steps per control step dt (engine mujoco; docs/simulation.md, "The MuJoCo engine")
   /// ODE's exact solver: each body's contacts with the flat ground reduced to at most 4 points
   /// that span its support (the deepest, then the largest area), same friction (the default
   /// since issue 28: half the cost for robots that lie on the ground, fidelity kept, and the
   /// exact solver's energy leak gone); false: every contact ODE gives, up to max_contacts per
   /// cube (the old physics). QuickStep (and so --legacy-physics) always keeps every contact.
   /// Not for terrains' heightfields or contacts between bodies (docs/simulation.md, "Ground
-  /// contacts"). The MPI wire format and settings.json carry it; a settings.json without it
-  /// (a run made before) resumes with every contact, the physics it was made with.
+  /// contacts"). A settings.json without it (a run made before) resumes with every contact,
+  /// the physics it was made with.
   bool reduce_ground_contacts = true;
   int quick_iterations = 10;        ///< QuickStep SOR iterations per step (docs/simulation.md: convergence)
   double quick_sor_w = 1.3;         ///< QuickStep over-relaxation
   std::uint64_t rng_seed = 0;       ///< seed of QuickStep's constraint-reordering generator
+  double world_erp = 0.2;           ///< joint error reduction
+  double world_cfm = 1e-9;          ///< joint constraint force mixing
+};
 
-  // World.
+/// The world the robot is made of and stands in.
+struct WorldOptions {
   double gravity_mps2 = 9.81;       ///< along -z
   double cube_size_m = 1.0;         ///< edge s of every cube, used by simulate() to place the robot
   double cube_mass_kg = 1.0;        ///< mass m of every cube
-  double world_erp = 0.2;           ///< joint error reduction
-  double world_cfm = 1e-9;          ///< joint constraint force mixing
+};
 
-  // Control (seed chapter 5.2): motor velocity = motor_gain_per_s * (target - actual).
-  double motor_gain_per_s = 10.0;   ///< alpha (1/s)
-  /// How often a closed-loop controller (CONTROLLER(cpg|neural), docs/controllers.md) senses
-  /// and updates (Hz); the open-loop sine is evaluated at every step regardless.
-  double control_hz = 50.0;
-  /// Sensor noise (docs/controllers.md, "Noise"): every reading a closed-loop controller
-  /// senses gets Gaussian noise of this many times the sensor's scale (0: none).
-  double sensor_noise = 0.0;
-  /// Motor noise: Gaussian noise of this standard deviation (degrees) on every powered
-  /// hinge's target, drawn anew at each control step, for every controller (0: none).
-  double motor_noise_deg = 0.0;
-
-  // Contacts with the plane and between the robot's bodies.
+/// Contacts with the plane and between the robot's bodies.
+struct ContactOptions {
   double friction = 1.0;            ///< Coulomb friction coefficient mu (pyramid approximation)
   double contact_erp = 0.2;         ///< contact softness: error reduction per step
   double contact_cfm = 1e-5;        ///< contact softness: constraint force mixing
   int max_contacts = 4;             ///< contact points per colliding geom pair, 1..16 (ODE)
-  int mujoco_substeps = 4;          ///< MuJoCo steps per control step dt (engine mujoco; docs/simulation.md, "The MuJoCo engine")
   double contact_max_correcting_vel = 1e30;  ///< fastest velocity (m/s) at which contacts push penetration out (>= 1e30: no cap, ODE's default)
   double contact_surface_layer = 0.0;        ///< penetration (m) contacts leave uncorrected
+};
 
-  // Sanity guard: exceeding a bound makes the run invalid.
+/// The actuator (docs/simulation.md, "Actuator") and control (seed chapter 5.2): motor
+/// velocity = motor_gain_per_s * (target - actual), the servo every powered hinge is. The
+/// torque a hinge applies is at most min(Fmax of its script, max_motor_torque_nm); its
+/// commanded speed at most max_motor_speed_rad_s. Infinity turns a limit off (the old behaviour).
+struct ActuatorOptions {
+  double motor_gain_per_s = 10.0;   ///< alpha (1/s)
+  /// How often a closed-loop controller (CONTROLLER(cpg|neural), docs/controllers.md) senses
+  /// and updates (Hz); the open-loop sine is evaluated at every step regardless.
+  double control_hz = 50.0;
+  double max_motor_torque_nm = 200.0;  ///< stall torque of the module's servo (N m)
+  double max_motor_speed_rad_s = 1.6;    ///< no-load speed of the module's servo (rad/s)
+};
+
+/// The guards: exceeding a bound makes the run invalid.
+struct GuardOptions {
   double max_speed_mps = 100.0;         ///< linear speed of any body's centre of mass
   double max_angular_speed_rad_s = 500.0; ///< angular speed of any body (rad/s)
   double max_accel_mps2 = 1.0e5;        ///< |change of linear velocity| / dt of any body (m/s^2)
@@ -136,17 +146,12 @@ struct SimulationOptions {
   // energy_gain_slack times the robot's weight times the cube edge (M g s). Infinity: off.
   double max_energy_gain = 0.1;
   double energy_gain_slack = 0.05;
+};
 
-  // Recording (0 = off): body poses this many times per simulated second.
-  double record_rate_hz = 0.0;
-
-  // Actuator (docs/simulation.md, "Actuator"): the servo every powered hinge is. The torque
-  // a hinge applies is at most min(Fmax of its script, max_motor_torque_nm); its commanded
-  // speed at most max_motor_speed_rad_s. Infinity turns a limit off (the old behaviour).
-  double max_motor_torque_nm = 200.0;  ///< stall torque of the module's servo (N m)
-  double max_motor_speed_rad_s = 1.6;    ///< no-load speed of the module's servo (rad/s)
-
-  // Protocol of simulate() (not of a bare Simulation): settle, then K perturbed trials.
+/// The protocol of simulate() (not of a bare Simulation): settle, then K perturbed trials
+/// of time_s, scored by a statistic; the noise every trial's sensors and motors get.
+struct ProtocolOptions {
+  double time_s = 10.0;             ///< simulated duration of run() (s)
   double settle_s = 1.0;            ///< motors hold the initial angles this long before the measured time
   int trials = 4;                   ///< K: trials per evaluation
   std::uint64_t trial_seed = 1;     ///< seed of the trials' perturbations (QuickStep seed, yaw, drop)
@@ -154,6 +159,16 @@ struct SimulationOptions {
   double trial_yaw_deg = 180.0;     ///< start yaw drawn uniformly in [-this, this] (degrees)
   double trial_drop_m = 0.02;       ///< start height above resting drawn uniformly in [0, this] (m, times cube size)
   double trial_friction = 1.0;      ///< friction of each trial: mu times a factor drawn log-uniformly in [1/this, this] (1: off)
+  /// Sensor noise (docs/controllers.md, "Noise"): every reading a closed-loop controller
+  /// senses gets Gaussian noise of this many times the sensor's scale (0: none).
+  double sensor_noise = 0.0;
+  /// Motor noise: Gaussian noise of this standard deviation (degrees) on every powered
+  /// hinge's target, drawn anew at each control step, for every controller (0: none).
+  double motor_noise_deg = 0.0;
+};
+
+/// The task: where the robot is asked to go, and over what ground.
+struct TaskOptions {
   /// Directed task (docs/simulation.md, "Targets"): each trial has a target this far from the
   /// head's start (m, times cube size) and its fitness is the progress towards it; 0: no target.
   double target_distance_m = 0.0;
@@ -162,15 +177,36 @@ struct SimulationOptions {
   /// height H (m, times cube size) is how far below z = 0 the terrain reaches.
   TerrainKind terrain = TerrainKind::Flat;
   double terrain_height_m = 0.0;
-
-  // Energy audit (costs a contact feedback per ground contact): work of the ground on the robot.
-  bool audit = false;
 };
+
+/// What a run measures and keeps beside its score (never recorded in settings.json).
+struct RecordingOptions {
+  double record_rate_hz = 0.0;      ///< body poses this many times per simulated second (0: off)
+  bool audit = false;               ///< energy audit: work of the ground on the robot (costs a contact feedback per ground contact)
+};
+
+struct SimulationOptions : SolverOptions,
+                           WorldOptions,
+                           ContactOptions,
+                           ActuatorOptions,
+                           GuardOptions,
+                           ProtocolOptions,
+                           TaskOptions,
+                           RecordingOptions {};
+
+/// The most contact points per colliding geom pair (max_contacts) and trials per evaluation
+/// (trials) check_options() admits.
+inline constexpr int kMaxContactsPerPair = 16;
+inline constexpr int kMaxTrials = 1000;
+/// The largest step the convergence study covers (docs/simulation.md): a larger dt gets a
+/// warning on the command line and fails `adam fidelity`.
+inline constexpr double kMaxStudiedDt = 0.01;
 
 /// The defaults above, in one place (Box2D's b2DefaultWorldDef pattern).
 SimulationOptions default_simulation_options();
 
-/// Checks options; returns an empty string when usable, otherwise "field: expected X, got Y".
+/// Checks options by the ranges of the option table (adam/option_table.hpp) and the rules
+/// between fields; returns an empty string when usable, otherwise "field: expected X, got Y".
 std::string check_options(const SimulationOptions& options);
 
 /// Outcome of one evaluation. Plain data, so a worker process can send it back.
