@@ -38,6 +38,7 @@ constexpr const char* kLogFile = "log.csv";
 constexpr const char* kCheckpointFile = "checkpoint.json";
 constexpr const char* kBestFile = "best.adam";
 constexpr const char* kRefineFile = "refine.csv";
+constexpr const char* kFidelityFile = "fidelity.json";
 constexpr const char* kPopulationDir = "population";
 constexpr const char* kLogHeader =
     "generation,evaluations,best,mean,median,worst,invalid_intersection,invalid_too_large,invalid_simulation,"
@@ -217,7 +218,7 @@ std::string robot_file_text(const Individual& ind, std::int64_t generation, cons
 /// The files Adam writes in an output folder (what --force replaces).
 void remove_run_files(const fs::path& dir) {
   std::error_code ec;
-  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile, "fidelity.json", kArchiveFile,
+  for (const char* name : {kSettingsFile, kLogFile, kCheckpointFile, kBestFile, kRefineFile, kFidelityFile, kArchiveFile,
                            kArchiveSummaryFile, kEvaluationsFile})
     fs::remove(dir / name, ec);
   fs::remove_all(dir / kArchiveDir, ec);
@@ -527,7 +528,7 @@ class Driver {
     line << " ground work " << rounded(100 * rep.worst_ground_share) << " % of the motors'; "
          << (rep.trustworthy ? "trustworthy" : "NOT trustworthy")
          << "; the same check: adam fidelity FILE (it reads the protocol line below)";
-    write_file_atomically((m_dir / "fidelity.json").string(), fidelity_json(rep, 1) + "\n");
+    write_file_atomically((m_dir / kFidelityFile).string(), fidelity_json(rep, 1) + "\n");
     if (!m_held_known) update_held_out(pop.best);
     write_file_atomically((m_dir / kBestFile).string(),
                           robot_file_text(pop.best, pop.best_generation, m_s, m_best_held_out, line.str()));
@@ -887,6 +888,72 @@ RunResult resume_evolution(const std::string& dir_name, std::optional<std::int64
   RunResult r = d.run(std::move(pop), cp.at("wall_s").get<double>());
   r.complete_already = complete;
   return r;
+}
+
+bool resume_restarts(const std::string& dir_name) {
+  const fs::path dir = dir_name;
+  std::error_code ec;
+  return fs::exists(dir / kSettingsFile, ec) && !fs::exists(dir / kCheckpointFile, ec);
+}
+
+std::optional<RunSettings> recorded_settings(const std::string& dir) {
+  try {
+    return settings_from_json(read_text(fs::path(dir) / kSettingsFile));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+SimulationOptions recorded_simulation(const std::string& dir) {
+  const std::optional<RunSettings> s = recorded_settings(dir);
+  return s ? s->simulation : default_simulation_options();
+}
+
+std::string recorded_fitness_unit(const std::string& dir) {
+  const std::optional<RunSettings> s = recorded_settings(dir);
+  try {
+    return s ? find_fitness(s->fitness).unit : "m";
+  } catch (const std::exception&) {
+    return "m";
+  }
+}
+
+double last_held_out(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / kLogFile);
+  std::string header, line, last;
+  if (!std::getline(in, header)) return std::nan("");
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  auto fields = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    return f;
+  };
+  const std::vector<std::string> h = fields(header), v = fields(last);
+  for (std::size_t i = 0; i < h.size() && i < v.size(); ++i)
+    if (h[i] == "best_held_out") {
+      try {
+        return std::stod(v[i]);
+      } catch (const std::exception&) {
+        return std::nan("");
+      }
+    }
+  return std::nan("");
+}
+
+std::optional<RecordedFidelity> recorded_fidelity(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / kFidelityFile);
+  if (!in) return std::nullopt;
+  try {
+    const json f = json::parse(in);
+    RecordedFidelity r;
+    r.trustworthy = f.at("trustworthy").get<bool>();
+    r.reasons = f.at("reasons").get<std::vector<std::string>>();
+    return r;
+  } catch (const json::exception&) {
+    return std::nullopt;  // being written by another process: no verdict to report
+  }
 }
 
 }  // namespace adam

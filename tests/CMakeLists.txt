@@ -107,6 +107,7 @@ add_executable(adam_optim_tests
   optim/genes_test.cpp
   optim/tree_ga_test.cpp
   optim/evolution_run_test.cpp
+  optim/run_folder_test.cpp
   optim/memetic_test.cpp
   optim/search_algorithm_test.cpp
 )

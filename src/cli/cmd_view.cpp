@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include "adam/evolution_run.hpp"
 #include "adam/viewer.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
-#include "cli/mpi_cli.hpp"
 #include "cli/sim_options.hpp"
 
 namespace adam::cli {

@@ -6,12 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
-#include "adam/evolution_run.hpp"
-#include "adam/fitness.hpp"
 
 namespace adam::cli {
 namespace {
@@ -135,30 +131,6 @@ bool MpiOptions::refuse_without_flag(const std::string& command) const {
     std::cerr << "adam " << command << ": started by mpirun with " << size
               << " ranks but without --mpi: every rank would run the whole command. Add --mpi (docs/mpi.md).\n";
   return true;
-}
-
-SimulationOptions recorded_simulation(const std::string& dir) {
-  std::ifstream in(dir + "/settings.json");
-  if (!in) return default_simulation_options();
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  try {
-    return settings_from_json(ss.str()).simulation;
-  } catch (const std::exception&) {
-    return default_simulation_options();
-  }
-}
-
-std::string recorded_fitness_unit(const std::string& dir) {
-  std::ifstream in(dir + "/settings.json");
-  if (!in) return "m";
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  try {
-    return find_fitness(settings_from_json(ss.str()).fitness).unit;
-  } catch (const std::exception&) {
-    return "m";
-  }
 }
 
 }  // namespace adam::cli

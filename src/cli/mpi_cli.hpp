@@ -64,10 +64,4 @@ struct MpiOptions {
   bool refuse_without_flag(const std::string& command) const;
 };
 
-/// The SimulationOptions recorded in DIR/settings.json (defaults when it cannot be read:
-/// resume_evolution then says what is wrong).
-SimulationOptions recorded_simulation(const std::string& dir);
-/// The unit of the fitness function recorded in DIR/settings.json ("m" when it cannot be read).
-std::string recorded_fitness_unit(const std::string& dir);
-
 }  // namespace adam::cli

@@ -24,6 +24,8 @@
 //                           feature, fitness, held_out, modules, evaluation, file (the elite's
 //                           script, archive/cell_NNNNN.adam); archive.json the QD-scores
 //                           (training and held-out), coverage and the archive's definition
+//   fidelity.json           at the end of a complete run: the final best robot's fidelity
+//                           check (fidelity.hpp)
 // Each generation appends its log row, then writes best files, then the checkpoint. A
 // resume truncates the log to the checkpoint's generation, so a run killed at any moment
 // continues bit-identically and loses at most the generation in progress. Wall-clock
@@ -137,6 +139,30 @@ RunResult run_evolution(const RunSettings& settings, const RunControl& control);
 RunResult resume_evolution(const std::string& dir, std::optional<std::int64_t> generations,
                            std::optional<int> threads, const RunControl& control,
                            std::optional<std::int64_t> max_evaluations = std::nullopt);
+
+/// Reading a run folder (the files above) for a command's report; none of these throws.
+/// True when resume_evolution(dir) would start the run again from generation 0: DIR holds
+/// settings.json but no checkpoint (killed before its initial population was complete).
+bool resume_restarts(const std::string& dir);
+/// The settings recorded in DIR/settings.json; nullopt when the file is missing or malformed.
+std::optional<RunSettings> recorded_settings(const std::string& dir);
+/// The SimulationOptions recorded in DIR/settings.json (the defaults when it cannot be read:
+/// resume_evolution then says what is wrong).
+SimulationOptions recorded_simulation(const std::string& dir);
+/// The unit of the fitness function recorded in DIR/settings.json ("m" when it cannot be read).
+std::string recorded_fitness_unit(const std::string& dir);
+/// The best robot's held-out median: the column best_held_out of the last row of DIR/log.csv
+/// (NaN when it cannot be read).
+double last_held_out(const std::string& dir);
+/// The verdict of the champion's fidelity check, DIR/fidelity.json (written at the end of a
+/// complete run).
+struct RecordedFidelity {
+  bool trustworthy = false;
+  std::vector<std::string> reasons;  ///< why not, when not
+};
+/// nullopt when DIR has no fidelity.json, or one that does not parse (being written by
+/// another process: no verdict to report).
+std::optional<RecordedFidelity> recorded_fidelity(const std::string& dir);
 
 /// The `adam simulate` command line that reproduces a robot's evaluation under `settings`;
 /// simulation settings it has no option for are named after it when they differ from the
