@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -87,37 +86,9 @@ std::string default_run_folder() {
   return dir;
 }
 
-/// The best robot's held-out median: the column best_held_out of the last row of DIR/log.csv
-/// (NaN when it cannot be read).
-double last_held_out(const std::string& dir) {
-  std::ifstream in(dir + "/log.csv");
-  std::string header, line, last;
-  if (!std::getline(in, header)) return std::nan("");
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  auto fields = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::stringstream ss(l);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    return f;
-  };
-  const std::vector<std::string> h = fields(header), v = fields(last);
-  for (std::size_t i = 0; i < h.size() && i < v.size(); ++i)
-    if (h[i] == "best_held_out") {
-      try {
-        return std::stod(v[i]);
-      } catch (const std::exception&) {
-        return std::nan("");
-      }
-    }
-  return std::nan("");
-}
-
-}  // namespace
-
-int run_evolve(int argc, char** argv) {
-  CLI::App app{"Co-evolve the bodies and controllers of modular robots with the tree GA (seed chapter 4).",
-               "adam evolve"};
+/// The command line of adam evolve: a new run's settings, or the folder to resume, and how
+/// to drive and report it.
+struct EvolveFlags {
   RunSettings s;
   std::string out, resume, from, evolve, invalid = "retry";
   bool force = false, quiet = false, progress = false, no_report = false, json = false;
@@ -126,13 +97,30 @@ int run_evolve(int argc, char** argv) {
   std::string bins;
   std::string archive_kind = "grid";
   std::string mutate_what = "children";
+  std::string controller;
+  std::vector<std::string> ranges;
   int threads = 0;
+  SimulationFlags sim_flags;
+  MpiOptions mpi_options;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
+  CLI::Option* gen_opt = nullptr;
+  CLI::Option* evals_opt = nullptr;
+  CLI::Option* threads_opt = nullptr;
+  CLI::Option* fitness_opt = nullptr;
+  bool out_given = false;
+
+  /// The folder the run is in: --resume's, else --out's.
+  const std::string& dir() const { return resume.empty() ? out : resume; }
+};
+
+/// Population, operators, algorithm, archive, budget and fitness.
+void add_search_options(CLI::App& app, EvolveFlags& f) {
+  RunSettings& s = f.s;
   std::string fitness_help = "fitness function:";
-  for (const FitnessFunction& f : fitness_functions()) fitness_help += std::string("\n  ") + f.name + ": " + f.description;
+  for (const FitnessFunction& ff : fitness_functions()) fitness_help += std::string("\n  ") + ff.name + ": " + ff.description;
   app.add_option("--pop", s.ga.population_size, "population size N (the seed's -pop)")->check(CLI::Range(2, 1000000))->capture_default_str();
   app.add_option("--mut", s.ga.operators.mutation_rate, "mutation rate: chance of each value and face mutating (the seed's -mut)")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  auto* gen_opt = app.add_option("--generations", generations, "generations after the initial population (with --resume: in all)")
+  f.gen_opt = app.add_option("--generations", f.generations, "generations after the initial population (with --resume: in all)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--algorithm", s.search.algorithm,
                  "search algorithm: ga (the tree GA; --mutate all --invalid random make it the seed's), random (random "
@@ -140,18 +128,18 @@ int run_evolve(int argc, char** argv) {
                  "(an archive of the best robot of each morphology) or afpo (age-fitness Pareto optimisation); "
                  "docs/quality-diversity.md")
       ->check(CLI::IsMember(search_algorithm_names()))->capture_default_str();
-  auto* evals_opt = app.add_option("--evals", s.max_evaluations,
-                                   "budget: stop after this many evaluations, never more (compare algorithms at equal "
-                                   "cost); without --generations the budget alone ends the run")
-                        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
-  app.add_option("--archive", archive_kind,
+  f.evals_opt = app.add_option("--evals", s.max_evaluations,
+                               "budget: stop after this many evaluations, never more (compare algorithms at equal "
+                               "cost); without --generations the budget alone ends the run")
+                    ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
+  app.add_option("--archive", f.archive_kind,
                  "the quality-diversity archive every algorithm fills: grid (bins per feature) or cvt (--cells "
                  "centroids)")
       ->check(CLI::IsMember({"grid", "cvt"}))->capture_default_str();
   std::string feature_help = "morphology features of the archive, comma-separated (default modules,limbs):";
-  for (const MorphologyFeatureInfo& f : morphology_feature_table()) feature_help += std::string("\n  ") + f.name + ": " + f.description;
-  app.add_option("--features", features, feature_help);
-  app.add_option("--bins", bins, "grid: bins per feature, comma-separated (default: each feature's own)");
+  for (const MorphologyFeatureInfo& m : morphology_feature_table()) feature_help += std::string("\n  ") + m.name + ": " + m.description;
+  app.add_option("--features", f.features, feature_help);
+  app.add_option("--bins", f.bins, "grid: bins per feature, comma-separated (default: each feature's own)");
   app.add_option("--cells", s.archive.cells, "cvt: number of cells")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--crossover-rate", s.search.crossover_rate, "map-elites, afpo: chance a child crosses two parents")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
@@ -169,37 +157,39 @@ int run_evolve(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  auto* threads_opt = app.add_option("--threads", threads, "evaluation workers (0: all cores); results do not depend on it")
+  f.threads_opt = app.add_option("--threads", f.threads, "evaluation workers (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 4096))->capture_default_str();
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--invalid", invalid, "an invalid new robot is made again (retry) or replaced by a random one (random, the seed's)")
+  app.add_option("--invalid", f.invalid, "an invalid new robot is made again (retry) or replaced by a random one (random, the seed's)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
-  app.add_option("--mutate", mutate_what,
+  app.add_option("--mutate", f.mutate_what,
                  "what mutation reaches each generation: children (only the new children; their parents survive "
                  "unchanged) or all (every robot but the elite, the seed's)")
       ->check(CLI::IsMember({"all", "children"}))->capture_default_str();
-  auto* fitness_opt = app.add_option("--fitness", s.fitness, fitness_help + "\n(with --target the default is progress)")
-                          ->capture_default_str();
-  SimulationFlags sim_flags;
-  add_simulation_options(app, s.simulation, sim_flags);
-  sim_flags.time->check(CLI::PositiveNumber);
+  f.fitness_opt = app.add_option("--fitness", s.fitness, fitness_help + "\n(with --target the default is progress)")
+                      ->capture_default_str();
+}
+
+/// The simulation, the initial robots, their genes and the memetic refinement.
+void add_robot_options(CLI::App& app, EvolveFlags& f) {
+  RunSettings& s = f.s;
+  add_simulation_options(app, s.simulation, f.sim_flags);
+  f.sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--max-modules", s.ga.operators.max_modules, "largest robot mutation and crossover may make")
       ->check(CLI::Range(1, 10000))->capture_default_str();
-  std::string controller;
-  app.add_option("--controller", controller,
+  app.add_option("--controller", f.controller,
                  "controller of the random initial robots: sine (the seed's, the default), cpg or neural; their "
                  "powered hinges draw the controller's genes, which mutate and cross over with them "
                  "(docs/controllers.md). A --from robot keeps the CONTROLLER of its script")
       ->check(CLI::IsMember({"sine", "cpg", "neural"}));
   app.add_option("--frequency", s.ga.operators.init.frequency_hz, "the one oscillation frequency of initial powered hinges (Hz)")
       ->check(CLI::Range(0.0, 100.0))->capture_default_str();
-  std::vector<std::string> ranges;
   std::string range_help = "range a gene is drawn from by initialisation and mutation, NAME=LO:HI (repeatable; initial "
                            "frequencies are --frequency and initial phases multiples of 30 degrees); defaults:";
   range_help += gene_ranges_help(s.ga.operators.ranges);  // every GA row of kGenes (genes.hpp)
-  app.add_option("--range", ranges, range_help);
-  app.add_option("--from", from, "seed the population with this script's robot and its mutants");
-  app.add_option("--evolve", evolve,
+  app.add_option("--range", f.ranges, range_help);
+  app.add_option("--from", f.from, "seed the population with this script's robot and its mutants");
+  app.add_option("--evolve", f.evolve,
                  "freeze the structure (needs --from) and evolve only these parameters: comma-separated list of "
                  "init_angle, powered, stops, fmax, amplitude, frequency, phase, soft, spring, damping");
   app.add_option("--refine", s.refine.algorithm,
@@ -215,263 +205,348 @@ int run_evolve(int argc, char** argv) {
                  "parameters refined, comma-separated, as adam optimize --params (bounds in its --help): " +
                      tuned_param_names() + " (initAngle, loStop, hiStop: aliases)")
       ->capture_default_str();
-  app.add_option("--out,-o", out,
+}
+
+/// The output folder, resuming, what is printed, and MPI.
+void add_output_options(CLI::App& app, EvolveFlags& f) {
+  app.add_option("--out,-o", f.out,
                  "output folder (settings.json, log.csv, best.adam, checkpoint.json, population/); default: a new "
                  "folder runs/evolve-DATE-TIME");
-  app.add_flag("--force", force, "replace the run in an existing --out folder");
-  app.add_option("--resume", resume, "continue the run in this folder (bit-identical to an uninterrupted run)");
-  auto* quiet_flag = app.add_flag("--quiet", quiet, "no progress line");
-  app.add_flag("--no-report", no_report, "do not write OUT/report.html");
-  app.add_flag("--progress", progress, "a progress line even when stderr is not a terminal")->excludes(quiet_flag);
-  app.add_flag("--json", json, "print the final summary as one JSON object on standard output");
-  MpiOptions mpi_options;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
-  mpi_options.add_to(app, "rank 0 runs the GA, the other MPI ranks evaluate", "its work moves");
+  app.add_flag("--force", f.force, "replace the run in an existing --out folder");
+  app.add_option("--resume", f.resume, "continue the run in this folder (bit-identical to an uninterrupted run)");
+  auto* quiet_flag = app.add_flag("--quiet", f.quiet, "no progress line");
+  app.add_flag("--no-report", f.no_report, "do not write OUT/report.html");
+  app.add_flag("--progress", f.progress, "a progress line even when stderr is not a terminal")->excludes(quiet_flag);
+  app.add_flag("--json", f.json, "print the final summary as one JSON object on standard output");
+  f.mpi_options.add_to(app, "rank 0 runs the GA, the other MPI ranks evaluate", "its work moves");
+}
+
+/// With --resume: the usage error of an option a run cannot change, "" when there is none.
+std::string resume_conflict(const CLI::App& app, const EvolveFlags& f) {
+  for (const CLI::Option* o : app.get_options()) {
+    const std::string name = o->get_name();
+    if (o->count() == 0 || o == f.gen_opt || o == f.threads_opt || o == f.evals_opt || name == "--resume" ||
+        name == "--quiet" || name == "--progress" || name == "--no-report" || name == "--mpi" ||
+        name == "--mpi-timeout" || name == "--json")
+      continue;
+    return "adam evolve: " + name + " cannot be combined with --resume (a run keeps its settings; "
+           "--resume takes --generations, --evals and --threads)";
+  }
+  return {};
+}
+
+/// "a,b,c" of --bins -> whole numbers.
+std::vector<int> parse_bins(const std::string& bins) {
+  std::vector<int> out;
+  for (const std::string& b : split_list(bins)) {
+    try {
+      std::size_t used = 0;
+      const int v = std::stoi(b, &used);
+      if (used != b.size()) throw std::invalid_argument(b);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--bins: expected whole numbers, got '" + b + "'");
+    }
+  }
+  return out;
+}
+
+/// The settings of a new run from the flags given beside them (f.s holds the options' own
+/// values). Throws std::invalid_argument for a combination that makes no run.
+void complete_new_run(EvolveFlags& f, const CLI::App& app) {
+  RunSettings& s = f.s;
+  s.generations = f.generations;
+  // A budget alone ends the run: no limit on generations unless --generations is given.
+  if (f.evals_opt->count() && !f.gen_opt->count()) s.generations = std::numeric_limits<std::int64_t>::max();
+  s.threads = f.threads;
+  s.archive.kind = parse_archive_kind(f.archive_kind);
+  s.ga.mutate_parents = f.mutate_what == "all";
+  if (!f.features.empty()) s.archive.features = split_list(f.features);
+  if (!f.bins.empty()) s.archive.bins = parse_bins(f.bins);
+  if (s.archive.kind == ArchiveKind::Cvt && !f.bins.empty()) throw std::invalid_argument("--bins needs --archive grid");
+  s.ga.invalid = parse_invalid_policy(f.invalid);
+  for (const std::string& r : f.ranges) set_gene_range(s.ga.operators.ranges, r);
+  // A directed task scores progress towards its targets unless told otherwise; progress
+  // without a target would score 0 for every robot.
+  if (s.simulation.target_distance_m > 0 && !f.fitness_opt->count()) s.fitness = "progress";
+  if (s.fitness == "progress" && !(s.simulation.target_distance_m > 0))
+    throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
+  find_fitness(s.fitness);
+  for (const CLI::Option* o : app.get_options())
+    if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())
+      throw std::invalid_argument(o->get_name() + " needs --refine ALGO");
+  if (!f.evolve.empty()) {
+    s.ga.operators.mask = GeneMask::parameters_only(f.evolve);
+    if (f.from.empty()) throw std::invalid_argument("--evolve freezes the structure of a robot: give it with --from FILE");
+  }
+  if (!f.controller.empty()) {
+    if (!f.from.empty())
+      throw std::invalid_argument("--controller sets the controller of random robots; the --from robot names its "
+                                  "own (CONTROLLER in its script)");
+    s.ga.operators.init.controller = parse_controller_name(f.controller);
+  }
+  if (!f.from.empty()) {
+    s.ga.seed_robot = expand(load_script(f.from, false));
+    // An invalid robot is refused as check refuses it (exit 1), before the folder is made.
+    require_valid_robot(*s.ga.seed_robot, s.simulation.cube_size_m);
+    s.from_file = valid_utf8(f.from);  // settings.json is JSON; a file name is bytes
+    // Random robots of the run (--invalid random) get the seed's controller too.
+    s.ga.operators.init.controller = s.ga.seed_robot->controller();
+  }
+}
+
+/// What the run shows while it goes on: the progress line, and OUT/report.html refreshed at
+/// most every 10 s of wall time (and at the last generation): the report simulates the best
+/// robot and describes every individual, which would cost too much at every generation of a
+/// small population.
+class RunView {
+ public:
+  explicit RunView(const EvolveFlags& f)
+      : m_flags(f),
+        m_show(f.progress || (!f.quiet && m_line.tty())),
+        m_unit(fitness_unit()) {}
+
+  void on_generation(const ProgressReport& p) {
+    if (m_show) {
+      std::ostringstream line;
+      line << "gen " << p.stats.generation;
+      if (p.target_generations < std::numeric_limits<std::int64_t>::max()) line << "/" << p.target_generations;
+      if (p.max_evaluations > 0) line << "  evals " << p.stats.evaluations << "/" << p.max_evaluations;
+      line << "  best " << std::setprecision(4) << p.stats.best << " " << m_unit << "  mean " << p.stats.mean
+           << " " << m_unit << "  cells "
+           << std::setprecision(3) << 100 * p.stats.coverage << "%  " << std::fixed << std::setprecision(1)
+           << p.evals_per_s << " evals/s  ETA " << duration_text(p.eta_s) << (p.improved ? "  *" : "");
+      m_line.update(line.str());
+    }
+    // While the run goes on; the final page is written after it, when fidelity.json and the
+    // archive are there (a page written at the last generation showed the previous
+    // champion's fidelity after a resume).
+    const auto now = std::chrono::steady_clock::now();
+    if (m_flags.dir().empty() || m_flags.no_report || m_report_failed || now - m_last_report < std::chrono::seconds(10))
+      return;
+    m_last_report = now;
+    try {
+      EvolutionReportOptions ro;
+      ro.running = true;
+      ro.fitness_unit = fitness_unit();
+      write_evolution_report(m_flags.dir(), ro);
+    } catch (const std::exception& e) {
+      m_report_failed = true;  // the run goes on; the report is a view, not data
+      m_line.end();
+      std::cerr << "adam evolve: report.html not written (" << e.what() << "); the run goes on\n";
+    }
+  }
+
+  /// After the run: the progress line ends, and the final report is written unless the run
+  /// was interrupted (or a refresh failed).
+  void finish(const std::string& dir, const RunResult& r) {
+    m_line.end();
+    if (dir.empty() || m_flags.no_report || m_report_failed || r.interrupted) return;
+    try {
+      EvolutionReportOptions ro;
+      ro.running = false;
+      ro.fitness_unit = find_fitness(r.settings.fitness).unit;
+      write_evolution_report(dir, ro);
+    } catch (const std::exception& e) {
+      std::cerr << "adam evolve: report.html not written (" << e.what() << ")\n";
+    }
+  }
+
+ private:
+  /// The unit of the run's fitness (read when asked: a new run's settings are completed
+  /// after the view is made).
+  std::string fitness_unit() const {
+    return m_flags.resume.empty() ? find_fitness(m_flags.s.fitness).unit : recorded_fitness_unit(m_flags.resume);
+  }
+
+  const EvolveFlags& m_flags;
+  ProgressLine m_line;
+  bool m_show;
+  std::string m_unit;  // of the progress line: the unit when the run starts
+  std::chrono::steady_clock::time_point m_last_report = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  bool m_report_failed = false;
+};
+
+/// Resumes the run of --resume, or completes the new run's settings and starts it.
+RunResult run_or_resume(EvolveFlags& f, const CLI::App& app, const RunControl& control) {
+  if (!f.resume.empty()) {
+    if (resume_restarts(f.resume))
+      std::cerr << "adam evolve: " << f.resume << " has no checkpoint (the run stopped before its initial population "
+                << "was complete): starting it again from generation 0 with its recorded settings\n";
+    return resume_evolution(f.resume, f.gen_opt->count() ? std::optional<std::int64_t>(f.generations) : std::nullopt,
+                            f.threads_opt->count() ? std::optional<int>(f.threads) : std::nullopt, control,
+                            f.evals_opt->count() ? std::optional<std::int64_t>(f.s.max_evaluations) : std::nullopt);
+  }
+  complete_new_run(f, app);
+  if (!f.out_given) std::cerr << "adam evolve: no --out given; the run goes to " << f.out << "\n";
+  return run_evolution(f.s, control);
+}
+
+/// The champion's fidelity check as the summary reports it (null: none to report).
+nlohmann::json fidelity_summary(const std::string& dir, const RunResult& r) {
+  if (dir.empty() || r.interrupted) return nullptr;
+  const std::optional<RecordedFidelity> f = recorded_fidelity(dir);
+  if (!f) return nullptr;
+  return {{"trustworthy", f->trustworthy}, {"reasons", f->reasons},
+          {"file", dir + "/fidelity.json"}, {"check", "adam fidelity " + dir + "/best.adam"}};
+}
+
+/// What the summary reports of a run that found a valid robot.
+struct Summary {
+  std::string dir, unit;
+  double held = 0;               ///< held-out median of the best robot (NaN: none)
+  std::string simulate_it;       ///< the command that replays the best robot
+  nlohmann::json fidelity;       ///< fidelity_summary()
+};
+
+void print_json_summary(const RunResult& r, const Summary& m) {
+  const Population& pop = r.population;
+  const std::string& dir = m.dir;
+  // One score, its key naming its unit (docs/cli.md, "Keys and units").
+  nlohmann::json j = {{"fitness", r.settings.fitness},
+                      {"score_unit", m.unit},
+                      {"best_generation", pop.best_generation},
+                      {"generations", pop.generation},
+                      {"target_generations", r.settings.generations == std::numeric_limits<std::int64_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(r.settings.generations)},
+                      {"evaluations", pop.evaluations},
+                      {"algorithm", r.settings.search.algorithm},
+                      {"max_evaluations", r.settings.max_evaluations > 0 ? nlohmann::json(r.settings.max_evaluations) : nlohmann::json(nullptr)},
+                      {"archive_cells_filled", pop.archive.size()},
+                      {"qd_score", r.rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rows.back().qd_score)},
+                      {"archive", dir + "/archive.csv"},
+                      {"wall_time_s", r.total_wall_s},
+                      {"interrupted", r.interrupted},
+                      {"out", dir},
+                      {"best_robot", dir + "/best.adam"},
+                      {"report", dir + "/report.html"},
+                      {"simulate", m.simulate_it}};
+  j[key_with_unit("best_score", m.unit)] = pop.best.fitness;
+  j[key_with_unit("held_out_median", m.unit)] = std::isnan(m.held) ? nlohmann::json(nullptr) : nlohmann::json(m.held);
+  j["fidelity"] = m.fidelity;
+  if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
+  print_json(j);
+}
+
+void print_text_summary(const RunResult& r, const Summary& m) {
+  const Population& pop = r.population;
+  const std::string& dir = m.dir;
+  std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << m.unit << " (" << r.settings.fitness
+            << ", generation " << pop.best_generation
+            << ", " << pop.evaluations << " evaluation" << (pop.evaluations == 1 ? "" : "s") << ", "
+            << std::fixed << std::setprecision(1) << r.total_wall_s << " s)\n";
+  std::cout.unsetf(std::ios::floatfield);
+  if (!std::isnan(m.held))
+    std::cout << "held-out median " << sig(m.held, 4) << " " << m.unit << " (the best robot on 8 trials it was not "
+              << "selected on)\n";
+  if (!r.interrupted && !r.rows.empty())
+    std::cout << "archive: " << pop.archive.size() << " cells filled (" << sig(100 * r.rows.back().coverage, 3)
+              << " %), QD-score " << sig(r.rows.back().qd_score, 4) << " training, " << sig(r.qd_score_held_out, 4)
+              << " held-out: " << dir << "/archive.csv\n";
+  if (m.fidelity.is_object())
+    std::cout << "fidelity: " << (m.fidelity["trustworthy"].get<bool>() ? "trustworthy" : "NOT trustworthy") << " ("
+              << dir << "/fidelity.json; the same check: adam fidelity " << dir << "/best.adam)\n";
+  std::cout << "best robot: " << dir << "/best.adam\n"
+            << "report: " << dir << "/report.html\n"
+            << "simulate it: " << m.simulate_it << "\n";
+}
+
+/// Reports the run in `dir` (notes on stderr, the summary on stdout); returns the exit code.
+int report_run(const EvolveFlags& f, const std::string& dir, const RunResult& r) {
+  const Population& pop = r.population;
+  if (r.complete_already) {
+    std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"
+              << (pop.generation == 1 ? "" : "s")
+              << (f.gen_opt->count() ? " (--generations " + std::to_string(f.generations) + " is not above that)" : std::string())
+              << " and " << pop.evaluations << " evaluations; nothing to do. A larger --generations (or, for a "
+              << "run with a budget, --evals) continues it, e.g. adam evolve --resume " << dir << " --generations "
+              << pop.generation + 100 << "\n";
+  }
+  if (pop.best_generation < 0) {
+    return report_error(f.json, "adam evolve: no robot of the run was valid", r.interrupted ? kExitInterrupted : kExitFailure);
+  }
+  Summary m;
+  m.dir = dir;
+  m.unit = find_fitness(r.settings.fitness).unit;
+  m.held = dir.empty() ? std::nan("") : last_held_out(dir);
+  // The command, then --record, then what it cannot reproduce (simulate_command's note).
+  m.simulate_it = simulate_command(r.settings, dir + "/best.adam");
+  const std::size_t note = m.simulate_it.find("  (");
+  m.simulate_it.insert(note == std::string::npos ? m.simulate_it.size() : note, " --record best.html");
+  m.fidelity = fidelity_summary(dir, r);
+  if (m.fidelity.is_object() && !m.fidelity["trustworthy"].get<bool>()) {
+    std::cerr << "adam evolve: the champion FAILED its fidelity check (NOT trustworthy):";
+    for (const auto& reason : m.fidelity["reasons"]) std::cerr << "\n  - " << reason.get<std::string>();
+    std::cerr << "\n  the same check: adam fidelity " << dir << "/best.adam (its protocol is recorded in the file)\n";
+  }
+  if (f.json) print_json_summary(r, m);
+  else print_text_summary(r, m);
+  if (r.interrupted) {
+    std::cerr << "adam evolve: interrupted after generation " << pop.generation;
+    if (r.settings.generations < std::numeric_limits<std::int64_t>::max()) std::cerr << " of " << r.settings.generations;
+    if (r.settings.max_evaluations > 0)
+      std::cerr << " (" << pop.evaluations << " of " << r.settings.max_evaluations << " evaluations)";
+    std::cerr << "; the checkpoint is saved; continue with: adam evolve --resume " << dir << "\n";
+    return kExitInterrupted;
+  }
+  return kExitOk;
+}
+
+/// Runs (or resumes) the evolution and reports it.
+int evolve(EvolveFlags& f, const CLI::App& app, MpiCommand* mpi) {
+  RunControl control;
+  control.out_dir = f.out;
+  control.force = f.force;
+  control.stop = &g_stop;
+  if (mpi) control.evaluator = mpi->farm().evaluator(f.resume.empty() ? f.s.simulation : recorded_simulation(f.resume));
+  RunView view(f);
+  control.on_generation = [&view](const ProgressReport& p) { view.on_generation(p); };
+  StopOnSignals signals(g_stop, "adam evolve: stopping after this generation (checkpoint follows); signal again to abort");
+  if (mpi && !f.dir().empty())
+    mpi->note_on_sigterm("adam evolve --mpi: rank 0 got SIGTERM (mpirun ends the whole job when a rank dies, and on "
+                         "Ctrl-C). The checkpoint of the last completed generation is intact; continue with: adam "
+                         "evolve --resume " + f.dir() + " (with --mpi under mpirun, or alone)");
+  const RunResult r = run_or_resume(f, app, control);
+  const std::string dir = f.dir();
+  view.finish(dir, r);
+  return report_run(f, dir, r);
+}
+
+}  // namespace
+
+int run_evolve(int argc, char** argv) {
+  CLI::App app{"Co-evolve the bodies and controllers of modular robots with the tree GA (seed chapter 4).",
+               "adam evolve"};
+  EvolveFlags f;
+  add_search_options(app, f);
+  add_robot_options(app, f);
+  add_output_options(app, f);
 
   std::vector<std::string> args = translate_aliases(argc, argv);
   std::vector<char*> cargv;
   for (auto& a : args) cargv.push_back(a.data());
   if (int rc = parse_args(app, static_cast<int>(cargv.size()), cargv.data()); rc >= 0) return rc;
 
-  if (!resume.empty()) {
-    for (const CLI::Option* o : app.get_options()) {
-      const std::string name = o->get_name();
-      if (o->count() == 0 || o == gen_opt || o == threads_opt || o == evals_opt || name == "--resume" || name == "--quiet" ||
-          name == "--progress" || name == "--no-report" || name == "--mpi" || name == "--mpi-timeout" || name == "--json")
-        continue;
-      return report_error(json, "adam evolve: " + name + " cannot be combined with --resume (a run keeps its settings; "
-                          "--resume takes --generations, --evals and --threads)", kExitUsage);
-    }
+  if (!f.resume.empty()) {
+    if (const std::string conflict = resume_conflict(app, f); !conflict.empty())
+      return report_error(f.json, conflict, kExitUsage);
   }
-
-  if (resume.empty()) {
+  if (f.resume.empty()) {
     try {
-      finish_simulation_options(s.simulation, sim_flags, app);
+      finish_simulation_options(f.s.simulation, f.sim_flags, app);
     } catch (const std::invalid_argument& e) {
-      return report_error(json, "adam evolve: " + option_message(e.what()), kExitUsage);
+      return report_error(f.json, "adam evolve: " + option_message(e.what()), kExitUsage);
     }
   }
-  if (mpi_options.refuse_without_flag("evolve")) return kExitUsage;
+  if (f.mpi_options.refuse_without_flag("evolve")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
-  if (mpi_options.enabled) {
-    mpi = std::make_unique<MpiCommand>("evolve", mpi_options.timeout_s, threads);
+  if (f.mpi_options.enabled) {
+    mpi = std::make_unique<MpiCommand>("evolve", f.mpi_options.timeout_s, f.threads);
     if (mpi->worker()) return mpi->serve();
   }
   // A run is always saved: without --out it goes to a new folder under runs/ (rank 0 only).
-  const bool out_given = !out.empty();
-  if (resume.empty() && !out_given) out = default_run_folder();
-  const int rc = guarded("evolve", [&] {
-    ProgressLine progress_line;
-    const bool show = progress || (!quiet && progress_line.tty());
-    RunControl control;
-    control.out_dir = out;
-    control.force = force;
-    control.stop = &g_stop;
-    if (mpi) control.evaluator = mpi->farm().evaluator(resume.empty() ? s.simulation : recorded_simulation(resume));
-    // The progress line, and OUT/report.html refreshed at most every 10 s of wall time (and
-    // at the last generation): the report simulates the best robot and describes every
-    // individual, which would cost too much at every generation of a small population.
-    const std::string report_dir = resume.empty() ? out : resume;
-    auto last_report = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    bool report_failed = false;
-    const std::string progress_unit = resume.empty() ? find_fitness(s.fitness).unit : recorded_fitness_unit(resume);
-    control.on_generation = [&](const ProgressReport& p) {
-      if (show) {
-        std::ostringstream line;
-        line << "gen " << p.stats.generation;
-        if (p.target_generations < std::numeric_limits<std::int64_t>::max()) line << "/" << p.target_generations;
-        if (p.max_evaluations > 0) line << "  evals " << p.stats.evaluations << "/" << p.max_evaluations;
-        line << "  best " << std::setprecision(4) << p.stats.best << " " << progress_unit << "  mean " << p.stats.mean
-             << " " << progress_unit << "  cells "
-             << std::setprecision(3) << 100 * p.stats.coverage << "%  " << std::fixed << std::setprecision(1)
-             << p.evals_per_s << " evals/s  ETA " << duration_text(p.eta_s) << (p.improved ? "  *" : "");
-        progress_line.update(line.str());
-      }
-      // While the run goes on; the final page is written after it, when fidelity.json and the
-      // archive are there (a page written at the last generation showed the previous
-      // champion's fidelity after a resume).
-      const auto now = std::chrono::steady_clock::now();
-      if (report_dir.empty() || no_report || report_failed || now - last_report < std::chrono::seconds(10)) return;
-      last_report = now;
-      try {
-        EvolutionReportOptions ro;
-        ro.running = true;
-        ro.fitness_unit = resume.empty() ? find_fitness(s.fitness).unit : recorded_fitness_unit(resume);
-        write_evolution_report(report_dir, ro);
-      } catch (const std::exception& e) {
-        report_failed = true;  // the run goes on; the report is a view, not data
-        progress_line.end();
-        std::cerr << "adam evolve: report.html not written (" << e.what() << "); the run goes on\n";
-      }
-    };
-    StopOnSignals signals(g_stop, "adam evolve: stopping after this generation (checkpoint follows); signal again to abort");
-    if (mpi && !(resume.empty() ? out : resume).empty())
-      mpi->note_on_sigterm("adam evolve --mpi: rank 0 got SIGTERM (mpirun ends the whole job when a rank dies, and on "
-                           "Ctrl-C). The checkpoint of the last completed generation is intact; continue with: adam "
-                           "evolve --resume " + (resume.empty() ? out : resume) + " (with --mpi under mpirun, or alone)");
-    RunResult r;
-    std::string dir = out;
-    if (!resume.empty()) {
-      dir = resume;
-      if (std::filesystem::exists(resume + "/settings.json") && !std::filesystem::exists(resume + "/checkpoint.json"))
-        std::cerr << "adam evolve: " << resume << " has no checkpoint (the run stopped before its initial population "
-                  << "was complete): starting it again from generation 0 with its recorded settings\n";
-      r = resume_evolution(resume, gen_opt->count() ? std::optional<std::int64_t>(generations) : std::nullopt,
-                           threads_opt->count() ? std::optional<int>(threads) : std::nullopt, control,
-                           evals_opt->count() ? std::optional<std::int64_t>(s.max_evaluations) : std::nullopt);
-    } else {
-      s.generations = generations;
-      // A budget alone ends the run: no limit on generations unless --generations is given.
-      if (evals_opt->count() && !gen_opt->count()) s.generations = std::numeric_limits<std::int64_t>::max();
-      s.threads = threads;
-      s.archive.kind = parse_archive_kind(archive_kind);
-      s.ga.mutate_parents = mutate_what == "all";
-      if (!features.empty()) s.archive.features = split_list(features);
-      if (!bins.empty())
-        for (const std::string& b : split_list(bins)) {
-          try {
-            std::size_t used = 0;
-            const int v = std::stoi(b, &used);
-            if (used != b.size()) throw std::invalid_argument(b);
-            s.archive.bins.push_back(v);
-          } catch (const std::exception&) {
-            throw std::invalid_argument("--bins: expected whole numbers, got '" + b + "'");
-          }
-        }
-      if (s.archive.kind == ArchiveKind::Cvt && !bins.empty()) throw std::invalid_argument("--bins needs --archive grid");
-      s.ga.invalid = parse_invalid_policy(invalid);
-      for (const std::string& r : ranges) set_gene_range(s.ga.operators.ranges, r);
-      // A directed task scores progress towards its targets unless told otherwise; progress
-      // without a target would score 0 for every robot.
-      if (s.simulation.target_distance_m > 0 && !fitness_opt->count()) s.fitness = "progress";
-      if (s.fitness == "progress" && !(s.simulation.target_distance_m > 0))
-        throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
-      find_fitness(s.fitness);
-      for (const CLI::Option* o : app.get_options())
-        if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())
-          throw std::invalid_argument(o->get_name() + " needs --refine ALGO");
-      if (!evolve.empty()) {
-        s.ga.operators.mask = GeneMask::parameters_only(evolve);
-        if (from.empty()) throw std::invalid_argument("--evolve freezes the structure of a robot: give it with --from FILE");
-      }
-      if (!controller.empty()) {
-        if (!from.empty())
-          throw std::invalid_argument("--controller sets the controller of random robots; the --from robot names its "
-                                      "own (CONTROLLER in its script)");
-        s.ga.operators.init.controller = parse_controller_name(controller);
-      }
-      if (!from.empty()) {
-        s.ga.seed_robot = expand(load_script(from, false));
-        // An invalid robot is refused as check refuses it (exit 1), before the folder is made.
-        require_valid_robot(*s.ga.seed_robot, s.simulation.cube_size_m);
-        s.from_file = valid_utf8(from);  // settings.json is JSON; a file name is bytes
-        // Random robots of the run (--invalid random) get the seed's controller too.
-        s.ga.operators.init.controller = s.ga.seed_robot->controller();
-      }
-      if (!out_given) std::cerr << "adam evolve: no --out given; the run goes to " << out << "\n";
-      r = run_evolution(s, control);
-    }
-    progress_line.end();
-    if (!dir.empty() && !no_report && !report_failed && !r.interrupted) {
-      try {
-        EvolutionReportOptions ro;
-        ro.running = false;
-        ro.fitness_unit = find_fitness(r.settings.fitness).unit;
-        write_evolution_report(dir, ro);
-      } catch (const std::exception& e) {
-        std::cerr << "adam evolve: report.html not written (" << e.what() << ")\n";
-      }
-    }
-    const Population& pop = r.population;
-    if (r.complete_already) {
-      std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"
-                << (pop.generation == 1 ? "" : "s")
-                << (gen_opt->count() ? " (--generations " + std::to_string(generations) + " is not above that)" : std::string())
-                << " and " << pop.evaluations << " evaluations; nothing to do. A larger --generations (or, for a "
-                << "run with a budget, --evals) continues it, e.g. adam evolve --resume " << dir << " --generations "
-                << pop.generation + 100 << "\n";
-    }
-    if (pop.best_generation < 0) {
-      return report_error(json, "adam evolve: no robot of the run was valid", r.interrupted ? kExitInterrupted : kExitFailure);
-    }
-    const std::string unit = find_fitness(r.settings.fitness).unit;
-    const double held = dir.empty() ? std::nan("") : last_held_out(dir);
-    // The command, then --record, then what it cannot reproduce (simulate_command's note).
-    std::string simulate_it = simulate_command(r.settings, dir + "/best.adam");
-    const std::size_t note = simulate_it.find("  (");
-    simulate_it.insert(note == std::string::npos ? simulate_it.size() : note, " --record best.html");
-    // The champion's fidelity check (fidelity.json, written at the end of a complete run).
-    nlohmann::json fidelity = nullptr;
-    if (!dir.empty() && !r.interrupted) {
-      std::ifstream in(dir + "/fidelity.json");
-      if (in) {
-        try {
-          const nlohmann::json f = nlohmann::json::parse(in);
-          fidelity = {{"trustworthy", f.at("trustworthy")}, {"reasons", f.at("reasons")},
-                      {"file", dir + "/fidelity.json"}, {"check", "adam fidelity " + dir + "/best.adam"}};
-        } catch (const nlohmann::json::exception&) {
-          fidelity = nullptr;  // being written by another process: no verdict to report
-        }
-      }
-    }
-    if (fidelity.is_object() && !fidelity["trustworthy"].get<bool>()) {
-      std::cerr << "adam evolve: the champion FAILED its fidelity check (NOT trustworthy):";
-      for (const auto& reason : fidelity["reasons"]) std::cerr << "\n  - " << reason.get<std::string>();
-      std::cerr << "\n  the same check: adam fidelity " << dir << "/best.adam (its protocol is recorded in the file)\n";
-    }
-    if (json) {
-      // One score, its key naming its unit (docs/cli.md, "Keys and units").
-      nlohmann::json j = {{"fitness", r.settings.fitness},
-                          {"score_unit", unit},
-                          {"best_generation", pop.best_generation},
-                          {"generations", pop.generation},
-                          {"target_generations", r.settings.generations == std::numeric_limits<std::int64_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(r.settings.generations)},
-                          {"evaluations", pop.evaluations},
-                          {"algorithm", r.settings.search.algorithm},
-                          {"max_evaluations", r.settings.max_evaluations > 0 ? nlohmann::json(r.settings.max_evaluations) : nlohmann::json(nullptr)},
-                          {"archive_cells_filled", pop.archive.size()},
-                          {"qd_score", r.rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rows.back().qd_score)},
-                          {"archive", dir + "/archive.csv"},
-                          {"wall_time_s", r.total_wall_s},
-                          {"interrupted", r.interrupted},
-                          {"out", dir},
-                          {"best_robot", dir + "/best.adam"},
-                          {"report", dir + "/report.html"},
-                          {"simulate", simulate_it}};
-      j[key_with_unit("best_score", unit)] = pop.best.fitness;
-      j[key_with_unit("held_out_median", unit)] = std::isnan(held) ? nlohmann::json(nullptr) : nlohmann::json(held);
-      j["fidelity"] = fidelity;
-      if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
-      print_json(j);
-    } else {
-      std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << unit << " (" << r.settings.fitness
-                << ", generation " << pop.best_generation
-                << ", " << pop.evaluations << " evaluation" << (pop.evaluations == 1 ? "" : "s") << ", "
-                << std::fixed << std::setprecision(1) << r.total_wall_s << " s)\n";
-      std::cout.unsetf(std::ios::floatfield);
-      if (!std::isnan(held))
-        std::cout << "held-out median " << sig(held, 4) << " " << unit << " (the best robot on 8 trials it was not "
-                  << "selected on)\n";
-      if (!r.interrupted && !r.rows.empty())
-        std::cout << "archive: " << pop.archive.size() << " cells filled (" << sig(100 * r.rows.back().coverage, 3)
-                  << " %), QD-score " << sig(r.rows.back().qd_score, 4) << " training, " << sig(r.qd_score_held_out, 4)
-                  << " held-out: " << dir << "/archive.csv\n";
-      if (fidelity.is_object())
-        std::cout << "fidelity: " << (fidelity["trustworthy"].get<bool>() ? "trustworthy" : "NOT trustworthy") << " ("
-                  << dir << "/fidelity.json; the same check: adam fidelity " << dir << "/best.adam)\n";
-      std::cout << "best robot: " << dir << "/best.adam\n"
-                << "report: " << dir << "/report.html\n"
-                << "simulate it: " << simulate_it << "\n";
-    }
-    if (r.interrupted) {
-      std::cerr << "adam evolve: interrupted after generation " << pop.generation;
-      if (r.settings.generations < std::numeric_limits<std::int64_t>::max()) std::cerr << " of " << r.settings.generations;
-      if (r.settings.max_evaluations > 0)
-        std::cerr << " (" << pop.evaluations << " of " << r.settings.max_evaluations << " evaluations)";
-      std::cerr << "; the checkpoint is saved; continue with: adam evolve --resume " << dir << "\n";
-      return kExitInterrupted;
-    }
-    return kExitOk;
-  }, json);
+  f.out_given = !f.out.empty();
+  if (f.resume.empty() && !f.out_given) f.out = default_run_folder();
+  const int rc = guarded("evolve", [&] { return evolve(f, app, mpi.get()); }, f.json);
   return mpi ? mpi->finish(rc) : rc;
 }
 
