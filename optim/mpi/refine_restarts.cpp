@@ -49,6 +49,29 @@ std::size_t best_restart(const std::vector<RefineResult>& results) {
   return best;
 }
 
+std::optional<CombinedRestarts> combine_restarts(const std::vector<RefineResult>& results) {
+  std::vector<RefineResult> done;
+  std::vector<int> index;
+  for (std::size_t k = 0; k < results.size(); ++k)
+    if (!results[k].trace.empty()) done.push_back(results[k]), index.push_back(static_cast<int>(k));
+  if (done.empty()) return std::nullopt;
+  CombinedRestarts c;
+  const std::size_t best = best_restart(done);
+  c.result = done[best];
+  c.best = index[best];
+  c.finished = done.size();
+  int total = 0;
+  std::vector<RefineEval> trace;
+  for (std::size_t i = 0; i < done.size(); ++i) {
+    total += done[i].evaluations;
+    for (const RefineEval& e : done[i].trace) trace.push_back(e), c.restart_of.push_back(index[i]);
+  }
+  c.result.start_fitness = done[0].start_fitness;
+  c.result.trace = std::move(trace);
+  c.result.evaluations = total;
+  return c;
+}
+
 wire::Bytes encode_restart(const RestartJob& j) {
   wire::Writer w;
   wire::put(w, j.robot);

@@ -300,4 +300,29 @@ std::string write_robot(const RobotSpec& robot) {
   return out;
 }
 
+ScriptSpec script_with_overrides(const ScriptSpec& script, const RobotSpec& before, const RobotSpec& after) {
+  ScriptSpec out = script;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    const HingeParams& a = after[i].params;
+    const HingeParams& b = before[i].params;
+    if (a.init_angle_deg != b.init_angle_deg) {
+      ParamCall c;
+      c.target = after[i].name;
+      c.function = ParamCall::Function::InitAngle;
+      c.args = {a.init_angle_deg};
+      out.main.params.push_back(c);
+    }
+    if (a.phase_deg != b.phase_deg || a.amplitude_deg != b.amplitude_deg || a.frequency_hz != b.frequency_hz ||
+        a.lo_stop_deg != b.lo_stop_deg || a.hi_stop_deg != b.hi_stop_deg || a.fmax != b.fmax) {
+      ParamCall c;
+      c.target = after[i].name;
+      c.function = ParamCall::Function::Powered;
+      c.args = {a.powered ? 1.0 : 0.0, a.lo_stop_deg, a.hi_stop_deg, a.fmax, a.amplitude_deg, a.frequency_hz,
+                a.phase_deg};
+      out.main.params.push_back(c);
+    }
+  }
+  return out;
+}
+
 }  // namespace adam

@@ -244,5 +244,34 @@ TEST(RefineRestarts, StartsDifferAndTheFirstIsTheRobot) {
   EXPECT_THROW(best_restart({}), std::invalid_argument);
 }
 
+TEST(RefineRestarts, CombinedRestartsKeepTheBestAndEveryTrace) {
+  std::vector<RefineResult> rs(4);
+  auto finished = [](RefineResult& r, double start, double best, std::vector<int> indices) {
+    r.start_fitness = start;
+    r.best_fitness = best;
+    r.evaluations = static_cast<int>(indices.size());
+    for (int i : indices) {
+      RefineEval e;
+      e.index = i;
+      e.fitness = best;
+      r.trace.push_back(e);
+    }
+  };
+  finished(rs[0], 1.0, 2.0, {1, 2});
+  finished(rs[2], 5.0, 3.0, {1, 2, 3});  // restart 1 stopped before an evaluation
+  finished(rs[3], 6.0, 3.0, {1});        // ties with restart 2: the lower k wins
+  const std::optional<CombinedRestarts> c = combine_restarts(rs);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->finished, 3u);
+  EXPECT_EQ(c->best, 2);
+  EXPECT_EQ(c->result.best_fitness, 3.0);
+  EXPECT_EQ(c->result.start_fitness, 1.0);  // restart 0's: it starts from the robot
+  EXPECT_EQ(c->result.evaluations, 6);
+  EXPECT_EQ(c->restart_of, (std::vector<int>{0, 0, 2, 2, 2, 3}));
+  ASSERT_EQ(c->result.trace.size(), 6u);
+  EXPECT_EQ(c->result.trace[4].index, 3);
+  EXPECT_FALSE(combine_restarts(std::vector<RefineResult>(2)).has_value());  // none finished
+}
+
 }  // namespace
 }  // namespace adam

@@ -188,6 +188,31 @@ TEST(Writer, CanonicalTextKeepsTheRobot) {
   EXPECT_NE(fmt(tail + "STRUCTURE Ha tail P3(Hb) PARAMETERS").find("P9(Hu)"), std::string::npos);
 }
 
+TEST(Writer, OverridesGiveTheScriptTheOtherRobotsParameters) {
+  const ScriptSpec script = parse_script(
+      "leg { STRUCTURE H_leg H_foot PARAMETERS H_leg.powered(true, -60, 60, 100, 60, 0.2, 0) }\n"
+      "STRUCTURE Ha P6(leg) Hb P6(leg) PARAMETERS Ha.initAngle(10)");
+  const RobotSpec before = expand(script);
+  RobotSpec after = before;
+  std::size_t leg2 = 0;
+  while (after[leg2].name != "H_leg__leg2") ++leg2;
+  after.params(leg2).phase_deg = 90;  // one motor's phase and one initial angle change
+  after.params(0).init_angle_deg = -20;
+  const ScriptSpec patched = script_with_overrides(script, before, after);
+  EXPECT_EQ(expand(patched), after);
+  // Two settings appended to the main section; the body part stays as written.
+  ASSERT_EQ(patched.main.params.size(), script.main.params.size() + 2);
+  EXPECT_EQ(write_script(patched).substr(0, write_script(script).find("STRUCTURE", 1)),
+            write_script(script).substr(0, write_script(script).find("STRUCTURE", 1)));
+  EXPECT_EQ(patched.main.params.back().target, "H_leg__leg2");
+  EXPECT_EQ(patched.main.params.back().function, ParamCall::Function::Powered);
+  EXPECT_EQ(write_script(script_with_overrides(script, before, before)), write_script(script));
+  // Parameters no call sets are not carried over.
+  RobotSpec soft = before;
+  soft.params(1).soft = true;
+  EXPECT_NE(expand(script_with_overrides(script, before, soft)), soft);
+}
+
 TEST(ScriptWarnings, PoweredAndSoftSaysPoweredWins) {
   const RobotSpec r = parse_robot(
       "STRUCTURE Ha Hb Hc PARAMETERS Hb.powered(true, 60, 60, 100, 30, 1, 0) Hb.soft(true, 10, 1) Hc.soft(true, 1, 1)",

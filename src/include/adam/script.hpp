@@ -133,6 +133,13 @@ std::string write_script(const ScriptSpec& script);
 /// Canonical text of an expanded robot, no body parts; only parameters that differ from
 /// the built-in defaults. parse_robot(write_robot(r)) == r.
 std::string write_robot(const RobotSpec& robot);
+/// `script` with main-section settings appended that give its robot `before` (the script's
+/// expansion) the hinge parameters of `after` (the same modules, other parameter values):
+/// an initAngle call for each changed initial angle, a powered call for each changed motor.
+/// Main-section settings override everything else, so the body parts stay as written.
+/// Parameters no such call sets (soft, the closed-loop controllers') are not carried over:
+/// compare expand() of the result with `after`.
+ScriptSpec script_with_overrides(const ScriptSpec& script, const RobotSpec& before, const RobotSpec& after);
 
 /// A remark about a robot that parses and expands but may not say what was meant.
 struct ScriptWarning {

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,19 @@ RefineResult run_restart(const RestartJob& job, const std::function<void(const R
 /// Index of the best result: highest best_fitness, ties: the lowest index. Throws
 /// std::invalid_argument for an empty list.
 std::size_t best_restart(const std::vector<RefineResult>& results);
+
+/// What independent restarts found together (combine_restarts).
+struct CombinedRestarts {
+  RefineResult result;           ///< the best restart's, with every finished restart's trace and evaluations
+  std::vector<int> restart_of;   ///< the restart of each row of result.trace
+  std::size_t finished = 0;      ///< restarts that made at least one evaluation
+  int best = 0;                  ///< the best one's k
+};
+/// Combines results[k] of restart k: the restarts that made at least one evaluation (a
+/// stopped one may have none), the best of them (best_restart) with the traces of all, in
+/// restart order, their evaluations summed, and restart 0's start fitness (restart 0 starts
+/// from the robot; the first finished one's when it has none). nullopt when none finished.
+std::optional<CombinedRestarts> combine_restarts(const std::vector<RefineResult>& results);
 
 /// Bytes of a job and of a result (doubles bit for bit, robots as script text; the job's
 /// options.trial_threads is not sent: decode_restart gives 1).
