@@ -127,6 +127,267 @@ struct Instance {
   std::size_t next_node = 0;
 };
 
+
+/// Per section: names unique, part uses resolved, faces of the section's own nodes, settings
+/// naming the section's own modules, argument counts. Sizes saturate above the limit.
+class SectionCheck {
+ public:
+  SectionCheck(const ScriptSpec& script, const ScriptLimits& limits) : m_cap(limits.max_modules + 1) {
+    const int nparts = static_cast<int>(script.parts.size());
+    for (int i = 0; i < nparts; ++i) {
+      const BodyPartSpec& p = script.parts[i];
+      auto [it, fresh] = m_part_index.emplace(p.name, i);
+      if (!fresh)
+        fail(p.loc, "duplicate body part '" + p.name + "' (first declared at " + script.parts[it->second].loc.str() + ")");
+    }
+    m_size.assign(nparts, 0);
+  }
+
+  /// Checks section `sec` (part `self`, -1 for the main section), whose uses of parts must
+  /// have been checked before: sets `use` (the part index of each node, -1 for modules) and
+  /// returns the number of modules the section expands to (at most the limit + 1).
+  std::size_t check(const BodyPartSpec& sec, int self, std::vector<int>& use) {
+    if (sec.nodes.empty()) fail(sec.loc, "expected a structure with at least one module");
+    std::unordered_map<std::string, const NodeSpec*> names;
+    std::vector<std::uint16_t> used(sec.nodes.size(), 0);
+    std::size_t total = 0;
+    use.assign(sec.nodes.size(), -1);
+    for (std::size_t i = 0; i < sec.nodes.size(); ++i) {
+      const NodeSpec& n = sec.nodes[i];
+      if (n.parent >= static_cast<int>(i) || (i > 0 && n.parent < 0) || (i == 0 && n.parent != -1))
+        fail(n.loc, "internal: node '" + n.name + "' has an invalid parent");
+      if (n.at < 0 || n.at >= kFaceCount || n.with < 0 || n.with >= kFaceCount)
+        fail(n.loc, "position out of range for '" + n.name + "': expected P0..P9");
+      if (n.is_part) {
+        auto it = m_part_index.find(n.name);
+        if (it == m_part_index.end()) fail(n.loc, "unknown body part '" + n.name + "'");
+        if (it->second == self) fail(n.loc, "body part '" + n.name + "' uses itself");
+        if (self >= 0 && it->second > self) fail(n.loc, "body part '" + n.name + "' is used before it is declared");
+        use[i] = it->second;
+        total = std::min(m_cap, total + m_size[it->second]);
+      } else {
+        auto [it, fresh] = names.emplace(n.name, &n);
+        if (!fresh) fail(n.loc, "duplicate identifier '" + n.name + "' (first at " + it->second->loc.str() + ")");
+        total = std::min(m_cap, total + 1);
+      }
+      if (n.parent >= 0) {
+        const NodeSpec& p = sec.nodes[n.parent];
+        const std::uint16_t bit = static_cast<std::uint16_t>(1u << n.at);
+        if ((used[n.parent] & bit) || (p.parent >= 0 && p.with == n.at))
+          fail(n.loc, "face P" + std::to_string(n.at) + " of '" + p.name + "' is already used");
+        used[n.parent] |= bit;
+      }
+    }
+    check_settings(sec, self, names);
+    if (self >= 0) m_size[self] = total;
+    return total;
+  }
+
+ private:
+  void check_settings(const BodyPartSpec& sec, int self,
+                      const std::unordered_map<std::string, const NodeSpec*>& names) const {
+    for (const ParamCall& c : sec.params) {
+      if (c.args.size() != arity(c.function)) fail(c.loc, "internal: wrong number of arguments");
+      if (c.target != "H" && self >= 0 && !names.count(c.target))
+        fail(c.loc, "unknown module '" + c.target + "' in body part '" + sec.name + "'" +
+                        suggest_module(c.target, [&] {
+                          std::vector<std::string> v;
+                          for (const auto& [k, node] : names) v.push_back(k);
+                          return v;
+                        }()));
+    }
+  }
+
+  const std::size_t m_cap;
+  std::unordered_map<std::string, int> m_part_index;
+  std::vector<std::size_t> m_size;  ///< modules of each part's expansion (saturated)
+};
+
+/// The last node of each part's head chain (following the non-limb children from the head).
+std::vector<int> chain_tails(const ScriptSpec& script) {
+  const int nparts = static_cast<int>(script.parts.size());
+  std::vector<int> tail(nparts, 0);
+  for (int i = 0; i < nparts; ++i) {
+    const auto& nodes = script.parts[i].nodes;
+    for (std::size_t k = 1; k < nodes.size(); ++k)
+      if (!nodes[k].is_limb && nodes[k].parent == tail[i]) tail[i] = static_cast<int>(k);
+  }
+  return tail;
+}
+
+/// The modules of the expansion, and the instance (part use) that made each.
+struct Expansion {
+  std::vector<Module> modules;
+  std::vector<int> module_instance;  ///< instance that created each module
+  std::vector<Instance> instances;   ///< [0]: the main section
+};
+
+/// Where a node attaches: a section's head takes the use site's attachment.
+struct Attachment {
+  int parent = -1;
+  Face at = kDefaultAtFace, with = kDefaultWithFace;
+  Orientation orient = Orientation::N;
+  SourceLocation where;
+};
+
+class Expander {
+ public:
+  Expander(const ScriptSpec& script, const std::vector<std::vector<int>>& resolved, std::size_t total)
+      : m_script(script), m_resolved(resolved), m_tail(chain_tails(script)), m_use_count(script.parts.size(), 0) {
+    m_x.modules.reserve(total);
+  }
+
+  /// Expansion, depth first in text order, on an explicit stack.
+  Expansion run() {
+    const int nparts = static_cast<int>(m_script.parts.size());
+    std::vector<Instance>& instances = m_x.instances;
+    instances.push_back(Instance{});
+    instances[0].node_module.assign(m_script.main.nodes.size(), -1);
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+      Instance& inst = instances[stack.back()];
+      const int inst_id = stack.back();
+      const BodyPartSpec& sec = inst.part < 0 ? m_script.main : m_script.parts[inst.part];
+      const std::vector<int>& use = m_resolved[inst.part < 0 ? nparts : inst.part];
+      if (inst.next_node >= sec.nodes.size()) {
+        stack.pop_back();
+        if (!stack.empty()) {
+          // What follows a part use (its limbs, the chain) hangs from the part's chain tail.
+          Instance& outer = instances[stack.back()];
+          outer.node_module[outer.next_node - 1] = inst.node_module[m_tail[inst.part]];
+        }
+        continue;
+      }
+      const std::size_t k = inst.next_node++;
+      const NodeSpec& n = sec.nodes[k];
+      const Attachment a = attachment(inst, n, k);
+      if (n.is_part) {
+        instances.push_back(use_of(use[k], inst_id, a));  // invalidates `inst`
+        stack.push_back(static_cast<int>(instances.size()) - 1);
+        continue;
+      }
+      add_module(n, inst_id, a);
+      instances[inst_id].node_module[k] = static_cast<int>(m_x.modules.size()) - 1;
+    }
+    return std::move(m_x);
+  }
+
+ private:
+  Attachment attachment(const Instance& inst, const NodeSpec& n, std::size_t k) const {
+    Attachment a;
+    a.at = n.at;
+    a.with = n.with;
+    a.orient = n.orient;
+    a.where = n.loc;
+    if (k == 0) {
+      a.parent = inst.attach_parent;
+      a.at = inst.attach_at;
+      a.with = inst.attach_with;
+      a.orient = inst.attach_orient;
+      if (inst.part >= 0) a.where = inst.use_loc;
+    } else {
+      a.parent = inst.node_module[n.parent];
+    }
+    return a;
+  }
+
+  /// The instance of a use of part `pi` inside instance `outer`, attached at `a`.
+  Instance use_of(int pi, int outer, const Attachment& a) {
+    Instance child;
+    child.part = pi;
+    child.parent = outer;
+    child.suffix = "__" + m_script.parts[pi].name + std::to_string(++m_use_count[pi]);
+    child.node_module.assign(m_script.parts[pi].nodes.size(), -1);
+    child.attach_parent = a.parent;
+    child.attach_at = a.at;
+    child.attach_with = a.with;
+    child.attach_orient = a.orient;
+    child.use_loc = a.where;
+    return child;
+  }
+
+  void add_module(const NodeSpec& n, int inst_id, const Attachment& a) {
+    const std::vector<Instance>& instances = m_x.instances;
+    if (a.parent >= 0) {
+      const std::uint16_t bit = static_cast<std::uint16_t>(1u << a.at);
+      if (m_used[a.parent] & bit)
+        fail(a.where, "face P" + std::to_string(a.at) + " of module '" + m_x.modules[a.parent].name + "' is already used");
+      m_used[a.parent] |= bit;
+    }
+    Module m;
+    m.name = n.name;
+    for (int i = inst_id; i > 0; i = instances[i].parent) m.name += instances[i].suffix;
+    m.parent = a.parent;
+    m.at = a.parent >= 0 ? a.at : kDefaultAtFace;
+    m.with = a.parent >= 0 ? a.with : kDefaultWithFace;
+    m.orient = a.parent >= 0 ? a.orient : Orientation::N;
+    m.loc = n.loc;
+    for (int i = inst_id; i > 0; i = instances[i].parent) m.uses.insert(m.uses.begin(), instances[i].use_loc);
+    m_x.modules.push_back(std::move(m));
+    m_used.push_back(a.parent >= 0 ? static_cast<std::uint16_t>(1u << a.with) : 0);
+    m_x.module_instance.push_back(inst_id);
+  }
+
+  const ScriptSpec& m_script;
+  const std::vector<std::vector<int>>& m_resolved;
+  const std::vector<int> m_tail;
+  std::vector<int> m_use_count;
+  std::vector<std::uint16_t> m_used;  ///< faces in use per module
+  Expansion m_x;
+};
+
+/// Names unique over the whole expansion: name -> module index.
+std::unordered_map<std::string, int> unique_names(const std::vector<Module>& modules) {
+  std::unordered_map<std::string, int> lookup;
+  for (std::size_t i = 0; i < modules.size(); ++i) {
+    auto [it, fresh] = lookup.emplace(modules[i].name, static_cast<int>(i));
+    if (!fresh)
+      fail(modules[i].loc, "module name '" + modules[i].name + "' of the expansion collides with the module at " +
+                               modules[it->second].loc.str());
+  }
+  return lookup;
+}
+
+/// Parameters: built-in < main H. < part H. (outer to inner) < part settings < main settings.
+void assign_params(const ScriptSpec& script, Expansion& x) {
+  std::vector<Module>& modules = x.modules;
+  const std::vector<Instance>& instances = x.instances;
+  const std::unordered_map<std::string, int> lookup = unique_names(modules);
+  for (const ParamCall& c : script.main.params)
+    if (c.target != "H" && !lookup.count(c.target)) {
+      std::vector<std::string> names;
+      names.reserve(modules.size());
+      for (const Module& m : modules) names.push_back(m.name);
+      fail(c.loc, "unknown module '" + c.target + "'" + suggest_module(c.target, names));
+    }
+  for (std::size_t i = 0; i < modules.size(); ++i) {
+    HingeParams p;
+    for (const ParamCall& c : script.main.params)
+      if (c.target == "H") apply(p, c);
+    std::vector<int> chain;  // instances from innermost to outermost (main excluded)
+    for (int j = x.module_instance[i]; j > 0; j = instances[j].parent) chain.push_back(j);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+      for (const ParamCall& c : script.parts[instances[*it].part].params)
+        if (c.target == "H") apply(p, c);
+    if (!chain.empty()) {
+      const Instance& inner = instances[chain.front()];
+      const std::string local = modules[i].name.substr(
+          0, modules[i].name.size() - [&] {
+            std::size_t n = 0;
+            for (int j : chain) n += instances[j].suffix.size();
+            return n;
+          }());
+      for (const ParamCall& c : script.parts[inner.part].params)
+        if (c.target == local) apply(p, c);
+    }
+    for (const ParamCall& c : script.main.params)
+      if (c.target == modules[i].name) apply(p, c);
+    const std::string bad = check_params(p);
+    if (!bad.empty()) fail(modules[i].loc, "module '" + modules[i].name + "': " + bad);
+    modules[i].params = p;
+  }
+}
+
 }  // namespace
 
 std::string check_params(const HingeParams& p) {
@@ -153,201 +414,18 @@ std::string check_params(const HingeParams& p) {
 
 RobotSpec expand(const ScriptSpec& script, const ScriptLimits& limits) {
   const int nparts = static_cast<int>(script.parts.size());
-  std::unordered_map<std::string, int> part_index;
-  for (int i = 0; i < nparts; ++i) {
-    const BodyPartSpec& p = script.parts[i];
-    auto [it, fresh] = part_index.emplace(p.name, i);
-    if (!fresh)
-      fail(p.loc, "duplicate body part '" + p.name + "' (first declared at " + script.parts[it->second].loc.str() + ")");
-  }
-
-  // Per section: names unique, part uses resolved, faces of the section's own nodes, settings
-  // naming the section's own modules, argument counts. Sizes saturate above the limit.
-  const std::size_t cap = limits.max_modules + 1;
-  std::vector<std::size_t> size(nparts, 0);
+  SectionCheck sections(script, limits);
   std::vector<std::vector<int>> resolved(nparts + 1);  // part index of each node (-1 for modules)
-  auto check_section = [&](const BodyPartSpec& sec, int self, std::vector<int>& use) -> std::size_t {
-    if (sec.nodes.empty()) fail(sec.loc, "expected a structure with at least one module");
-    std::unordered_map<std::string, const NodeSpec*> names;
-    std::vector<std::uint16_t> used(sec.nodes.size(), 0);
-    std::size_t total = 0;
-    use.assign(sec.nodes.size(), -1);
-    for (std::size_t i = 0; i < sec.nodes.size(); ++i) {
-      const NodeSpec& n = sec.nodes[i];
-      if (n.parent >= static_cast<int>(i) || (i > 0 && n.parent < 0) || (i == 0 && n.parent != -1))
-        fail(n.loc, "internal: node '" + n.name + "' has an invalid parent");
-      if (n.at < 0 || n.at >= kFaceCount || n.with < 0 || n.with >= kFaceCount)
-        fail(n.loc, "position out of range for '" + n.name + "': expected P0..P9");
-      if (n.is_part) {
-        auto it = part_index.find(n.name);
-        if (it == part_index.end()) fail(n.loc, "unknown body part '" + n.name + "'");
-        if (it->second == self) fail(n.loc, "body part '" + n.name + "' uses itself");
-        if (self >= 0 && it->second > self) fail(n.loc, "body part '" + n.name + "' is used before it is declared");
-        use[i] = it->second;
-        total = std::min(cap, total + size[it->second]);
-      } else {
-        auto [it, fresh] = names.emplace(n.name, &n);
-        if (!fresh) fail(n.loc, "duplicate identifier '" + n.name + "' (first at " + it->second->loc.str() + ")");
-        total = std::min(cap, total + 1);
-      }
-      if (n.parent >= 0) {
-        const NodeSpec& p = sec.nodes[n.parent];
-        const std::uint16_t bit = static_cast<std::uint16_t>(1u << n.at);
-        if ((used[n.parent] & bit) || (p.parent >= 0 && p.with == n.at))
-          fail(n.loc, "face P" + std::to_string(n.at) + " of '" + p.name + "' is already used");
-        used[n.parent] |= bit;
-      }
-    }
-    for (const ParamCall& c : sec.params) {
-      if (c.args.size() != arity(c.function)) fail(c.loc, "internal: wrong number of arguments");
-      if (c.target != "H" && self >= 0 && !names.count(c.target))
-        fail(c.loc, "unknown module '" + c.target + "' in body part '" + sec.name + "'" +
-                        suggest_module(c.target, [&] {
-                          std::vector<std::string> v;
-                          for (const auto& [k, node] : names) v.push_back(k);
-                          return v;
-                        }()));
-    }
-    return total;
-  };
-  for (int i = 0; i < nparts; ++i) size[i] = check_section(script.parts[i], i, resolved[i]);
-  const std::size_t total = check_section(script.main, -1, resolved[nparts]);
+  for (int i = 0; i < nparts; ++i) sections.check(script.parts[i], i, resolved[i]);
+  const std::size_t total = sections.check(script.main, -1, resolved[nparts]);
   if (total > limits.max_modules)
     fail(script.main.loc, "the robot expands to more than " + std::to_string(limits.max_modules) +
                               " modules (the limit); body parts used too often?");
-
-  // The last node of each part's head chain (following the non-limb children from the head).
-  std::vector<int> tail(nparts, 0);
-  for (int i = 0; i < nparts; ++i) {
-    const auto& nodes = script.parts[i].nodes;
-    for (std::size_t k = 1; k < nodes.size(); ++k)
-      if (!nodes[k].is_limb && nodes[k].parent == tail[i]) tail[i] = static_cast<int>(k);
-  }
-
-  // Expansion, depth first in text order, on an explicit stack.
-  std::vector<Module> modules;
-  modules.reserve(total);
-  std::vector<std::uint16_t> used;          // faces in use per module
-  std::vector<int> module_instance;         // instance that created each module
-  std::vector<Instance> instances;
-  std::vector<int> use_count(nparts, 0);
-  instances.push_back(Instance{});
-  instances[0].node_module.assign(script.main.nodes.size(), -1);
-  std::vector<int> stack{0};
-  while (!stack.empty()) {
-    Instance& inst = instances[stack.back()];
-    const int inst_id = stack.back();
-    const BodyPartSpec& sec = inst.part < 0 ? script.main : script.parts[inst.part];
-    const std::vector<int>& use = resolved[inst.part < 0 ? nparts : inst.part];
-    if (inst.next_node >= sec.nodes.size()) {
-      stack.pop_back();
-      if (!stack.empty()) {
-        // What follows a part use (its limbs, the chain) hangs from the part's chain tail.
-        Instance& outer = instances[stack.back()];
-        outer.node_module[outer.next_node - 1] = inst.node_module[tail[inst.part]];
-      }
-      continue;
-    }
-    const std::size_t k = inst.next_node++;
-    const NodeSpec& n = sec.nodes[k];
-    // Where this node attaches: a section's head takes the use site's attachment.
-    int parent = -1;
-    Face at = n.at, with = n.with;
-    Orientation orient = n.orient;
-    SourceLocation where = n.loc;
-    if (k == 0) {
-      parent = inst.attach_parent;
-      at = inst.attach_at;
-      with = inst.attach_with;
-      orient = inst.attach_orient;
-      if (inst.part >= 0) where = inst.use_loc;
-    } else {
-      parent = inst.node_module[n.parent];
-    }
-    if (n.is_part) {
-      const int pi = use[k];
-      Instance child;
-      child.part = pi;
-      child.parent = inst_id;
-      child.suffix = "__" + script.parts[pi].name + std::to_string(++use_count[pi]);
-      child.node_module.assign(script.parts[pi].nodes.size(), -1);
-      child.attach_parent = parent;
-      child.attach_at = at;
-      child.attach_with = with;
-      child.attach_orient = orient;
-      child.use_loc = where;
-      instances.push_back(std::move(child));  // invalidates `inst`
-      stack.push_back(static_cast<int>(instances.size()) - 1);
-      continue;
-    }
-    if (parent >= 0) {
-      const std::uint16_t bit = static_cast<std::uint16_t>(1u << at);
-      if (used[parent] & bit)
-        fail(where, "face P" + std::to_string(at) + " of module '" + modules[parent].name + "' is already used");
-      used[parent] |= bit;
-    }
-    Module m;
-    m.name = n.name;
-    for (int i = inst_id; i > 0; i = instances[i].parent) m.name += instances[i].suffix;
-    m.parent = parent;
-    m.at = parent >= 0 ? at : kDefaultAtFace;
-    m.with = parent >= 0 ? with : kDefaultWithFace;
-    m.orient = parent >= 0 ? orient : Orientation::N;
-    m.loc = n.loc;
-    for (int i = inst_id; i > 0; i = instances[i].parent) m.uses.insert(m.uses.begin(), instances[i].use_loc);
-    modules.push_back(std::move(m));
-    used.push_back(parent >= 0 ? static_cast<std::uint16_t>(1u << with) : 0);
-    module_instance.push_back(inst_id);
-    inst.node_module[k] = static_cast<int>(modules.size()) - 1;
-  }
-
-  // Names unique over the whole expansion.
-  std::unordered_map<std::string, int> lookup;
-  for (std::size_t i = 0; i < modules.size(); ++i) {
-    auto [it, fresh] = lookup.emplace(modules[i].name, static_cast<int>(i));
-    if (!fresh)
-      fail(modules[i].loc, "module name '" + modules[i].name + "' of the expansion collides with the module at " +
-                               modules[it->second].loc.str());
-  }
-
-  // Parameters: built-in < main H. < part H. (outer to inner) < part settings < main settings.
-  for (const ParamCall& c : script.main.params)
-    if (c.target != "H" && !lookup.count(c.target)) {
-      std::vector<std::string> names;
-      names.reserve(modules.size());
-      for (const Module& m : modules) names.push_back(m.name);
-      fail(c.loc, "unknown module '" + c.target + "'" + suggest_module(c.target, names));
-    }
-  for (std::size_t i = 0; i < modules.size(); ++i) {
-    HingeParams p;
-    for (const ParamCall& c : script.main.params)
-      if (c.target == "H") apply(p, c);
-    std::vector<int> chain;  // instances from innermost to outermost (main excluded)
-    for (int j = module_instance[i]; j > 0; j = instances[j].parent) chain.push_back(j);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
-      for (const ParamCall& c : script.parts[instances[*it].part].params)
-        if (c.target == "H") apply(p, c);
-    if (!chain.empty()) {
-      const Instance& inner = instances[chain.front()];
-      const std::string local = modules[i].name.substr(
-          0, modules[i].name.size() - [&] {
-            std::size_t n = 0;
-            for (int j : chain) n += instances[j].suffix.size();
-            return n;
-          }());
-      for (const ParamCall& c : script.parts[inner.part].params)
-        if (c.target == local) apply(p, c);
-    }
-    for (const ParamCall& c : script.main.params)
-      if (c.target == modules[i].name) apply(p, c);
-    const std::string bad = check_params(p);
-    if (!bad.empty()) fail(modules[i].loc, "module '" + modules[i].name + "': " + bad);
-    modules[i].params = p;
-  }
-
+  Expansion x = Expander(script, resolved, total).run();
+  assign_params(script, x);
   std::array<double, 3> orientation{0, 0, 0};
   if (script.head_orientation_deg) orientation = *script.head_orientation_deg;
-  RobotSpec robot = RobotSpec::from_modules(std::move(modules), orientation);
+  RobotSpec robot = RobotSpec::from_modules(std::move(x.modules), orientation);
   if (script.controller) robot.set_controller(*script.controller);
   return robot;
 }
