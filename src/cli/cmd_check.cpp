@@ -53,6 +53,103 @@ std::string human(double v) {
   return o.str();
 }
 
+/// What adam check found out about a robot.
+struct CheckResult {
+  std::string name;  ///< the input's name
+  const ScriptSpec& script;
+  const RobotSpec& robot;
+  const GeometryCheck& geo;
+  const std::optional<SweepReport>& swept;
+  const std::optional<SimModel>& model;  ///< the rigid bodies and joints as simulated (none: a hinge no engine builds)
+};
+
+void print_check_json(const CheckResult& c) {
+  const RobotSpec& robot = c.robot;
+  nlohmann::json out = geometry_json(robot, c.geo);
+  out["file"] = c.name;
+  if (!c.geo.validation.valid) {
+    try {
+      throw_if_invalid(robot, c.geo.validation);
+    } catch (const ValidationError& e) {
+      out["error"] = error_json(e.message(), &e, c.name)["error"];
+    }
+  }
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const ScriptWarning& w : robot_warnings(robot)) {
+    nlohmann::json j = {{"module", w.module}, {"message", w.message}};
+    if (w.loc.known()) j["line"] = w.loc.line, j["column"] = w.loc.column;
+    warnings.push_back(j);
+  }
+  if (!warnings.empty()) out["warnings"] = warnings;
+  out["body_parts"] = c.script.parts.size();
+  out["controller"] = controller_name(robot.controller());
+  if (c.model) {
+    out["bodies"] = c.model->bodies.size();
+    out["joints"] = c.model->joints.size();
+    out["mass_kg"] = c.model->total_mass_kg;
+  }
+  nlohmann::json mods = nlohmann::json::array();
+  for (std::size_t i = 0; i < robot.size(); ++i) mods.push_back(module_json(robot, i));
+  out["module_list"] = mods;
+  if (c.swept) out["sweep"] = sweep_json(robot, *c.swept);
+  print_json(out);
+}
+
+/// --modules: every module, indented by its depth, with its attachment and kind.
+void print_module_list(const RobotSpec& robot) {
+  for (std::size_t i = 0; i < robot.size(); ++i) {
+    const Module& m = robot[i];
+    std::cout << "  " << std::string(2 * robot.depth(static_cast<int>(i)), ' ') << m.name << "  "
+              << kind_of(m.params);
+    if (m.parent >= 0)
+      std::cout << "  at P" << m.at << " of " << robot[m.parent].name << " with P" << m.with << " "
+                << orientation_name(m.orient);
+    if (m.params.init_angle_deg != 0) std::cout << "  initAngle " << human(m.params.init_angle_deg);
+    std::cout << "\n";
+  }
+}
+
+void print_check_text(const CheckResult& c, bool list) {
+  const RobotSpec& robot = c.robot;
+  const GeometryCheck& geo = c.geo;
+  int powered = 0, elastic = 0;
+  for (const Module& m : robot.modules()) {
+    if (m.params.powered)
+      ++powered;
+    else if (m.params.soft)
+      ++elastic;
+  }
+  const Descriptors& d = geo.descriptors;
+  std::cout << c.name << ": " << (geo.validation.valid ? "valid" : "INVALID") << ", " << robot.size()
+            << " modules (" << powered << " powered, " << elastic << " elastic, "
+            << robot.size() - powered - elastic << " rigid), " << c.script.parts.size() << " body parts";
+  if (c.model) std::cout << ", " << c.model->bodies.size() << " rigid bodies as simulated and exported";
+  if (robot.controller() != ControllerKind::Sine)
+    std::cout << ", controller " << controller_name(robot.controller()) << " (docs/controllers.md)";
+  std::cout << "\n";
+  if (!geo.validation.valid) std::cout << "  " << validation_message(robot, geo.validation) << "\n";
+  std::cout << "  tree depth " << d.tree_depth << ", " << d.limbs << " limbs, mass " << human(d.total_mass_kg)
+            << " kg, extents " << human(d.extents().x()) << " x " << human(d.extents().y()) << " x "
+            << human(d.extents().z()) << " m\n"
+            << "  convex hull " << human(d.hull_volume_m3) << " m^3, footprint "
+            << human(d.footprint_area_m2) << " m^2, centre of mass "
+            << (d.com_inside_footprint ? "inside" : "outside") << " the footprint (margin "
+            << human(d.stability_margin_m) << " m)\n";
+  if (c.swept) {
+    std::cout << "  hinge sweep: " << c.swept->hinges.size() << " jointed hinges, "
+              << (c.swept->collision_free ? "no motion collides" : "some motions collide") << "\n";
+    for (const HingeSweep& h : c.swept->hinges) {
+      if (h.collisions.empty()) continue;
+      const SweepCollision& sc = h.collisions.front();
+      std::cout << "    " << robot[h.module].name << " (" << human(h.lo_deg) << ".."
+                << human(h.hi_deg) << " deg): " << h.collisions.size() << " collisions, first at "
+                << human(sc.angle_deg) << " deg between '" << robot[sc.module_a].name << "' and '"
+                << robot[sc.module_b].name << "'\n";
+    }
+  }
+  if (list) print_module_list(robot);
+}
+
 }  // namespace
 
 int run_check(int argc, char** argv) {
@@ -121,84 +218,12 @@ int run_check(int argc, char** argv) {
     } catch (const std::invalid_argument&) {
       // A hinge ODE could not simulate (e.g. a stop outside (-180, 180)): no model to count.
     }
+    const CheckResult c{name, script, robot, geo, swept, model};
     if (json) {
-      nlohmann::json out = geometry_json(robot, geo);
-      out["file"] = name;
-      if (!geo.validation.valid) {
-        try {
-          throw_if_invalid(robot, geo.validation);
-        } catch (const ValidationError& e) {
-          out["error"] = error_json(e.message(), &e, name)["error"];
-        }
-      }
-      nlohmann::json warnings = nlohmann::json::array();
-      for (const ScriptWarning& w : robot_warnings(robot)) {
-        nlohmann::json j = {{"module", w.module}, {"message", w.message}};
-        if (w.loc.known()) j["line"] = w.loc.line, j["column"] = w.loc.column;
-        warnings.push_back(j);
-      }
-      if (!warnings.empty()) out["warnings"] = warnings;
-      out["body_parts"] = script.parts.size();
-      out["controller"] = controller_name(robot.controller());
-      if (model) {
-        out["bodies"] = model->bodies.size();
-        out["joints"] = model->joints.size();
-        out["mass_kg"] = model->total_mass_kg;
-      }
-      nlohmann::json mods = nlohmann::json::array();
-      for (std::size_t i = 0; i < robot.size(); ++i) mods.push_back(module_json(robot, i));
-      out["module_list"] = mods;
-      if (swept) out["sweep"] = sweep_json(robot, *swept);
-      print_json(out);
+      print_check_json(c);
       return rc;
     }
-    int powered = 0, elastic = 0;
-    for (const Module& m : robot.modules()) {
-      if (m.params.powered)
-        ++powered;
-      else if (m.params.soft)
-        ++elastic;
-    }
-    const Descriptors& d = geo.descriptors;
-    std::cout << name << ": " << (geo.validation.valid ? "valid" : "INVALID") << ", " << robot.size()
-              << " modules (" << powered << " powered, " << elastic << " elastic, "
-              << robot.size() - powered - elastic << " rigid), " << script.parts.size() << " body parts";
-    if (model) std::cout << ", " << model->bodies.size() << " rigid bodies as simulated and exported";
-    if (robot.controller() != ControllerKind::Sine)
-      std::cout << ", controller " << controller_name(robot.controller()) << " (docs/controllers.md)";
-    std::cout << "\n";
-    if (!geo.validation.valid) std::cout << "  " << validation_message(robot, geo.validation) << "\n";
-    std::cout << "  tree depth " << d.tree_depth << ", " << d.limbs << " limbs, mass " << human(d.total_mass_kg)
-              << " kg, extents " << human(d.extents().x()) << " x " << human(d.extents().y()) << " x "
-              << human(d.extents().z()) << " m\n"
-              << "  convex hull " << human(d.hull_volume_m3) << " m^3, footprint "
-              << human(d.footprint_area_m2) << " m^2, centre of mass "
-              << (d.com_inside_footprint ? "inside" : "outside") << " the footprint (margin "
-              << human(d.stability_margin_m) << " m)\n";
-    if (swept) {
-      std::cout << "  hinge sweep: " << swept->hinges.size() << " jointed hinges, "
-                << (swept->collision_free ? "no motion collides" : "some motions collide") << "\n";
-      for (const HingeSweep& h : swept->hinges) {
-        if (h.collisions.empty()) continue;
-        const SweepCollision& c = h.collisions.front();
-        std::cout << "    " << robot[h.module].name << " (" << human(h.lo_deg) << ".."
-                  << human(h.hi_deg) << " deg): " << h.collisions.size() << " collisions, first at "
-                  << human(c.angle_deg) << " deg between '" << robot[c.module_a].name << "' and '"
-                  << robot[c.module_b].name << "'\n";
-      }
-    }
-    if (list) {
-      for (std::size_t i = 0; i < robot.size(); ++i) {
-        const Module& m = robot[i];
-        std::cout << "  " << std::string(2 * robot.depth(static_cast<int>(i)), ' ') << m.name << "  "
-                  << kind_of(m.params);
-        if (m.parent >= 0)
-          std::cout << "  at P" << m.at << " of " << robot[m.parent].name << " with P" << m.with << " "
-                    << orientation_name(m.orient);
-        if (m.params.init_angle_deg != 0) std::cout << "  initAngle " << human(m.params.init_angle_deg);
-        std::cout << "\n";
-      }
-    }
+    print_check_text(c, list);
     if (!geo.validation.valid) throw_if_invalid(robot, geo.validation);
     return rc;
   }, json);
