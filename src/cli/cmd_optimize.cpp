@@ -67,15 +67,6 @@ void refuse_existing(const std::string& path, bool force) {
     throw std::invalid_argument(path + " exists; pass --force to overwrite it");
 }
 
-/// "a,b,,c" of --modules -> {"a", "b", "c"}.
-std::vector<std::string> module_list(const std::string& modules) {
-  std::vector<std::string> names;
-  std::stringstream ss(modules);
-  for (std::string m; std::getline(ss, m, ',');)
-    if (!m.empty()) names.push_back(m);
-  return names;
-}
-
 /// The command line of adam optimize.
 struct OptimizeFlags {
   std::string file, params = "phase", modules, out_path, trace_path;
@@ -121,8 +112,7 @@ void add_optimize_options(CLI::App& app, OptimizeFlags& f) {
   app.add_option("--threads,--workers", f.threads,
                  "threads (0: all cores; --workers: alias): the restarts run in parallel, and when there are fewer "
                  "restarts than threads, each evaluation's trials too; results do not depend on it")
-      ->check(CLI::Range(0, 4096))
-      ->capture_default_str();
+      ->check(CLI::Range(0, 4096))->capture_default_str();
   app.add_option("--restarts", f.restarts,
                  "independent refinements: the first from the robot, the others from random points (seeds S+k); "
                  "the best wins")->check(CLI::Range(1, 100000))->capture_default_str();
@@ -294,24 +284,25 @@ struct Outcome {
 void print_json_summary(const OptimizeFlags& f, const RobotSpec& robot, const ParameterMap& map, const Outcome& o) {
   const RefineOptions& ro = f.ro;
   const RefineResult& r = o.r;
-  nlohmann::json j = {{"file", f.file},
-                      {"out", f.out_path},
-                      {"algorithm", ro.algorithm},
-                      {"seed", ro.seed},
-                      {"params", f.params},
-                      {"values", map.dimension()},
-                      {"evaluations", r.evaluations},
-                      {"simulations", static_cast<long long>(r.evaluations) * ro.simulation.trials},
-                      {"wall_time_s", o.wall_s},
-                      {"threads", o.cores},
-                      {"fitness", default_fitness(ro.simulation)},
-                      {"score_unit", "m"},
-                      {"start_score_m", r.start_fitness},
+  // In the order print_json prints them (nlohmann::json sorts keys).
+  nlohmann::json j = {{"algorithm", ro.algorithm},
                       {"best_score_m", r.best_fitness},
+                      {"evaluations", r.evaluations},
+                      {"file", f.file},
+                      {"fitness", default_fitness(ro.simulation)},
                       {"held_out_median_m", o.held_median},
                       {"held_out_trials", 8},
+                      {"interrupted", o.interrupted},
+                      {"out", f.out_path},
+                      {"params", f.params},
+                      {"score_unit", "m"},
+                      {"seed", ro.seed},
+                      {"simulations", static_cast<long long>(r.evaluations) * ro.simulation.trials},
+                      {"start_score_m", r.start_fitness},
                       {"status", r.status},
-                      {"interrupted", o.interrupted}};
+                      {"threads", o.cores},
+                      {"values", map.dimension()},
+                      {"wall_time_s", o.wall_s}};
   if (!f.trace_path.empty()) j["trace"] = f.trace_path;
   if (map.reference_module() >= 0) j["reference_phase_module"] = robot[map.reference_module()].name;
   print_json(j);
@@ -348,7 +339,10 @@ int optimize(OptimizeFlags& f, CLI::App& app, MpiCommand* mpi, mpi::Handlers& ha
   const RobotSpec robot = expand(script);
   // Every command that scores a robot validates it first (an intersecting robot is no robot).
   require_valid_robot(robot, ro.simulation.cube_size_m);
-  const std::vector<std::string> names = module_list(f.modules);
+  std::vector<std::string> names;
+  std::stringstream ss(f.modules);
+  for (std::string m; std::getline(ss, m, ',');)
+    if (!m.empty()) names.push_back(m);
   const ParameterMap map(robot, parse_tuned_params(f.params), names);
   // Before any evaluation: a folder that is not there would lose the whole run at the end.
   if (!f.out_path.empty()) refuse_existing(f.out_path, f.force), check_output_file("--out", f.out_path);

@@ -212,14 +212,20 @@ int simulate_file(SimulateFlags& f, CLI::App& app) {
   return r.valid ? kExitOk : kExitFailure;
 }
 
+/// The command line into `f`: -1 to go on, else the exit code (--help, a usage error).
+int parse_simulate(CLI::App& app, SimulateFlags& f, int argc, char** argv) {
+  add_simulate_options(app, f);
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  if (const std::string error = check_record(f); !error.empty()) return report_error(f.json, error, kExitUsage);
+  return -1;
+}
+
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
   CLI::App app{"Evaluate an Adam robot in ODE as evolve scores it and report its fitness.", "adam simulate"};
   SimulateFlags f;
-  add_simulate_options(app, f);
-  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  if (const std::string error = check_record(f); !error.empty()) return report_error(f.json, error, kExitUsage);
+  if (const int rc = parse_simulate(app, f, argc, argv); rc >= 0) return rc;
   return guarded("simulate", [&] { return simulate_file(f, app); }, f.json);
 }
 
