@@ -341,12 +341,12 @@ GeneMask GeneMask::parameters_only(const std::string& list) {
     if (found < 0) {
       std::string all;
       for (int k = 0; k < kMaskFields; ++k) all += (k ? ", " : "") + std::string(kMaskNames[k]);
-      throw std::invalid_argument("--evolve: unknown parameter '" + item + "', expected one of " + all);
+      throw std::invalid_argument("unknown parameter '" + item + "', expected one of " + all);
     }
     *mask_field(m, found) = true;
     ++n;
   }
-  if (n == 0) throw std::invalid_argument("--evolve: expected at least one parameter name, got '" + list + "'");
+  if (n == 0) throw std::invalid_argument("expected at least one parameter name, got '" + list + "'");
   return m;
 }
 

@@ -57,7 +57,7 @@ const char* to_string(InvalidPolicy p) { return p == InvalidPolicy::Random ? "ra
 InvalidPolicy parse_invalid_policy(const std::string& s) {
   if (s == "random") return InvalidPolicy::Random;
   if (s == "retry") return InvalidPolicy::Retry;
-  throw std::invalid_argument("--invalid: expected random or retry, got '" + s + "'");
+  throw std::invalid_argument("invalid policy: expected random or retry, got '" + s + "'");
 }
 
 RobotProblem::RobotProblem(GeometryGate gate, BatchEvaluator evaluator, const FitnessFunction& fitness)

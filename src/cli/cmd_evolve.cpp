@@ -276,7 +276,11 @@ void complete_new_run(EvolveFlags& f, const CLI::App& app) {
     if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())
       throw std::invalid_argument(o->get_name() + " needs --refine ALGO");
   if (!f.evolve.empty()) {
-    s.ga.operators.mask = GeneMask::parameters_only(f.evolve);
+    try {
+      s.ga.operators.mask = GeneMask::parameters_only(f.evolve);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--evolve: " + std::string(e.what()));  // the library names no flag
+    }
     if (f.from.empty()) throw std::invalid_argument("--evolve freezes the structure of a robot: give it with --from FILE");
   }
   if (!f.controller.empty()) {
@@ -436,7 +440,7 @@ void print_text_summary(const RunResult& r, const Summary& m) {
             << std::fixed << std::setprecision(1) << r.total_wall_s << " s)\n";
   std::cout.unsetf(std::ios::floatfield);
   if (!std::isnan(m.held))
-    std::cout << "held-out median " << sig(m.held, 4) << " " << m.unit << " (the best robot on 8 trials it was not "
+    std::cout << "held-out median " << sig(m.held, 4) << " " << m.unit << " (the best robot on " << kHeldOutTrials << " trials it was not "
               << "selected on)\n";
   if (!r.interrupted && !r.rows.empty())
     std::cout << "archive: " << pop.archive.size() << " cells filled (" << sig(100 * r.rows.back().coverage, 3)

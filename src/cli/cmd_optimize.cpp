@@ -317,7 +317,7 @@ int report_outcome(const OptimizeFlags& f, const RobotSpec& robot, const Paramet
             << (r.evaluations == 1 ? "" : "s") << " (" << static_cast<long long>(r.evaluations) * ro.simulation.trials
             << " simulation" << (r.evaluations * ro.simulation.trials == 1 ? "" : "s") << "), " << sig(o.wall_s, 3)
             << " s: fitness " << sig(r.start_fitness, 4) << " -> " << sig(r.best_fitness, 4) << " m (" << r.status
-            << "); held-out median " << sig(o.held_median, 4) << " m over 8 trials";
+            << "); held-out median " << sig(o.held_median, 4) << " m over " << kHeldOutTrials << " trials";
   if (map.reference_module() >= 0) std::cerr << "; reference phase: " << robot[map.reference_module()].name;
   std::cerr << "\n";
   if (o.interrupted) {
