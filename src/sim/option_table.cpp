@@ -28,9 +28,9 @@ int code_of(Enum e) {
   return static_cast<int>(e);
 }
 
-std::vector<OptionField> make_table() {
-  // Keys and flags as run folders and scripts since the first release spell them. The order
-  // is that of the checks and of `adam simulate` command lines (flags first).
+// Keys and flags as run folders and scripts since the first release spell them. The order
+// is that of the checks and of `adam simulate` command lines: the fields with a flag first.
+std::vector<OptionField> fields_with_flags() {
   return {
       {.key = "time_s", .concern = "protocol", .real = &O::time_s, .lo = 0, .finite = true,
        .expected = "a finite time >= 0", .cli = OptionCli::Shared, .flag = "--time",
@@ -138,7 +138,13 @@ std::vector<OptionField> make_table() {
        .cli = OptionCli::Shared, .flag = "--max-energy-gain",
        .help = "energy guard: a trial is invalid once the robot has more energy than its motors gave it, by this "
                "share of their positive work (plus 0.05 M g s); inf: off"},
-      // Fields without a flag.
+      {.key = "record_rate_hz", .concern = "recording", .real = &O::record_rate_hz, .lo = 0, .finite = true,
+       .expected = "a finite rate >= 0", .saved = false, .cli = OptionCli::Own, .flag = "--rate"},
+  };
+}
+
+std::vector<OptionField> fields_without_flags() {
+  return {
       {.key = "quick_sor_w", .concern = "solver", .real = &O::quick_sor_w, .lo = 0, .hi = 2, .lo_open = true,
        .hi_open = true, .expected = "a value in (0, 2)"},
       {.key = "rng_seed", .concern = "solver", .type = OptionType::Seed, .seed = &O::rng_seed},
@@ -177,8 +183,6 @@ std::vector<OptionField> make_table() {
        .expected = "a finite height >= 0", .before = "0.0"},
       // Checked with the terrain (check_options): a height only rough and steps need.
       {.key = "terrain_height_m", .concern = "task", .real = &O::terrain_height_m, .saved = false},
-      {.key = "record_rate_hz", .concern = "recording", .real = &O::record_rate_hz, .lo = 0, .finite = true,
-       .expected = "a finite rate >= 0", .saved = false, .cli = OptionCli::Own, .flag = "--rate"},
       {.key = "audit", .concern = "recording", .type = OptionType::Switch, .on = &O::audit, .saved = false},
   };
 }
@@ -212,7 +216,11 @@ bool read_choice(const OptionField& f, SimulationOptions& o, const std::string& 
 }  // namespace
 
 const std::vector<OptionField>& option_fields() {
-  static const std::vector<OptionField> kTable = make_table();
+  static const std::vector<OptionField> kTable = [] {
+    std::vector<OptionField> t = fields_with_flags();
+    for (OptionField& f : fields_without_flags()) t.push_back(std::move(f));
+    return t;
+  }();
   return kTable;
 }
 
