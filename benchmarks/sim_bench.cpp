@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "adam/controller.hpp"
-#include "sim_measure.hpp"
+#include "adam/sim_measure.hpp"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "adam/script.hpp"
-#include "sim_measure.hpp"
+#include "adam/sim_measure.hpp"
 
 namespace {
 

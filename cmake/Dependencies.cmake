@@ -29,8 +29,7 @@ add_library(adam_mujoco INTERFACE IMPORTED)
 target_include_directories(adam_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(adam_mujoco INTERFACE ${MUJOCO_LIBRARY})
 
-# --- Benchmarks only: pagmo2, whose CMA-ES is the peer of the refinement suite ------------
-# (benchmarks/suite.cpp, `adam bench suite`). Nothing outside benchmarks/ links it.
-if(ADAM_BUILD_BENCHMARKS)
-  find_package(pagmo REQUIRED)                              # libpagmo-dev (2.18)
-endif()
+# --- pagmo2, whose CMA-ES is the peer of the refinement suite -----------------------------
+# (optim/suite, `adam bench suite`; the `adam` binary links it, and through it TBB and
+# Boost.Serialization). Only adam_suite links it.
+find_package(pagmo REQUIRED)                                # libpagmo-dev (2.18)

@@ -20,4 +20,5 @@ add_library(adam_optim
 target_include_directories(adam_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adam_optim PUBLIC adam_sim adam_geometry PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json)
-add_subdirectory(mpi)  # adam_mpi: evaluation over MPI (issue 8)
+add_subdirectory(mpi)    # adam_mpi: evaluation over MPI (issue 8)
+add_subdirectory(suite)  # adam_suite: the refinement suite of `adam bench suite`

@@ -45,10 +45,10 @@ add_test(NAME cli_long_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_long
 add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_export_test.sh $<TARGET_FILE:adam>
                                  ${PROJECT_SOURCE_DIR}/data)
 # adam bench suite's held-out scores and statistics, recomputed by scipy from runs.csv
-# (benchmarks/suite_recompute.py; Debian's python3 with python3-scipy, installed by setup.sh).
+# (optim/suite/suite_recompute.py; Debian's python3 with python3-scipy, installed by setup.sh).
 find_program(ADAM_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME cli_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_suite_test.sh $<TARGET_FILE:adam>
-                                ${PROJECT_SOURCE_DIR}/data ${ADAM_SCIPY_PYTHON} ${PROJECT_SOURCE_DIR}/benchmarks/suite_recompute.py)
+                                ${PROJECT_SOURCE_DIR}/data ${ADAM_SCIPY_PYTHON} ${PROJECT_SOURCE_DIR}/optim/suite/suite_recompute.py)
 # papers/quality-diversity/figures.py: the study's SVG figures from the pilot's runs, well-formed,
 # one series per method (standard library only; no build of adam needed, ~2 s).
 add_test(NAME papers_qd_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/papers/qd_figures_test.sh ${ADAM_SCIPY_PYTHON}
@@ -114,6 +114,21 @@ target_link_libraries(adam_optim_tests PRIVATE adam_optim adam_sim adam_core GTe
 target_compile_definitions(adam_optim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_include_directories(adam_optim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/optim)
 gtest_discover_tests(adam_optim_tests DISCOVERY_TIMEOUT 60)
+
+# adam_sim_measure (src/sim/measure): the raw-ODE anchor of `adam bench sim` repeats a run
+# exactly; `adam bench accuracy`'s rows on worm5, a short window.
+add_executable(adam_sim_measure_tests sim/sim_measure_test.cpp)
+target_link_libraries(adam_sim_measure_tests PRIVATE adam_sim_measure adam_sim adam_core GTest::gtest_main)
+gtest_discover_tests(adam_sim_measure_tests DISCOVERY_TIMEOUT 60)
+add_executable(adam_accuracy_tests sim/accuracy_test.cpp)
+target_link_libraries(adam_accuracy_tests PRIVATE adam_sim_measure adam_sim adam_core GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+gtest_discover_tests(adam_accuracy_tests DISCOVERY_TIMEOUT 60)
+
+# adam_suite (optim/suite): the suite's statistics against values computed with scipy 1.10.
+add_executable(adam_suite_stats_tests suite/suite_stats_test.cpp)
+target_link_libraries(adam_suite_stats_tests PRIVATE adam_suite GTest::gtest_main)
+gtest_discover_tests(adam_suite_stats_tests DISCOVERY_TIMEOUT 60)
 
 # ---- Hardening (issue 9; docs/reliability.md): soak, crash safety, fault injection -------
 # adam_soak builds, validates and briefly simulates random robots; `soak` (a million robots,

@@ -21,7 +21,7 @@ import sys
 import numpy as np
 from scipy.stats import mannwhitneyu
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "optim", "suite"))
 from suite_recompute import holm  # noqa: E402  (the suite's Holm, one definition)
 
 MOVE_M = 2.0  # a robot that moves less than 2 cube edges in 10 s "cannot move"

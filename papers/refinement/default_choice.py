@@ -8,7 +8,7 @@ usage: default_choice.py RESULTS_DIR [A [B [BUDGET]]]
 
 Only complete tasks are compared, as table.md tables them (every method with every seed; a
 stopped suite's half-run task is named and skipped), so Holm's family is table.md's tasks.
-Needs scipy; reads runs.csv with benchmarks/suite_recompute.py's reader.
+Needs scipy; reads runs.csv with optim/suite/suite_recompute.py's reader.
 """
 import csv
 import os
@@ -17,7 +17,7 @@ import sys
 import numpy as np
 from scipy.stats import mannwhitneyu
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "optim", "suite"))
 from suite_recompute import holm, read_runs, task_runs  # noqa: E402  (the suite's own recomputation)
 
 

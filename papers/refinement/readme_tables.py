@@ -17,7 +17,7 @@ import sys
 
 from scipy.stats import mannwhitneyu
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "benchmarks"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "optim", "suite"))
 from suite_recompute import holm  # noqa: E402  (the suite's Holm)
 
 PEER = "pagmo_cmaes"

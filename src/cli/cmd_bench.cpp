@@ -1,23 +1,87 @@
 // adam bench sim [--json] [--steps N] [--repeats R]: simulation throughput of Adam against
-// raw ODE and MuJoCo on the benchmark robots (the measuring code is benchmarks/sim_measure).
-// adam bench accuracy [--json] [--time T] [--trials K] [--svg FILE]: error against cost of
-// the engine configurations (benchmarks/accuracy).
+// raw ODE and MuJoCo on the benchmark robots (the measuring code is adam_sim_measure in
+// src/sim/measure, adam/sim_measure.hpp). adam bench accuracy [--json] [--time T] [--trials K]
+// [--svg FILE]: error against cost of the engine configurations (adam/accuracy.hpp).
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "adam/accuracy.hpp"
 #include "adam/parallel.hpp"
+#include "adam/sim_measure.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
-#if ADAM_HAVE_SIM_MEASURE
-#include "accuracy.hpp"
-#include "sim_measure.hpp"
-#endif
 
 namespace adam::cli {
+namespace {
+
+/// The flags of `bench accuracy`.
+struct AccuracyFlags {
+  double time_s = 0.5;
+  int trials = 4;
+  int threads = 2;
+  std::string svg;
+};
+
+/// Runs `fn` and, with --json, turns what it throws into the error object on standard output.
+template <class Fn>
+int json_guarded(bool json, const std::function<int(const std::string&, int)>& json_error, Fn&& fn) {
+  if (!json) {
+    fn();
+    return kExitOk;
+  }
+  try {
+    fn();
+  } catch (const std::invalid_argument& e) {
+    return json_error(e.what(), kExitUsage);
+  } catch (const std::exception& e) {
+    return json_error(e.what(), kExitFailure);
+  }
+  return kExitOk;
+}
+
+int bench_accuracy(bool json, const AccuracyFlags& a, const std::function<int(const std::string&, int)>& json_error) {
+  return guarded("bench accuracy", [&] {
+    bench::AccuracyReport report;
+    auto measure = [&] {
+      // A folder that is not there would lose minutes of measurement at the end: refuse it first.
+      if (!a.svg.empty()) check_output_file("--svg", a.svg);
+      std::vector<std::string> notes;
+      const auto robots = bench::accuracy_robots(&notes);
+      for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";
+      const int threads = thread_count(a.threads);
+      // The first robot's line comes after a minute or so: say what runs meanwhile.
+      std::cerr << "adam bench accuracy: " << robots.size() << " robots x " << bench::accuracy_configs().size()
+                << " configurations, " << a.trials << " trials of " << a.time_s << " s each, on " << threads
+                << " thread" << (threads == 1 ? "" : "s") << "; a line per robot as it finishes (1-2 minutes in all at "
+                << "the defaults on 2 cores)\n";
+      report = bench::run_accuracy(robots, a.time_s, a.trials,
+                                   [](const std::string& line) { std::cerr << "adam bench accuracy: " << line << "\n"; },
+                                   threads);
+      report.notes = notes;
+      if (!a.svg.empty()) bench::write_accuracy_svg(report, a.svg);
+    };
+    if (int rc = json_guarded(json, json_error, measure); rc != kExitOk) return rc;
+    std::cout << (json ? bench::accuracy_json(report) + "\n" : bench::accuracy_text(report));
+    return kExitOk;
+  });
+}
+
+int bench_sim(bool json, int steps, int repeats, const std::function<int(const std::string&, int)>& json_error) {
+  return guarded("bench sim", [&] {
+    std::vector<bench::SimBenchRow> rows;
+    if (int rc = json_guarded(json, json_error, [&] { rows = bench::run_sim_bench(steps, repeats); }); rc != kExitOk)
+      return rc;
+    std::cout << (json ? bench::sim_bench_json(rows) + "\n" : bench::sim_bench_text(rows, steps, repeats));
+    return kExitOk;
+  });
+}
+
+}  // namespace
 
 int run_bench(int argc, char** argv) {
   CLI::App app{"Benchmark suites.", "adam bench"};
@@ -36,24 +100,21 @@ int run_bench(int argc, char** argv) {
       "error against cost of ODE and MuJoCo configurations (Erez, Tassa and Todorov 2015), each engine against "
       "its own converged reference");
   bool acc_json = false;
-  double acc_time = 0.5;
-  int acc_trials = 4;
-  std::string acc_svg;
+  AccuracyFlags acc;
   accuracy->add_flag("--json", acc_json,
                      "print one JSON array of rows on standard output (an error: one object, {\"error\": {\"message\"}})");
-  accuracy->add_option("--time", acc_time, "measured window per trial (s), after the protocol's 1 s settle")
+  accuracy->add_option("--time", acc.time_s, "measured window per trial (s), after the protocol's 1 s settle")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  accuracy->add_option("--trials", acc_trials, "K: held-out trials per configuration (held_out(defaults, K))")
+  accuracy->add_option("--trials", acc.trials, "K: held-out trials per configuration (held_out(defaults, K))")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  int acc_threads = 2;
-  accuracy->add_option("--threads", acc_threads,
+  accuracy->add_option("--threads", acc.threads,
                        "threads the trials are spread over (0: all cores; the results do not depend on it, the "
                        "timings do)")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
-  accuracy->add_option("--svg", acc_svg, "also write one log-log panel per robot (error against cost) to FILE");
+  accuracy->add_option("--svg", acc.svg, "also write one log-log panel per robot (error against cost) to FILE");
   accuracy->footer(
       "Robots worm5, worm20, quadruped and data/evolved.adam (skipped with a note when absent). Configurations:\n"
       "ODE QuickStep 10 and 40 iterations at dt 0.01, 0.005, 0.0025; ODE exact at 0.01 (Adam's default), 0.005;\n"
@@ -99,106 +160,8 @@ int run_bench(int argc, char** argv) {
     if (json) print_json(error_json(message));
     return code;
   };
-#if !ADAM_HAVE_SIM_MEASURE
-  (void)steps;
-  (void)repeats;
-  (void)acc_time;
-  (void)acc_trials;
-  (void)acc_threads;
-  return json_error("this adam was built without benchmarks (configure with ADAM_BUILD_BENCHMARKS=ON)", kExitFailure);
-#else
-  if (is_accuracy)
-    return guarded("bench accuracy", [&] {
-      bench::AccuracyReport report;
-      auto measure = [&] {
-        // A folder that is not there would lose minutes of measurement at the end: refuse it first.
-        if (!acc_svg.empty()) check_output_file("--svg", acc_svg);
-        std::vector<std::string> notes;
-        const auto robots = bench::accuracy_robots(&notes);
-        for (const auto& n : notes) std::cerr << "adam bench accuracy: " << n << "\n";
-        const int threads = thread_count(acc_threads);
-        // The first robot's line comes after a minute or so: say what runs meanwhile.
-        std::cerr << "adam bench accuracy: " << robots.size() << " robots x " << bench::accuracy_configs().size()
-                  << " configurations, " << acc_trials << " trials of " << acc_time << " s each, on " << threads
-                  << " thread" << (threads == 1 ? "" : "s") << "; a line per robot as it finishes (1-2 minutes in all at "
-                  << "the defaults on 2 cores)\n";
-        report = bench::run_accuracy(robots, acc_time, acc_trials,
-                                     [](const std::string& line) { std::cerr << "adam bench accuracy: " << line << "\n"; },
-                                     threads);
-        report.notes = notes;
-        if (!acc_svg.empty()) bench::write_accuracy_svg(report, acc_svg);
-      };
-      if (!json) {
-        measure();
-      } else {
-        try {
-          measure();
-        } catch (const std::invalid_argument& e) {
-          return json_error(e.what(), kExitUsage);
-        } catch (const std::exception& e) {
-          return json_error(e.what(), kExitFailure);
-        }
-      }
-      std::cout << (json ? bench::accuracy_json(report) + "\n" : bench::accuracy_text(report));
-      return kExitOk;
-    });
-  return guarded("bench sim", [&] {
-    std::vector<bench::SimBenchRow> rows;
-    if (!json) {
-      rows = bench::run_sim_bench(steps, repeats);
-    } else {
-      try {
-        rows = bench::run_sim_bench(steps, repeats);
-      } catch (const std::invalid_argument& e) {
-        return json_error(e.what(), kExitUsage);
-      } catch (const std::exception& e) {
-        return json_error(e.what(), kExitFailure);
-      }
-    }
-    if (json) {
-      nlohmann::json out = nlohmann::json::array();
-      for (const auto& r : rows)
-        out.push_back({{"robot", r.robot},
-                       {"modules", r.modules},
-                       {"bodies", r.bodies},
-                       {"joints", r.joints},
-                       {"dt_s", r.dt_s},
-                       {"dt", r.dt_s},  // the old name of dt_s, kept for scripts written against it
-                       {"steps", r.steps},
-                       {"adam_steps_per_s", r.adam_steps_per_s},
-                       {"raw_ode_steps_per_s", r.raw_ode_steps_per_s},
-                       {"mujoco_steps_per_s", r.mujoco_steps_per_s},
-                       {"adam_rtf", r.adam_steps_per_s * r.dt_s},
-                       {"raw_ode_rtf", r.raw_ode_steps_per_s * r.dt_s},
-                       {"mujoco_rtf", r.mujoco_steps_per_s * r.dt_s},
-                       {"overhead_ratio", r.overhead_ratio()},
-                       {"adam_over_mujoco", r.adam_over_mujoco()},
-                       {"adam_displacement_m", r.adam_displacement_m},
-                       {"raw_ode_displacement_m", r.raw_ode_displacement_m},
-                       {"mujoco_displacement_m", r.mujoco_displacement_m},
-                       {"adam_contacts_per_step", r.adam_contacts_per_step},
-                       {"raw_ode_contacts_per_step", r.raw_ode_contacts_per_step},
-                       {"mujoco_contacts_per_step", r.mujoco_contacts_per_step}});
-      print_json(out);
-      return kExitOk;
-    }
-    std::printf("%-10s %7s %6s %12s %12s %12s %8s %9s %9s %7s %7s %7s %6s %6s %6s\n", "robot", "modules", "bodies",
-                "adam_st/s", "raw_ode_st/s", "mujoco_st/s", "adam_rtf", "overhead", "adam/mjc", "adam_m", "raw_m",
-                "mjc_m", "adam_c", "raw_c", "mjc_c");
-    for (const auto& r : rows)
-      std::printf("%-10s %7d %6d %12.0f %12.0f %12.0f %8.1f %9.3f %9.2f %7.2f %7.2f %7.2f %6.1f %6.1f %6.1f\n",
-                  r.robot.c_str(), r.modules, r.bodies, r.adam_steps_per_s, r.raw_ode_steps_per_s,
-                  r.mujoco_steps_per_s, r.adam_steps_per_s * r.dt_s, r.overhead_ratio(), r.adam_over_mujoco(),
-                  r.adam_displacement_m, r.raw_ode_displacement_m, r.mujoco_displacement_m,
-                  r.adam_contacts_per_step, r.raw_ode_contacts_per_step, r.mujoco_contacts_per_step);
-    std::printf("dt = %g s, %d steps per run; rates in steps per second of thread CPU time (best of %d, runs "
-                "interleaved); overhead = raw ODE steps/s over Adam's; adam/mjc = Adam steps/s over MuJoCo's; "
-                "*_m = distance travelled by cube 0 in one run; *_c = contacts per step; all three on QuickStep with the "
-                "seed's motor law and no servo limits\n",
-                rows.empty() ? 0.0 : rows[0].dt_s, steps, repeats);
-    return kExitOk;
-  });
-#endif
+  if (is_accuracy) return bench_accuracy(json, acc, json_error);
+  return bench_sim(json, steps, repeats, json_error);
 }
 
 }  // namespace adam::cli

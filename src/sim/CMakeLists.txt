@@ -20,3 +20,4 @@ target_include_directories(adam_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(adam_sim
   PUBLIC adam_geometry
   PRIVATE PkgConfig::ODE adam_mujoco nlohmann_json::nlohmann_json Threads::Threads)
+add_subdirectory(measure)  # adam_sim_measure: `adam bench sim` and `adam bench accuracy`

@@ -60,7 +60,7 @@ json_ok "check --json invalid robot is JSON" "$T/out"
 contains "json invalid robot error" "$T/out" "modules 'Hc' and 'Hb' intersect"
 
 # ---- bench sim --json: one JSON value on stdout, keys with units, errors as an object -----
-# (Only in builds with benchmarks: the sanitizer build has no bench sim.)
+# (Every build has bench sim and the suite, the sanitizer build too.)
 if "$ADAM" bench suite --help >/dev/null 2>&1; then
   check "bench sim --json" 0 "$ADAM" bench sim --json --steps 2 --repeats 1
   json_ok "bench sim --json is one JSON value" "$T/out"

@@ -37,10 +37,10 @@ sed -n '/^## Using it/,/^The whole refinement suite/p' "$SRC/README.md" | grep '
 n=$(wc -l <"$T/readme_commands")
 ok "the README block has its commands ($n)" test "$n" -ge 15
 
-# A build without benchmarks (the sanitizer build) has no `adam bench`: its lines are skipped.
+# Every build has `adam bench` (the sanitizer build too); an adam without it skips its lines.
 HAS_BENCH=1
 "$ADAM" bench suite --help >/dev/null 2>&1 || HAS_BENCH=0
-[ "$HAS_BENCH" = 1 ] || echo "this adam was built without benchmarks: the README's bench lines skipped"
+[ "$HAS_BENCH" = 1 ] || echo "this adam has no adam bench suite: the README's bench lines skipped"
 while IFS= read -r line; do
   read -r -a CMD <<<"$line"
   [ "$HAS_BENCH" = 0 ] && [ "${CMD[1]}" = bench ] && continue

@@ -90,7 +90,7 @@ contains "evolve SIGTERM: how to continue" "$T/err" "continue with: adam evolve 
 
 # bench suite with a huge budget: stops at once, removes .lock, keeps runs.csv, says how to
 # continue; without --out it writes under runs/.
-# (Only in builds with benchmarks: the sanitizer build has no suite.)
+# (Every build has the suite, the sanitizer build too.)
 if "$ADAM" bench suite --help >/dev/null 2>&1; then
 interrupt "suite SIGINT" INT - "$ADAM" bench suite --data "$DATA" --budget 100000 --tasks quad_phase \
   --methods random,pagmo_cmaes --seeds 1 --time 1 --quiet

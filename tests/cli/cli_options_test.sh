@@ -66,7 +66,7 @@ for cmd in evolve optimize; do help_of "$cmd"; has "$cmd" --seed 1; done
 
 # Workers: --threads (0: all cores); the suite keeps --workers as an alias.
 for cmd in evolve fidelity; do help_of "$cmd"; has "$cmd" --threads 0; done
-# The suite exists only in builds with benchmarks (the sanitizer build has none).
+# Every build has the suite (adam_suite, optim/suite); the check guards an adam without it.
 HAVE_SUITE=0
 "$ADAM" bench suite --help >/dev/null 2>&1 && HAVE_SUITE=1
 if [ "$HAVE_SUITE" = 1 ]; then

@@ -147,7 +147,7 @@ check "resume a folder with the old key" 0 "$ADAM" evolve --resume run --quiet -
 contains "resumed: complete" "$T/err" "is complete"
 
 # A bench suite recorded with the old keys continues (its physics is the same). Only where
-# this adam has the suite (the sanitizer build is configured without benchmarks).
+# this adam has the suite (every build has it since it is a product library, optim/suite).
 if "$ADAM" bench suite --help >/dev/null 2>&1; then
 SUITE=(bench suite --tasks quad_phase --methods random --seeds 1 --evals 2 --time 0.5 --trials 1 --settle 0
        --data "$DATA" --out suite --quiet)
@@ -164,7 +164,7 @@ SUITE[7]=2  # --seeds 2: one more run in the same folder
 check "the suite with old keys continues" 0 "$ADAM" "${SUITE[@]}"
 lacks "no difference claimed" "$T/err" "max_motor_speed"
 else
-  echo "this adam has no bench suite (built without benchmarks): the old-keys suite check skipped"
+  echo "this adam has no bench suite: the old-keys suite check skipped"
 fi
 
 echo "$pass passed, $fail failed"

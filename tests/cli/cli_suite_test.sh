@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # adam bench suite's statistics (docs/suite.md): every method runs every seed (deterministic
 # ones too: each seed draws its own trials); runs.csv keeps each run's held-out scores at
-# 1, 2, 5, 10 evaluations; stats.csv has the issue's columns; benchmarks/suite_recompute.py
+# 1, 2, 5, 10 evaluations; stats.csv has the issue's columns; optim/suite/suite_recompute.py
 # recomputes every p-value and A12 of table.md and stats.csv from runs.csv with scipy (9
 # seeds: the normal approximation, with ties from runs that never improve) and notices a
 # changed one; each run's robot is kept and adam fidelity reproduces its held-out score;
@@ -20,7 +20,7 @@ fail=0
 . "$(dirname "$0")/assert.sh"
 
 if ! "$ADAM" bench suite --help >/dev/null 2>&1; then
-  echo "this adam has no suite (built without benchmarks): nothing to test"
+  echo "this adam has no suite (adam bench suite --help fails): nothing to test"
   echo "0 passed, 0 failed"
   exit 0
 fi
@@ -151,7 +151,7 @@ contains "fidelity.md: a row per task and method" "$C/fidelity.md" "| rough_sine
 contains "table.md points at fidelity.md" "$C/table.md" "fidelity.md"
 check "scipy still recomputes table.md after --fidelity" 0 "$PY" "$RECOMPUTE" "$C"
 # papers/refinement/readme_tables.py (the README's tables) reads stats.csv and fidelity.csv.
-TABLES="$(dirname "$RECOMPUTE")/../papers/refinement/readme_tables.py"
+TABLES="$(dirname "$RECOMPUTE")/../../papers/refinement/readme_tables.py"
 check "readme_tables.py" 0 "$PY" "$TABLES" "$C" 2
 contains "readme_tables.py: a task's table" "$T/out" "### rough_sine, 2 evaluations"
 contains "readme_tables.py: the fidelity columns" "$T/out" "| trustworthy | dt/4 median | dt/4 A12 | dt/4 Holm p |"
@@ -169,7 +169,7 @@ check "readme_tables.py: the dt/4 test" 0 "$PY" "$TABLES" "$T/dt4" 2
 contains "readme_tables.py: dt/4 A12 and Holm p" "$T/out" "| 3/3 | 5.00 m | 1.00 | 0.1 |"
 # papers/closed-loop/champions.py: each task's best run checked in both engines, with the
 # suite's recorded physics (it refuses a check whose protocol differs from settings.json).
-CHAMPIONS="$(dirname "$RECOMPUTE")/../papers/closed-loop/champions.py"
+CHAMPIONS="$(dirname "$RECOMPUTE")/../../papers/closed-loop/champions.py"
 "$PY" "$CHAMPIONS" "$ADAM" "$C" >"$T/out" 2>"$T/err"
 ok "champions.py ran (0: all pass, 1: one fails)" test $? -le 1
 contains "champions.md: a row per task" "$C/champions.md" "| rough_sine | random seed "
@@ -187,7 +187,7 @@ ok "champions.py on a folder with a task running" test $? -le 1
 contains "champions.md: the incomplete task named" "$T/cinc/champions.md" "Not checked (incomplete): rough_sine (2 of 3 runs)"
 ok "champions.csv: the two complete tasks" test "$(tail -n +2 "$T/cinc/champions.csv" | wc -l)" -eq 2
 # papers/refinement/default_choice.py (optimize's default) compares two methods task by task.
-CHOICE="$(dirname "$RECOMPUTE")/../papers/refinement/default_choice.py"
+CHOICE="$(dirname "$RECOMPUTE")/../../papers/refinement/default_choice.py"
 check "default_choice.py" 0 "$PY" "$CHOICE" "$S" GN_DIRECT_L LN_BOBYQA 10
 contains "default_choice.py: quad_phase compared" "$T/out" "| quad_phase | 9 |"
 contains "default_choice.py: worm_phase compared" "$T/out" "| worm_phase | 9 |"

@@ -8,7 +8,7 @@
 // kHeldOutTrials trials that no training evaluation of any method of that seed saw. Tables,
 // plots and tests use the held-out scores (docs/suite.md). A method that stops before the
 // budget keeps its best, without restarts. pagmo2's CMA-ES is the peer; xNES, SADE, DE and
-// PSO from pagmo2 are more peers (benchmarks only).
+// PSO from pagmo2 are more peers.
 #pragma once
 
 #include <atomic>
@@ -55,6 +55,9 @@ inline constexpr const char* kPeer = "pagmo_cmaes";
 /// The budgets at which a run of `budget` evaluations is scored on held-out trials:
 /// 1, 2, 5, 10, 20, 50, ... up to the budget, and the budget itself.
 std::vector<int> heldout_budgets(int budget);
+/// The budgets table.md reports for runs of `budget` evaluations: those of 50, 100, 200 and
+/// 500 that do not exceed it, and the budget itself.
+std::vector<int> report_budgets(int budget);
 
 /// One finished run.
 struct RunRecord {

@@ -1,4 +1,4 @@
-#include "sim_measure.hpp"
+#include "adam/sim_measure.hpp"
 
 #include "detail/ode_body.hpp"
 #include "detail/ode_runtime.hpp"

@@ -2,7 +2,7 @@
 """Recomputes a suite's statistics from its runs.csv with scipy, and compares them with the
 suite's stats.csv and table.md (docs/suite.md, "Statistics").
 
-    python3 benchmarks/suite_recompute.py RESULTS_DIR [--tolerance 1e-6]
+    python3 optim/suite/suite_recompute.py RESULTS_DIR [--tolerance 1e-6]
 
 From runs.csv it takes the first line of each (task, method, seed), each run's held-out score
 at every budget of table.md (column heldout: BUDGET=SCORE pairs joined by ';'), and

@@ -1,6 +1,6 @@
 // `adam bench accuracy`: error against a converged reference of the same engine, against
 // cost (Erez, Tassa and Todorov 2015). See accuracy.hpp for the protocol.
-#include "accuracy.hpp"
+#include "adam/accuracy.hpp"
 
 #include "adam/xml_escape.hpp"
 
@@ -20,7 +20,7 @@
 
 #include "adam/parallel.hpp"
 #include "adam/script.hpp"
-#include "sim_measure.hpp"
+#include "adam/sim_measure.hpp"
 
 namespace adam::bench {
 

@@ -3,7 +3,7 @@
 // number was computed by the Python line in the comment above it (after
 // `from scipy.stats import mannwhitneyu` / `import numpy as np`) and pasted with 17 digits;
 // the tolerance is 1e-9, far inside the 1e-6 the reviewer asks for.
-#include "suite_stats.hpp"
+#include "adam/suite_stats.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The raw-ODE anchor of `adam bench sim` is a deterministic run: two worlds built one after
 // the other step the same way (QuickStep's reordering seeded per world, as Adam seeds each
 // Simulation), so the best-of-N timing compares N repeats of one run, not N different runs.
-#include "sim_measure.hpp"
+#include "adam/sim_measure.hpp"
 
 #include <gtest/gtest.h>
 

@@ -92,4 +92,11 @@ struct SimBenchRow {
 /// each repeat), so that a change of machine load hits all three alike.
 std::vector<SimBenchRow> run_sim_bench(int steps = 1000, int repeats = 3);
 
+/// The rows as `adam bench sim --json` prints them: a JSON array of objects, indented by 2
+/// (no newline at the end).
+std::string sim_bench_json(const std::vector<SimBenchRow>& rows);
+/// The rows as `adam bench sim` prints them: a table and a line saying what the columns are,
+/// measured with `steps` steps per run, best of `repeats`.
+std::string sim_bench_text(const std::vector<SimBenchRow>& rows, int steps, int repeats);
+
 }  // namespace adam::bench

@@ -1,7 +1,7 @@
 // `adam bench accuracy` on worm5 with a short window and one trial: the rows' structure,
 // the references' zero error, convergence of ODE's exact solver, and the JSON's fields.
 // Timings are never asserted (only that they are positive).
-#include "accuracy.hpp"
+#include "adam/accuracy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim_measure.hpp"
+#include "adam/sim_measure.hpp"
 
 namespace adam::bench {
 namespace {

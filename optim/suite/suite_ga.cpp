@@ -1,4 +1,4 @@
-#include "suite_ga.hpp"
+#include "adam/suite_ga.hpp"
 
 #include <algorithm>
 

@@ -1,6 +1,6 @@
 // The conventions of each function are scipy 1.10.1's / statsmodels' / numpy 1.24's (see
 // suite_stats.hpp); the comments here say where the code mirrors a line of those.
-#include "suite_stats.hpp"
+#include "adam/suite_stats.hpp"
 
 #include <algorithm>
 #include <cmath>
