@@ -69,6 +69,45 @@ bool same(const std::vector<SimResult>& a, const std::vector<SimResult>& b) {
   return true;
 }
 
+/// Serialisation per evaluation, both directions and both sides, best of 5.
+struct Serialisation {
+  double rank0 = 0;   ///< write the robots, read the results (s per evaluation)
+  double worker = 0;  ///< parse the robots, write the results (s per evaluation)
+  std::size_t request_bytes = 0, result_bytes = 0;
+};
+
+Serialisation measure_serialisation(const SimulationOptions& sim, const std::vector<RobotSpec>& robots,
+                                    const std::vector<SimResult>& reference) {
+  const int pop = static_cast<int>(robots.size());
+  // Serialisation, per evaluation (both directions, both sides).
+  double enc = 1e300, dec = 1e300, enc_r = 1e300, dec_r = 1e300;
+  std::size_t request_bytes = 0, result_bytes = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    auto t = Clock::now();
+    const wire::Bytes req = wire::encode_evaluation(sim, robots);
+    enc = std::min(enc, since(t));
+    SimulationOptions o;
+    std::vector<RobotSpec> back;
+    t = Clock::now();
+    wire::decode_evaluation(req, o, back);
+    dec = std::min(dec, since(t));
+    t = Clock::now();
+    const wire::Bytes res = wire::encode_results(reference);
+    enc_r = std::min(enc_r, since(t));
+    t = Clock::now();
+    (void)wire::decode_results(res);
+    dec_r = std::min(dec_r, since(t));
+    request_bytes = req.size();
+    result_bytes = res.size();
+  }
+  Serialisation s;
+  s.rank0 = (enc + dec_r) / pop;
+  s.worker = (dec + enc_r) / pop;
+  s.request_bytes = request_bytes;
+  s.result_bytes = result_bytes;
+  return s;
+}
+
 }  // namespace
 
 int run_bench_mpi(int argc, char** argv) {
@@ -142,28 +181,9 @@ int run_bench_mpi(int argc, char** argv) {
                 "  rank 0 CPU: its CPU seconds per wall second, while it only waits for the workers: polling cost)\n");
     std::printf(" results identical at every rank count: %s\n", identical ? "yes" : "NO");
 
-    // Serialisation, per evaluation (both directions, both sides).
-    double enc = 1e300, dec = 1e300, enc_r = 1e300, dec_r = 1e300;
-    std::size_t request_bytes = 0, result_bytes = 0;
-    for (int rep = 0; rep < 5; ++rep) {
-      auto t = Clock::now();
-      const wire::Bytes req = wire::encode_evaluation(sim, robots);
-      enc = std::min(enc, since(t));
-      SimulationOptions o;
-      std::vector<RobotSpec> back;
-      t = Clock::now();
-      wire::decode_evaluation(req, o, back);
-      dec = std::min(dec, since(t));
-      t = Clock::now();
-      const wire::Bytes res = wire::encode_results(reference);
-      enc_r = std::min(enc_r, since(t));
-      t = Clock::now();
-      (void)wire::decode_results(res);
-      dec_r = std::min(dec_r, since(t));
-      request_bytes = req.size();
-      result_bytes = res.size();
-    }
-    const double ser_rank0 = (enc + dec_r) / pop, ser_worker = (dec + enc_r) / pop;
+    const Serialisation ser = measure_serialisation(sim, robots, reference);
+    const double ser_rank0 = ser.rank0, ser_worker = ser.worker;
+    const std::size_t request_bytes = ser.request_bytes, result_bytes = ser.result_bytes;
     // Message latency: echo jobs of a chunk's size to rank 1, one at a time.
     const std::size_t chunk = std::max<std::size_t>(1, (robots.size() + 3 * (ranks - 1) - 1) / (3 * std::max(1, ranks - 1)));
     if (ranks > 1) {
