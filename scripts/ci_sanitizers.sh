@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer, in a second build
-# directory (build-asan/, benchmarks off). Any report fails: UBSan does not recover, ASan
+# directory (build-asan/, the Google Benchmark programs off; adam bench and its libraries are
+# built and tested like the rest). Any report fails: UBSan does not recover, ASan
 # aborts, LeakSanitizer runs at exit. docs/reliability.md.
 #
 #   scripts/ci_sanitizers.sh            configure (once), build, run ctest -LE 'soak|browser|mpi'
