@@ -48,7 +48,6 @@ std::string key(const std::string& task, const std::string& method, std::uint64_
   return task + "|" + method + "|" + std::to_string(seed);
 }
 
-
 /// Throws unless settings_path (a suite's settings.json) records opt.simulation.
 void check_settings(const std::string& settings_path, const SuiteOptions& opt) {
   std::ifstream in(settings_path);

@@ -36,9 +36,7 @@ SuiteOptions report_scope(const SuiteOptions& command, const std::vector<RunReco
   return opt;
 }
 
-
 }  // namespace
-
 
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -86,7 +84,6 @@ std::string method_family(const std::string& m) {
   if (m.rfind("pagmo_", 0) == 0) return "pagmo2";
   return "GA and random search";
 }
-
 
 void collect_runs(Report& rep, const SuiteOptions& command) {
   rep.runs = read_runs(command.out_dir + "/runs.csv");

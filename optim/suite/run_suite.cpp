@@ -134,7 +134,6 @@ void run_parallel(std::size_t count, int workers, const std::atomic<bool>* stop,
   if (!first_error.empty()) throw std::runtime_error(first_error);
 }
 
-
 }  // namespace
 
 int run_suite(const SuiteOptions& opt) {
