@@ -18,13 +18,20 @@ ROOT=$(pwd)
 BUILD="${ADAM_ASAN_BUILD_DIR:-$ROOT/build-asan}"
 JOBS="${ADAM_JOBS:-2}"
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# Eigen allocates by hand (a pointer shifted in a malloc'd block) when __SANITIZE_ADDRESS__ is
+# set, and with malloc itself otherwise, as Debian's uninstrumented libpagmo does: a
+# pagmo::cmaes built in libpagmo and destroyed in our code (adam bench suite) was freed
+# 8 bytes off (heap-buffer-overflow in handmade_aligned_free). One convention for all:
+# glibc's and ASan's malloc both return 16-byte aligned blocks on x86-64, and Eigen's
+# assertion (on in this build) checks it.
+EIGEN_ABI="-DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 
 start=$(date +%s)
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   mkdir -p "$BUILD"
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN" \
+    -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN $EIGEN_ABI" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DADAM_BUILD_TESTS=ON -DADAM_BUILD_BENCHMARKS=OFF \
