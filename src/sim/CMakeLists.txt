@@ -21,3 +21,4 @@ target_include_directories(adam_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(adam_sim
   PUBLIC adam_geometry nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::ODE adam_mujoco Threads::Threads)
+add_subdirectory(measure)  # adam_sim_measure: `adam bench sim` and `adam bench accuracy`
