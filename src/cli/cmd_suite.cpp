@@ -65,7 +65,8 @@ void add_suite_flags(CLI::App& app, SuiteFlags& f) {
                  "the tests of table.md to find a difference after Holm's correction")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--evals,--budget", f.budget,
                  "evaluations per run (--budget: alias); each is --trials simulations, and the best-so-far solution "
-                 "is scored on 8 held-out trials at 1, 2, 5, 10, ... evaluations and at the budget")
+                 "is scored on " + std::to_string(kHeldOutTrials) +
+                     " held-out trials at 1, 2, 5, 10, ... evaluations and at the budget")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   add_simulation_options(app, f.simulation, f.sim_flags);
