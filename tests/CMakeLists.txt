@@ -188,7 +188,7 @@ target_link_libraries(adam_mpi_tests PRIVATE adam_mpi adam_optim adam_sim adam_c
 target_compile_definitions(adam_mpi_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
 foreach(case equals_local search_equals_local worker_killed worker_killed_recovery worker_hung worker_hung_recovery interrupt_resume suite optimize
-        stop_cancels root_message)
+        bench_mpi stop_cancels root_message)
   add_test(NAME mpi_${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh ${case} $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_${case})

@@ -26,6 +26,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "adam/evaluation.hpp"
@@ -59,13 +60,18 @@ double cpu_seconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+/// `r` without its wall-clock times, the only fields that may differ between runs: the
+/// result's and each of its trials' (a trial's own wall time travels with it).
+SimResult without_wall_times(SimResult r) {
+  r.wall_time_s = 0;
+  for (SimResult& t : r.trials) t = without_wall_times(std::move(t));
+  return r;
+}
+
 bool same(const std::vector<SimResult>& a, const std::vector<SimResult>& b) {
   if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    SimResult x = a[i], y = b[i];
-    x.wall_time_s = y.wall_time_s = 0;  // the only field that may differ
-    if (!wire::identical(x, y)) return false;
-  }
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!wire::identical(without_wall_times(a[i]), without_wall_times(b[i]))) return false;
   return true;
 }
 

@@ -24,6 +24,8 @@
 #   suite                   adam bench suite --mpi equals the local suite (runs.csv sorted,
 #                           wall_s removed)
 #   optimize                adam optimize --restarts 3 --mpi equals the local restarts
+#   bench_mpi               adam bench mpi at 2 ranks finds every rank count's results identical
+#                           (each trial's wall time, a measurement, aside) and exits 0
 #   stop_cancels            SIGINT to rank 0 of bench suite --mpi / optimize --mpi: the runs on
 #                           the workers are cancelled, the command stops within 5 s
 #   root_message            as root without Open MPI's opt-in, scripts/adam-mpirun explains how
@@ -210,6 +212,11 @@ optimize)
     fail "restarts over MPI failed"
   cmp -s local.adam mpi.adam || fail "the refined robot differs"
   cmp -s local.csv mpi.csv || fail "the trace differs"
+  ;;
+bench_mpi)
+  timeout -k 10 150 "${MPIRUN[@]}" -np 2 "$ADAM" bench mpi --pop 4 --time 0.5 --repeats 1 --generations 1 \
+    >bench.out 2>&1 || fail "bench mpi failed"
+  grep -q "results identical at every rank count: yes" bench.out || fail "bench mpi found results that differ"
   ;;
 stop_cancels)
   # SIGINT to rank 0 alone (mpirun's own Ctrl-C SIGTERMs every rank): rank 0 cancels the
