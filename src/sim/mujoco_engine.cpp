@@ -64,7 +64,7 @@ struct CompiledModel {
   mjModel* base = nullptr;  // as compiled
   mjModel* work = nullptr;  // the running trial's copy of base
   mjData* d = nullptr;      // made for work, reset by every trial
-  bool busy = false;        // a MujocoSimulation runs on work and d
+  bool busy = false;        // a trial runs on work and d
   CompiledModel() = default;
   CompiledModel(const CompiledModel&) = delete;
   CompiledModel& operator=(const CompiledModel&) = delete;
@@ -405,66 +405,24 @@ void MujocoEngine::touching(std::vector<std::uint8_t>& cubes) const {
 
 }  // namespace
 
-struct MujocoSimulation::Impl {
-  std::unique_ptr<detail::Rollout> rollout;
-  MujocoEngine* engine = nullptr;  // owned by rollout
-};
-
 void clear_mujoco_model_cache() { t_compiled.reset(); }
 
-MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options)
-    : MujocoSimulation(robot, placement, options, options, 0, 0) {}
+namespace detail {
 
-MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options,
-                                   const SimulationOptions& trial, double yaw_rad, double lift_m)
-    : m(std::make_unique<Impl>()) {
-  const auto t0 = std::chrono::steady_clock::now();
-  SimModel model;
-  try {
-    model = compile(robot, placement, options);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
-  }
-  // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
-  const Terrain terrain = make_terrain(trial);
-  Eigen::Vector3d h0 = placement.hinge_anchor(0);
-  if (yaw_rad != 0 || lift_m != 0) h0 = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * h0 + Eigen::Vector3d(0, 0, lift_m);
-  Impl& s = *m;
-  s.rollout = std::make_unique<detail::Rollout>(
-      robot, std::move(model), trial, terrain,
-      [&](const SimModel& compiled, bool touch) {
-        auto e = std::make_unique<MujocoEngine>(compiled, options, trial, terrain, yaw_rad, lift_m, touch);
-        s.engine = e.get();
-        return e;
-      },
-      h0);
-  s.rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+std::unique_ptr<PhysicsEngine> make_mujoco_engine(const SimModel& model, const SimulationOptions& evaluation,
+                                                  const SimulationOptions& trial, const Terrain& terrain,
+                                                  double yaw_rad, double lift_m) {
+  return std::make_unique<MujocoEngine>(model, evaluation, trial, terrain, yaw_rad, lift_m, false);
 }
 
-MujocoSimulation::~MujocoSimulation() = default;
-MujocoSimulation::MujocoSimulation(MujocoSimulation&&) noexcept = default;
-MujocoSimulation& MujocoSimulation::operator=(MujocoSimulation&&) noexcept = default;
+}  // namespace detail
 
-bool MujocoSimulation::step() { return m->rollout->step(); }
-SimResult MujocoSimulation::run(double time_s) { return m->rollout->run(time_s); }
-bool MujocoSimulation::settle(double seconds) { return m->rollout->settle(seconds); }
-SimResult MujocoSimulation::result() const { return m->rollout->result(); }
-bool MujocoSimulation::valid() const { return m->rollout->valid(); }
-const std::string& MujocoSimulation::invalid_reason() const { return m->rollout->reason(); }
-const Trajectory& MujocoSimulation::trajectory() const { return m->rollout->trajectory(); }
-const SimModel& MujocoSimulation::model() const { return m->rollout->model(); }
-Eigen::Vector3d MujocoSimulation::head_position() const { return m->engine->head_position(); }
-const Sensors* MujocoSimulation::sensors() const { return m->rollout->sensors(); }
-void MujocoSimulation::set_target(const Eigen::Vector2d& world_xy) { m->rollout->set_target(world_xy); }
-double MujocoSimulation::hinge_angle_rad(std::size_t module) const { return m->rollout->hinge_angle_rad(module); }
-Pose MujocoSimulation::cube_pose(std::size_t module, int k) const { return m->rollout->cube_pose(module, k); }
+namespace {
 
-std::vector<MujocoSimulation::BodyInfo> MujocoSimulation::bodies() const {
-  const mjModel* mm = m->engine->mm;
-  const mjData* d = m->engine->d;
-  std::vector<BodyInfo> out;
+std::vector<MujocoBodyInfo> bodies_of(const mjModel* mm, const mjData* d) {
+  std::vector<MujocoBodyInfo> out;
   for (int b = 1; b < mm->nbody; ++b) {
-    BodyInfo info;
+    MujocoBodyInfo info;
     info.name = mj_id2name(mm, mjOBJ_BODY, b);
     info.mass_kg = mm->body_mass[b];
     Eigen::Matrix3d r;
@@ -479,13 +437,11 @@ std::vector<MujocoSimulation::BodyInfo> MujocoSimulation::bodies() const {
   return out;
 }
 
-std::vector<MujocoSimulation::JointInfo> MujocoSimulation::joints() const {
-  const mjModel* mm = m->engine->mm;
-  const mjData* d = m->engine->d;
-  std::vector<JointInfo> out;
+std::vector<MujocoJointInfo> joints_of(const mjModel* mm, const mjData* d) {
+  std::vector<MujocoJointInfo> out;
   for (int j = 0; j < mm->njnt; ++j) {
     if (mm->jnt_type[j] != mjJNT_HINGE) continue;
-    JointInfo info;
+    MujocoJointInfo info;
     info.name = mj_id2name(mm, mjOBJ_JOINT, j);
     for (int i = 0; i < 3; ++i) {
       info.anchor[i] = d->xanchor[3 * j + i];
@@ -498,6 +454,14 @@ std::vector<MujocoSimulation::JointInfo> MujocoSimulation::joints() const {
     out.push_back(std::move(info));
   }
   return out;
+}
+
+}  // namespace
+
+MujocoModelInfo mujoco_model_info(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options) {
+  const SimModel model = compile(robot, placement, options);
+  const MujocoEngine engine(model, options, options, make_terrain(options), 0, 0, false);
+  return {bodies_of(engine.mm, engine.d), joints_of(engine.mm, engine.d)};
 }
 
 }  // namespace adam

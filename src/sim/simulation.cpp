@@ -1,7 +1,6 @@
 #include "adam/simulation.hpp"
 #include "adam/controller.hpp"
 #include "adam/sim_model.hpp"
-#include "adam/mujoco_engine.hpp"
 #include "adam/option_table.hpp"
 #include "adam/splitmix.hpp"
 #include "adam/terrain.hpp"
@@ -112,7 +111,57 @@ std::string check_options(const SimulationOptions& o) {
   return {};
 }
 
-// The ODE engine (ode_engine.cpp) under the one rollout (rollout.cpp).
+namespace {
+
+/// Turns a placement about the vertical through the world origin (the head's x, y) and lifts it.
+void move_placement(Placement& pl, double yaw_rad, double lift_m) {
+  const Pose t{Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0, lift_m)};
+  for (Pose& p : pl.module_frames) p = t * p;
+  for (Pose& p : pl.cubes) p = t * p;
+}
+
+SimModel compiled(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options) {
+  try {
+    return compile(robot, placement, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("Simulation: ") + e.what());
+  }
+}
+
+/// The rollout of a trial in ODE: the world built at the trial's placement (moved to `start`
+/// when given, as simulate_trial() always does, so that a trial's bits do not depend on
+/// whether its start happens to be the identity).
+std::unique_ptr<detail::Rollout> ode_rollout(const RobotSpec& robot, Placement placement,
+                                             const SimulationOptions& trial, const TrialStart* start) {
+  if (start) move_placement(placement, start->yaw_rad, start->lift_m);
+  const Terrain terrain = make_terrain(trial);
+  const Eigen::Vector3d h0 = placement.hinge_anchor(0);
+  return std::make_unique<detail::Rollout>(
+      robot, compiled(robot, placement, trial), trial, terrain,
+      [&](const SimModel& model, bool touch) { return detail::make_ode_engine(model, trial, terrain, h0, touch); }, h0);
+}
+
+/// The rollout of a trial in MuJoCo: the model compiled at the unmoved placement with the
+/// evaluation's options, the trial's start set on its free joint.
+std::unique_ptr<detail::Rollout> mujoco_rollout(const RobotSpec& robot, const Placement& placement,
+                                                const SimulationOptions& evaluation, const SimulationOptions& trial,
+                                                const TrialStart& start) {
+  // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
+  const Terrain terrain = make_terrain(trial);
+  Eigen::Vector3d h0 = placement.hinge_anchor(0);
+  if (start.yaw_rad != 0 || start.lift_m != 0)
+    h0 = Eigen::AngleAxisd(start.yaw_rad, Eigen::Vector3d::UnitZ()) * h0 + Eigen::Vector3d(0, 0, start.lift_m);
+  return std::make_unique<detail::Rollout>(
+      robot, compiled(robot, placement, evaluation), trial, terrain,
+      [&](const SimModel& model, bool) {
+        return detail::make_mujoco_engine(model, evaluation, trial, terrain, start.yaw_rad, start.lift_m);
+      },
+      h0);
+}
+
+}  // namespace
+
+// The options' engine (ode_engine.cpp, mujoco_engine.cpp) under the one rollout (rollout.cpp).
 struct Simulation::Impl {
   SimulationOptions opt;
   std::unique_ptr<detail::Rollout> rollout;
@@ -122,19 +171,18 @@ Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = options;
-  // The robot as plain data (adam/sim_model.hpp); the world is built from it alone.
-  SimModel model;
-  try {
-    model = compile(robot, placement, options);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("Simulation: ") + e.what());
-  }
-  const Terrain terrain = make_terrain(options);
-  const Eigen::Vector3d h0 = placement.hinge_anchor(0);
-  m->rollout = std::make_unique<detail::Rollout>(
-      robot, std::move(model), options, terrain,
-      [&](const SimModel& compiled, bool touch) { return detail::make_ode_engine(compiled, options, terrain, h0, touch); },
-      h0);
+  m->rollout = options.engine == Engine::Mujoco ? mujoco_rollout(robot, placement, options, options, TrialStart{})
+                                                : ode_rollout(robot, placement, options, nullptr);
+  m->rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
+                       const SimulationOptions& trial, const TrialStart& start)
+    : m(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  m->opt = trial;
+  m->rollout = trial.engine == Engine::Mujoco ? mujoco_rollout(robot, placement, evaluation, trial, start)
+                                              : ode_rollout(robot, placement, trial, &start);
   m->rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
@@ -152,6 +200,7 @@ const std::string& Simulation::invalid_reason() const { return m->rollout->reaso
 double Simulation::time_s() const { return m->rollout->time(); }
 std::int64_t Simulation::steps() const { return m->rollout->steps(); }
 double Simulation::energy_j() const { return m->rollout->energy_j(); }
+const SimModel& Simulation::model() const { return m->rollout->model(); }
 int Simulation::body_count() const { return m->rollout->engine().body_count(); }
 int Simulation::joint_count() const { return static_cast<int>(m->rollout->model().joints.size()); }
 int Simulation::contact_count() const { return m->rollout->engine().contact_count(); }
@@ -188,13 +237,6 @@ void Simulation::invalidate(const std::string& reason) { m->rollout->invalidate(
 
 namespace {
 
-/// Turns a placement about the vertical through the world origin (the head's x, y) and lifts it.
-void move_placement(Placement& pl, double yaw_rad, double lift_m) {
-  const Pose t{Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0, lift_m)};
-  for (Pose& p : pl.module_frames) p = t * p;
-  for (Pose& p : pl.cubes) p = t * p;
-}
-
 std::array<double, 3> unturn(const std::array<double, 3>& p, double yaw_rad) {
   const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
   return {c * p[0] + s * p[1], -s * p[0] + c * p[1], p[2]};
@@ -229,9 +271,8 @@ TrialSetup trial_setup(const SimulationOptions& o, int k) {
 
 namespace {
 
-/// Settles and runs one trial of either engine's wrapper (the same rollout underneath).
-template <class Sim>
-SimResult settle_and_run(Sim& sim, const SimulationOptions& o, const Eigen::Vector2d* target, Trajectory* trajectory) {
+SimResult settle_and_run(Simulation& sim, const SimulationOptions& o, const Eigen::Vector2d* target,
+                         Trajectory* trajectory) {
   if (target) sim.set_target(*target);
   SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
   if (trajectory) *trajectory = sim.trajectory();
@@ -245,10 +286,8 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
   try {
     PlacementOptions po;
     po.cube_size_m = options.cube_size_m;
-    Placement pl = place(robot, po);
+    const Placement pl = place(robot, po);
     const double yaw = setup.yaw_deg * kDegToRad;
-    const Placement unmoved = options.engine == Engine::Mujoco ? pl : Placement{};
-    move_placement(pl, yaw, setup.drop_m);
     SimulationOptions o = options;
     o.rng_seed = setup.rng_seed;
     o.friction = options.friction * setup.friction_scale;
@@ -259,16 +298,8 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
     const Eigen::Vector2d target(reach * std::cos(bearing), reach * std::sin(bearing));
     const Eigen::Vector2d world_target = Eigen::Rotation2Dd(yaw) * target;
     const Eigen::Vector2d* t = has_target ? &world_target : nullptr;
-    // MuJoCo compiles the unmoved robot once (per robot and thread) and starts each trial
-    // from it turned and lifted; ODE builds its world from the trial's placement.
-    SimResult r;
-    if (o.engine == Engine::Mujoco) {
-      MujocoSimulation sim(robot, unmoved, options, o, yaw, setup.drop_m);
-      r = settle_and_run(sim, o, t, trajectory);
-    } else {
-      Simulation sim(robot, pl, o);
-      r = settle_and_run(sim, o, t, trajectory);
-    }
+    Simulation sim(robot, pl, options, o, TrialStart{yaw, setup.drop_m});
+    SimResult r = settle_and_run(sim, o, t, trajectory);
     // Positions in the trial's own frame (turned back by its yaw), so that directional
     // fitness functions mean the same in every trial.
     r.head_start = unturn(r.head_start, yaw);

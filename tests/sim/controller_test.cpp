@@ -140,8 +140,7 @@ TEST(Controller, NeuronReadsItsParentAndItsChildren) {
 }
 
 /// A worm lying on the ground, 3 steps after settling: every cube touches it; level, not turning.
-template <class World>
-void expect_resting_worm_senses(World& sim) {
+void expect_resting_worm_senses(Simulation& sim) {
   ASSERT_TRUE(sim.settle(1.0));
   for (int k = 0; k < 3; ++k) ASSERT_TRUE(sim.step());
   const Sensors* s = sim.sensors();
@@ -210,7 +209,7 @@ TEST(ControllerMujoco, SensorsAndTheUncoupledCpgAgreeWithTheSine) {
   SimulationOptions o = default_simulation_options();
   o.engine = Engine::Mujoco;
   const RobotSpec r = worm("neural");
-  MujocoSimulation sim(r, place(r), o);
+  Simulation sim(r, place(r), o);
   expect_resting_worm_senses(sim);
   o.time_s = 5;
   o.trials = 1;

@@ -51,8 +51,8 @@ void expect_same_robot(const std::string& what, const RobotSpec& robot) {
   const Placement pl = place(robot);
   const SimulationOptions opt = default_simulation_options();
   const SimModel model = compile(robot, pl, opt);
-  MujocoSimulation mj(robot, pl, opt);
-  const auto bodies = mj.bodies();
+  const MujocoModelInfo mj = mujoco_model_info(robot, pl, opt);
+  const auto& bodies = mj.bodies;
   ASSERT_EQ(bodies.size(), model.bodies.size());
   double total = 0;
   for (const SimBody& b : model.bodies) {
@@ -69,7 +69,7 @@ void expect_same_robot(const std::string& what, const RobotSpec& robot) {
   EXPECT_NEAR(total, model.total_mass_kg, 1e-9);
   EXPECT_NEAR(model.total_mass_kg, static_cast<double>(2 * robot.size()) * opt.cube_mass_kg, 1e-9);
 
-  const auto joints = mj.joints();
+  const auto& joints = mj.joints;
   ASSERT_EQ(joints.size(), model.joints.size());
   for (const SimJoint& j : model.joints) {
     const auto it = std::find_if(joints.begin(), joints.end(), [&](const auto& x) { return x.name == j.name; });
@@ -128,7 +128,8 @@ TEST(MujocoEngine, HingeAngleHasTheSignOfThePlacement) {
       p.phase_deg = 90;  // target = A sin(w t + 90 deg) = A
       p.frequency_hz = 0;
       p.hi_stop_deg = std::max(p.hi_stop_deg, 30.0);
-      MujocoSimulation mj(turned, place(turned), opt);
+      opt.engine = Engine::Mujoco;
+      Simulation mj(turned, place(turned), opt);
       mj.run(2.0);
       ASSERT_TRUE(mj.valid()) << mj.invalid_reason();
       const double q = mj.hinge_angle_rad(i);
@@ -247,8 +248,8 @@ TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
   const Pose t{Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(0, 0, lift)};
   for (Pose& p : moved.module_frames) p = t * p;
   for (Pose& p : moved.cubes) p = t * p;
-  MujocoSimulation compiled_moved(quad, moved, o);
-  MujocoSimulation turned(quad, pl, o, o, yaw, lift);
+  Simulation compiled_moved(quad, moved, o);
+  Simulation turned(quad, pl, o, o, TrialStart{yaw, lift});
   for (int i = 0; i < 20; ++i) {
     ASSERT_TRUE(compiled_moved.step());
     ASSERT_TRUE(turned.step());

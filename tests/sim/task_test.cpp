@@ -124,12 +124,11 @@ TEST(Targets, AWormWalkingAtItsTargetProgressesByItsDistance) {
 }
 
 /// Sensors 3 steps after settling, with a target at `target_xy` relative to the head.
-template <class World>
-Sensors sensed_with_target(const Eigen::Vector2d& target_xy, bool give_target, Eigen::Vector3d* head) {
+Sensors sensed_with_target(Engine engine, const Eigen::Vector2d& target_xy, bool give_target, Eigen::Vector3d* head) {
   const RobotSpec r = worm("neural");
   SimulationOptions o = default_simulation_options();
-  if constexpr (std::is_same_v<World, MujocoSimulation>) o.engine = Engine::Mujoco;
-  World sim(r, place(r), o);
+  o.engine = engine;
+  Simulation sim(r, place(r), o);
   const Eigen::Vector3d h0 = sim.head_position();
   if (give_target) sim.set_target(h0.head<2>() + target_xy);
   EXPECT_TRUE(sim.settle(1.0));
@@ -138,15 +137,14 @@ Sensors sensed_with_target(const Eigen::Vector2d& target_xy, bool give_target, E
   return *sim.sensors();
 }
 
-template <class World>
-void expect_bearing_and_distance() {
+void expect_bearing_and_distance(Engine engine) {
   Eigen::Vector3d head;
-  const Sensors none = sensed_with_target<World>({10, 0}, false, &head);
+  const Sensors none = sensed_with_target(engine, {10, 0}, false, &head);
   EXPECT_EQ(none.bearing_rad, 0.0);
   EXPECT_EQ(none.distance_m, 0.0);
-  const Sensors ahead = sensed_with_target<World>({10, 0}, true, &head);
+  const Sensors ahead = sensed_with_target(engine, {10, 0}, true, &head);
   Eigen::Vector3d head2;
-  const Sensors left = sensed_with_target<World>({0, 10}, true, &head2);
+  const Sensors left = sensed_with_target(engine, {0, 10}, true, &head2);
   // The head barely moves while resting: the distance is the target's from where it is.
   EXPECT_NEAR(ahead.distance_m, 10.0, 0.05);
   EXPECT_NEAR(left.distance_m, 10.0, 0.05);
@@ -156,13 +154,13 @@ void expect_bearing_and_distance() {
   EXPECT_LT(std::min(std::fabs(ahead.bearing_rad), kPi - std::fabs(ahead.bearing_rad)), 0.05);
 }
 
-TEST(TargetsOde, BearingAndDistanceSensor) { expect_bearing_and_distance<Simulation>(); }
-TEST(TargetsMujoco, BearingAndDistanceSensor) { expect_bearing_and_distance<MujocoSimulation>(); }
+TEST(TargetsOde, BearingAndDistanceSensor) { expect_bearing_and_distance(Engine::Ode); }
+TEST(TargetsMujoco, BearingAndDistanceSensor) { expect_bearing_and_distance(Engine::Mujoco); }
 
 TEST(TargetsOde, BothEnginesSenseTheSameTarget) {
   Eigen::Vector3d a, b;
-  const Sensors ode = sensed_with_target<Simulation>({3, -4}, true, &a);
-  const Sensors mj = sensed_with_target<MujocoSimulation>({3, -4}, true, &b);
+  const Sensors ode = sensed_with_target(Engine::Ode, {3, -4}, true, &a);
+  const Sensors mj = sensed_with_target(Engine::Mujoco, {3, -4}, true, &b);
   EXPECT_NEAR(ode.distance_m, mj.distance_m, 0.02);
   EXPECT_NEAR(wrap(ode.bearing_rad - mj.bearing_rad), 0.0, 0.02);
 }

@@ -104,13 +104,12 @@ bool find_spot(const Terrain& t, double rx, double ry, double& x, double& y) {
 
 /// Drops a one-module robot (two cubes, one rigid body) at (x, y) and returns its lowest
 /// cube's centre height after it came to rest.
-template <class World>
 double resting_height(const SimulationOptions& o, double x, double y) {
   const RobotSpec r = parse_robot("STRUCTURE Ha PARAMETERS");
   Placement pl = place(r);
   for (Pose& p : pl.module_frames) p.position += Eigen::Vector3d(x, y, 0.05);
   for (Pose& p : pl.cubes) p.position += Eigen::Vector3d(x, y, 0.05);
-  World sim(r, pl, o);
+  Simulation sim(r, pl, o);
   EXPECT_TRUE(sim.settle(2.0));
   return std::min(sim.cube_pose(0, 0).position.z(), sim.cube_pose(0, 1).position.z());
 }
@@ -126,8 +125,7 @@ void expect_the_ground_where_the_grid_says() {
   const RobotSpec r = parse_robot("STRUCTURE Ha PARAMETERS");
   const Placement pl = place(r);
   const Eigen::Vector3d mid = 0.5 * (pl.cubes[0].position + pl.cubes[1].position);
-  const double z = E == Engine::Mujoco ? resting_height<MujocoSimulation>(o, x - mid.x(), y - mid.y())
-                                       : resting_height<Simulation>(o, x - mid.x(), y - mid.y());
+  const double z = resting_height(o, x - mid.x(), y - mid.y());
   EXPECT_NEAR(z, t.height_at(x, y) + 0.5, 0.03) << "spot (" << x << ", " << y << ")";
 }
 

@@ -115,5 +115,13 @@ namespace adam::detail {
 /// Throws std::invalid_argument for unusable options.
 std::unique_ptr<PhysicsEngine> make_ode_engine(const SimModel& model, const SimulationOptions& options,
                                                const Terrain& terrain, const Eigen::Vector3d& head_world, bool touch);
+/// MuJoCo's model of `model` (compiled at the robot's unmoved placement with the
+/// evaluation's options: once per robot and thread, the MJCF is the key) with the trial's
+/// friction, terrain and options, its free joint turned by `yaw_rad` about the vertical
+/// through the origin and lifted by `lift_m`. Throws std::runtime_error when MuJoCo rejects
+/// the model.
+std::unique_ptr<PhysicsEngine> make_mujoco_engine(const SimModel& model, const SimulationOptions& evaluation,
+                                                  const SimulationOptions& trial, const Terrain& terrain,
+                                                  double yaw_rad, double lift_m);
 
 }  // namespace adam::detail

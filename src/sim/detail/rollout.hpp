@@ -1,8 +1,8 @@
 // One trial's rollout above any engine (detail/engine.hpp; docs/simulation.md, "Engines and
 // the rollout"): settling, the control law and closed-loop controllers, sensor and motor
 // noise, the sanity and energy guards, the energy audit (motors and ground), recording and
-// the trial's result. Written once; adam::Simulation (ODE) and adam::MujocoSimulation are
-// thin wrappers that build their engine and hand it to a Rollout.
+// the trial's result. Written once; adam::Simulation, the one trial class, builds the
+// options' engine and hands it to a Rollout.
 #pragma once
 
 #include <Eigen/Core>

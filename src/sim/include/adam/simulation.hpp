@@ -263,15 +263,33 @@ struct Trajectory {
 /// file cannot be written.
 void write_trajectory_json(const Trajectory& trajectory, const std::string& path);
 
-/// One evaluation of one robot in its own ODE world.
+/// Where a trial of an evaluation starts: the robot's placement turned by `yaw_rad` about the
+/// vertical through the world origin and lifted by `lift_m` (trial_setup()).
+struct TrialStart {
+  double yaw_rad = 0;
+  double lift_m = 0;
+};
+
+struct SimModel;
+
+/// One trial of one robot in the engine its options name (ODE or MuJoCo): the engine does
+/// the physics, one rollout above it (src/sim/detail/rollout.hpp) the control, guards, audit
+/// and result, so that everything here means the same in both engines.
 class Simulation {
  public:
   /// Builds the world. `placement` must come from place(robot, ...); its cube size is used and
   /// it may be moved as a whole (e.g. lifted to drop the robot). Throws std::invalid_argument when the
   /// options or hinge parameters are unusable (expected X, got Y) or the placement does not
-  /// match the robot.
+  /// match the robot, std::runtime_error when MuJoCo rejects the model.
   Simulation(const RobotSpec& robot, const Placement& placement,
              const SimulationOptions& options = default_simulation_options());
+  /// One trial of an evaluation (simulate_trial()): the robot at `placement` moved to `start`,
+  /// with the trial's options `trial` (its seed and friction; the rest as the evaluation's
+  /// `evaluation`). ODE builds its world at the moved placement; MuJoCo compiles the unmoved
+  /// robot once per robot and thread (the MJCF of `evaluation` is the key) and each trial
+  /// copies it and sets its start: no XML is parsed, nothing allocated or locked per trial.
+  Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
+             const SimulationOptions& trial, const TrialStart& start);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
@@ -299,7 +317,9 @@ class Simulation {
   /// Motor energy used so far (J).
   double energy_j() const;
 
-  /// Number of ODE bodies (groups of rigidly joined cubes) and hinge joints.
+  /// The robot as the engine runs it (adam/sim_model.hpp).
+  const SimModel& model() const;
+  /// Number of bodies (groups of rigidly joined cubes) and hinge joints.
   int body_count() const;
   int joint_count() const;
   /// Contact joints (points) the last step created.
