@@ -33,17 +33,21 @@ gtest_discover_tests(adam_geometry_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line tests run the built executable.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:adam> ${PROJECT_SOURCE_DIR}/data)
-# The convention of docs/cli.md: messages, --json on errors, stdin, refusals of view/render.
-add_test(NAME cli_convention COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convention_test.sh $<TARGET_FILE:adam>
-                                     ${PROJECT_SOURCE_DIR}/data)
-# The long commands: SIGINT/SIGTERM exit 130 and say how to continue, default run folders,
-# --resume of finished runs, rounded summaries, simulate --record refusals, aliases (~10 s).
-add_test(NAME cli_long_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_long_commands_test.sh $<TARGET_FILE:adam>
-                                        ${PROJECT_SOURCE_DIR}/data)
-# adam export: both formats, -o, refusals, script errors; check_urdf (liburdfdom-tools) on the
-# URDFs when it is installed.
-add_test(NAME cli_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_export_test.sh $<TARGET_FILE:adam>
-                                 ${PROJECT_SOURCE_DIR}/data)
+# cli_NAME runs tests/cli/cli_NAME_test.sh on the built adam and the data folder:
+# - convention: docs/cli.md's convention: messages, --json on errors, stdin, refusals of view/render.
+# - long_commands: SIGINT/SIGTERM exit 130 and say how to continue, default run folders,
+#   --resume of finished runs, rounded summaries, simulate --record refusals, aliases (~10 s).
+# - export: both formats, -o, refusals, script errors; check_urdf (liburdfdom-tools) on the
+#   URDFs when it is installed.
+# - search: adam evolve's search algorithms: --algorithm, --evals never exceeded, the archive's files.
+# - errors: what the command line does when something is wrong: non-UTF-8 file names, --json
+#   errors, output paths checked before the work, one message for an invalid robot (~20 s).
+# - protocol: a robot file carries its protocol: fidelity and simulate score by it, evolve says
+#   when its champion failed the check; keys name their units (~15 s).
+foreach(name convention long_commands export search errors protocol)
+  add_test(NAME cli_${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_${name}_test.sh $<TARGET_FILE:adam>
+                                    ${PROJECT_SOURCE_DIR}/data)
+endforeach()
 # adam bench suite's held-out scores and statistics, recomputed by scipy from runs.csv
 # (optim/suite/suite_recompute.py; Debian's python3 with python3-scipy, installed by setup.sh).
 find_program(ADAM_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
@@ -53,17 +57,6 @@ add_test(NAME cli_suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_suite_test.s
 # one series per method (standard library only; no build of adam needed, ~2 s).
 add_test(NAME papers_qd_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/papers/qd_figures_test.sh ${ADAM_SCIPY_PYTHON}
                                         ${PROJECT_SOURCE_DIR}/papers/quality-diversity)
-# adam evolve's search algorithms: --algorithm, --evals never exceeded, the archive's files.
-add_test(NAME cli_search COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_search_test.sh $<TARGET_FILE:adam>
-                                 ${PROJECT_SOURCE_DIR}/data)
-# What the command line does when something is wrong: non-UTF-8 file names, --json errors,
-# output paths checked before the work, one message for an invalid robot (~20 s).
-add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_errors_test.sh $<TARGET_FILE:adam>
-                                 ${PROJECT_SOURCE_DIR}/data)
-# A robot file carries its protocol: fidelity and simulate score by it, evolve says when its
-# champion failed the check; keys name their units (~15 s).
-add_test(NAME cli_protocol COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_protocol_test.sh $<TARGET_FILE:adam>
-                                   ${PROJECT_SOURCE_DIR}/data)
 # The README's "Using it" block and docs/cli.md's examples, run from a folder outside the
 # clone with tiny budgets (~20 s).
 add_test(NAME cli_docs_examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_docs_examples_test.sh $<TARGET_FILE:adam>

@@ -8,10 +8,6 @@
 set -u
 ADAM=$1
 DATA=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 # check, check_in, contains, lacks
 . "$(dirname "$0")/assert.sh"
 
@@ -20,13 +16,6 @@ same() {  # same NAME FILE1 FILE2
     fail=$((fail + 1))
     echo "FAIL $1: files differ"
     diff "$2" "$3" | sed 's/^/  | /' | head -20
-  fi
-}
-json_ok() {  # json_ok NAME FILE: the file is exactly one JSON value
-  if python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$2" 2>/dev/null; then pass=$((pass + 1)); else
-    fail=$((fail + 1))
-    echo "FAIL $1: not one JSON value:"
-    sed 's/^/  | /' "$2" | head -20
   fi
 }
 
@@ -177,14 +166,18 @@ contains "render .txt message" "$T/err" "ending in .png"
 [ -e "$T/x.txt" ] && { fail=$((fail + 1)); echo "FAIL render wrote x.txt"; } || pass=$((pass + 1))
 check "render --chromium /nonexistent" 2 "$ADAM" render "$DATA/worm.adam" "$T/x.png" --time 0.5 --chromium /nonexistent
 contains "render names the missing program" "$T/err" "--chromium /nonexistent: program not found"
-check "render ok" 0 "$ADAM" render "$DATA/worm.adam" "$T/ok.png" --time 0.5 --chromium "$T/chromium-ok"
-lacks "render ok hides Chromium's noise" "$T/err" "dbus"
+# render_fake NAME RC FAKE PNG: renders the worm to $T/PNG with $T/chromium-FAKE; whatever
+# Chromium does, its D-Bus noise is left out of what adam prints.
+render_fake() {
+  check "$1" "$2" "$ADAM" render "$DATA/worm.adam" "$T/$4" --time 0.5 --chromium "$T/chromium-$3"
+  lacks "$1: no D-Bus noise" "$T/err" "dbus"
+}
+render_fake "render ok" 0 ok ok.png
 contains "render ok prints the picture" "$T/out" "ok.png"
-check "render failing Chromium" 1 "$ADAM" render "$DATA/worm.adam" "$T/f.png" --time 0.5 --chromium "$T/chromium-fails"
+render_fake "render failing Chromium" 1 fails f.png
 contains "render failure says what happened" "$T/err" "exited with status 3"
 contains "render failure shows the real output" "$T/err" "the real reason"
-lacks "render failure leaves out D-Bus noise" "$T/err" "dbus"
-check "render silent Chromium" 1 "$ADAM" render "$DATA/worm.adam" "$T/s.png" --time 0.5 --chromium "$T/chromium-silent"
+render_fake "render silent Chromium" 1 silent s.png
 contains "render silent failure" "$T/err" "exited normally but wrote no picture"
 lacks "render no status 0" "$T/err" "status 0"
 check "render invalid robot exits 1" 1 "$ADAM" render "$T/folded.adam" "$T/folded.png" --time 0.5 --chromium "$T/chromium-ok"
@@ -258,5 +251,4 @@ check "evolve --quiet --progress" 2 "$ADAM" evolve --quiet --progress
 contains "evolve: the pair named" "$T/err" "--quiet excludes --progress"
 check "optimize --quiet --progress" 2 "$ADAM" optimize "$DATA/quadruped.adam" --quiet --progress
 contains "optimize: the pair named" "$T/err" "--quiet excludes --progress"
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

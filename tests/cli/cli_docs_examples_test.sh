@@ -11,16 +11,11 @@
 set -u
 ADAM=$(realpath "$1")
 SRC=$(realpath "$2")
-HERE=$(cd "$(dirname "$0")" && pwd)
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+# check, check_in, contains, lacks, ok (their files go to $T, outside the folder checked)
+. "$(dirname "$0")/assert.sh"
 WORK="$T/elsewhere"
 mkdir "$WORK"
 cd "$WORK" || exit 1
-pass=0
-fail=0
-# check, check_in, contains, lacks, ok (their files go to $T, outside the folder checked)
-. "$HERE/assert.sh"
 
 # set_option WORDS... : in the array CMD, give option $1 the value $2 (replace it, or append it).
 set_option() {
@@ -140,5 +135,4 @@ grep -q '^// fidelity: .*NOT trustworthy' runs/first/best.adam && want=1
 check "cli.md: the champion's check, as best.adam says it" "$want" "$ADAM" fidelity runs/first/best.adam --threads 2
 contains "cli.md: the check names the recorded protocol" "$T/err" "scored by the protocol runs/first/best.adam records"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -9,35 +9,11 @@
 set -u
 ADAM=$(realpath "$1")
 DATA=$(realpath "$2")
-HERE=$(cd "$(dirname "$0")" && pwd)
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+# check, check_in, contains, lacks, ok, json_ok, json_is
+. "$(dirname "$0")/assert.sh"
 cd "$T" || exit 1
-pass=0
-fail=0
-# check, check_in, contains, lacks, ok
-. "$HERE/assert.sh"
 FAST=(--time 0.5 --trials 1 --settle 0)
 
-json_ok() {  # json_ok NAME FILE: the file is exactly one JSON value
-  if python3 -c 'import json,sys; json.load(open(sys.argv[1], encoding="utf-8"))' "$2" 2>/dev/null; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1))
-    echo "FAIL $1: not one JSON value:"
-    sed 's/^/  | /' "$2" | head -20
-  fi
-}
-json_is() {  # json_is NAME FILE PYTHON_EXPRESSION_OF_d: the JSON value d satisfies it
-  if python3 -c 'import json,sys; d = json.load(open(sys.argv[1], encoding="utf-8")); sys.exit(0 if eval(sys.argv[2]) else 1)' \
-    "$2" "$3" 2>/dev/null; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1))
-    echo "FAIL $1: not $3:"
-    sed 's/^/  | /' "$2" | head -20
-  fi
-}
 quick() {  # quick NAME SECONDS: the last check took at most SECONDS (the work was not done)
   local took=$(($(date +%s) - started))
   ok "$1 (took ${took} s)" test "$took" -le "$2"
@@ -256,5 +232,4 @@ contains "did you mean, in a part" "$T/err" "inpart.adam:5:5: unknown module 'H_
 ok "no DESIGN.md cited" test -z "$(grep -rl 'DESIGN\.md' "$DATA/../docs" "$DATA/../src" "$DATA/../geometry" "$DATA" 2>/dev/null)"
 contains "docs/script.md draws the faces" "$DATA/../docs/script.md" "## The hinge module and its faces"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -7,10 +7,6 @@
 set -u
 ADAM=$1
 DATA=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 # check, check_in, contains, lacks
 . "$(dirname "$0")/assert.sh"
 
@@ -172,5 +168,4 @@ check "an open-loop robot: no warning" 0 "$ADAM" export "$DATA/worm.adam" --form
 lacks "open loop: no warning" "$T/err" "CONTROLLER"
 ok "open loop: no sidecar" test ! -e "$T/plain.controller.json"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

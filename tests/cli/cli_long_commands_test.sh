@@ -10,13 +10,9 @@
 set -u
 ADAM=$(realpath "$1")
 DATA=$(realpath "$2")
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T" || exit 1
-pass=0
-fail=0
 # check, check_in, contains, lacks, ok
 . "$(dirname "$0")/assert.sh"
+cd "$T" || exit 1
 FAST=(--time 1 --trials 1)
 
 # interrupt NAME SIGNAL WAIT_FOR_FILE COMMAND...: starts COMMAND (stdout $T/out, stderr
@@ -224,5 +220,4 @@ check "simulate --record .json" 0 "$ADAM" simulate "$DATA/worm.adam" "${FAST[@]}
 check "view with the protocol's options" 0 "$ADAM" view "$DATA/worm.adam" "${FAST[@]}" --seed 3 --settle 0 -o "$T/v.html"
 check "view --time 1e17" 2 "$ADAM" view "$DATA/worm.adam" --time 1e17 -o "$T/v2.html"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

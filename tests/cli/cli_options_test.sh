@@ -6,10 +6,7 @@
 # usage: cli_options_test.sh ADAM
 set -u
 ADAM=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
+. "$(dirname "$0")/assert.sh"
 
 help_of() {  # help_of SUBCOMMAND...: the help text in $T/help.txt (each command asked once)
   local cache="$T/help-${*// /_}.txt"
@@ -139,5 +136,4 @@ for cmd in check fmt bench "bench sim" "bench mpi"; do
   no_issue_numbers "$cmd"
 done
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

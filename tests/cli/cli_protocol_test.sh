@@ -10,25 +10,23 @@
 set -u
 ADAM=$(realpath "$1")
 DATA=$(realpath "$2")
-HERE=$(cd "$(dirname "$0")" && pwd)
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+# check, check_in, contains, lacks, ok, json_ok, json_is
+. "$(dirname "$0")/assert.sh"
 cd "$T" || exit 1
-pass=0
-fail=0
-# check, check_in, contains, lacks, ok
-. "$HERE/assert.sh"
 
-json_is() {  # json_is NAME FILE PYTHON_EXPRESSION_OF_d: the JSON value d satisfies it
-  if python3 -c 'import json,sys; d = json.load(open(sys.argv[1], encoding="utf-8")); sys.exit(0 if eval(sys.argv[2]) else 1)' \
-    "$2" "$3" 2>/dev/null; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1))
-    echo "FAIL $1: not $3:"
-    sed 's/^/  | /' "$2" | head -20
-  fi
+# old_speed_keys SETTINGS_JSON: the speed keys renamed back to those of before they named
+# their unit (rps), as a folder made then has them.
+old_speed_keys() {
+  python3 - "$1" <<'PY'
+import json, sys
+p = sys.argv[1]
+d = json.load(open(p))
+d["simulation"]["max_motor_speed_rps"] = d["simulation"].pop("max_motor_speed_rad_s")
+d["simulation"]["max_angular_speed_rps"] = d["simulation"].pop("max_angular_speed_rad_s")
+json.dump(d, open(p, "w"), indent=2)
+PY
 }
+
 same_json() {  # same_json NAME FILE_A FILE_B PYTHON_EXPR_OF_d: the expression agrees on both files
   if python3 -c 'import json,sys
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
@@ -135,14 +133,7 @@ json_is "simulate --fitness distance: still one score" "$T/out" 'd["fitness"] ==
 json_is "settings.json names rad/s" run/settings.json \
   '"max_motor_speed_rad_s" in d["simulation"] and "max_motor_speed_rps" not in d["simulation"]'
 # A folder made before the key named its unit resumes with its recorded speed.
-python3 - run/settings.json <<'PY'
-import json, sys
-p = sys.argv[1]
-d = json.load(open(p))
-d["simulation"]["max_motor_speed_rps"] = d["simulation"].pop("max_motor_speed_rad_s")
-d["simulation"]["max_angular_speed_rps"] = d["simulation"].pop("max_angular_speed_rad_s")
-json.dump(d, open(p, "w"), indent=2)
-PY
+old_speed_keys run/settings.json
 check "resume a folder with the old key" 0 "$ADAM" evolve --resume run --quiet --no-report
 contains "resumed: complete" "$T/err" "is complete"
 
@@ -152,14 +143,7 @@ if "$ADAM" bench suite --help >/dev/null 2>&1; then
 SUITE=(bench suite --tasks quad_phase --methods random --seeds 1 --evals 2 --time 0.5 --trials 1 --settle 0
        --data "$DATA" --out suite --quiet)
 check "a small suite" 0 "$ADAM" "${SUITE[@]}"
-python3 - suite/settings.json <<'PY'
-import json, sys
-p = sys.argv[1]
-d = json.load(open(p))
-d["simulation"]["max_motor_speed_rps"] = d["simulation"].pop("max_motor_speed_rad_s")
-d["simulation"]["max_angular_speed_rps"] = d["simulation"].pop("max_angular_speed_rad_s")
-json.dump(d, open(p, "w"), indent=2)
-PY
+old_speed_keys suite/settings.json
 SUITE[7]=2  # --seeds 2: one more run in the same folder
 check "the suite with old keys continues" 0 "$ADAM" "${SUITE[@]}"
 lacks "no difference claimed" "$T/err" "max_motor_speed"
@@ -167,5 +151,4 @@ else
   echo "this adam has no bench suite: the old-keys suite check skipped"
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

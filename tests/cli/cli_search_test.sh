@@ -6,13 +6,8 @@
 set -u
 ADAM=$(realpath "$1")
 DATA=$(realpath "$2")
-HERE=$(cd "$(dirname "$0")" && pwd)
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+. "$(dirname "$0")/assert.sh"
 cd "$T" || exit 1
-pass=0
-fail=0
-. "$HERE/assert.sh"
 FAST=(--time 1 --trials 1 --quiet --no-report)
 
 for a in ga random map-elites afpo; do
@@ -76,5 +71,4 @@ check "map-elites needs an evolving structure" 2 "$ADAM" evolve --algorithm map-
   --evolve phase "${FAST[@]}" --out m
 contains "map-elites and --evolve: says why" "$T/err" "expected an evolving structure"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -13,10 +13,6 @@ ADAM=$(realpath "$1")
 DATA=$(realpath "$2")
 PY=$3
 RECOMPUTE=$(realpath "$4")
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 . "$(dirname "$0")/assert.sh"
 
 if ! "$ADAM" bench suite --help >/dev/null 2>&1; then
@@ -201,5 +197,4 @@ contains "--fidelity after a cut line: that run again" "$T/out" "1 robot checked
 ok "fidelity.csv: the cut line and the new one are apart" test "$(tail -n +2 "$C/fidelity.csv" | grep -c ',')" -eq 10
 check "--fidelity with other settings is refused" 2 "${FID[@]}" --fidelity --max-torque 100
 contains "the fidelity refusal names the option" "$T/err" "--max-torque: recorded 200"
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

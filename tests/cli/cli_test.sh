@@ -5,10 +5,6 @@
 set -u
 ADAM=$1
 DATA=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 # check, check_in, contains, lacks
 . "$(dirname "$0")/assert.sh"
 
@@ -161,5 +157,4 @@ done
 lacks "the CPG's genes are kept" "$T/fmt_cpg.adam" "Hb.cpg(0, 0, 0)"
 contains "the CTRNN's weights are kept" "$T/fmt_neural.adam" "1.5, -2, 2, 0.25)"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

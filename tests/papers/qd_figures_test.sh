@@ -9,10 +9,6 @@ set -u
 PY=$1
 P=$(realpath "$2")
 FIG="$P/figures.py"
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 . "$(dirname "$0")/../cli/assert.sh"
 
 # Checks the SVGs of folder $1 for the methods $2 (comma-separated): prints what is wrong.
@@ -89,5 +85,4 @@ contains "n = 2 for random (the incomplete run left out)" "$F/figures/best_so_fa
 check "no folder: usage" 1 "$PY" "$FIG"
 check "a folder without runs: refused" 1 "$PY" "$FIG" "$T/pilot"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
