@@ -5,13 +5,9 @@
 #
 #   papers/fidelity/engines.sh        # writes papers/fidelity/results/engines.csv
 #   ADAM=build/adam OUT=/tmp/x papers/fidelity/engines.sh
-set -eu
-cd "$(dirname "$0")/../.."
-ADAM=${ADAM:-build/adam}
-OUT=${OUT:-papers/fidelity/results}
-mkdir -p "$OUT"
-# The committed champions (one list for the fidelity scripts).
-R="data/worm.adam data/snake.adam $(cat papers/fidelity/champions.txt)"
+# ADAM, OUT, CHAMPIONS; the working folder is the clone's root.
+. "$(dirname "$0")/common.sh"
+R="data/worm.adam data/snake.adam $CHAMPIONS"
 CSV="$OUT/engines.csv"
 echo "robot,score_m,ode_heldout_median_m,mujoco_heldout_median_m,mujoco_over_ode,mujoco_retention,mujoco_valid,trustworthy" > "$CSV.tmp"
 for f in $R; do

@@ -6,13 +6,9 @@
 #
 #   papers/fidelity/ground_contacts.sh     # results/ground_contacts_all.csv and _reduced.csv
 #   ADAM=build/adam OUT=/tmp/x papers/fidelity/ground_contacts.sh
-set -eu
-cd "$(dirname "$0")/../.."
-ADAM=${ADAM:-build/adam}
-OUT=${OUT:-papers/fidelity/results}
-mkdir -p "$OUT"
-# The committed champions (one list for the fidelity scripts).
-R="$(ls data/*.adam) $(cat papers/fidelity/champions.txt)"
+# ADAM, OUT, CHAMPIONS; the working folder is the clone's root.
+. "$(dirname "$0")/common.sh"
+R="$(ls data/*.adam) $CHAMPIONS"
 for MODE in all reduced; do
   CSV="$OUT/ground_contacts_$MODE.csv"
   echo "robot,score_m,heldout_median_m,dt2_median_m,dt4_median_m,min_retention,ground_work_j,motor_work_j,trustworthy,mujoco_median_m,wall_s" > "$CSV.tmp"
