@@ -13,7 +13,9 @@ add_executable(adam_core_tests
   src/parallel_test.cpp
 )
 target_link_libraries(adam_core_tests PRIVATE adam_core GTest::gtest_main Threads::Threads)
-target_include_directories(adam_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# tests/shared: the robots the test programs share (test_robots.hpp).
+target_include_directories(adam_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src
+                                                   ${CMAKE_CURRENT_SOURCE_DIR}/shared)
 target_compile_definitions(adam_core_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_core_tests DISCOVERY_TIMEOUT 60)
 
@@ -27,7 +29,7 @@ add_executable(adam_geometry_tests
 )
 target_link_libraries(adam_geometry_tests PRIVATE adam_geometry GTest::gtest_main Threads::Threads)
 # The tests use the deterministic random robots of geometry/detail/random_robot.hpp.
-target_include_directories(adam_geometry_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
+target_include_directories(adam_geometry_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry ${CMAKE_CURRENT_SOURCE_DIR}/shared)
 target_compile_definitions(adam_geometry_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_geometry_tests DISCOVERY_TIMEOUT 60)
 
@@ -82,7 +84,7 @@ target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE G
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                                   ADAM_PAPERS_DIR="${PROJECT_SOURCE_DIR}/papers")
 # export_test uses the deterministic random robots of geometry/detail/random_robot.hpp.
-target_include_directories(adam_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
+target_include_directories(adam_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry ${CMAKE_CURRENT_SOURCE_DIR}/shared)
 gtest_discover_tests(adam_sim_tests DISCOVERY_TIMEOUT 60)
 
 # NLopt refinement (optim/refine).

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <stdexcept>
+#include <utility>
 
 #include "adam/script.hpp"
 #include "test_robots.hpp"
@@ -19,19 +21,19 @@ std::vector<double> features_of(const RobotSpec& r, double s = 1.0) {
 }
 double feature(const std::vector<double>& f, const char* name) { return f[morphology_feature_index(name)]; }
 
+/// Expects each named feature of f to have its value (to round-off: the counts are whole).
+void expect_features(const std::vector<double>& f, std::initializer_list<std::pair<const char*, double>> want) {
+  for (const auto& [name, value] : want) EXPECT_NEAR(feature(f, name), value, 1e-12) << name;
+}
+
 TEST(Morphology, ChainOfTwoAlongX) {
   for (double s : {1.0, 0.25}) {
     SCOPED_TRACE("s = " + std::to_string(s));
     // Ha Hb: four cubes in a row along x, 4s x s x s.
     const auto f = features_of(RobotSpec::from_modules({mod("Ha"), mod("Hb", 0)}), s);
-    EXPECT_EQ(feature(f, "modules"), 2);
-    EXPECT_EQ(feature(f, "limbs"), 0);
-    EXPECT_EQ(feature(f, "depth"), 1);
-    EXPECT_EQ(feature(f, "powered"), 0);
-    EXPECT_NEAR(feature(f, "proportion"), 0.25, 1e-12);
-    EXPECT_NEAR(feature(f, "coverage"), 1.0, 1e-12);
-    EXPECT_NEAR(feature(f, "height"), 0.25, 1e-12);
-    EXPECT_NEAR(feature(f, "symmetry"), 1.0, 1e-12);  // every cube lies in the head's x-z plane
+    // symmetry 1: every cube lies in the head's x-z plane.
+    expect_features(f, {{"modules", 2}, {"limbs", 0}, {"depth", 1}, {"powered", 0}, {"proportion", 0.25},
+                        {"coverage", 1.0}, {"height", 0.25}, {"symmetry", 1.0}});
   }
 }
 
@@ -42,15 +44,8 @@ TEST(Morphology, LimbsOnTheHead) {
   r.params(1).powered = true;
   r.params(2).soft = true;
   const auto f = features_of(r);
-  EXPECT_EQ(feature(f, "modules"), 4);
-  EXPECT_EQ(feature(f, "limbs"), 2);
-  EXPECT_EQ(feature(f, "depth"), 1);
-  EXPECT_NEAR(feature(f, "powered"), 0.25, 1e-12);
-  EXPECT_NEAR(feature(f, "jointed"), 0.5, 1e-12);
-  EXPECT_NEAR(feature(f, "proportion"), 0.25, 1e-12);
-  EXPECT_NEAR(feature(f, "coverage"), 8.0 / 12.0, 1e-12);
-  EXPECT_NEAR(feature(f, "height"), 0.75, 1e-12);
-  EXPECT_NEAR(feature(f, "symmetry"), 1.0, 1e-12);
+  expect_features(f, {{"modules", 4}, {"limbs", 2}, {"depth", 1}, {"powered", 0.25}, {"jointed", 0.5},
+                      {"proportion", 0.25}, {"coverage", 8.0 / 12.0}, {"height", 0.75}, {"symmetry", 1.0}});
 }
 
 TEST(Morphology, ALimbToOneSideBreaksTheMirror) {
@@ -58,22 +53,16 @@ TEST(Morphology, ALimbToOneSideBreaksTheMirror) {
   // mirror image in the x-z plane; in the y-z plane (x -> -x) Ha's two cubes mirror each
   // other and Hb's do not: 2 of 4.
   const auto f = features_of(RobotSpec::from_modules({mod("Ha"), mod("Hb", 0, 6)}));
-  EXPECT_EQ(feature(f, "limbs"), 1);
-  EXPECT_NEAR(feature(f, "symmetry"), 0.5, 1e-12);
-  EXPECT_NEAR(feature(f, "proportion"), 2.0 / 3.0, 1e-12);  // 2 x 3 in the ground plane
-  EXPECT_NEAR(feature(f, "coverage"), 4.0 / 6.0, 1e-12);
+  // proportion: 2 x 3 in the ground plane.
+  expect_features(f, {{"limbs", 1}, {"symmetry", 0.5}, {"proportion", 2.0 / 3.0}, {"coverage", 4.0 / 6.0}});
 }
 
 TEST(Morphology, TheSeedsQuadruped) {
   // Six body modules in a chain, four two-module legs at P6 (limbs), powered hips, elastic
   // feet; the deepest foot hangs from H_body4 (depth 4): depth 6.
-  const RobotSpec q = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const RobotSpec q = test::data_robot("quadruped.adam");
   const auto f = features_of(q);
-  EXPECT_EQ(feature(f, "modules"), 14);
-  EXPECT_EQ(feature(f, "limbs"), 4);
-  EXPECT_EQ(feature(f, "depth"), 6);
-  EXPECT_NEAR(feature(f, "powered"), 4.0 / 14.0, 1e-12);
-  EXPECT_NEAR(feature(f, "jointed"), 8.0 / 14.0, 1e-12);
+  expect_features(f, {{"modules", 14}, {"limbs", 4}, {"depth", 6}, {"powered", 4.0 / 14.0}, {"jointed", 8.0 / 14.0}});
 }
 
 TEST(Morphology, UnknownFeatureNamesTheKnownOnes) {

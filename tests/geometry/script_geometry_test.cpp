@@ -9,9 +9,12 @@
 #include "adam/placement.hpp"
 #include "adam/script.hpp"
 #include "adam/validation.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
+
+using test::data_files;
 
 void expect_same_geometry(const Placement& a, const Placement& b) {
   ASSERT_EQ(a.cubes.size(), b.cubes.size());
@@ -66,15 +69,6 @@ TEST(ScriptGeometry, InitAngleMovesLimbsOfTheSecondCubeOnly) {
   const int hb = flat.find("Hb"), hc = flat.find("Hc");
   EXPECT_LT((a.cube(hb, 1).position - b.cube(hb, 1).position).norm(), 1e-15);
   EXPECT_GT((a.cube(hc, 1).position - b.cube(hc, 1).position).norm(), 0.5);
-}
-
-std::vector<std::string> data_files() {
-  std::vector<std::string> out;
-  if (!std::filesystem::is_directory(ADAM_DATA_DIR)) return out;
-  for (const auto& e : std::filesystem::directory_iterator(ADAM_DATA_DIR))
-    if (e.path().extension() == ".adam") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 TEST(ScriptGeometry, EveryDataRobotIsValid) {

@@ -15,15 +15,15 @@
 #include "adam/simulation.hpp"
 #include "adam/splitmix.hpp"
 #include "detail/random_robot.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
 
 std::vector<std::pair<std::string, RobotSpec>> data_robots() {
   std::vector<std::pair<std::string, RobotSpec>> out;
-  for (const auto& e : std::filesystem::directory_iterator(ADAM_DATA_DIR))
-    if (e.path().extension() == ".adam") out.emplace_back(e.path().filename().string(), load_robot(e.path().string()));
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const std::string& path : test::data_files())
+    out.emplace_back(std::filesystem::path(path).filename().string(), load_robot(path));
   return out;
 }
 
@@ -149,7 +149,7 @@ TEST(MujocoEngine, HingeAngleHasTheSignOfThePlacement) {
 }
 
 TEST(MujocoEngine, DeterministicAcrossRunsAndThreads) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  const RobotSpec worm = test::data_robot("worm.adam");
   SimulationOptions opt = default_simulation_options();
   opt.engine = Engine::Mujoco;
   opt.time_s = 3;
@@ -171,7 +171,7 @@ TEST(MujocoEngine, DeterministicAcrossRunsAndThreads) {
 // The issue's goal: a hand-written travelling-wave worm goes about as far in both engines
 // (held-out median within 25 %).
 TEST(MujocoEngine, TravellingWaveWormAgreesWithOdeWithin25Percent) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  const RobotSpec worm = test::data_robot("worm.adam");
   FidelityCriteria c;
   const FidelityReport rep = check_fidelity(worm, default_simulation_options(), 8, 2, c);
   const FidelityVariant& def = rep.variants.front();
@@ -187,7 +187,7 @@ TEST(MujocoEngine, TravellingWaveWormAgreesWithOdeWithin25Percent) {
 TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
   // A servo far stronger than anything the protocol allows, at a coarse step: whatever MuJoCo
   // does, the result is a scored or an invalid trial, never an exception.
-  RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  RobotSpec worm = test::data_robot("worm.adam");
   SimulationOptions opt = default_simulation_options();
   opt.engine = Engine::Mujoco;
   opt.dt_s = 0.05;
@@ -200,17 +200,12 @@ TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
   EXPECT_TRUE(std::isfinite(r.fitness));
 }
 
-}  // namespace
-}  // namespace adam
-
-namespace adam {
-namespace {
 
 // Under --engine mujoco the fidelity check's last row is ODE's; the ground's work is measured
 // (it was 0 before the one rollout) but its two criteria are applied to ODE only, and the
 // report says so (src/sim/fidelity.cpp: why).
 TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotApply) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  const RobotSpec worm = test::data_robot("worm.adam");
   SimulationOptions o = default_simulation_options();
   o.engine = Engine::Mujoco;
   o.time_s = 4;
@@ -226,11 +221,6 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotApply) 
   EXPECT_TRUE(check_fidelity(worm, o, 2, 2).ground_audited);
 }
 
-}  // namespace
-}  // namespace adam
-
-namespace adam {
-namespace {
 
 // A trial compiled once equals a trial compiled anew: tests/sim/rollout_test.cpp, in both engines.
 
@@ -238,7 +228,7 @@ namespace {
 // contact yet) it moves as the model compiled at the turned and lifted placement does, to
 // round-off.
 TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
-  const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const RobotSpec quad = test::data_robot("quadruped.adam");
   SimulationOptions o = default_simulation_options();
   o.engine = Engine::Mujoco;
   const double yaw = 2.0, lift = 1.0;
@@ -260,11 +250,6 @@ TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
     EXPECT_LT((compiled_moved.cube_pose(i, 1).position - turned.cube_pose(i, 1).position).norm(), 1e-9);
 }
 
-}  // namespace
-}  // namespace adam
-
-namespace adam {
-namespace {
 
 // The sanity guard checks every body in both engines (issue 28: MuJoCo's checked the root's
 // speed only). A heavy rigid chain of 5 modules lying on the ground (the root body, 11
@@ -272,20 +257,7 @@ namespace {
 // centre, half a metre from the axis, passes 2 m/s while the root, eleven times heavier and
 // held by friction, stays far below it. Both engines must end the trial on the whipping body.
 TEST(MujocoEngine, BothEnginesGuardTheSpeedOfEveryBody) {
-  std::vector<Module> ms(6);
-  for (std::size_t i = 0; i < ms.size(); ++i) {
-    ms[i].name = "H" + std::to_string(i);
-    ms[i].parent = static_cast<int>(i) - 1;
-    ms[i].at = kDefaultAtFace;
-    ms[i].with = kDefaultWithFace;
-  }
-  HingeParams& p = ms.back().params;
-  p.powered = true;
-  p.lo_stop_deg = p.hi_stop_deg = 150;
-  p.fmax = 1000;
-  p.amplitude_deg = 120;
-  p.frequency_hz = 2;
-  const RobotSpec whip = RobotSpec::from_modules(ms);
+  const RobotSpec whip = test::chain(6, true);
   SimulationOptions o = default_simulation_options();
   o.settle_s = 0;
   o.time_s = 2;

@@ -11,6 +11,7 @@
 
 #include "adam/script.hpp"
 #include "../../src/sim/detail/ode_runtime.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
@@ -33,7 +34,7 @@ SimulationOptions short_run() {
 
 TEST(Determinism, QuickStepDrawsFromAdamsPerThreadGenerator) {
   EXPECT_TRUE(detail::rng_is_per_thread());
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  const RobotSpec worm = test::data_robot("worm.adam");
   const auto before = detail::rng_calls_on_thread();
   SimulationOptions quick = default_simulation_options();
   quick.stepper = Stepper::Quick;  // the exact solver draws nothing
@@ -64,7 +65,7 @@ TEST(Determinism, SameHashAtOneAndTwoWorkers) {
 }
 
 TEST(Determinism, InterleavedSimulationsInOneThreadDoNotDisturbEachOther) {
-  const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const RobotSpec quad = test::data_robot("quadruped.adam");
   // One plain trial: no settling, no yaw or drop, the QuickStep seed of trial 0.
   SimulationOptions o = short_run();
   o.trials = 1;
@@ -82,7 +83,7 @@ TEST(Determinism, InterleavedSimulationsInOneThreadDoNotDisturbEachOther) {
 }
 
 TEST(Determinism, GeneratorSeedChangesQuickStepButNotValidity) {
-  const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const RobotSpec quad = test::data_robot("quadruped.adam");
   SimulationOptions o = short_run();
   o.stepper = Stepper::Quick;
   const SimResult s0 = simulate(quad, o);
@@ -94,7 +95,7 @@ TEST(Determinism, GeneratorSeedChangesQuickStepButNotValidity) {
 
 TEST(Determinism, EmptyBatchAndMoreWorkersThanRobots) {
   EXPECT_TRUE(evaluate_many({}, short_run(), 2).empty());
-  const std::vector<RobotSpec> one = {load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam")};
+  const std::vector<RobotSpec> one = {test::data_robot("worm.adam")};
   const auto r = evaluate_many(one, short_run(), 8);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].state_hash, simulate(one[0], short_run()).state_hash);

@@ -22,17 +22,12 @@
 #include "adam/script.hpp"
 #include "adam/sim_model.hpp"
 #include "detail/random_robot.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
 
-std::vector<std::string> data_files() {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(ADAM_DATA_DIR))
-    if (e.path().extension() == ".adam") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using test::data_files;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;

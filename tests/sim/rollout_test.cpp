@@ -11,35 +11,14 @@
 #include "adam/mujoco_engine.hpp"
 #include "adam/script.hpp"
 #include "adam/simulation.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
 
+using test::chain;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Module module(const std::string& name, int parent) {
-  Module m;
-  m.name = name;
-  m.parent = parent;
-  m.at = kDefaultAtFace;
-  m.with = kDefaultWithFace;
-  return m;
-}
-
-/// A chain of n modules; the last one's hinge whips 120 degrees at 2 Hz with an unlimited servo.
-RobotSpec chain(int n, bool whip) {
-  std::vector<Module> ms;
-  for (int i = 0; i < n; ++i) ms.push_back(module("H" + std::to_string(i), i - 1));
-  if (whip) {
-    HingeParams& p = ms.back().params;
-    p.powered = true;
-    p.lo_stop_deg = p.hi_stop_deg = 150;
-    p.fmax = 1000;
-    p.amplitude_deg = 120;
-    p.frequency_hz = 2;
-  }
-  return RobotSpec::from_modules(ms);
-}
 
 /// One way to break one guard: a robot, the options that let only that guard fire, where the
 /// trial starts (a lift of the resting placement, m; negative: into the ground) and the words
@@ -155,15 +134,22 @@ INSTANTIATE_TEST_SUITE_P(BothEngines, GuardTest,
                                   guard_cases()[static_cast<std::size_t>(std::get<1>(info.param))].name;
                          });
 
-class RolloutTest : public ::testing::TestWithParam<Engine> {};
+class RolloutTest : public ::testing::TestWithParam<Engine> {
+ protected:
+  /// The default options in the engine under test.
+  static SimulationOptions options() {
+    SimulationOptions o = default_simulation_options();
+    o.engine = GetParam();
+    return o;
+  }
+};
 
 // A trial run as part of an evaluation (after its other trials, on the model MuJoCo compiled
 // once for the robot) equals the trial run alone on a model compiled for it, bit for bit,
 // in each engine; with friction varying per trial and on a terrain each trial redraws.
 TEST_P(RolloutTest, ATrialCompiledOnceEqualsATrialCompiledPerTrial) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
-  SimulationOptions flat = default_simulation_options();
-  flat.engine = GetParam();
+  const RobotSpec worm = test::data_robot("worm.adam");
+  SimulationOptions flat = options();
   flat.settle_s = 0.1;
   flat.time_s = 0.4;
   flat.trials = 3;
@@ -195,9 +181,8 @@ TEST_P(RolloutTest, ATrialCompiledOnceEqualsATrialCompiledPerTrial) {
 // ground gave (the ground's work measured from each engine's contact forces and the contact
 // points' velocities), within 5 % of the motors' positive work; and the ground takes energy.
 TEST_P(RolloutTest, TheEnergyAuditOfTheWormClosesWithTheGroundsWork) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
-  SimulationOptions o = default_simulation_options();
-  o.engine = GetParam();
+  const RobotSpec worm = test::data_robot("worm.adam");
+  SimulationOptions o = options();
   o.time_s = 3;
   o.trials = 2;
   o.audit = true;

@@ -12,21 +12,15 @@
 #include <vector>
 
 #include "adam/script.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
 
+using test::mod;
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
-
-Module hinge(const std::string& name, int parent = -1, Face at = kDefaultAtFace, Face with = kDefaultWithFace) {
-  Module m;
-  m.name = name;
-  m.parent = parent;
-  m.at = at;
-  m.with = with;
-  return m;
-}
 
 HingeParams powered(double amplitude_deg, double frequency_hz, double phase_deg, double stop_deg = 90,
                     double fmax = 100) {
@@ -54,7 +48,7 @@ double geometric_angle(const Simulation& sim, std::size_t i) {
 }
 
 TEST(Simulation, MergesRigidlyJoinedCubesIntoBodies) {
-  std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1), hinge("Hd", 1, 5)};
+  std::vector<Module> ms = {mod("Ha"), mod("Hb", 0), mod("Hc", 1), mod("Hd", 1, 5)};
   ms[1].params = powered(20, 1, 0);  // Hb: two bodies meet at its hinge
   ms[2].params.soft = true;          // Hc: elastic, so its cube 1 is a body of its own
   ms[2].params.spring = 10;
@@ -76,7 +70,7 @@ TEST(Simulation, MergesRigidlyJoinedCubesIntoBodies) {
 
 TEST(Simulation, CombinedMassFallsFreelyWithGravity) {
   // Before it reaches the ground an L of rigid cubes falls as one body: z(t) = z0 - g t^2 / 2.
-  const RobotSpec robot = RobotSpec::from_modules({hinge("Ha"), hinge("Hb", 0, 5)});
+  const RobotSpec robot = RobotSpec::from_modules({mod("Ha"), mod("Hb", 0, 5)});
   const Placement pl = lifted(place(robot), 10.0);
   Simulation sim(robot, pl);
   ASSERT_EQ(sim.body_count(), 1);
@@ -89,7 +83,7 @@ TEST(Simulation, CombinedMassFallsFreelyWithGravity) {
 TEST(Simulation, HingeAngleSignAgreesWithPlacement) {
   // Powered hinges in a chain: after a while, placing the robot at the simulated angles must
   // reproduce the simulated cube poses (relative to the head's cube 0).
-  std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1)};
+  std::vector<Module> ms = {mod("Ha"), mod("Hb", 0), mod("Hc", 1)};
   ms[0].params = powered(40, 0.5, 0);
   ms[1].params = powered(30, 0.5, 90);
   ms[1].params.init_angle_deg = 20;
@@ -120,7 +114,7 @@ TEST(Simulation, HingeAngleSignAgreesWithPlacement) {
 }
 
 TEST(Simulation, PositiveHingeAngleLiftsTheFrontOfCubeOne) {
-  std::vector<Module> ms = {hinge("Ha")};
+  std::vector<Module> ms = {mod("Ha")};
   ms[0].params = powered(30, 0.25, 0);
   const RobotSpec robot = RobotSpec::from_modules(ms);
   Simulation sim(robot, place(robot));  // on the ground, with gravity
@@ -136,7 +130,7 @@ TEST(Simulation, PositiveHingeAngleLiftsTheFrontOfCubeOne) {
 TEST(Simulation, PoweredHingeFollowsFirstOrderMotorLaw) {
   // Without load the motor enforces dq/dt = alpha (target - q) each step, so the angle obeys
   // q[k+1] = q[k] + dt alpha (target(t_k) - q[k]).
-  std::vector<Module> ms = {hinge("Ha")};
+  std::vector<Module> ms = {mod("Ha")};
   ms[0].params = powered(40, 1.0, 30);
   ms[0].params.init_angle_deg = -15;
   const RobotSpec robot = RobotSpec::from_modules(ms);
@@ -163,7 +157,7 @@ TEST(Simulation, PoweredHingeFollowsFirstOrderMotorLaw) {
 }
 
 TEST(Simulation, PoweredHingeStaysWithinItsStops) {
-  std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0)};
+  std::vector<Module> ms = {mod("Ha"), mod("Hb", 0)};
   ms[0].params = powered(90, 0.5, 0, /*stop_deg=*/30);
   ms[0].params.init_angle_deg = 10;
   const RobotSpec robot = RobotSpec::from_modules(ms);
@@ -184,7 +178,7 @@ TEST(Simulation, PoweredHingeStaysWithinItsStops) {
 TEST(Simulation, MotorEnergyCoversTheLiftAndIsBoundedByFmaxTimesTravel) {
   // Hb lifts its cube 1 (1 kg, centre 0.5 m from the axis) off the ground, slowly: the motor
   // must supply at least the potential energy m g r sin(q), and |tau| <= Fmax bounds the work.
-  std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0)};
+  std::vector<Module> ms = {mod("Ha"), mod("Hb", 0)};
   ms[1].params = powered(60, 0.25, 0, 90, /*fmax=*/20);
   const RobotSpec robot = RobotSpec::from_modules(ms);
   Simulation sim(robot, place(robot));
@@ -204,7 +198,7 @@ TEST(Simulation, ElasticHingeDroppedFromAHeightOscillatesAndDamps) {
   // A T: a rigid base Ha and, standing on its top face, Hb whose elastic hinge holds cube 1
   // leaning 30 degrees. In free fall nothing loads the spring; the landing does, and the top
   // cube then rings at w = sqrt((k - m g r cos 30) / I), decaying at c / (2 I).
-  std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0, 5)};
+  std::vector<Module> ms = {mod("Ha"), mod("Hb", 0, 5)};
   ms[1].params.soft = true;
   ms[1].params.spring = 100;
   ms[1].params.damping = 0.5;
@@ -247,7 +241,7 @@ TEST(Simulation, ElasticHingeDroppedFromAHeightOscillatesAndDamps) {
 }
 
 TEST(Simulation, RigidRobotFallsSettlesAndDoesNotSlide) {
-  std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1, 5)};
+  std::vector<Module> ms = {mod("Ha"), mod("Hb", 0), mod("Hc", 1, 5)};
   ms[1].params.init_angle_deg = 30;
   const RobotSpec robot = RobotSpec::from_modules(ms);
   Simulation sim(robot, lifted(place(robot), 1.5));
@@ -283,8 +277,8 @@ TEST(Simulation, ReducedGroundContactsHoldARestingRobotAsTheFullSetDoes) {
   // full set itself slides about a millimetre on landing (its 24 redundant contacts share the
   // impact unevenly), so the two agree within 1 % of an edge and the reduced set slides less
   // than a millimetre.
-  std::vector<Module> flat = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1)};
-  std::vector<Module> folded = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1, 5)};
+  std::vector<Module> flat = {mod("Ha"), mod("Hb", 0), mod("Hc", 1)};
+  std::vector<Module> folded = {mod("Ha"), mod("Hb", 0), mod("Hc", 1, 5)};
   folded[1].params.init_angle_deg = 30;
   for (const std::vector<Module>* ms : {&flat, &folded}) {
     const RobotSpec robot = RobotSpec::from_modules(*ms);
@@ -328,7 +322,7 @@ TEST(Simulation, ContactsWithThePlaneAndBetweenBodiesNotJoinedByAHinge) {
   // neighbour pair. Neighbours touch face to face across every hinge, so only the exclusion of
   // jointed pairs keeps them from colliding.
   auto chain = [](double fold_deg) {
-    std::vector<Module> ms = {hinge("Ha"), hinge("Hb", 0), hinge("Hc", 1)};
+    std::vector<Module> ms = {mod("Ha"), mod("Hb", 0), mod("Hc", 1)};
     for (Module& m : ms) m.params.soft = true;
     ms[1].params.init_angle_deg = ms[2].params.init_angle_deg = fold_deg;
     return RobotSpec::from_modules(ms);
@@ -354,7 +348,7 @@ TEST(Simulation, ContactsWithThePlaneAndBetweenBodiesNotJoinedByAHinge) {
 }
 
 TEST(Simulation, WormWithTravellingWaveMovesForward) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  const RobotSpec worm = test::data_robot("worm.adam");
   const SimResult r = simulate(worm);  // 10 s
   ASSERT_TRUE(r.valid) << r.reason;
   // Clear margin: more than the length of two modules (4 m), mostly along its body axis.
@@ -369,7 +363,7 @@ TEST(Simulation, WormWithTravellingWaveMovesForward) {
 }
 
 TEST(Simulation, QuadrupedWithEqualPhasesDoesPushUps) {
-  const RobotSpec quad = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const RobotSpec quad = test::data_robot("quadruped.adam");
   PlacementOptions po;
   Simulation sim(quad, place(quad, po));
   double z_min = 1e9, z_max = -1e9;
@@ -385,7 +379,7 @@ TEST(Simulation, QuadrupedWithEqualPhasesDoesPushUps) {
 }
 
 TEST(Simulation, GuardFlagsNonFiniteStateWithoutThrowing) {
-  const RobotSpec robot = RobotSpec::from_modules({hinge("Ha"), hinge("Hb", 0)});
+  const RobotSpec robot = RobotSpec::from_modules({mod("Ha"), mod("Hb", 0)});
   SimulationOptions opt = default_simulation_options();
   opt.gravity_mps2 = 1e308;  // overflows to infinity within a few steps
   opt.max_speed_mps = opt.max_angular_speed_rad_s = opt.max_accel_mps2 = std::numeric_limits<double>::infinity();
@@ -401,7 +395,7 @@ TEST(Simulation, GuardFlagsNonFiniteStateWithoutThrowing) {
 }
 
 TEST(Simulation, GuardFlagsSpeedBeyondTheBound) {
-  const RobotSpec robot = RobotSpec::from_modules({hinge("Ha")});
+  const RobotSpec robot = RobotSpec::from_modules({mod("Ha")});
   SimulationOptions opt = default_simulation_options();
   opt.max_speed_mps = 2.0;  // a free fall from 5 m reaches ~9.9 m/s
   Simulation sim(robot, lifted(place(robot), 5.0), opt);
@@ -412,7 +406,7 @@ TEST(Simulation, GuardFlagsSpeedBeyondTheBound) {
 }
 
 TEST(Simulation, RejectsParametersOdeWouldIgnore) {
-  std::vector<Module> ms = {hinge("Ha")};
+  std::vector<Module> ms = {mod("Ha")};
   ms[0].params = powered(10, 1, 0, /*stop_deg=*/180);  // ODE ignores stops outside (-pi, pi)
   const RobotSpec robot = RobotSpec::from_modules(ms);
   EXPECT_THROW(Simulation(robot, place(robot)), std::invalid_argument);
@@ -433,7 +427,7 @@ TEST(Simulation, RejectsParametersOdeWouldIgnore) {
 }
 
 TEST(Simulation, RecordsTrajectoryAtTheRequestedRate) {
-  const RobotSpec worm = load_robot(std::string(ADAM_DATA_DIR) + "/worm.adam");
+  const RobotSpec worm = test::data_robot("worm.adam");
   SimulationOptions opt = default_simulation_options();
   opt.record_rate_hz = 20;
   Simulation sim(worm, place(worm), opt);

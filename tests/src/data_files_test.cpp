@@ -4,17 +4,12 @@
 #include <filesystem>
 
 #include "test_util.hpp"
+#include "test_robots.hpp"
 
 namespace adam {
 namespace {
 
-std::vector<std::string> data_files() {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(ADAM_DATA_DIR))
-    if (e.path().extension() == ".adam") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using test::data_files;
 
 TEST(DataFiles, ThereAreExamples) { EXPECT_GE(data_files().size(), 10u); }
 
@@ -32,7 +27,7 @@ TEST(DataFiles, RoundTripAndCanonicalForm) {
 }
 
 TEST(DataFiles, QuadrupedHasFourLegsFromOneBodyPart) {
-  const RobotSpec q = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped.adam");
+  const RobotSpec q = test::data_robot("quadruped.adam");
   EXPECT_EQ(q.size(), 14u);
   for (int n = 1; n <= 4; ++n) {
     const int leg = q.find("H_leg__leg" + std::to_string(n));
@@ -42,7 +37,7 @@ TEST(DataFiles, QuadrupedHasFourLegsFromOneBodyPart) {
     EXPECT_EQ(q[leg].params.init_angle_deg, -60);
     EXPECT_TRUE(q[q.find("H_foot__leg" + std::to_string(n))].params.soft);
   }
-  const RobotSpec p = load_robot(std::string(ADAM_DATA_DIR) + "/quadruped_phases.adam");
+  const RobotSpec p = test::data_robot("quadruped_phases.adam");
   EXPECT_EQ(p[p.find("H_leg__leg3")].params.phase_deg, 90);
 }
 

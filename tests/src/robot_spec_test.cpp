@@ -4,17 +4,12 @@
 
 #include <stdexcept>
 
+#include "test_robots.hpp"
+
 namespace adam {
 namespace {
 
-Module mod(const std::string& name, int parent, Face at = 9, Face with = 0) {
-  Module m;
-  m.name = name;
-  m.parent = parent;
-  m.at = at;
-  m.with = with;
-  return m;
-}
+using test::mod;
 
 TEST(RobotSpec, FromModulesSortsIntoCanonicalPreorder) {
   // Given out of face order: Hc at P7 before Hb at P3.
