@@ -28,6 +28,7 @@
 #include "adam/evolution_run.hpp"
 #include "adam/script.hpp"
 #include "optim/run_files.hpp"
+#include "optim/small_ga.hpp"
 #include "adam/simulation.hpp"
 
 // ---------------------------------------------------------------------------------------
@@ -217,10 +218,7 @@ TEST_F(FaultInjection, NanInOneEvaluationOfABatchLeavesTheOthersUntouched) {
 
 RunSettings small_run() {
   RunSettings s;
-  s.ga.population_size = 12;
-  s.ga.replace = 3;
-  s.ga.operators.mutation_rate = 0.05;
-  s.ga.operators.max_modules = 12;
+  s.ga = test::small_ga(12, 3, 12);
   s.simulation.time_s = 0.5;
   s.simulation.trials = 1;  // one world per evaluation ("every 4th world" counts evaluations)
   s.generations = 12;

@@ -10,6 +10,7 @@
 
 #include "adam/script.hpp"
 #include "optim/run_files.hpp"
+#include "optim/small_ga.hpp"
 
 namespace adam {
 namespace {
@@ -18,10 +19,7 @@ namespace fs = std::filesystem;
 
 RunSettings small_run(int generations) {
   RunSettings s;
-  s.ga.population_size = 6;
-  s.ga.replace = 2;
-  s.ga.operators.mutation_rate = 0.05;
-  s.ga.operators.max_modules = 12;
+  s.ga = test::small_ga(6, 2, 12);
   s.simulation.time_s = 1.0;
   s.generations = generations;
   s.seed = 77;

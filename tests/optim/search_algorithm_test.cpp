@@ -17,6 +17,7 @@
 #include "detail/search_algorithms.hpp"
 #include "optim/fake_problem.hpp"
 #include "optim/run_files.hpp"
+#include "optim/small_ga.hpp"
 
 namespace adam {
 namespace {
@@ -32,35 +33,28 @@ RobotProblem fake_problem(std::int64_t* simulated = nullptr) {
                       find_fitness("distance"));
 }
 
-GaSettings small_ga() {
-  GaSettings s;
-  s.population_size = 10;
-  s.replace = 3;
-  s.operators.mutation_rate = 0.05;
-  s.operators.max_modules = 20;
+GaSettings small_ga() { return test::small_ga(10, 3, 20); }
+
+SearchSettings named(const std::string& name) {
+  SearchSettings s;
+  s.algorithm = name;
+  return s;
+}
+
+/// map-elites with parent selection `selection` and `emitters` emitters.
+SearchSettings map_elites(const std::string& selection, int emitters = 0) {
+  SearchSettings s = named("map-elites");
+  s.selection = selection;
+  s.emitters = emitters;
   return s;
 }
 
 /// Every algorithm, and map-elites once more with each other selection and with emitters.
 std::vector<SearchSettings> every_search() {
   std::vector<SearchSettings> all;
-  for (const std::string& name : search_algorithm_names()) {
-    SearchSettings s;
-    s.algorithm = name;
+  for (const std::string& name : search_algorithm_names()) all.push_back(named(name));
+  for (const SearchSettings& s : {map_elites("curiosity"), map_elites("uniform", 3), map_elites("rank")})
     all.push_back(s);
-  }
-  SearchSettings curious;
-  curious.algorithm = "map-elites";
-  curious.selection = "curiosity";
-  all.push_back(curious);
-  SearchSettings emitters;
-  emitters.algorithm = "map-elites";
-  emitters.emitters = 3;
-  all.push_back(emitters);
-  SearchSettings ranked;
-  ranked.algorithm = "map-elites";
-  ranked.selection = "rank";
-  all.push_back(ranked);
   return all;
 }
 
@@ -69,11 +63,6 @@ std::string label(const SearchSettings& s) {
          (s.emitters ? "-emitters" + std::to_string(s.emitters) : "");
 }
 
-SearchSettings named(const std::string& name) {
-  SearchSettings s;
-  s.algorithm = name;
-  return s;
-}
 
 /// One algorithm on the fake problem with the default archive and no budget.
 struct FakeSearch {

@@ -7,6 +7,7 @@
 
 #include "adam/script.hpp"
 #include "optim/fake_problem.hpp"
+#include "optim/small_ga.hpp"
 
 namespace adam {
 namespace {
@@ -29,14 +30,7 @@ RobotProblem fake_problem(Counting* count = nullptr, std::size_t max_gate_module
                       find_fitness("distance"));
 }
 
-GaSettings small_settings() {
-  GaSettings s;
-  s.population_size = 12;
-  s.replace = 3;
-  s.operators.mutation_rate = 0.05;
-  s.operators.max_modules = 15;
-  return s;
-}
+GaSettings small_settings() { return test::small_ga(12, 3, 15); }
 
 TEST(TreeGA, InitialPopulationIsFullValidAndEvaluated) {
   Counting count;
