@@ -95,11 +95,7 @@ TEST(ControllerScript, WritersRoundTripAndFmtIsAFixedPoint) {
         for (double& w : p.neuron_weights) w = rng() % 3 ? 10 * u(rng) : 0.0;
       }
     }
-    const std::string text = write_robot(r);
-    const RobotSpec back = parse_robot(text);
-    ASSERT_EQ(back, r) << text;
-    EXPECT_EQ(write_robot(back), text);
-    EXPECT_EQ(write_script(parse_script(text)), text);
+    ASSERT_NO_FATAL_FAILURE(test::expect_round_trip(r));
   }
 }
 

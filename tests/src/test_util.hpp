@@ -22,4 +22,14 @@ inline std::string error_of(const std::string& text) {
   return "no error";
 }
 
+/// write_robot(r) parses back to r (ASSERT: the test stops at the first robot that does not),
+/// and both writers are a fixed point on it: write_robot again, and fmt (write_script).
+inline void expect_round_trip(const RobotSpec& r) {
+  const std::string text = write_robot(r);
+  const RobotSpec back = parse_robot(text);
+  ASSERT_EQ(back, r) << text;
+  EXPECT_EQ(write_robot(back), text);
+  EXPECT_EQ(write_script(parse_script(text)), text);
+}
+
 }  // namespace adam::test

@@ -120,12 +120,7 @@ TEST(Writer, ParseOfWriteIsTheIdentityOnRandomRobots) {
   std::mt19937 rng(7);
   for (int k = 0; k < 300; ++k) {
     const RobotSpec r = random_robot(rng, 1 + k % 40);
-    const std::string text = write_robot(r);
-    const RobotSpec back = parse_robot(text);
-    ASSERT_EQ(back, r) << text;
-    EXPECT_EQ(write_robot(back), text);
-    // And fmt is a fixed point on its own output.
-    EXPECT_EQ(write_script(parse_script(text)), text);
+    ASSERT_NO_FATAL_FAILURE(test::expect_round_trip(r));
   }
 }
 
