@@ -13,8 +13,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -70,20 +68,6 @@ std::vector<std::string> translate_aliases(int argc, char** argv) {
     out.push_back(a == "-pop" ? "--pop" : a == "-mut" ? "--mut" : a);
   }
   return out;
-}
-
-/// A new folder for a run given no --out: runs/evolve-YYYYMMDD-HHMMSS (with -2, -3, ... when
-/// that exists).
-std::string default_run_folder() {
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  const std::string base = std::string("runs/evolve-") + stamp;
-  std::string dir = base;
-  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
-  return dir;
 }
 
 /// The command line of adam evolve: a new run's settings, or the folder to resume, and how
@@ -549,7 +533,7 @@ int run_evolve(int argc, char** argv) {
   }
   // A run is always saved: without --out it goes to a new folder under runs/ (rank 0 only).
   f.out_given = !f.out.empty();
-  if (f.resume.empty() && !f.out_given) f.out = default_run_folder();
+  if (f.resume.empty() && !f.out_given) f.out = default_out_folder("evolve");
   const int rc = guarded("evolve", [&] { return evolve(f, app, mpi.get()); }, f.json);
   return mpi ? mpi->finish(rc) : rc;
 }

@@ -75,13 +75,7 @@ int run_export(int argc, char** argv) {
   add("--friction", opt.friction, "Coulomb friction coefficient of every contact (inf: does not slip); MJCF only",
       friction_coefficient());
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
-  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  try {
-    finish_simulation_options(opt, flags, app);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "adam export: " << export_option_message(e.what()) << "\n";
-    return kExitUsage;
-  }
+  if (int rc = parse_simulation_args("export", app, argc, argv, opt, flags, export_option_message); rc >= 0) return rc;
   if (!out.empty() && !force && std::filesystem::exists(out)) {
     std::cerr << "adam export: " << out << " exists; give --force to overwrite it, or another --out\n";
     return kExitUsage;

@@ -148,13 +148,7 @@ int run_render(int argc, char** argv) {
   app.add_option("--chromium", chromium, "Chromium executable (default: $ADAM_CHROMIUM, else chromium on PATH)");
   app.add_flag("--keep", keep, "keep the temporary page and Chromium's log (their folder is printed)");
   app.add_flag("--force", force, "overwrite OUT when it exists");
-  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  try {
-    finish_simulation_options(opt, flags, app);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "adam render: " << option_message(e.what()) << "\n";
-    return kExitUsage;
-  }
+  if (int rc = parse_simulation_args("render", app, argc, argv, opt, flags, option_message); rc >= 0) return rc;
   if (png.empty()) {
     std::cerr << "adam render: give the picture to write: adam render FILE OUT.png (or -o OUT.png)\n";
     return kExitUsage;

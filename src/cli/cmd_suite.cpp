@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -22,19 +21,6 @@ namespace adam::cli {
 namespace {
 
 std::atomic<bool> g_suite_stop{false};
-
-/// A new results folder for a suite given no --out: runs/suite-YYYYMMDD-HHMMSS.
-std::string default_suite_folder() {
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  const std::string base = std::string("runs/suite-") + stamp;
-  std::string dir = base;
-  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
-  return dir;
-}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -200,7 +186,7 @@ int run_bench_suite(int argc, char** argv) {
     const bool out_given = !out.empty();
     if (!out_given && f.report_only) throw std::invalid_argument("--report-only rewrites the tables of a results folder: give it with --out");
     if (!out_given && f.fidelity) throw std::invalid_argument("--fidelity checks the robots of a results folder: give it with --out");
-    if (!out_given && !f.list) out = default_suite_folder();
+    if (!out_given && !f.list) out = default_out_folder("suite");
     suite::SuiteOptions o;
     o.out_dir = out;
     o.seeds = f.seeds;

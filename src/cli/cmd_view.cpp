@@ -37,13 +37,7 @@ int run_view(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--force", force, "overwrite the page when it exists");
   app.add_flag("--debug", debug, "print the parser's progress (the seed's -debug)");
-  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
-  try {
-    finish_simulation_options(opt, flags, app);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "adam view: " << option_message(e.what()) << "\n";
-    return kExitUsage;
-  }
+  if (int rc = parse_simulation_args("view", app, argc, argv, opt, flags, option_message); rc >= 0) return rc;
   opt.record_rate_hz = rate;
   const bool run_dir = file != "-" && std::filesystem::is_directory(file);
   if (run_dir && !std::filesystem::exists(std::filesystem::path(file) / "log.csv")) {

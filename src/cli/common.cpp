@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <iterator>
 #include <memory>
@@ -368,6 +369,18 @@ void print_warnings(const RobotSpec& robot, std::ostream& out, std::size_t max_l
   for (std::size_t i = 0; i < warnings.size() && i < max_lines; ++i) out << warnings[i].str() << "\n";
   if (warnings.size() > max_lines)
     out << "warning: and " << warnings.size() - max_lines << " more modules both powered and soft\n";
+}
+
+std::string default_out_folder(const std::string& command) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  const std::string base = "runs/" + command + "-" + stamp;
+  std::string dir = base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base + "-" + std::to_string(k);
+  return dir;
 }
 
 }  // namespace adam::cli

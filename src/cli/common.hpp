@@ -89,6 +89,10 @@ std::string nearest_word(const std::string& word, const std::vector<std::string>
 /// (tried by creating and removing a file in it), or when `path` is itself a folder.
 void check_output_file(const std::string& option, const std::string& path);
 
+/// A new folder for a command given no --out: runs/COMMAND-YYYYMMDD-HHMMSS (local time), with
+/// -2, -3, ... when that exists (two runs started in one second get a folder each).
+std::string default_out_folder(const std::string& command);
+
 
 /// Reads and parses a script; `debug` writes the parser's trace to stderr. `-` reads
 /// standard input (named "<stdin>" in messages).

@@ -134,6 +134,18 @@ void finish_simulation_options(SimulationOptions& o, const SimulationFlags& f, c
                  "check the figures with `adam fidelity`\n";
 }
 
+int parse_simulation_args(const std::string& command, CLI::App& app, int argc, char** argv, SimulationOptions& options,
+                          const SimulationFlags& flags, const std::function<std::string(const std::string&)>& message) {
+  if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
+  try {
+    finish_simulation_options(options, flags, app);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "adam " << command << ": " << message(e.what()) << "\n";
+    return kExitUsage;
+  }
+  return -1;
+}
+
 ProtocolUse apply_recorded_protocol(const std::string& file, const CLI::App& app, SimulationOptions& o,
                                     std::string& fitness, bool ignore,
                                     const std::vector<std::pair<std::string, std::string>>& flag_names) {

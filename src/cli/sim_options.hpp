@@ -5,6 +5,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -32,6 +33,13 @@ SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& option
 /// Applies the flags after parsing (legacy physics first, so that explicit options given with
 /// it still win) and checks the result; throws std::invalid_argument with the option's name.
 void finish_simulation_options(SimulationOptions& options, const SimulationFlags& flags, const CLI::App& app);
+
+/// parse_args, then finish_simulation_options, for the commands that print their own refusals
+/// (export, render, view): an option finish_simulation_options refuses is printed on stderr as
+/// "adam COMMAND: " + message(what) and gives kExitUsage. Otherwise parse_args' code: 0 after
+/// --help, kExitUsage after a usage error, -1 to go on.
+int parse_simulation_args(const std::string& command, CLI::App& app, int argc, char** argv, SimulationOptions& options,
+                          const SimulationFlags& flags, const std::function<std::string(const std::string&)>& message);
 
 /// What a command did with the protocol a robot file records (adam/protocol.hpp).
 struct ProtocolUse {
