@@ -419,12 +419,7 @@ MujocoSimulation::MujocoSimulation(const RobotSpec& robot, const Placement& plac
                                    const SimulationOptions& trial, double yaw_rad, double lift_m)
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
-  SimModel model;
-  try {
-    model = compile(robot, placement, options);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("MujocoSimulation: ") + e.what());
-  }
+  SimModel model = detail::compile_for("MujocoSimulation", robot, placement, options);
   // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
   const Terrain terrain = make_terrain(trial);
   Eigen::Vector3d h0 = placement.hinge_anchor(0);

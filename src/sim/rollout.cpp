@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace adam::detail {
 namespace {
@@ -22,6 +23,15 @@ std::array<double, 7> pose7(const Pose& p) {
 }
 
 }  // namespace
+
+SimModel compile_for(const char* who, const RobotSpec& robot, const Placement& placement,
+                     const SimulationOptions& options) {
+  try {
+    return compile(robot, placement, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(who) + ": " + e.what());
+  }
+}
 
 Rollout::Rollout(const RobotSpec& robot, SimModel model, const SimulationOptions& options, const Terrain& terrain,
                  const EngineMaker& make_engine, const Eigen::Vector3d& head_start)

@@ -123,12 +123,7 @@ Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = options;
   // The robot as plain data (adam/sim_model.hpp); the world is built from it alone.
-  SimModel model;
-  try {
-    model = compile(robot, placement, options);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("Simulation: ") + e.what());
-  }
+  SimModel model = detail::compile_for("Simulation", robot, placement, options);
   const Terrain terrain = make_terrain(options);
   const Eigen::Vector3d h0 = placement.hinge_anchor(0);
   m->rollout = std::make_unique<detail::Rollout>(
