@@ -176,34 +176,44 @@ void count_targets(const Report& rep, const MethodRuns& runs, const std::vector<
   }
 }
 
+/// One series a method of the report with runs of the task (in the report's order), named
+/// after it; `fill(series, seeds)` gives it its points from the method's runs by seed.
+template <class Fill>
+std::vector<ChartSeries> method_series(const Report& rep, const MethodRuns& runs, Fill fill) {
+  std::vector<ChartSeries> out;
+  for (const std::string& m : rep.opt.methods) {
+    auto mt = runs.find(m);
+    if (mt == runs.end()) continue;
+    ChartSeries s;
+    s.name = m;
+    fill(s, mt->second);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 /// One task's held-out fixed-budget figure (TASK_fixed_budget.svg, its charts on `page`) and
 /// its pairs of the ECDF; false when no method of the report has runs of the task.
 bool fixed_budget_plot(const Report& rep, const Task& t, const MethodRuns& runs, ReportPage& page, Ecdf& ecdf) {
   const SuiteOptions& opt = rep.opt;
   const std::vector<int>& checkpoints = rep.checkpoints;
   const std::vector<double> cx(checkpoints.begin(), checkpoints.end());
-  std::vector<ChartSeries> fixed;
   std::vector<double> firsts;
   double top = -1e300;
-  for (const std::string& m : opt.methods) {
-    auto mt = runs.find(m);
-    if (mt == runs.end()) continue;
-    ChartSeries s;
-    s.name = m;
+  const std::vector<ChartSeries> fixed = method_series(rep, runs, [&](ChartSeries& s, const auto& seeds) {
     for (int c : checkpoints) {
       std::vector<double> v;
-      for (const auto& [seed, r] : mt->second)
+      for (const auto& [seed, r] : seeds)
         if (!std::isnan(heldout_at(*r, c))) v.push_back(heldout_at(*r, c));
       s.y.push_back(v.empty() ? NAN : quantile(v, 0.5));
       s.lo.push_back(v.empty() ? NAN : quantile(v, 0.25));
       s.hi.push_back(v.empty() ? NAN : quantile(v, 0.75));
     }
-    for (const auto& [seed, r] : mt->second) {
+    for (const auto& [seed, r] : seeds) {
       if (!std::isnan(heldout_at(*r, checkpoints.front()))) firsts.push_back(heldout_at(*r, checkpoints.front()));
       if (!std::isnan(heldout_at(*r, opt.budget))) top = std::max(top, heldout_at(*r, opt.budget));
     }
-    fixed.push_back(std::move(s));
-  }
+  });
   if (fixed.empty()) return false;
   const std::string fixed_title = t.name + ": held-out score, fixed budget";
   const std::vector<Panel> fixed_panels = family_panels(fixed);
@@ -236,18 +246,13 @@ void training_plot(const Report& rep, const Task& t, const MethodRuns& runs, Rep
   train.y_label = "median best training score (m)";
   train.x_log = true;
   for (int e : at) train.x.push_back(e);
-  for (const std::string& m : opt.methods) {
-    auto mt = runs.find(m);
-    if (mt == runs.end()) continue;
-    ChartSeries s;
-    s.name = m;
+  train.series = method_series(rep, runs, [&](ChartSeries& s, const auto& seeds) {
     for (int e : at) {
       std::vector<double> v;
-      for (const auto& [seed, r] : mt->second) v.push_back(r->best[e - 1]);
+      for (const auto& [seed, r] : seeds) v.push_back(r->best[e - 1]);
       s.y.push_back(quantile(v, 0.5));
     }
-    train.series.push_back(std::move(s));
-  }
+  });
   const std::vector<Panel> train_panels = family_panels(train.series);
   write_file_atomically(opt.out_dir + "/" + t.name + ".svg",
                         svg_figure(t.name + ": median best training score (m), the luckiest evaluation",
