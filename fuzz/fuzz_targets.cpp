@@ -301,6 +301,17 @@ bool same_script(const ScriptSpec& a, const ScriptSpec& b) {
   return same_section(a.main, b.main);
 }
 
+/// `step()`, a parse or expansion of `written` (text our writers produced), which must work:
+/// a ParseError fails the run with `what`, the error and the text.
+template <class Step>
+auto must_work(const char* what, const std::string& written, Step step) {
+  try {
+    return step();
+  } catch (const ParseError& e) {
+    fail(std::string(what) + ": " + e.what() + "\n--- written:\n" + written);
+  }
+}
+
 int fuzz_roundtrip(const std::uint8_t* data, std::size_t size) {
   const std::string_view text = as_text(data, size);
   ScriptSpec first;
@@ -310,12 +321,8 @@ int fuzz_roundtrip(const std::uint8_t* data, std::size_t size) {
     return 0;
   }
   const std::string written = write_script(first);
-  ScriptSpec second;
-  try {
-    second = parse_script(written, "written.adam");
-  } catch (const ParseError& e) {
-    fail(std::string("write_script's output does not parse: ") + e.what() + "\n--- written:\n" + written);
-  }
+  const ScriptSpec second = must_work("write_script's output does not parse", written,
+                                      [&] { return parse_script(written, "written.adam"); });
   ADAM_FUZZ_CHECK(same_script(first, second), "parse(write_script(s)) != s up to sibling order\n--- written:\n" + written);
   ADAM_FUZZ_CHECK(write_script(second) == written, "write_script is not a fixed point\n--- written:\n" + written);
 
@@ -325,21 +332,12 @@ int fuzz_roundtrip(const std::uint8_t* data, std::size_t size) {
   } catch (const ParseError&) {
     return 0;
   }
-  RobotSpec robot2;
-  try {
-    robot2 = expand(second);
-  } catch (const ParseError& e) {
-    fail(std::string("the written script does not expand: ") + e.what() + "\n--- written:\n" + written);
-  }
+  const RobotSpec robot2 = must_work("the written script does not expand", written, [&] { return expand(second); });
   ADAM_FUZZ_CHECK(robot2 == robot, "the written script expands to another robot\n--- written:\n" + written);
 
   const std::string flat = write_robot(robot);
-  RobotSpec robot3;
-  try {
-    robot3 = parse_robot(flat, "robot.adam");
-  } catch (const ParseError& e) {
-    fail(std::string("write_robot's output does not parse: ") + e.what() + "\n--- written:\n" + flat);
-  }
+  const RobotSpec robot3 = must_work("write_robot's output does not parse", flat,
+                                     [&] { return parse_robot(flat, "robot.adam"); });
   ADAM_FUZZ_CHECK(robot3 == robot, "parse_robot(write_robot(r)) != r\n--- written:\n" + flat);
   ADAM_FUZZ_CHECK(write_robot(robot3) == flat, "write_robot is not a fixed point\n--- written:\n" + flat);
   return 0;
