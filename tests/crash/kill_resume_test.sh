@@ -61,6 +61,22 @@ compare_with_ref() {
     fail "log.csv differs: $(diff <(cut -d, -f1-12 "$REF/log.csv") <(cut -d, -f1-12 "$RUN/log.csv") | head -5)"
 }
 
+# killed RC WHEN: whether the run that ended with status RC was killed (137), after the checks
+# of what it left: settings.json, when the run had one, is still there; a run that finished (0)
+# equals the reference run, and the next one starts afresh; any other status fails. WHEN says
+# which kill it was, in the failure messages.
+killed() {
+  if [ "$1" -eq 137 ]; then
+    [ "$had_settings" -eq 1 ] && [ ! -f "$RUN/settings.json" ] && fail "a kill lost settings.json ($2)"
+    return 0
+  fi
+  [ "$1" -eq 0 ] || fail "adam evolve exited with $1 ($2)"
+  compare_with_ref
+  completed=$((completed + 1))
+  rm -rf "$RUN"
+  return 1
+}
+
 tmp_files() { find "$RUN" -name '*.tmp[0-9]*' 2>/dev/null | wc -l; }
 log_rows() { if [ -f "$RUN/log.csv" ]; then wc -l <"$RUN/log.csv"; else echo 0; fi; }
 
@@ -91,17 +107,9 @@ while [ "$kills" -lt "$KILLS" ]; do
   sleep "$(printf '%d.%03d' $((delay / 1000)) $((delay % 1000)))"
   kill -KILL "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
-  rc=$?
-  if [ "$rc" -eq 137 ]; then
+  if killed $? "kill $((kills + 1)), after ${delay} ms"; then
     kills=$((kills + 1))
     [ "$(tmp_files)" -gt "$tmp_before" ] && during_write=$((during_write + 1))
-    [ "$had_settings" -eq 1 ] && [ ! -f "$RUN/settings.json" ] && fail "a kill lost settings.json (kill $kills)"
-  elif [ "$rc" -eq 0 ]; then
-    compare_with_ref
-    completed=$((completed + 1))
-    rm -rf "$RUN"
-  else
-    fail "adam evolve exited with $rc after ${delay} ms (kill $kills)"
   fi
 done
 
@@ -123,17 +131,7 @@ while [ "$file_kills" -lt "$FILE_KILLS" ]; do
   else
     "${on[@]}" "$ADAM" evolve "${ARGS[@]}" --threads 2 --out "$RUN" --force >"$WORK/out.log" 2>&1
   fi
-  rc=$?
-  if [ "$rc" -eq 137 ]; then
-    file_kills=$((file_kills + 1))
-    [ "$had_settings" -eq 1 ] && [ ! -f "$RUN/settings.json" ] && fail "a kill at $sc #$k lost settings.json"
-  elif [ "$rc" -eq 0 ]; then
-    compare_with_ref
-    completed=$((completed + 1))
-    rm -rf "$RUN"
-  else
-    fail "adam evolve exited with $rc when killed at $sc #$k"
-  fi
+  killed $? "killed at $sc #$k" && file_kills=$((file_kills + 1))
 done
 
 # Finish the interrupted run and compare it too.
