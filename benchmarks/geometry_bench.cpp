@@ -42,28 +42,27 @@ void BM_Place(benchmark::State& state) {
   state.SetLabel(state.range(1) == 0 ? "worm" : "branched");
 }
 
-/// Placement + broadphase validation, everything built afresh (the GA's gate).
-void BM_PlaceValidateBroadphase(benchmark::State& state) {
+/// Placement + validation by `check`, everything built afresh.
+template <class Check>
+void place_and_validate(benchmark::State& state, Check check) {
   const RobotSpec& r = robot(state.range(0), state.range(1));
   ValidationReport rep;
   for (auto _ : state) {
-    rep = validate(place(r));
+    rep = check(place(r));
     benchmark::DoNotOptimize(rep);
   }
   if (!rep.valid) state.SkipWithError("robot is not valid");
   label(state, rep);
 }
 
+/// Placement + broadphase validation (the GA's gate).
+void BM_PlaceValidateBroadphase(benchmark::State& state) {
+  place_and_validate(state, [](const Placement& p) { return validate(p); });
+}
+
 /// Placement + all-pairs validation (the reference loop).
 void BM_PlaceValidateAllPairs(benchmark::State& state) {
-  const RobotSpec& r = robot(state.range(0), state.range(1));
-  ValidationReport rep;
-  for (auto _ : state) {
-    rep = validate_all_pairs(place(r));
-    benchmark::DoNotOptimize(rep);
-  }
-  if (!rep.valid) state.SkipWithError("robot is not valid");
-  label(state, rep);
+  place_and_validate(state, [](const Placement& p) { return validate_all_pairs(p); });
 }
 
 /// Re-validating new placements of one robot with a kept Validator (the hinge sweep).
