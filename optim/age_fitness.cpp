@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "detail/breeder.hpp"
 #include "detail/search_algorithms.hpp"
@@ -58,9 +59,8 @@ Population AgeFitnessPareto::evolve(Population pop, const SearchContext& ctx) co
   const std::int64_t gen = pop.generation + 1;
   const GaSettings& s = m_ga.settings();
   Breeder b(s, ctx, pop);
-  std::vector<Individual> parents = std::move(pop.individuals);
-  pop.individuals.clear();
-  const std::int64_t n = std::min<std::int64_t>(s.population_size, b.remaining());
+  std::vector<Individual> parents = std::exchange(pop.individuals, {});
+  const std::int64_t n = b.generation_size();
   std::vector<const RobotSpec*> pool;
   for (const Individual& p : parents) pool.push_back(&p.robot);
   // A child's lineage is the older of its parents' (a mutant's is its parent's); a child

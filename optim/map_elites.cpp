@@ -65,7 +65,7 @@ Population MapElites::evolve(Population pop, const SearchContext& ctx) const {
   const GaSettings& s = m_ga.settings();
   Breeder b(s, ctx, pop);
   pop.individuals.clear();
-  const std::int64_t n = std::min<std::int64_t>(s.population_size, b.remaining());
+  const std::int64_t n = b.generation_size();
   std::vector<const RobotSpec*> elites;
   for (const Elite& e : pop.archive) elites.push_back(&e.individual.robot);
   // Curiosity (Cully and Demiris 2018): parents in proportion to curiosity - least + 1,

@@ -1,5 +1,6 @@
 // Random sampling (search_algorithm.hpp): the baseline of every comparison.
 #include <algorithm>
+#include <utility>
 
 #include "adam/selection.hpp"
 #include "detail/breeder.hpp"
@@ -14,11 +15,9 @@ Population RandomSearch::initial_population(const SearchContext& ctx, std::uint6
 
 Population RandomSearch::evolve(Population pop, const SearchContext& ctx) const {
   const std::int64_t gen = pop.generation + 1;
-  const GaSettings& s = m_ga.settings();
-  Breeder b(s, ctx, pop);
-  std::vector<Individual> kept = std::move(pop.individuals);
-  pop.individuals.clear();
-  const std::int64_t n = std::min<std::int64_t>(s.population_size, b.remaining());
+  Breeder b(m_ga.settings(), ctx, pop);
+  std::vector<Individual> kept = std::exchange(pop.individuals, {});
+  const std::int64_t n = b.generation_size();
   for (std::int64_t i = 0; i < n; ++i) pop.individuals.push_back(fresh(b.random_individual(), gen));
   pop.generation = gen;
   b.evaluate_pending();
@@ -34,7 +33,7 @@ Population RandomSearch::evolve(Population pop, const SearchContext& ctx) const 
   }
   const std::vector<int> order = rank_order(f, v);
   pop.individuals.clear();
-  for (std::size_t r = 0; r < order.size() && static_cast<int>(r) < s.population_size; ++r)
+  for (std::size_t r = 0; r < order.size() && static_cast<int>(r) < b.settings().population_size; ++r)
     pop.individuals.push_back(std::move(kept[static_cast<std::size_t>(order[r])]));
   b.finish();
   return pop;

@@ -4,6 +4,7 @@
 // the end (the RNG's state, counts, the best so far). Internal to adam_optim.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,9 @@ class Breeder {
 
   /// Evaluations the budget still allows (INT64_MAX without a budget).
   std::int64_t remaining() const;
+  /// The children of a generation that makes population_size of them (random search,
+  /// map-elites, age-fitness): fewer when the budget allows fewer evaluations.
+  std::int64_t generation_size() const { return std::min<std::int64_t>(m_s.population_size, remaining()); }
   /// Simulates the individuals that are not evaluated, in one batch: at most remaining() of
   /// them, in index order. Each valid result is placed in the archive. Returns the indices
   /// left unevaluated by the budget.
