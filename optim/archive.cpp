@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "adam/enum_names.hpp"
 #include "adam/morphology.hpp"
 #include "adam/rng.hpp"
 
@@ -62,13 +63,11 @@ std::vector<std::vector<double>> cvt_centroids(int cells, std::size_t dims) {
 
 }  // namespace
 
-const char* to_string(ArchiveKind k) { return k == ArchiveKind::Grid ? "grid" : "cvt"; }
+constexpr EnumName<ArchiveKind> kArchiveKinds[] = {{ArchiveKind::Grid, "grid"}, {ArchiveKind::Cvt, "cvt"}};
 
-ArchiveKind parse_archive_kind(const std::string& s) {
-  if (s == "grid") return ArchiveKind::Grid;
-  if (s == "cvt") return ArchiveKind::Cvt;
-  throw std::invalid_argument("archive: expected grid or cvt, got '" + s + "'");
-}
+const char* to_string(ArchiveKind k) { return enum_name(k, kArchiveKinds); }
+
+ArchiveKind parse_archive_kind(const std::string& s) { return parse_enum_name(s, kArchiveKinds, "archive"); }
 
 std::string ArchiveSettings::check() const {
   if (features.empty()) return "archive features: expected at least one, got none";

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "adam/enum_names.hpp"
 #include "adam/evaluation.hpp"
 #include "adam/script.hpp"
 #include "adam/selection.hpp"
@@ -52,12 +53,12 @@ bool mutate_individual(Breeder& b, RobotSpec& robot) {
 
 }  // namespace
 
-const char* to_string(InvalidPolicy p) { return p == InvalidPolicy::Random ? "random" : "retry"; }
+constexpr EnumName<InvalidPolicy> kInvalidPolicies[] = {{InvalidPolicy::Random, "random"}, {InvalidPolicy::Retry, "retry"}};
+
+const char* to_string(InvalidPolicy p) { return enum_name(p, kInvalidPolicies); }
 
 InvalidPolicy parse_invalid_policy(const std::string& s) {
-  if (s == "random") return InvalidPolicy::Random;
-  if (s == "retry") return InvalidPolicy::Retry;
-  throw std::invalid_argument("invalid policy: expected random or retry, got '" + s + "'");
+  return parse_enum_name(s, kInvalidPolicies, "invalid policy");
 }
 
 RobotProblem::RobotProblem(GeometryGate gate, BatchEvaluator evaluator, const FitnessFunction& fitness)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "adam/enum_names.hpp"
 #include "adam/script.hpp"
 
 namespace adam {
@@ -109,19 +110,13 @@ void write_structure(std::string& out, const std::vector<WriteNode>& nodes, cons
 
 }  // namespace
 
-const char* controller_name(ControllerKind k) {
-  switch (k) {
-    case ControllerKind::Sine: return "sine";
-    case ControllerKind::Cpg: return "cpg";
-    case ControllerKind::Neural: return "neural";
-  }
-  return "?";
-}
+constexpr EnumName<ControllerKind> kControllers[] = {
+    {ControllerKind::Sine, "sine"}, {ControllerKind::Cpg, "cpg"}, {ControllerKind::Neural, "neural"}};
+
+const char* controller_name(ControllerKind k) { return enum_name(k, kControllers); }
 
 ControllerKind parse_controller_name(const std::string& name) {
-  for (ControllerKind k : {ControllerKind::Sine, ControllerKind::Cpg, ControllerKind::Neural})
-    if (name == controller_name(k)) return k;
-  throw std::invalid_argument("controller: expected sine, cpg or neural, got '" + name + "'");
+  return parse_enum_name(name, kControllers, "controller");
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include "adam/simulation.hpp"
 #include "adam/controller.hpp"
+#include "adam/enum_names.hpp"
 #include "adam/sim_model.hpp"
 #include "adam/mujoco_engine.hpp"
 #include "adam/option_table.hpp"
@@ -37,42 +38,26 @@ std::string num(double v) {
 
 SimulationOptions default_simulation_options() { return SimulationOptions{}; }
 
-const char* to_string(TrialStatistic s) {
-  switch (s) {
-    case TrialStatistic::Mean: return "mean";
-    case TrialStatistic::Median: return "median";
-    case TrialStatistic::Min: return "min";
-  }
-  return "?";
-}
+constexpr EnumName<TrialStatistic> kTrialStatistics[] = {
+    {TrialStatistic::Mean, "mean"}, {TrialStatistic::Median, "median"}, {TrialStatistic::Min, "min"}};
+constexpr EnumName<Engine> kEngines[] = {{Engine::Ode, "ode"}, {Engine::Mujoco, "mujoco"}};
+constexpr EnumName<MujocoIntegrator> kIntegrators[] = {
+    {MujocoIntegrator::Implicit, "implicit"}, {MujocoIntegrator::Euler, "euler"}, {MujocoIntegrator::Rk4, "rk4"}};
 
-const char* to_string(Engine e) { return e == Engine::Mujoco ? "mujoco" : "ode"; }
+const char* to_string(TrialStatistic s) { return enum_name(s, kTrialStatistics); }
 
-Engine parse_engine(const std::string& name) {
-  if (name == "ode") return Engine::Ode;
-  if (name == "mujoco") return Engine::Mujoco;
-  throw std::invalid_argument("engine: expected ode or mujoco, got '" + name + "'");
-}
+const char* to_string(Engine e) { return enum_name(e, kEngines); }
 
-const char* to_string(MujocoIntegrator i) {
-  switch (i) {
-    case MujocoIntegrator::Implicit: return "implicit";
-    case MujocoIntegrator::Euler: return "euler";
-    case MujocoIntegrator::Rk4: return "rk4";
-  }
-  return "?";
-}
+Engine parse_engine(const std::string& name) { return parse_enum_name(name, kEngines, "engine"); }
+
+const char* to_string(MujocoIntegrator i) { return enum_name(i, kIntegrators); }
 
 MujocoIntegrator parse_mujoco_integrator(const std::string& name) {
-  for (MujocoIntegrator i : {MujocoIntegrator::Implicit, MujocoIntegrator::Euler, MujocoIntegrator::Rk4})
-    if (name == to_string(i)) return i;
-  throw std::invalid_argument("MuJoCo integrator: expected implicit, euler or rk4, got '" + name + "'");
+  return parse_enum_name(name, kIntegrators, "MuJoCo integrator");
 }
 
 TrialStatistic parse_trial_statistic(const std::string& name) {
-  for (TrialStatistic s : {TrialStatistic::Mean, TrialStatistic::Median, TrialStatistic::Min})
-    if (name == to_string(s)) return s;
-  throw std::invalid_argument("trial statistic: expected mean, median or min, got '" + name + "'");
+  return parse_enum_name(name, kTrialStatistics, "trial statistic");
 }
 
 double apply_statistic(TrialStatistic s, std::vector<double> v) {
