@@ -139,6 +139,15 @@ async function shot(page, name) {
   await page.screenshot({ path: file });
   return decodePng(fs.readFileSync(file));
 }
+// The share of each chart canvas of the page that is drawn on (pixels not transparent).
+async function chartInk(page) {
+  return page.evaluate(() => [...document.querySelectorAll('canvas.chart')].map(c => {
+    const g = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let ink = 0;
+    for (let i = 3; i < g.length; i += 4) if (g[i] > 0) ++ink;
+    return ink / (c.width * c.height);
+  }));
+}
 
 try {
   // ---- Replay page ----
@@ -204,12 +213,7 @@ try {
     const full = await shot(page, 'report.png');
     const st = imageStats(full);
     check('report: the page is not blank', st.colors > 200 && st.stddev > 8, `${st.colors} colours`);
-    const charts = await page.evaluate(() => [...document.querySelectorAll('canvas.chart')].map(c => {
-      const g = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-      let ink = 0;
-      for (let i = 3; i < g.length; i += 4) if (g[i] > 0) ++ink;
-      return ink / (c.width * c.height);
-    }));
+    const charts = await chartInk(page);
     check('report: fitness, invalid, evaluations/s, structure, diversity, QD-score, coverage charts, the scatter plot and the archive map are drawn',
           charts.length === 9 && charts.every(x => x > 0.01), charts.map(x => (100 * x).toFixed(1) + '%').join(' '));
     const titles = await page.evaluate(() => window.adam.data.charts.map(c => c.title + ':' + c.series.map(s => s.name).join('/')));
@@ -268,12 +272,7 @@ try {
       const { page, errors, context } = await open(suitePage, '#play=0&refresh=0', { width: 1100, height: 1600 });
       const st = imageStats(await shot(page, 'suite_report.png'));
       check('suite: the page is not blank', st.colors > 100 && st.stddev > 8, `${st.colors} colours`);
-      const charts = await page.evaluate(() => [...document.querySelectorAll('canvas.chart')].map(c => {
-        const g = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-        let ink = 0;
-        for (let i = 3; i < g.length; i += 4) if (g[i] > 0) ++ink;
-        return ink / (c.width * c.height);
-      }));
+      const charts = await chartInk(page);
       const data = await page.evaluate(() => window.adam.data.charts.map((c, i) => ({
         title: c.title, x_log: c.x_log, banded: c.series.filter(s => s.lo && s.hi).length, series: c.series.length,
         drawn: window.adam.charts[i] })));
