@@ -117,12 +117,7 @@ class Parser {
       expect(TokenKind::RBrace, "'}'");
       script.parts.push_back(std::move(part));
     }
-    if (peek().kind == TokenKind::Ident && peek().text == "ORIENTATION") {
-      rule("headOrient");
-      script.orientation_loc = loc(peek());
-      advance();
-      script.orientation_comments = take_comments();
-      expect(TokenKind::LParen, "'('");
+    if (header("ORIENTATION", "headOrient", script.orientation_loc, script.orientation_comments)) {
       std::array<double, 3> r{};
       for (int i = 0; i < 3; ++i) {
         if (i > 0) expect(TokenKind::Comma, "','");
@@ -133,12 +128,7 @@ class Parser {
       expect(TokenKind::RParen, "')'");
       script.head_orientation_deg = r;
     }
-    if (peek().kind == TokenKind::Ident && peek().text == "CONTROLLER") {
-      rule("controller");
-      script.controller_loc = loc(peek());
-      advance();
-      script.controller_comments = take_comments();
-      expect(TokenKind::LParen, "'('");
+    if (header("CONTROLLER", "controller", script.controller_loc, script.controller_comments)) {
       const Token& kind = peek();
       if (kind.kind != TokenKind::Ident || !controller_of(kind.text))
         fail(kind, "expected sine, cpg or neural found " + detail::describe(kind));
@@ -156,6 +146,19 @@ class Parser {
   }
 
  private:
+  /// The start of the script header `word(...)` (ORIENTATION, CONTROLLER) when it comes next:
+  /// traces `rule_name`, records where it stands and the comments before it, and takes the
+  /// word and its '('. False (nothing taken) when the next token is not `word`.
+  bool header(const char* word, const char* rule_name, SourceLocation& at, std::vector<std::string>& comments) {
+    if (peek().kind != TokenKind::Ident || peek().text != word) return false;
+    rule(rule_name);
+    at = loc(peek());
+    advance();
+    comments = take_comments();
+    expect(TokenKind::LParen, "'('");
+    return true;
+  }
+
   // ---- token access -------------------------------------------------------------------
   const Token& peek(std::size_t ahead = 0) const {
     const std::size_t i = std::min(m_pos + ahead, m_tokens.size() - 1);
