@@ -200,7 +200,6 @@ TEST(MujocoEngine, EnergyGuardAndWarningsMakeATrialInvalidNotACrash) {
   EXPECT_TRUE(std::isfinite(r.fitness));
 }
 
-
 // Under --engine mujoco the fidelity check's last row is ODE's; the ground's work is measured
 // (it was 0 before the one rollout) but its two criteria are applied to ODE only, and the
 // report says so (src/sim/fidelity.cpp: why).
@@ -220,7 +219,6 @@ TEST(MujocoEngine, FidelityUnderMujocoChecksAgainstOdeAndSaysWhatItDidNotApply) 
   o.engine = Engine::Ode;
   EXPECT_TRUE(check_fidelity(worm, o, 2, 2).ground_audited);
 }
-
 
 // A trial compiled once equals a trial compiled anew: tests/sim/rollout_test.cpp, in both engines.
 
@@ -249,7 +247,6 @@ TEST(MujocoEngine, ATrialTurnedAndLiftedStartsWhereItsPlacementSays) {
   for (std::size_t i = 0; i < quad.size(); ++i)
     EXPECT_LT((compiled_moved.cube_pose(i, 1).position - turned.cube_pose(i, 1).position).norm(), 1e-9);
 }
-
 
 // The sanity guard checks every body in both engines (issue 28: MuJoCo's checked the root's
 // speed only). A heavy rigid chain of 5 modules lying on the ground (the root body, 11
