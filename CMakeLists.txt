@@ -21,12 +21,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
-add_subdirectory(src)        # adam_core (model, script)
-add_subdirectory(geometry)   # adam_geometry (placement, FCL validation, CGAL descriptors)
-add_subdirectory(src/sim)    # adam_sim (ODE simulation), depends on adam_geometry
-add_subdirectory(src/viewer) # adam_viewer (replay and report pages with three.js), depends on adam_sim
-add_subdirectory(optim)      # adam_optim (GA, NLopt refinement, evaluation farm)
-add_subdirectory(src/cli)    # the adam executable
+# The layers, bottom up (docs/architecture.md): one library a folder, each using only those
+# above it in this list.
+add_subdirectory(src/core)   # 0 adam_core: the robot model and the Adam script
+add_subdirectory(geometry)   # 1 adam_geometry: placement, FCL validation, CGAL descriptors
+add_subdirectory(src/sim)    # 2 adam_sim: the compiled model, both engines, trials, fidelity (+ measure/)
+add_subdirectory(src/viewer) # 2 adam_viewer: replay and report pages (three.js), on adam_sim's data
+add_subdirectory(optim)      # 3 adam_optim: searches, refinement, the run loop (+ mpi/: 3, suite/: 4)
+add_subdirectory(src/cli)    # 5 the adam executable: the command line
 
 if(ADAM_BUILD_TESTS)
   enable_testing()

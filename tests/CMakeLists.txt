@@ -2,19 +2,19 @@ include(GoogleTest)
 
 # One test executable per library folder; sources mirror the tree.
 add_executable(adam_core_tests
-  src/robot_spec_test.cpp
-  src/lexer_test.cpp
-  src/parser_test.cpp
-  src/expand_test.cpp
-  src/writer_test.cpp
-  src/controller_script_test.cpp
-  src/limits_test.cpp
-  src/data_files_test.cpp
-  src/parallel_test.cpp
+  core/robot_spec_test.cpp
+  core/lexer_test.cpp
+  core/parser_test.cpp
+  core/expand_test.cpp
+  core/writer_test.cpp
+  core/controller_script_test.cpp
+  core/limits_test.cpp
+  core/data_files_test.cpp
+  core/parallel_test.cpp
 )
 target_link_libraries(adam_core_tests PRIVATE adam_core GTest::gtest_main Threads::Threads)
 # tests/shared: the robots the test programs share (test_robots.hpp).
-target_include_directories(adam_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src
+target_include_directories(adam_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/core ${CMAKE_CURRENT_SOURCE_DIR}/core
                                                    ${CMAKE_CURRENT_SOURCE_DIR}/shared)
 target_compile_definitions(adam_core_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(adam_core_tests DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,4 @@
-// Robots shared by the test programs (tests/src, tests/geometry, tests/sim): hand-built modules
+// Robots shared by the test programs (tests/core, tests/geometry, tests/sim): hand-built modules
 // and chains, and the example robots of data/ (the program defines ADAM_DATA_DIR).
 #pragma once
 

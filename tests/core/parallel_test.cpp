@@ -1,4 +1,4 @@
-// parallel_for (src/include/adam/parallel.hpp), the one pool that evaluations, the memetic
+// parallel_for (src/core/include/adam/parallel.hpp), the one pool that evaluations, the memetic
 // step, the suite, fidelity checks and optimize's restarts share.
 #include "adam/parallel.hpp"
 
