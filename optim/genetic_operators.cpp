@@ -322,6 +322,26 @@ bool* mask_field(GeneMask& m, int k) {
   return fields[k];
 }
 
+/// The mask's field of a refinement parameter.
+bool* tuned_field(GeneMask& m, TunedParam p) {
+  switch (p) {
+    case TunedParam::InitAngle: return &m.init_angle;
+    case TunedParam::LoStop:
+    case TunedParam::HiStop: return &m.stops;
+    case TunedParam::Fmax: return &m.fmax;
+    case TunedParam::Amplitude: return &m.amplitude;
+    case TunedParam::Frequency: return &m.frequency;
+    case TunedParam::Phase: return &m.phase;
+    case TunedParam::Coupling: return &m.coupling;
+    case TunedParam::PhaseBias: return &m.phase_bias;
+    case TunedParam::Feedback: return &m.feedback;
+    case TunedParam::Tau: return &m.tau;
+    case TunedParam::Bias: return &m.bias;
+    case TunedParam::Weight: return &m.weights;
+  }
+  throw std::invalid_argument("unknown tuned parameter");
+}
+
 }  // namespace
 
 GeneMask GeneMask::parameters_only(const std::string& list) {
@@ -347,6 +367,15 @@ GeneMask GeneMask::parameters_only(const std::string& list) {
     ++n;
   }
   if (n == 0) throw std::invalid_argument("expected at least one parameter name, got '" + list + "'");
+  return m;
+}
+
+GeneMask GeneMask::parameters_only(const std::vector<TunedParam>& params) {
+  if (params.empty()) throw std::invalid_argument("expected at least one parameter, got none");
+  GeneMask m;
+  m.structure = false;
+  for (int k = 0; k < kMaskFields; ++k) *mask_field(m, k) = false;
+  for (TunedParam p : params) *tuned_field(m, p) = true;
   return m;
 }
 

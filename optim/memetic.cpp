@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "adam/continuous_algorithm.hpp"
 #include "adam/parallel.hpp"
 #include "adam/refine.hpp"
 #include "adam/rng.hpp"
@@ -51,7 +52,7 @@ void run_job(Job& job, const Individual& ind, const MemeticSettings& s, const Si
 
 std::string MemeticSettings::check() const {
   if (!enabled()) return {};
-  const auto& algos = refine_algorithms();
+  const auto& algos = continuous_algorithm_names();
   if (std::find(algos.begin(), algos.end(), algorithm) == algos.end()) {
     std::string all;
     for (const auto& a : algos) all += (all.empty() ? "" : ", ") + a;

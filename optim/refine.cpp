@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "adam/continuous_algorithm.hpp"
 #include "adam/parallel.hpp"
 #include "adam/validation.hpp"
 
@@ -78,7 +79,8 @@ const char* tuned_param_name(TunedParam p) {
 }
 
 ParameterMap::ParameterMap(const RobotSpec& robot, const std::vector<TunedParam>& params,
-                           const std::vector<std::string>& modules) {
+                           const std::vector<std::string>& modules)
+    : m_params(params) {
   std::vector<int> chosen;
   if (modules.empty()) {
     for (std::size_t i = 0; i < robot.size(); ++i)
@@ -216,126 +218,30 @@ RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, c
   return e;
 }
 
-namespace {
-
-struct Context {
-  const RobotSpec* start;
-  const ParameterMap* map;
-  const RefineOptions* options;
-  RefineResult* result;
-  bool budget_hit = false;
-  /// Set after the start has been scored: NLopt's first call, if it asks for the start again
-  /// (local methods begin at x0), gets that score without a second simulation.
-  bool start_pending = false;
-  std::vector<double> start_x;
-};
-
-double score(Context& c, const std::vector<double>& x_in) {
-  RefineResult& r = *c.result;
-  const RefineOptions& o = *c.options;
-  if (c.start_pending) {
-    c.start_pending = false;
-    if (x_in == c.start_x && !r.trace.empty()) return r.trace.front().fitness;
-  }
-  if ((o.stop && o.stop->load()) || r.evaluations >= o.max_evals) {
-    c.budget_hit = r.evaluations >= o.max_evals;
-    throw nlopt::forced_stop();
-  }
-  std::optional<SimResult> sim;
-  RefineEval e = evaluate_candidate(*c.start, *c.map, x_in, o, &sim);
-  e.index = ++r.evaluations;
-  if (r.evaluations == 1) {
-    r.start_fitness = e.fitness;
-    r.start_x = e.x;
-  }
-  if (r.evaluations == 1 || e.fitness > r.best_fitness) {
-    r.best_fitness = e.fitness;
-    r.best_x = e.x;
-    r.best_robot = c.map->decode(*c.start, e.x);
-    r.best_result = std::move(sim);
-  }
-  e.best = r.best_fitness;
-  if (o.on_eval) o.on_eval(e);
-  r.trace.push_back(std::move(e));
-  return r.trace.back().fitness;
-}
-
-double objective_thunk(const std::vector<double>& x, std::vector<double>& grad, void* data) {
-  (void)grad;  // derivative-free methods only
-  return score(*static_cast<Context*>(data), x);
-}
-
-nlopt::algorithm algorithm_of(const std::string& name) {
-  const auto& list = refine_algorithms();
-  if (std::find(list.begin(), list.end(), name) == list.end()) {
-    std::string all;
-    for (const auto& a : list) all += (all.empty() ? "" : ", ") + a;
-    throw std::invalid_argument("unknown algorithm '" + name + "': expected one of " + all);
-  }
-  return static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(name.c_str()));
-}
-
-}  // namespace
-
 RefineResult refine(const RobotSpec& start, const ParameterMap& map, const RefineOptions& options) {
   if (options.max_evals < 1)
     throw std::invalid_argument("refine: expected a budget of at least 1 evaluation, got " +
                                 std::to_string(options.max_evals));
-  const nlopt::algorithm algo = algorithm_of(options.algorithm);
+  const std::unique_ptr<ContinuousAlgorithm> algorithm = make_continuous_algorithm(options.algorithm);
+  const ContinuousProblem problem(start, map, options);
   RefineResult result;
   result.best_robot = start;
-  Context ctx{&start, &map, &options, &result, false, false, {}};
-
-  const std::size_t n = map.dimension();
-  nlopt::opt opt(algo, static_cast<unsigned>(n));
-  nlopt::srand(static_cast<unsigned long>(options.seed));  // NLopt's generator is global; set per run
-  opt.set_lower_bounds(map.lower());
-  opt.set_upper_bounds(map.upper());
-  opt.set_max_objective(objective_thunk, &ctx);
-  opt.set_maxeval(options.max_evals);
-  if (algo == nlopt::G_MLSL_LDS || algo == nlopt::G_MLSL) {
-    nlopt::opt local(algorithm_of(options.local_algorithm), static_cast<unsigned>(n));
-    local.set_xtol_rel(1e-4);
-    opt.set_local_optimizer(local);
-  }
-  std::vector<double> step(n);
-  const auto lo = map.lower(), hi = map.upper();
-  for (std::size_t k = 0; k < n; ++k) step[k] = options.initial_step_rel * (hi[k] - lo[k]);
-  const bool local = options.algorithm.rfind("LN_", 0) == 0;  // begins at the start point
-  if (local) opt.set_initial_step(step);
-
-  std::vector<double> x = map.encode(start);
-  // Score the start point first, whatever the method, so that "before" is always measured and
-  // refinement never returns something worse: global methods start from their own samples,
-  // and BOBYQA moves a start that lies within its first step of a bound before it evaluates
-  // anything (so its first evaluation was not the start). The local methods then begin at
-  // the start and get its score back (their runs are what they were); a global method that
-  // samples the start again pays for it, as it always did, so its seeded runs are unchanged.
-  try {
-    score(ctx, x);
-    ctx.start_pending = local;
-    ctx.start_x = x;
-  } catch (const nlopt::forced_stop&) {
-  }
-  double value = 0;
-  try {
-    const nlopt::result r = opt.optimize(x, value);
-    switch (r) {
-      case nlopt::MAXEVAL_REACHED: result.status = "MAXEVAL_REACHED"; break;
-      case nlopt::FTOL_REACHED: result.status = "FTOL_REACHED"; break;
-      case nlopt::XTOL_REACHED: result.status = "XTOL_REACHED"; break;
-      case nlopt::STOPVAL_REACHED: result.status = "STOPVAL_REACHED"; break;
-      case nlopt::MAXTIME_REACHED: result.status = "MAXTIME_REACHED"; break;
-      default: result.status = "SUCCESS"; break;
+  auto on_eval = [&](const RefineEval& e, const RobotSpec& robot, const std::optional<SimResult>& sim) {
+    result.evaluations = e.index;
+    if (e.index == 1) {
+      result.start_fitness = e.fitness;
+      result.start_x = e.x;
     }
-  } catch (const nlopt::forced_stop&) {
-    result.status = ctx.budget_hit ? "MAXEVAL_REACHED" : "FORCED_STOP";
-  } catch (const nlopt::roundoff_limited&) {
-    result.status = "ROUNDOFF_LIMITED";
-  } catch (const std::runtime_error& e) {
-    // NLopt's generic failure (e.g. a method that cannot handle the dimension): keep the best.
-    result.status = std::string("FAILURE: ") + e.what();
-  }
+    if (e.index == 1 || e.fitness > result.best_fitness) {
+      result.best_fitness = e.fitness;
+      result.best_x = e.x;
+      result.best_robot = robot;
+      result.best_result = sim;
+    }
+    if (options.on_eval) options.on_eval(e);
+    result.trace.push_back(e);
+  };
+  result.status = algorithm->run(problem, options.max_evals, options.seed, options.stop, on_eval);
   if (result.evaluations == 0) {  // stopped before anything ran: still report the start
     result.best_robot = start;
     result.start_x = result.best_x = map.encode(start);

@@ -73,6 +73,10 @@ struct GeneMask {
   /// coupling, phase_bias, feedback, tau, bias, weights.
   /// Throws std::invalid_argument naming an unknown entry (expected one of ...).
   static GeneMask parameters_only(const std::string& list);
+  /// The same for the refinement's parameters (parse_tuned_params(), which expands the
+  /// groups of kGeneGroups): lo_stop and hi_stop give stops, weight gives weights. Throws
+  /// std::invalid_argument for an empty list.
+  static GeneMask parameters_only(const std::vector<TunedParam>& params);
   /// "all" for the default mask, otherwise the comma-separated list parameters_only() reads.
   std::string to_string() const;
 

@@ -1,7 +1,8 @@
-// Memetic evolution: NLopt refinement of the best robots inside a GA run.
+// Memetic evolution: refinement of the best robots inside a GA run.
 //
 // Every `every` generations the `top` fittest individuals have the continuous parameters in
-// `params` of their powered hinges refined by NLopt (refine.hpp) with a budget of `evals`
+// `params` of their powered hinges refined by refine() (refine.hpp: NLopt's methods or any
+// other of continuous_algorithm_names()) with a budget of `evals`
 // simulations each; a refined robot that scores strictly better replaces its individual
 // (Lamarckian write-back: the GA breeds from the refined genotype). A robot that was refined
 // before and has not changed since is passed over for the next fittest one (NLopt's
@@ -24,7 +25,7 @@ namespace adam {
 
 /// --refine ALGO --refine-evals N --refine-every G --refine-top K --refine-params LIST.
 struct MemeticSettings {
-  std::string algorithm;         ///< an NLopt name of refine_algorithms(); empty: no refinement
+  std::string algorithm;         ///< a name of continuous_algorithm_names() (refine() runs it); empty: no refinement
   int evals = 50;                ///< simulations per refined robot, its start point included
   int every = 10;                ///< refine after generations G, 2G, 3G, ...
   int top = 1;                   ///< how many of the fittest individuals are refined

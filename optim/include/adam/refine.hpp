@@ -49,6 +49,8 @@ class ParameterMap {
 
   std::size_t dimension() const { return m_slots.size(); }
   const std::vector<ParamSlot>& slots() const { return m_slots; }
+  /// The parameters it was made for, in their order (the restricted GA evolves these).
+  const std::vector<TunedParam>& params() const { return m_params; }
   std::vector<double> lower() const;
   std::vector<double> upper() const;
   /// Index of the module whose phase stays fixed (-1 when phases are not tuned).
@@ -65,10 +67,12 @@ class ParameterMap {
 
  private:
   std::vector<ParamSlot> m_slots;
+  std::vector<TunedParam> m_params;
   int m_reference = -1;
 };
 
-/// The NLopt algorithms Adam offers, by NLopt's own names (LN_BOBYQA, GN_CRS2_LM, ...).
+/// The NLopt algorithms Adam offers, by NLopt's own names (LN_BOBYQA, GN_CRS2_LM, ...);
+/// refine() runs these and the other methods of continuous_algorithm_names().
 const std::vector<std::string>& refine_algorithms();
 
 /// One evaluation during refinement.
@@ -83,7 +87,7 @@ struct RefineEval {
 
 /// Options of refine(); defaults documented in docs/refinement.md.
 struct RefineOptions {
-  std::string algorithm = "GN_CRS2_LM";       ///< default chosen by measurement (docs/refinement.md); seeded by `seed`
+  std::string algorithm = "GN_CRS2_LM";       ///< a continuous_algorithm_names() entry; default chosen by measurement (docs/refinement.md); seeded by `seed`
   std::string local_algorithm = "LN_BOBYQA";  ///< the local method of G_MLSL / G_MLSL_LDS
   int max_evals = 200;                        ///< evaluation budget, start point included
   std::uint64_t seed = 0;                     ///< NLopt's random generator (global methods)
@@ -103,10 +107,10 @@ struct RefineOptions {
 struct RefineResult {
   RobotSpec best_robot;
   std::vector<double> start_x, best_x;
-  double start_fitness = 0;
+  double start_fitness = 0;    ///< the first evaluation's: the start point's (the restricted GA: its first robot's)
   double best_fitness = 0;
   int evaluations = 0;
-  std::string status;          ///< NLopt's result, or "FORCED_STOP"/"ROUNDOFF_LIMITED"/"MAXEVAL_REACHED"
+  std::string status;          ///< ContinuousAlgorithm::run()'s: NLopt's result, "FORCED_STOP", "BUDGET", ...
   std::vector<RefineEval> trace;
   /// The simulation of best_robot (when it was simulated: not when the gate refused it or
   /// nothing ran), so a caller can keep its distance, energy and state hash.
@@ -132,8 +136,10 @@ RefineEval evaluate_candidate(const RobotSpec& start, const ParameterMap& map, c
 RefineEval evaluate_robot(const RobotSpec& robot, bool gate, const RefineOptions& options,
                           std::optional<SimResult>* sim = nullptr);
 
-/// Refines `start`'s parameters in `map`. The start point is evaluated first (it counts
-/// against the budget). Throws std::invalid_argument for an unknown algorithm or a budget < 1.
+/// Refines `start`'s parameters in `map` with options.algorithm, by name through
+/// make_continuous_algorithm() (continuous_algorithm.hpp). The start point is evaluated
+/// first (it counts against the budget). Throws std::invalid_argument for an unknown
+/// algorithm or a budget < 1.
 RefineResult refine(const RobotSpec& start, const ParameterMap& map, const RefineOptions& options);
 
 }  // namespace adam
