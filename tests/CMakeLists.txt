@@ -92,9 +92,10 @@ target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURC
 target_include_directories(adam_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry)
 gtest_discover_tests(adam_sim_tests DISCOVERY_TIMEOUT 60)
 
-# NLopt refinement (optim/refine).
+# Refinement (optim/refine) and its continuous algorithms (optim/algorithms).
 add_executable(adam_refine_tests
   optim/refine_test.cpp
+  optim/continuous_algorithm_test.cpp
 )
 target_link_libraries(adam_refine_tests PRIVATE adam_optim adam_core GTest::gtest_main)
 target_compile_definitions(adam_refine_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
