@@ -15,13 +15,18 @@ Evaluator::Evaluator(const ContinuousProblem& problem, int budget_evals, const s
                      OnEvaluation on_eval)
     : m_problem(&problem), m_budget_evals(budget_evals), m_stop(stop), m_on_eval(std::move(on_eval)) {}
 
-const RefineEval& Evaluator::evaluate(const std::vector<double>& x) {
+const RefineEval& Evaluator::evaluate(const std::vector<double>& x) { return evaluate_as(x, nullptr); }
+
+const RefineEval& Evaluator::evaluate(const std::vector<double>& x, const RobotSpec& as) { return evaluate_as(x, &as); }
+
+const RefineEval& Evaluator::evaluate_as(const std::vector<double>& x, const RobotSpec* as) {
   if (spent()) throw std::logic_error("evaluate: the budget of " + std::to_string(m_budget_evals) + " is spent");
   const ContinuousProblem& p = *m_problem;
   std::optional<SimResult> sim;
   RefineEval e = evaluate_candidate(p.start(), p.map(), x, p.options(), &sim);
-  // The robot of the clamped x, as refine() has always kept its best: writing x back gives it.
-  const RobotSpec robot = p.map().decode(p.start(), e.x);
+  // By default the robot of the clamped x, as refine() has always kept its best: writing x
+  // back gives it.
+  const RobotSpec robot = as ? *as : p.map().decode(p.start(), e.x);
   record(std::move(e), robot, sim);
   return m_last;
 }

@@ -65,11 +65,15 @@ class Evaluator {
   /// of the clamped x (map.decode(start, eval.x)). Throws std::logic_error once the budget
   /// is spent (a method must ask done() first).
   const RefineEval& evaluate(const std::vector<double>& x);
+  /// The same, handing on `as` as the robot scored instead of the one of the clamped x.
+  const RefineEval& evaluate(const std::vector<double>& x, const RobotSpec& as);
   /// Counts an evaluation the method scored itself (the restricted GA scores robots that
   /// no vector of the map describes). Throws std::logic_error once the budget is spent.
   void record(RefineEval eval, const RobotSpec& robot, const std::optional<SimResult>& sim);
 
  private:
+  const RefineEval& evaluate_as(const std::vector<double>& x, const RobotSpec* as);
+
   const ContinuousProblem* m_problem;
   int m_budget_evals;
   const std::atomic<bool>* m_stop;
