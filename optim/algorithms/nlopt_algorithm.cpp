@@ -21,7 +21,7 @@ nlopt::algorithm algorithm_of(const std::string& name) {
 }
 
 struct Context {
-  Evaluator* evaluator;
+  Evaluator* evaluator = nullptr;
   bool budget_hit = false;
   /// Set after the start has been scored: NLopt's first call, if it asks for the start again
   /// (local methods begin at x0), gets that score without a second simulation.
@@ -83,7 +83,8 @@ class NloptAlgorithm final : public ContinuousAlgorithm {
     nlopt::srand(static_cast<unsigned long>(seed));  // NLopt's generator is global; set per run
     opt.set_lower_bounds(problem.lower());
     opt.set_upper_bounds(problem.upper());
-    Context ctx{&evaluator};
+    Context ctx;
+    ctx.evaluator = &evaluator;
     opt.set_max_objective(objective_thunk, &ctx);
     opt.set_maxeval(evaluator.budget_evals());
     if (m_algorithm == nlopt::G_MLSL_LDS || m_algorithm == nlopt::G_MLSL) {

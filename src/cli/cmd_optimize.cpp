@@ -1,4 +1,5 @@
-// adam optimize FILE --params phase[,amplitude,...]: NLopt refinement of a fixed morphology.
+// adam optimize FILE --params phase[,amplitude,...]: refinement of a fixed morphology by a
+// continuous method (NLopt's, random sampling, the restricted GA or a pagmo2 peer).
 
 #include <atomic>
 #include <chrono>
@@ -14,6 +15,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "adam/continuous_algorithm.hpp"
 #include "adam/evolution_run.hpp"
 #include "adam/protocol.hpp"
 #include "adam/parallel.hpp"
@@ -86,7 +88,7 @@ void add_optimize_options(CLI::App& app, OptimizeFlags& f) {
                      tuned_params_help())
       ->capture_default_str();
   app.add_option("--modules", f.modules, "comma-separated powered hinges to tune (default: all powered hinges)");
-  app.add_option("--algorithm", ro.algorithm, "NLopt algorithm (see --list-algorithms)")->capture_default_str();
+  app.add_option("--algorithm", ro.algorithm, "continuous method: an NLopt algorithm, random, ga (the restricted GA) or a pagmo2 peer (see --list-algorithms)")->capture_default_str();
   app.add_option("--local-algorithm", ro.local_algorithm, "local method of G_MLSL_LDS")->capture_default_str();
   app.add_option("--evals,--budget", ro.max_evals, "evaluation budget (the start point counts; --budget: alias)")
       ->check(CLI::PositiveNumber)
@@ -104,7 +106,7 @@ void add_optimize_options(CLI::App& app, OptimizeFlags& f) {
   app.add_option("--out,-o", f.out_path, "write the refined robot here (default: standard output)");
   app.add_option("--trace", f.trace_path, "write every evaluation as CSV here");
   app.add_flag("--force", f.force, "overwrite existing --out/--trace files");
-  app.add_flag("--list-algorithms", f.list, "list the NLopt algorithms and exit");
+  app.add_flag("--list-algorithms", f.list, "list the continuous methods and exit");
   auto* quiet_flag = app.add_flag("--quiet", f.quiet, "no progress line");
   app.add_flag("--progress", f.progress, "a progress line even when stderr is not a terminal")->excludes(quiet_flag);
   app.add_flag("--debug", f.debug, "print the parser's progress");
@@ -408,7 +410,7 @@ int optimize(OptimizeFlags& f, CLI::App& app, MpiCommand* mpi, mpi::Handlers& ha
 }  // namespace
 
 int run_optimize(int argc, char** argv) {
-  CLI::App app{"Refine the continuous oscillator parameters of a fixed morphology with NLopt.", "adam optimize"};
+  CLI::App app{"Refine the continuous oscillator parameters of a fixed morphology (NLopt by default).", "adam optimize"};
   OptimizeFlags f;
   add_optimize_options(app, f);
   if (int rc = parse_args(app, argc, argv); rc >= 0) return rc;
@@ -428,7 +430,7 @@ int run_optimize(int argc, char** argv) {
     }
   }
   if (f.list) {
-    for (const auto& a : refine_algorithms()) std::cout << a << "\n";
+    for (const auto& a : continuous_algorithm_names()) std::cout << a << "\n";
     return kExitOk;
   }
   if (f.file.empty()) return report_error(f.json, "adam optimize: FILE is required (run with --help for usage)", kExitUsage);

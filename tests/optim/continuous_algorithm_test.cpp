@@ -78,7 +78,9 @@ TEST(ContinuousAlgorithm, EveryMethodKeepsItsBudget) {
     EXPECT_LE(r.evals.size(), 12u) << name;
     for (std::size_t i = 0; i < r.evals.size(); ++i) EXPECT_EQ(r.evals[i].index, static_cast<int>(i) + 1) << name;
     // Every method but the GA scores the start first.
-    if (name != "ga") EXPECT_EQ(r.evals.front().x, map.encode(q)) << name;
+    if (name != "ga") {
+      EXPECT_EQ(r.evals.front().x, map.encode(q)) << name;
+    }
     // Populations larger than what is left of the budget spend all of it.
     if (name == "random" || name == "ga" || name.rfind("pagmo_", 0) == 0) {
       EXPECT_EQ(r.evals.size(), 12u) << name;
@@ -113,7 +115,9 @@ TEST(ContinuousAlgorithm, StoppedBeforeTheStartEvaluatesNothing) {
     // NLopt's own status may say why it would have stopped anyway (CRS2's population is
     // larger than the budget: MAXEVAL_REACHED); the others report the stop.
     const auto& nlopt = refine_algorithms();
-    if (std::find(nlopt.begin(), nlopt.end(), name) == nlopt.end()) EXPECT_EQ(r.status, "FORCED_STOP") << name;
+    if (std::find(nlopt.begin(), nlopt.end(), name) == nlopt.end()) {
+      EXPECT_EQ(r.status, "FORCED_STOP") << name;
+    }
   }
 }
 
