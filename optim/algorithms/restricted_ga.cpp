@@ -1,6 +1,7 @@
 // The tree GA with the structure frozen and only the problem's parameters evolving (`adam
 // evolve --evolve ...`), as a continuous algorithm: the suite's "ga".
 #include "adam/fitness.hpp"
+#include "adam/protocol.hpp"
 #include "adam/tree_ga.hpp"
 #include "adam/validation.hpp"
 #include "algorithms/families.hpp"
@@ -16,15 +17,21 @@ constexpr double kMutationRate = 0.1;
 /// A generation whose every child the gate refuses simulates nothing: this many in a row stall.
 constexpr int kIdleGenerationsToStall = 100;
 
-/// The GA's score of a simulated robot: the problem's objective, else the planar distance
-/// (the suite's GA has always scored distance); an invalid robot scores the penalty.
+/// The protocol's fitness of the problem's simulation: progress towards the target when the
+/// task has one, else the planar distance (default_fitness), as every other method scores
+/// it. Until 2026-12-21 the GA scored planar distance on directed tasks too.
+const FitnessFunction& ga_fitness(const ContinuousProblem& problem) {
+  return find_fitness(default_fitness(problem.options().simulation));
+}
+
+/// The GA's score of a simulated robot: the problem's objective, else ga_fitness(); an
+/// invalid robot scores the penalty.
 RefineEval ga_eval(const ContinuousProblem& problem, const RobotSpec& robot, const SimResult& sim) {
-  static const FitnessFunction& distance = find_fitness("distance");
   const RefineOptions& o = problem.options();
   RefineEval e;
   e.valid = sim.valid;
   if (!sim.valid) e.reason = sim.reason.empty() ? "simulation failed" : sim.reason;
-  e.fitness = !sim.valid ? o.penalty : o.objective ? o.objective(sim) : score(distance, sim);
+  e.fitness = !sim.valid ? o.penalty : o.objective ? o.objective(sim) : score(ga_fitness(problem), sim);
   // The map's coordinates of the robot (the GA also moves the reference phase: x says less).
   e.x = problem.map().encode(robot);
   return e;
@@ -68,7 +75,7 @@ class RestrictedGa final : public ContinuousAlgorithm {
           }
           return out;
         },
-        find_fitness("distance"));
+        ga_fitness(problem));
     Population pop = ga.initial_population(robots, seed);
     for (int idle = 0; !evaluator.spent();) {
       if (evaluator.stopped()) return "FORCED_STOP";

@@ -134,6 +134,25 @@ TEST(Evaluator, RefusesToEvaluatePastTheBudget) {
 
 // The suite's *_cpg tasks tune "couplings,feedback": the GA's mask once read the group
 // names itself and refused "couplings"; the groups now come expanded from kGeneGroups.
+// With a target every method scores progress towards it (SimResult::fitness), the GA too:
+// its robots carry their simulation, and each recorded score must be that simulation's.
+TEST(RestrictedGa, ScoresProgressTowardsTheTargetAsTheOtherMethodsDo) {
+  const RobotSpec q = load_robot(kQuadruped);
+  const ParameterMap map(q, {TunedParam::Phase});
+  RefineOptions o = short_options();
+  o.simulation.target_distance_m = 10;
+  const ContinuousProblem problem(q, map, o);
+  int checked = 0;
+  make_continuous_algorithm("ga")->run(problem, 6, 2, nullptr,
+                                       [&](const RefineEval& e, const RobotSpec&, const std::optional<SimResult>& sim) {
+                                         ASSERT_TRUE(sim.has_value());
+                                         if (!sim->valid) return;
+                                         EXPECT_DOUBLE_EQ(e.fitness, sim->fitness);
+                                         ++checked;
+                                       });
+  EXPECT_GT(checked, 0);
+}
+
 TEST(RestrictedGa, EvolvesTheGroupsOfTheRefinementParameters) {
   GeneMask cpg = GeneMask::parameters_only(parse_tuned_params("couplings,feedback"));
   EXPECT_FALSE(cpg.structure);
