@@ -6,7 +6,7 @@
 //   { cube_size, modules: [{name, kind}], cubes: [{module, k, body, local: [x,y,z,qw,qx,qy,qz]}],
 //     times: [frames], poses: [frames][bodies*7] (x y z qw qx qy qz per body), result: {...},
 //     terrain?: {samples, spacing, z: [iy * samples + ix]}, target?: [x, y] }
-// A cube's world pose is its body's pose composed with its local pose (src/sim/simulation.hpp).
+// A cube's world pose is its body's pose composed with its local pose (src/sim/include/adam/simulation.hpp).
 import * as THREE from 'three';
 
 export const KIND_COLORS = { rigid: 0x8d99ae, powered: 0xe76f51, elastic: 0x2a9d8f };

@@ -1,7 +1,7 @@
 // The refinement benchmark suite (`adam bench suite`): tasks x methods x seeds at equal
 // evaluation budgets, run in parallel workers, resumable.
 //
-// Every method scores candidates with evaluate_candidate() (optim/refine.hpp), so all of
+// Every method scores candidates with evaluate_candidate() (optim/include/adam/refine.hpp), so all of
 // them see the same bounds, the same penalties and the same simulation. A run records the
 // best training score after each evaluation (its anytime curve) and, at each held-out budget
 // (heldout_budgets()), the held-out score of its best-so-far solution: the median of

@@ -1,5 +1,5 @@
 // SplitMix64 (Steele, Lea and Flood 2014), the one definition every part of Adam uses: the
-// protocol's trial seeds (src/sim), the seeding of the GA's xoshiro256** (optim/rng.hpp) and
+// protocol's trial seeds (src/sim), the seeding of the GA's xoshiro256** (optim/include/adam/rng.hpp) and
 // the random robots of tests and benchmarks (geometry). Small, fast and the same on every
 // platform, unlike <random>'s distributions.
 #pragma once

@@ -52,7 +52,7 @@ struct FidelityVariant {
 double retention(double held_out_median, double score);
 
 /// What a trial scores in the check: by default its fitness (the planar distance, or the
-/// progress towards its target), or one of the GA's fitness functions (optim/fitness.hpp),
+/// progress towards its target), or one of the GA's fitness functions (optim/include/adam/fitness.hpp),
 /// which adam_sim does not link: the caller passes it in.
 struct FidelityScore {
   double (*trial)(const SimResult&) = nullptr;  ///< a valid trial's score; nullptr: SimResult::fitness
