@@ -24,15 +24,6 @@ std::array<double, 7> pose7(const Pose& p) {
 
 }  // namespace
 
-SimModel compile_for(const char* who, const RobotSpec& robot, const Placement& placement,
-                     const SimulationOptions& options) {
-  try {
-    return compile(robot, placement, options);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string(who) + ": " + e.what());
-  }
-}
-
 Rollout::Rollout(const RobotSpec& robot, SimModel model, const SimulationOptions& options, const Terrain& terrain,
                  const EngineMaker& make_engine, const Eigen::Vector3d& head_start)
     : m_model(std::move(model)), m_opt(options) {

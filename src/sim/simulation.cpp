@@ -105,6 +105,15 @@ void move_placement(Placement& pl, double yaw_rad, double lift_m) {
   for (Pose& p : pl.cubes) p = t * p;
 }
 
+/// compile(), a refusal (std::invalid_argument) naming the class that asked.
+SimModel compiled(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options) {
+  try {
+    return compile(robot, placement, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("Simulation: ") + e.what());
+  }
+}
+
 /// The rollout of a trial in ODE: the world built at the trial's placement (moved to `start`
 /// when given, as simulate_trial() always does, so that a trial's bits do not depend on
 /// whether its start happens to be the identity).
@@ -114,7 +123,7 @@ std::unique_ptr<detail::Rollout> ode_rollout(const RobotSpec& robot, Placement p
   const Terrain terrain = make_terrain(trial);
   const Eigen::Vector3d h0 = placement.hinge_anchor(0);
   return std::make_unique<detail::Rollout>(
-      robot, detail::compile_for("Simulation", robot, placement, trial), trial, terrain,
+      robot, compiled(robot, placement, trial), trial, terrain,
       [&](const SimModel& model, bool touch) { return detail::make_ode_engine(model, trial, terrain, h0, touch); }, h0);
 }
 
@@ -129,7 +138,7 @@ std::unique_ptr<detail::Rollout> mujoco_rollout(const RobotSpec& robot, const Pl
   if (start.yaw_rad != 0 || start.lift_m != 0)
     h0 = Eigen::AngleAxisd(start.yaw_rad, Eigen::Vector3d::UnitZ()) * h0 + Eigen::Vector3d(0, 0, start.lift_m);
   return std::make_unique<detail::Rollout>(
-      robot, detail::compile_for("Simulation", robot, placement, evaluation), trial, terrain,
+      robot, compiled(robot, placement, evaluation), trial, terrain,
       [&](const SimModel& model, bool) {
         return detail::make_mujoco_engine(model, evaluation, trial, terrain, start.yaw_rad, start.lift_m);
       },
@@ -145,21 +154,20 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options)
-    : m(std::make_unique<Impl>()) {
-  const auto t0 = std::chrono::steady_clock::now();
-  m->opt = options;
-  m->rollout = options.engine == Engine::Mujoco ? mujoco_rollout(robot, placement, options, options, TrialStart{})
-                                                : ode_rollout(robot, placement, options, nullptr);
-  m->rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-}
+    : Simulation(robot, placement, options, options, nullptr) {}
 
 Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
                        const SimulationOptions& trial, const TrialStart& start)
+    : Simulation(robot, placement, evaluation, trial, &start) {}
+
+Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
+                       const SimulationOptions& trial, const TrialStart* start)
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = trial;
-  m->rollout = trial.engine == Engine::Mujoco ? mujoco_rollout(robot, placement, evaluation, trial, start)
-                                              : ode_rollout(robot, placement, trial, &start);
+  m->rollout = trial.engine == Engine::Mujoco
+                   ? mujoco_rollout(robot, placement, evaluation, trial, start ? *start : TrialStart{})
+                   : ode_rollout(robot, placement, trial, start);
   m->rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 

@@ -20,11 +20,6 @@
 
 namespace adam::detail {
 
-/// compile(robot, placement, options) for the simulation class `who` (its constructor's first
-/// step): a refusal, std::invalid_argument, names the class ("Simulation: ...").
-SimModel compile_for(const char* who, const RobotSpec& robot, const Placement& placement,
-                     const SimulationOptions& options);
-
 class Rollout {
  public:
   /// Builds the engine with `make_engine(model, touch)` (touch: a controller reads which

@@ -358,6 +358,10 @@ class Simulation {
   void invalidate(const std::string& reason);
 
  private:
+  /// Both public constructors: ODE moves the placement to `start` when one is given (a
+  /// trial's start, applied even when it is the identity); MuJoCo starts its free joint there.
+  Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
+             const SimulationOptions& trial, const TrialStart* start);
   struct Impl;
   std::unique_ptr<Impl> m;
 };
