@@ -28,6 +28,7 @@ add_subdirectory(geometry)   # 1 adam_geometry: placement, FCL validation, CGAL 
 add_subdirectory(src/sim)    # 2 adam_sim: the compiled model, both engines, trials, fidelity (+ measure/)
 add_subdirectory(src/viewer) # 2 adam_viewer: replay and report pages (three.js), on adam_sim's data
 add_subdirectory(optim)      # 3 adam_optim: searches, refinement, the run loop (+ mpi/: 3, suite/: 4)
+add_subdirectory(src/reports) # 4 adam_reports: check, simulate and fidelity reports as JSON, for both interfaces
 add_subdirectory(src/cli)    # 5 the adam executable: the command line
 
 if(ADAM_BUILD_TESTS)

@@ -17,6 +17,6 @@ add_executable(adam
   cmd_bench_mpi.cpp
 )
 target_link_libraries(adam PRIVATE adam_core adam_geometry adam_sim adam_optim adam_mpi adam_viewer adam_suite
-                                   adam_sim_measure CLI11::CLI11 nlohmann_json::nlohmann_json)
+                                   adam_sim_measure adam_reports CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(adam PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(adam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -8,6 +8,7 @@
 #include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/protocol.hpp"
+#include "adam/reports.hpp"
 #include "adam/placement.hpp"
 #include "adam/validation.hpp"
 #include "cli/commands.hpp"
@@ -66,17 +67,8 @@ int run_fidelity(int argc, char** argv) {
     const FidelityReport rep = check_fidelity(robot, opt, held, threads, {}, fidelity_score(f));
     const std::string unit = rep.score_unit;
     if (json) {
-      std::vector<double> train;
-      for (const SimResult& t : rep.training.trials) train.push_back(t.valid ? f.score(t) : t.fitness);
-      nlohmann::json out = nlohmann::json::parse(fidelity_json(rep));
-      out["file"] = file;
-      // Every option of the protocol checked, as a run folder's settings.json records them,
-      // and where it came from: FILE's protocol line (null: the defaults and the command line).
-      out["protocol"] = nlohmann::json::parse(simulation_options_to_json(opt));
-      out["protocol_line"] = use.recorded ? nlohmann::json(use.line) : nlohmann::json(nullptr);
-      out[key_with_unit("training_trials", unit)] = train;
-      out["held_out_trials"] = held;
-      print_json(out);
+      print_json(fidelity_report_json(file, rep, opt, f, held,
+                                      use.recorded ? std::optional<int>(use.line) : std::nullopt));
     } else {
       std::cout << input_name(file) << ": score " << sig(rep.score) << " " << unit << " (fitness " << rep.fitness << ", "
                 << to_string(opt.statistic) << " of "

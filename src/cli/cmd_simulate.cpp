@@ -9,6 +9,7 @@
 #include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/protocol.hpp"
+#include "adam/reports.hpp"
 #include "adam/placement.hpp"
 #include "adam/simulation.hpp"
 #include "adam/validation.hpp"
@@ -92,48 +93,12 @@ SimResult evaluate(const SimulateFlags& f, const RobotSpec& robot) {
 struct Scored {
   const FitnessFunction* fitness = nullptr;
   ProtocolUse use;
-  std::vector<double> trial_scores;
-  double total_score = 0;
+  ScoredResult scored;
 };
 
 void print_json_report(const SimulateFlags& f, const RobotSpec& robot, const SimResult& r, const Scored& sc) {
-  const SimulationOptions& opt = f.opt;
-  const FitnessFunction* fitness = sc.fitness;
-  // One score per evaluation, its key naming its unit (docs/cli.md, "Keys and units").
-  nlohmann::json out = {{"file", f.file},
-                        {"valid", r.valid},
-                        {"statistic", to_string(opt.statistic)},
-                        {"trial_seed", opt.trial_seed},
-                        {"fitness", fitness->name},
-                        {"score_unit", fitness->unit},
-                        {"protocol_line", sc.use.recorded ? nlohmann::json(sc.use.line) : nlohmann::json(nullptr)},
-                        {"head_start_m", r.head_start},
-                        {"head_end_m", r.head_end},
-                        {"time_s", r.time_s},
-                        {"settle_s", opt.settle_s},
-                        {"dt_s", opt.dt_s},
-                        {"engine", to_string(opt.engine)},
-                        {"stepper", opt.stepper == Stepper::Exact ? "exact" : "quick"},
-                        {"steps", r.steps},
-                        {"wall_time_s", r.wall_time_s},
-                        {"energy_j", r.energy_j},
-                        {"motor_work_j", r.motor_work_j},
-                        {"ground_work_j", r.ground_work_j},
-                        {"unexplained_work_j", r.unexplained_work_j},
-                        {"max_penetration_m", r.max_penetration_m},
-                        {"airborne_fraction", r.airborne_fraction},
-                        {"max_body_speed_mps", r.max_body_speed_mps},
-                        {"max_excess_energy_j", r.max_excess_energy_j},
-                        {"modules", robot.size()},
-                        {"bodies", r.bodies},
-                        {"joints", r.joints},
-                        {"engine_warnings", r.engine_warnings},
-                        {"state_hash", r.state_hash}};
-  out[key_with_unit("score", fitness->unit)] = sc.total_score;
-  out[key_with_unit("trial_scores", fitness->unit)] = sc.trial_scores;
-  if (r.has_target) out["target_m"] = r.target;  // trial 0's, in the frame of head_start_m and head_end_m
-  out["ode_messages"] = r.engine_warnings;  // the old name (docs/cli.md); it counted MuJoCo's warnings too
-  if (!r.valid) out["reason"] = r.reason;
+  nlohmann::json out = simulation_json(f.file, robot, f.opt, r, sc.scored,
+                                       sc.use.recorded ? std::optional<int>(sc.use.line) : std::nullopt);
   if (!f.record.empty()) out["record"] = f.record;
   print_json(out);
 }
@@ -145,9 +110,9 @@ void print_text_report(const SimulateFlags& f, const SimResult& r, const Scored&
     return "(" + sig(p[0], 4) + ", " + sig(p[1], 4) + ", " + sig(p[2], 4) + ")";
   };
   std::string trials;
-  for (double t : sc.trial_scores) trials += (trials.empty() ? "" : " ") + sig(t, 4);
+  for (double t : sc.scored.trial_scores) trials += (trials.empty() ? "" : " ") + sig(t, 4);
   std::cout << input_name(f.file) << ": " << (r.valid ? "valid" : "INVALID: " + r.reason) << "\n"
-            << "  score       " << sig(sc.total_score, 4) << " " << fitness->unit << " (fitness " << fitness->name
+            << "  score       " << sig(sc.scored.score, 4) << " " << fitness->unit << " (fitness " << fitness->name
             << (std::string(fitness->name) == "progress" ? " towards the targets" : "") << ", "
             << to_string(opt.statistic) << " of " << opt.trials << " trial" << (opt.trials == 1 ? "" : "s")
             << ", trial seed " << opt.trial_seed << ")\n"
@@ -205,8 +170,7 @@ int simulate_file(SimulateFlags& f, CLI::App& app) {
   // An invalid robot is refused as check refuses it (exit 1), with no figures of a run.
   require_valid_robot(robot, opt.cube_size_m);
   const SimResult r = evaluate(f, robot);
-  for (const SimResult& t : r.trials) sc.trial_scores.push_back(score(*sc.fitness, t));
-  sc.total_score = score(*sc.fitness, r);
+  sc.scored = score_result(*sc.fitness, r);
   if (f.json) print_json_report(f, robot, r, sc);
   else print_text_report(f, r, sc);
   return r.valid ? kExitOk : kExitFailure;

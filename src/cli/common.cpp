@@ -290,15 +290,6 @@ std::string valid_utf8(const std::string& text) {
       .get<std::string>();
 }
 
-nlohmann::json error_json(const std::string& message, const LocatedError* located, const std::string& fallback_file) {
-  if (!located) return {{"error", {{"message", message}}}};
-  const SourceLocation& loc = located->location();
-  const std::string file = loc.file.empty() ? fallback_file : loc.file;
-  nlohmann::json err = {{"file", file}, {"message", message}};
-  if (loc.known()) err["line"] = loc.line, err["column"] = loc.column;
-  return {{"file", file}, {"valid", false}, {"error", err}};
-}
-
 int report_error(bool json, const std::string& message, int code) {
   std::cerr << message << "\n";
   if (json) print_json(error_json(message));

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "adam/reports.hpp"
 #include "adam/script.hpp"
 
 namespace adam::cli {
@@ -70,12 +71,7 @@ void print_json(const nlohmann::json& j);
 /// in JSON files written elsewhere (settings.json's from_file).
 std::string valid_utf8(const std::string& text);
 
-/// The --json object of an error: {"error": {"message": M}} for a usage error; for a script
-/// that does not parse or a robot that is invalid (`located`), {"file", "valid": false,
-/// "error": {"file", "line", "column", "message"}} as `adam check --json` prints it (line and
-/// column only when known; `file` is `fallback_file` when the error has none).
-nlohmann::json error_json(const std::string& message, const LocatedError* located = nullptr,
-                          const std::string& fallback_file = std::string());
+// error_json(): adam/reports.hpp.
 /// Prints `message` on stderr and, with `json`, error_json(message) on stdout; returns `code`.
 int report_error(bool json, const std::string& message, int code);
 

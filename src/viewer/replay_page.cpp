@@ -14,21 +14,6 @@ namespace adam {
 
 using nlohmann::json;
 
-HingeKind hinge_kind(const HingeParams& p) {
-  if (p.powered) return HingeKind::Powered;
-  if (p.soft) return HingeKind::Elastic;
-  return HingeKind::Rigid;
-}
-
-const char* hinge_kind_name(HingeKind kind) {
-  switch (kind) {
-    case HingeKind::Powered: return "powered";
-    case HingeKind::Elastic: return "elastic";
-    case HingeKind::Rigid: break;
-  }
-  return "rigid";
-}
-
 Trajectory still_trajectory(const Placement& placement) {
   Trajectory t;
   t.cube_size_m = placement.cube_size_m;

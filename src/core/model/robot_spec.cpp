@@ -119,4 +119,19 @@ int RobotSpec::tree_depth() const {
   return best;
 }
 
+HingeKind hinge_kind(const HingeParams& p) {
+  if (p.powered) return HingeKind::Powered;
+  if (p.soft) return HingeKind::Elastic;
+  return HingeKind::Rigid;
+}
+
+const char* hinge_kind_name(HingeKind kind) {
+  switch (kind) {
+    case HingeKind::Powered: return "powered";
+    case HingeKind::Elastic: return "elastic";
+    case HingeKind::Rigid: break;
+  }
+  return "rigid";
+}
+
 }  // namespace adam

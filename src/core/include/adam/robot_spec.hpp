@@ -155,4 +155,12 @@ class RobotSpec {
   std::unordered_map<std::string, int> m_lookup;
 };
 
+/// Kind of a module's hinge: check reports it and a replay colours the cubes by it.
+enum class HingeKind { Rigid, Powered, Elastic };
+/// Powered when params.powered (also when soft too, as the simulation does), Elastic when
+/// only soft, otherwise Rigid.
+HingeKind hinge_kind(const HingeParams& params);
+/// "rigid", "powered" or "elastic".
+const char* hinge_kind_name(HingeKind kind);
+
 }  // namespace adam

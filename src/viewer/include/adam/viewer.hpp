@@ -23,13 +23,7 @@ namespace adam {
 
 struct Placement;
 
-/// Kind of a module's hinge, which gives its cubes their colour in a replay.
-enum class HingeKind { Rigid, Powered, Elastic };
-/// Powered when params.powered (also when soft too, as the simulation does), Elastic when
-/// only soft, otherwise Rigid.
-HingeKind hinge_kind(const HingeParams& params);
-/// "rigid", "powered" or "elastic".
-const char* hinge_kind_name(HingeKind kind);
+// HingeKind, hinge_kind() and hinge_kind_name(): adam/robot_spec.hpp (a replay colours cubes by it).
 
 /// How a replay starts.
 struct ReplayOptions {
