@@ -11,6 +11,11 @@ endif()
 
 option(ADAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(ADAM_BUILD_PYTHON "Build the Python module adam (build/python, docs/python.md)" ON)
+if(ADAM_BUILD_PYTHON)
+  # The libraries are linked into the Python extension, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Every third-party dependency is found in this one file.
 include(cmake/Dependencies.cmake)
@@ -30,6 +35,9 @@ add_subdirectory(src/viewer) # 2 adam_viewer: replay and report pages (three.js)
 add_subdirectory(optim)      # 3 adam_optim: searches, refinement, the run loop (+ mpi/: 3, suite/: 4)
 add_subdirectory(src/reports) # 4 adam_reports: check, simulate and fidelity reports as JSON, for both interfaces
 add_subdirectory(src/cli)    # 5 the adam executable: the command line
+if(ADAM_BUILD_PYTHON)
+  add_subdirectory(src/python) # 5 the Python module adam, beside the command line
+endif()
 
 if(ADAM_BUILD_TESTS)
   enable_testing()

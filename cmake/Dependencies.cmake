@@ -12,6 +12,15 @@ find_package(CLI11 REQUIRED)                                # libcli11-dev
 find_package(nlohmann_json 3 REQUIRED)                      # nlohmann-json3-dev
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)         # libode-dev
 
+if(ADAM_BUILD_PYTHON)
+  # Debian's python3, whose packages (python3-numpy, python3-pytest) the setup installs, even
+  # when another python3 comes first on PATH; -DPython3_EXECUTABLE=... chooses another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)  # python3-dev
+  find_package(pybind11 CONFIG REQUIRED)                    # pybind11-dev (NumPy: python3-numpy, at run time)
+endif()
 if(ADAM_BUILD_TESTS)
   find_package(GTest REQUIRED)                              # libgtest-dev, libgmock-dev
 endif()

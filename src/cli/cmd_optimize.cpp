@@ -97,10 +97,7 @@ void add_optimize_options(CLI::App& app, OptimizeFlags& f) {
   app.add_option("--seed", ro.seed, "seed of NLopt's random generator; the same seed gives the same result")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  // 8 trials, not evolve's 4: a tuner that evaluates neighbouring points of one body again
-  // and again over-fits a small fixed set of starts. Measured on the quadruped's phases
-  // (papers/refinement): with 4, 2 of 5 tuned gaits were trustworthy; with 8, 5 of 5.
-  ro.simulation.trials = 8;
+  ro.simulation.trials = kTuningTrials;  // not evolve's 4 (adam/refine.hpp says why)
   add_simulation_options(app, ro.simulation, f.sim_flags);
   f.sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--out,-o", f.out_path, "write the refined robot here (default: standard output)");

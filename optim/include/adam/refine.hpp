@@ -85,6 +85,12 @@ struct RefineEval {
   std::vector<double> x;       ///< the candidate, after clamping
 };
 
+/// Trials per evaluation when tuning (`adam optimize`, adam.Problem), not evolve's 4: a tuner
+/// that evaluates neighbouring points of one body again and again over-fits a small fixed
+/// set of starts. Measured on the quadruped's phases (papers/refinement): with 4, 2 of 5
+/// tuned gaits were trustworthy; with 8, 5 of 5.
+inline constexpr int kTuningTrials = 8;
+
 /// Options of refine(); defaults documented in docs/refinement.md.
 struct RefineOptions {
   std::string algorithm = "GN_CRS2_LM";       ///< a continuous_algorithm_names() entry; default chosen by measurement (docs/refinement.md); seeded by `seed`

@@ -1,0 +1,30 @@
+"""Adam from Python: robots, simulation, fitness, an ask/tell problem and a control
+environment (docs/python.md).
+
+    import adam
+    robot = adam.load("data/quadruped.adam")
+    result = adam.simulate(robot, trials=4, trial_seed=1)
+    print(result.score, result.state_hash)
+"""
+from ._adam import (  # noqa: F401  (the module's interface)
+    Problem,
+    Robot,
+    ScriptError,
+    SimulationResult,
+    ValidationError,
+    algorithms,
+    check,
+    default_options,
+    export,
+    fidelity,
+    load,
+    option_names,
+    optimize,
+    parse,
+    simulate,
+)
+
+__all__ = [
+    "Problem", "Robot", "ScriptError", "SimulationResult", "ValidationError", "algorithms", "check",
+    "default_options", "export", "fidelity", "load", "option_names", "optimize", "parse", "simulate",
+]
