@@ -190,3 +190,12 @@ foreach(case equals_local search_equals_local worker_killed worker_killed_recove
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_${case})
   set_tests_properties(mpi_${case} PROPERTIES LABELS mpi TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
+
+# The Python module (src/python, docs/python.md): pytest on Debian's python3 (python3-pytest,
+# python3-numpy, python3-scipy; installed by setup.sh), label `python`: every result against
+# the command line's, the examples of examples/ (~1 min).
+if(ADAM_BUILD_PYTHON)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ADAM_BIN=$<TARGET_FILE:adam>;ADAM_DATA=${PROJECT_SOURCE_DIR}/data;ADAM_SOURCE=${PROJECT_SOURCE_DIR}")
+endif()

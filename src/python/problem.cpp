@@ -52,15 +52,11 @@ py::array_t<double> array_of(const std::vector<double>& v) {
 class Problem {
  public:
   Problem(const Robot& robot, const std::vector<std::string>& params, const std::vector<std::string>& modules,
-          double penalty, const std::string& fitness, py::kwargs kwargs)
-      : m_start(robot.spec), m_map(m_start, tuned(params), modules) {
-    py::dict rest(kwargs);
-    m_options = refine_options(rest, fitness);
-    refuse_unknown(rest, "Problem");
-    m_options.penalty = penalty;
-    m_fitness = fitness.empty() ? default_fitness(m_options.simulation) : fitness;
-    require_valid(robot, m_options.simulation.cube_size_m);
-  }
+          double penalty, const std::string& fitness, const py::kwargs& kwargs)
+      : m_options(options_of(kwargs, fitness, penalty)),
+        m_fitness(fitness.empty() ? default_fitness(m_options.simulation) : fitness),
+        m_start(valid(robot, m_options)),
+        m_map(m_start, tuned(params), modules) {}
 
   std::size_t dimension() const { return m_map.dimension(); }
   py::tuple bounds() const { return py::make_tuple(array_of(m_map.lower()), array_of(m_map.upper())); }
@@ -100,10 +96,24 @@ class Problem {
   Robot robot(const std::vector<double>& x) const { return robot_of(m_map.decode(m_start, x), m_options, m_fitness); }
 
  private:
-  RobotSpec m_start;
-  ParameterMap m_map;
+  static RefineOptions options_of(const py::kwargs& kwargs, const std::string& fitness, double penalty) {
+    py::dict rest(kwargs);
+    RefineOptions ro = refine_options(rest, fitness);
+    refuse_unknown(rest, "Problem");
+    ro.penalty = penalty;
+    return ro;
+  }
+  /// The robot, once it is known to be valid (an intersecting robot is no robot).
+  static const RobotSpec& valid(const Robot& robot, const RefineOptions& ro) {
+    require_valid(robot, ro.simulation.cube_size_m);
+    return robot.spec;
+  }
+
+  // In this order: the options decide the cube size the robot is validated at.
   RefineOptions m_options;
   std::string m_fitness;
+  RobotSpec m_start;
+  ParameterMap m_map;
 };
 
 /// adam.optimize: refine() with a progress callback; Ctrl-C (or an exception in the
@@ -165,7 +175,7 @@ void bind_problem(py::module_& m) {
                       "A fixed robot's continuous parameters as a box-bounded maximisation problem, scored as "
                       "`adam optimize` scores candidates (docs/python.md).")
       .def(py::init<const Robot&, const std::vector<std::string>&, const std::vector<std::string>&, double,
-                    const std::string&, py::kwargs>(),
+                    const std::string&, const py::kwargs&>(),
            py::arg("robot"), py::arg("params") = std::vector<std::string>{"phase"},
            py::arg("modules") = std::vector<std::string>{}, py::arg("penalty") = -1.0, py::arg("fitness") = "")
       .def_property_readonly("dimension", &Problem::dimension)
