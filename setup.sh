@@ -25,6 +25,7 @@ PACKAGES=(
   libmujoco-dev libpagmo-dev
   clang-14 libclang-rt-14-dev strace liburdfdom-tools
   python3 python3-scipy   # python3-scipy: the suite's statistics are recomputed by scipy in a test
+  python3-dev pybind11-dev python3-numpy python3-pytest   # the Python module (src/python, docs/python.md)
 )
 
 install_missing() {

@@ -32,7 +32,7 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DEIGEN_NO_DEBUG" \
     -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer" \
     -DCMAKE_C_FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer" \
-    -DADAM_BUILD_TESTS=OFF -DADAM_BUILD_BENCHMARKS=OFF -DADAM_FUZZ=ON \
+    -DADAM_BUILD_TESTS=OFF -DADAM_BUILD_BENCHMARKS=OFF -DADAM_BUILD_PYTHON=OFF -DADAM_FUZZ=ON \
     >"$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log" >&2; exit 1; }
 fi
 cmake --build "$BUILD" -j "$JOBS" --target "${TARGETS[@]/#/adam_fuzz_}" >"$BUILD/build.log" 2>&1 ||

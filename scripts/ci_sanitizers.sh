@@ -34,7 +34,7 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
     -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN $EIGEN_ABI" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-    -DADAM_BUILD_TESTS=ON -DADAM_BUILD_BENCHMARKS=OFF \
+    -DADAM_BUILD_TESTS=ON -DADAM_BUILD_BENCHMARKS=OFF -DADAM_BUILD_PYTHON=OFF \
     >"$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log" >&2; exit 1; }
 fi
 cmake --build "$BUILD" -j "$JOBS" >"$BUILD/build.log" 2>&1 || { tail -50 "$BUILD/build.log" >&2; exit 1; }

@@ -29,6 +29,9 @@ struct Robot {
   std::string text;
 };
 
+/// parse_script and expand of `text`, named `name` in messages (adam.parse).
+Robot parse_robot_text(const std::string& text, const std::string& name);
+
 /// A JSON value as the Python object json.loads would give (dict, list, str, int, float, bool, None).
 py::object to_python(const nlohmann::json& j);
 

@@ -31,7 +31,9 @@ void raise_located(PyObject* type, const LocatedError& e) {
   PyErr_SetObject(type, err.ptr());
 }
 
-Robot parse_text(const std::string& text, const std::string& name) {
+}  // namespace
+
+Robot parse_robot_text(const std::string& text, const std::string& name) {
   Robot r;
   r.name = name;
   r.text = text;
@@ -40,9 +42,11 @@ Robot parse_text(const std::string& text, const std::string& name) {
   return r;
 }
 
+namespace {
+
 Robot load(const std::string& path) {
   // read_script_file's refusals (missing, too large) are ParseErrors naming the file.
-  return parse_text(read_script_file(path, ScriptLimits{}.max_file_bytes), path);
+  return parse_robot_text(read_script_file(path, ScriptLimits{}.max_file_bytes), path);
 }
 
 std::string format(const Robot& r, bool expanded) {
@@ -135,7 +139,7 @@ void bind_robot(py::module_& m) {
         return "<adam.Robot " + r.name + ": " + std::to_string(r.spec.size()) + " modules>";
       });
   m.def("load", &load, py::arg("path"), "Reads and parses a robot script (raises adam.ScriptError).");
-  m.def("parse", &parse_text, py::arg("text"), py::arg("name") = "<string>",
+  m.def("parse", &parse_robot_text, py::arg("text"), py::arg("name") = "<string>",
         "Parses a robot script from text; `name` names it in messages (raises adam.ScriptError).");
   m.def("check", &check, py::arg("robot"), py::arg("cube_size") = 1.0, py::arg("cube_mass") = 1.0,
         py::arg("tolerance") = 1e-6, py::arg("sweep") = false, py::arg("sweep_samples") = 13,

@@ -35,13 +35,10 @@ RefineOptions refine_options(py::dict& kwargs, const std::string& fitness_name) 
   return ro;
 }
 
+/// The robot with its protocol comment (format() writes it), so that adam.simulate and
+/// adam.fidelity, and the commands given its file, score it as the problem does.
 Robot robot_of(const RobotSpec& spec, const RefineOptions& ro, const std::string& fitness) {
-  Robot r;
-  r.name = "<problem>";
-  r.spec = spec;
-  // Its protocol, so that adam.simulate and adam.fidelity score it as the problem does.
-  r.text = protocol_comment(fitness, ro.simulation) + write_robot(spec);
-  return r;
+  return parse_robot_text(protocol_comment(fitness, ro.simulation) + write_robot(spec), "<problem>");
 }
 
 py::array_t<double> array_of(const std::vector<double>& v) {

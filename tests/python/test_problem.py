@@ -85,7 +85,8 @@ def test_optimize_is_adam_optimize(quadruped, tmp_path):
     assert res["score"] == cli["best_score_m"]
     assert res["start_score"] == cli["start_score_m"]
     assert res["evaluations"] == cli["evaluations"] == 6
-    assert res["robot"].format() == adam.load(str(out)).format(expanded=True)
+    assert res["robot"].format(expanded=True) == adam.load(str(out)).format(expanded=True)
+    assert res["robot"].format().startswith("// protocol: ")
     assert [i for i, _, _ in seen] == list(range(1, 7))
     assert list(res["trace"]) == [s for _, s, _ in seen]
     assert res["interrupted"] is False
