@@ -79,6 +79,7 @@ add_executable(adam_sim_tests
   sim/support_points_test.cpp
   sim/rollout_test.cpp
   sim/option_table_test.cpp
+  sim/episode_test.cpp
 )
 target_link_libraries(adam_sim_tests PRIVATE adam_sim adam_core PkgConfig::ODE GTest::gtest_main)
 target_compile_definitions(adam_sim_tests PRIVATE ADAM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -1,6 +1,7 @@
 # adam_sim: simulation of placed robots in ODE (and MuJoCo, the second engine). Depends on adam_geometry.
 add_library(adam_sim
   simulation.cpp
+  episode.cpp
   option_table.cpp
   sim_model.cpp
   controller.cpp

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace adam {
 namespace {
@@ -243,6 +244,28 @@ std::size_t Controller::slot(int joint) const {
 }
 
 double Controller::clamp_to_stops(std::size_t k, double q) const { return std::clamp(q, -m_lo[k], m_hi[k]); }
+
+ExternalController::ExternalController(const RobotSpec& robot, const SimModel& model)
+    : Controller(robot, model), m_target(m_powered.size(), 0.0) {}
+
+void ExternalController::set_targets(const std::vector<double>& targets) {
+  if (targets.size() != m_powered.size())
+    throw std::invalid_argument("action: expected " + std::to_string(m_powered.size()) +
+                                " targets (one per powered joint), got " + std::to_string(targets.size()));
+  // Checked before any is kept, so that a refused action leaves the last one in force; a NaN
+  // would pass the clamp and blow the servo up.
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if (!std::isfinite(targets[k]))
+      throw std::invalid_argument("action[" + std::to_string(k) + "]: expected a finite target (rad), got " +
+                                  std::to_string(targets[k]));
+  for (std::size_t k = 0; k < targets.size(); ++k) m_target[k] = clamp_to_stops(k, targets[k]);
+}
+
+std::vector<double> ExternalController::low() const {
+  std::vector<double> low(m_lo.size());
+  for (std::size_t k = 0; k < m_lo.size(); ++k) low[k] = -m_lo[k];
+  return low;
+}
 
 std::unique_ptr<Controller> Controller::make(const RobotSpec& robot, const SimModel& model) {
   switch (robot.controller()) {

@@ -25,9 +25,15 @@ std::array<double, 7> pose7(const Pose& p) {
 }  // namespace
 
 Rollout::Rollout(const RobotSpec& robot, SimModel model, const SimulationOptions& options, const Terrain& terrain,
-                 const EngineMaker& make_engine, const Eigen::Vector3d& head_start)
+                 const EngineMaker& make_engine, const Eigen::Vector3d& head_start, bool external)
     : m_model(std::move(model)), m_opt(options) {
-  m_controller = Controller::make(robot, m_model);
+  if (external) {
+    auto c = std::make_unique<ExternalController>(robot, m_model);
+    m_external = c.get();
+    m_controller = std::move(c);
+  } else {
+    m_controller = Controller::make(robot, m_model);
+  }
   m_engine = make_engine(m_model, m_controller != nullptr);
   m_flat = terrain.flat();
   m_sink_z = -(m_model.cube_size_m + terrain.depth_m);
@@ -64,9 +70,19 @@ void Rollout::sense() {
   }
   m_engine->touching(s.touch);
   const PointState head = m_engine->head_state();
+  // The acceleration's interval: a control period, except an outside policy's last step,
+  // which the end of the measured time may cut short.
+  const std::int64_t since = m_sensed_step >= 0 ? m_steps - m_sensed_step : m_control_period;
   m_imu.read(s, head.rotation, head.angular_velocity, head.position, head.velocity,
-             static_cast<double>(m_control_period) * m_opt.dt_s, m_steps == 0);
+             static_cast<double>(since) * m_opt.dt_s, m_steps == 0);
   if (m_noise) m_noise->perturb(s, m_model.cube_size_m);
+  m_sensed_step = m_steps;
+}
+
+const Sensors& Rollout::sense_now() {
+  if (!m_controller) throw std::logic_error("rollout: the open-loop sine senses nothing");
+  if (m_sensed_step != m_steps) sense();
+  return m_sensors;
 }
 
 void Rollout::control() {
@@ -76,7 +92,7 @@ void Rollout::control() {
   const bool closed = m_controller && !m_holding;
   const bool tick = !m_holding && m_steps % m_control_period == 0;  // a control step
   if (closed && tick) {
-    sense();
+    if (m_sensed_step != m_steps) sense();  // else an outside policy read this step's sensors before it acted
     m_controller->step(m_sensors);
   }
   if (m_noise && tick) m_noise->draw_motors();
@@ -209,6 +225,7 @@ bool Rollout::settle(double seconds) {
   // The measured time starts here, from the settled pose.
   m_engine->refresh();  // kinematics and energy of the settled state
   m_steps = 0;
+  m_sensed_step = -1;
   m_energy = m_motor_work = m_motor_net_work = m_ground_work = m_max_penetration = m_max_speed2 = m_max_excess = 0;
   m_energy_start = m_engine->mechanical_energy();
   m_airborne_steps = 0;

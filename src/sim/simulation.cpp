@@ -18,6 +18,7 @@
 
 #include "detail/engine.hpp"
 #include "detail/rollout.hpp"
+#include "detail/trial.hpp"
 
 namespace adam {
 namespace {
@@ -118,20 +119,21 @@ SimModel compiled(const RobotSpec& robot, const Placement& placement, const Simu
 /// when given, as simulate_trial() always does, so that a trial's bits do not depend on
 /// whether its start happens to be the identity).
 std::unique_ptr<detail::Rollout> ode_rollout(const RobotSpec& robot, Placement placement,
-                                             const SimulationOptions& trial, const TrialStart* start) {
+                                             const SimulationOptions& trial, const TrialStart* start, bool external) {
   if (start) move_placement(placement, start->yaw_rad, start->lift_m);
   const Terrain terrain = make_terrain(trial);
   const Eigen::Vector3d h0 = placement.hinge_anchor(0);
   return std::make_unique<detail::Rollout>(
       robot, compiled(robot, placement, trial), trial, terrain,
-      [&](const SimModel& model, bool touch) { return detail::make_ode_engine(model, trial, terrain, h0, touch); }, h0);
+      [&](const SimModel& model, bool touch) { return detail::make_ode_engine(model, trial, terrain, h0, touch); }, h0,
+      external);
 }
 
 /// The rollout of a trial in MuJoCo: the model compiled at the unmoved placement with the
 /// evaluation's options, the trial's start set on its free joint.
 std::unique_ptr<detail::Rollout> mujoco_rollout(const RobotSpec& robot, const Placement& placement,
                                                 const SimulationOptions& evaluation, const SimulationOptions& trial,
-                                                const TrialStart& start) {
+                                                const TrialStart& start, bool external) {
   // The trial's terrain (its seed); its size, all the MJCF says of it, is the evaluation's.
   const Terrain terrain = make_terrain(trial);
   Eigen::Vector3d h0 = placement.hinge_anchor(0);
@@ -142,7 +144,7 @@ std::unique_ptr<detail::Rollout> mujoco_rollout(const RobotSpec& robot, const Pl
       [&](const SimModel& model, bool) {
         return detail::make_mujoco_engine(model, evaluation, trial, terrain, start.yaw_rad, start.lift_m);
       },
-      h0);
+      h0, external);
 }
 
 }  // namespace
@@ -154,20 +156,20 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& options)
-    : Simulation(robot, placement, options, options, nullptr) {}
+    : Simulation(robot, placement, options, options, nullptr, false) {}
 
 Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
                        const SimulationOptions& trial, const TrialStart& start)
-    : Simulation(robot, placement, evaluation, trial, &start) {}
+    : Simulation(robot, placement, evaluation, trial, &start, false) {}
 
 Simulation::Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
-                       const SimulationOptions& trial, const TrialStart* start)
+                       const SimulationOptions& trial, const TrialStart* start, bool external)
     : m(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   m->opt = trial;
   m->rollout = trial.engine == Engine::Mujoco
-                   ? mujoco_rollout(robot, placement, evaluation, trial, start ? *start : TrialStart{})
-                   : ode_rollout(robot, placement, trial, start);
+                   ? mujoco_rollout(robot, placement, evaluation, trial, start ? *start : TrialStart{}, external)
+                   : ode_rollout(robot, placement, trial, start, external);
   m->rollout->add_wall_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
@@ -175,6 +177,7 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
+detail::Rollout& Simulation::rollout() { return *m->rollout; }
 bool Simulation::step() { return m->rollout->step(); }
 SimResult Simulation::run(double time_s) { return m->rollout->run(time_s); }
 SimResult Simulation::run() { return run(m->opt.time_s); }
@@ -254,46 +257,58 @@ TrialSetup trial_setup(const SimulationOptions& o, int k) {
   return t;
 }
 
-namespace {
+namespace detail {
 
-SimResult settle_and_run(Simulation& sim, const SimulationOptions& o, const Eigen::Vector2d* target,
-                         Trajectory* trajectory) {
-  if (target) sim.set_target(*target);
-  SimResult r = sim.settle(o.settle_s) ? sim.run(o.time_s) : sim.result();
-  if (trajectory) *trajectory = sim.trajectory();
+Placement rest_placement(const RobotSpec& robot, const SimulationOptions& options) {
+  PlacementOptions po;
+  po.cube_size_m = options.cube_size_m;
+  return place(robot, po);
+}
+
+Trial make_trial(const RobotSpec& robot, const SimulationOptions& options, const TrialSetup& setup) {
+  Trial t;
+  t.placement = rest_placement(robot, options);
+  t.start = TrialStart{setup.yaw_deg * kDegToRad, setup.drop_m};
+  t.options = options;
+  t.options.rng_seed = setup.rng_seed;
+  t.options.friction = options.friction * setup.friction_scale;
+  // The target in the trial's frame, from the head's start (the origin's vertical), and in
+  // the world, turned with the robot.
+  t.has_target = options.target_distance_m > 0;
+  const double bearing = setup.target_bearing_deg * kDegToRad, reach = options.target_distance_m * options.cube_size_m;
+  t.target = Eigen::Vector2d(reach * std::cos(bearing), reach * std::sin(bearing));
+  t.world_target = Eigen::Rotation2Dd(t.start.yaw_rad) * t.target;
+  return t;
+}
+
+bool begin_trial(Simulation& sim, const Trial& trial) {
+  if (trial.has_target) sim.set_target(trial.world_target);
+  return sim.settle(trial.options.settle_s);
+}
+
+SimResult trial_result(SimResult r, const Trial& trial) {
+  r.head_start = unturn(r.head_start, trial.start.yaw_rad);
+  r.head_end = unturn(r.head_end, trial.start.yaw_rad);
+  r.has_target = trial.has_target;
+  if (trial.has_target) r.target = {trial.target.x(), trial.target.y()};
+  if (r.valid)
+    r.fitness = trial.has_target ? target_progress(r)
+                                 : std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
+  else
+    r.fitness = invalid_fitness(trial.options);  // the evaluation's: it reads neither seed nor friction
   return r;
 }
 
-}  // namespace
+}  // namespace detail
 
 SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& options, const TrialSetup& setup,
                          Trajectory* trajectory) {
   try {
-    PlacementOptions po;
-    po.cube_size_m = options.cube_size_m;
-    const Placement pl = place(robot, po);
-    const double yaw = setup.yaw_deg * kDegToRad;
-    SimulationOptions o = options;
-    o.rng_seed = setup.rng_seed;
-    o.friction = options.friction * setup.friction_scale;
-    // The target in the trial's frame, from the head's start (the origin's vertical), and in
-    // the world, turned with the robot.
-    const bool has_target = options.target_distance_m > 0;
-    const double bearing = setup.target_bearing_deg * kDegToRad, reach = options.target_distance_m * options.cube_size_m;
-    const Eigen::Vector2d target(reach * std::cos(bearing), reach * std::sin(bearing));
-    const Eigen::Vector2d world_target = Eigen::Rotation2Dd(yaw) * target;
-    const Eigen::Vector2d* t = has_target ? &world_target : nullptr;
-    Simulation sim(robot, pl, options, o, TrialStart{yaw, setup.drop_m});
-    SimResult r = settle_and_run(sim, o, t, trajectory);
-    // Positions in the trial's own frame (turned back by its yaw), so that directional
-    // fitness functions mean the same in every trial.
-    r.head_start = unturn(r.head_start, yaw);
-    r.head_end = unturn(r.head_end, yaw);
-    r.has_target = has_target;
-    if (has_target) r.target = {target.x(), target.y()};
-    if (r.valid) r.fitness = has_target ? target_progress(r) : std::hypot(r.head_end[0] - r.head_start[0], r.head_end[1] - r.head_start[1]);
-    else r.fitness = invalid_fitness(options);
-    return r;
+    const detail::Trial trial = detail::make_trial(robot, options, setup);
+    Simulation sim(robot, trial.placement, options, trial.options, trial.start);
+    SimResult r = detail::begin_trial(sim, trial) ? sim.run(trial.options.time_s) : sim.result();
+    if (trajectory) *trajectory = sim.trajectory();
+    return detail::trial_result(std::move(r), trial);
   } catch (const std::exception& e) {
     SimResult r;
     r.reason = e.what();

@@ -25,9 +25,11 @@ class Rollout {
   /// Builds the engine with `make_engine(model, touch)` (touch: a controller reads which
   /// cubes touch) for the compiled `model` at the trial's start; `head_start` is the head's
   /// origin there (m, world). `terrain` is the trial's ground (recorded with the poses).
+  /// `external`: an outside policy sets the powered hinges' targets (ExternalController,
+  /// adam::Episode) in place of the robot's own controller, and senses like any controller.
   using EngineMaker = std::function<std::unique_ptr<PhysicsEngine>(const SimModel& model, bool touch)>;
   Rollout(const RobotSpec& robot, SimModel model, const SimulationOptions& options, const Terrain& terrain,
-          const EngineMaker& make_engine, const Eigen::Vector3d& head_start);
+          const EngineMaker& make_engine, const Eigen::Vector3d& head_start, bool external = false);
 
   /// One control step dt (the engine's substeps). False (and nothing done) once invalid.
   bool step();
@@ -53,6 +55,12 @@ class Rollout {
   double hinge_target_rad(std::size_t module) const;
   Pose cube_pose(std::size_t module, int k) const;
   const Sensors* sensors() const { return m_controller ? &m_sensors : nullptr; }
+  /// The sensors read now, with the options' noise: an outside policy reads them before it
+  /// acts. A control step's own reading is then this one (one reading, one noise draw, per
+  /// control step). Throws std::logic_error for the open-loop sine, which has no sensors.
+  const Sensors& sense_now();
+  /// The outside policy's controller (built with `external`), else nullptr.
+  ExternalController* external() { return m_external; }
   void set_target(const Eigen::Vector2d& world_xy);
   const Trajectory& trajectory() const { return m_traj; }
 
@@ -91,7 +99,9 @@ class Rollout {
 
   // Closed loop (docs/controllers.md); nullptr for the open-loop sine.
   std::unique_ptr<Controller> m_controller;
+  ExternalController* m_external = nullptr;  // m_controller when driven from outside
   Sensors m_sensors;
+  std::int64_t m_sensed_step = -1;       // m_steps of the last reading (-1: none in the measured time)
   std::int64_t m_control_period = 1;
   Imu m_imu;
   std::unique_ptr<Noise> m_noise;

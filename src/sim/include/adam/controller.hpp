@@ -133,4 +133,26 @@ class Controller {
   std::vector<int> m_slot;            ///< [joints] index into powered(), -1 for an elastic joint
 };
 
+/// The targets of a policy outside the simulation (adam::Episode, the Python module's
+/// adam.Env): step() computes nothing, target_rad() is the last set_targets() value, clamped
+/// to the stops as every controller's targets are. Before the first set_targets() every
+/// target is 0 (the initial angle).
+class ExternalController final : public Controller {
+ public:
+  ExternalController(const RobotSpec& robot, const SimModel& model);
+
+  void step(const Sensors&) override {}
+  double target_rad(int joint, double) const override { return m_target[slot(joint)]; }
+
+  /// One target per powered joint, in powered() order (rad, from the initial angle). Throws
+  /// std::invalid_argument for a wrong count or a non-finite target (the targets are kept).
+  void set_targets(const std::vector<double>& targets);
+  /// The stops the targets are clamped to: powered joint k's target stays in [low()[k], high()[k]].
+  std::vector<double> low() const;
+  const std::vector<double>& high() const { return m_hi; }
+
+ private:
+  std::vector<double> m_target;  ///< [powered] clamped
+};
+
 }  // namespace adam

@@ -271,6 +271,10 @@ struct TrialStart {
 };
 
 struct SimModel;
+class Episode;
+namespace detail {
+class Rollout;
+}
 
 /// One trial of one robot in the engine its options name (ODE or MuJoCo): the engine does
 /// the physics, one rollout above it (src/sim/detail/rollout.hpp) the control, guards, audit
@@ -358,10 +362,13 @@ class Simulation {
   void invalidate(const std::string& reason);
 
  private:
-  /// Both public constructors: ODE moves the placement to `start` when one is given (a
-  /// trial's start, applied even when it is the identity); MuJoCo starts its free joint there.
+  friend class Episode;  // drives a trial from outside (adam/episode.hpp)
+  /// Both public constructors and Episode's: ODE moves the placement to `start` when one is
+  /// given (a trial's start, applied even when it is the identity); MuJoCo starts its free
+  /// joint there. `external`: an outside policy sets the targets (detail::Rollout).
   Simulation(const RobotSpec& robot, const Placement& placement, const SimulationOptions& evaluation,
-             const SimulationOptions& trial, const TrialStart* start);
+             const SimulationOptions& trial, const TrialStart* start, bool external);
+  detail::Rollout& rollout();
   struct Impl;
   std::unique_ptr<Impl> m;
 };
