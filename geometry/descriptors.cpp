@@ -1,9 +1,9 @@
 // The one translation unit that includes CGAL (it compiles slowly).
 #include "adam/descriptors.hpp"
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
-#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
@@ -24,15 +24,46 @@ using Point2 = Kernel::Point_2;
 using Segment2 = Kernel::Segment_2;
 using Mesh = CGAL::Surface_mesh<Point3>;
 
-/// Volume and area of the convex hull of the points (zero when they span no volume).
+/// Volume and area of the convex hull of the points (zero when they span no volume),
+/// measured exactly: the hull's faces are triangulated, and how CGAL splits a face of
+/// coplanar corners (a cube's side) into triangles depends on the state of the heap, so sums
+/// over its triangles in floating point differed in the last bits from one process to the
+/// next (a Python session against `adam check`). In exact arithmetic the volume is one
+/// rational number, and each plane's area is |sum of its triangles' cross products| / 2
+/// whatever the triangulation; the planes' areas are rounded to double and summed in sorted
+/// order, so the figures depend only on the hull.
 void hull_3(const std::vector<Point3>& points, double& volume, double& area) {
+  using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
   volume = area = 0.0;
   if (points.size() < 4) return;
   Mesh mesh;
   CGAL::convex_hull_3(points.begin(), points.end(), mesh);
   if (mesh.is_empty() || !CGAL::is_closed(mesh) || !CGAL::is_triangle_mesh(mesh)) return;
-  volume = std::abs(CGAL::to_double(CGAL::Polygon_mesh_processing::volume(mesh)));
-  area = CGAL::to_double(CGAL::Polygon_mesh_processing::area(mesh));
+  const auto exact = [](const Point3& p) { return Exact::Point_3(p.x(), p.y(), p.z()); };
+  Exact::FT six_volume = 0;
+  std::vector<Exact::Plane_3> planes;
+  std::vector<Exact::Vector_3> twice_area;  // [planes] sum of the triangles' cross products
+  for (const Mesh::Face_index f : mesh.faces()) {
+    std::vector<Exact::Point_3> t;
+    for (const Mesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) t.push_back(exact(mesh.point(v)));
+    const Exact::Vector_3 a = t[0] - CGAL::ORIGIN, b = t[1] - CGAL::ORIGIN, c = t[2] - CGAL::ORIGIN;
+    six_volume += CGAL::determinant(a, b, c);
+    const Exact::Plane_3 plane(t[0], t[1], t[2]);
+    const Exact::Vector_3 cross = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
+    const auto at = std::find(planes.begin(), planes.end(), plane);
+    if (at == planes.end()) {
+      planes.push_back(plane);
+      twice_area.push_back(cross);
+    } else {
+      Exact::Vector_3& sum = twice_area[static_cast<std::size_t>(at - planes.begin())];
+      sum = sum + cross;
+    }
+  }
+  volume = std::abs(CGAL::to_double(CGAL::exact(six_volume))) / 6.0;
+  std::vector<double> areas;
+  for (const Exact::Vector_3& v : twice_area) areas.push_back(std::sqrt(CGAL::to_double(CGAL::exact(v.squared_length()))) / 2.0);
+  std::sort(areas.begin(), areas.end());
+  for (double a : areas) area += a;
 }
 
 /// Signed distance from p to the boundary of the convex polygon `hull` (counter-clockwise):

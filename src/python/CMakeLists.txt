@@ -6,7 +6,7 @@ set_target_properties(adam_python PROPERTIES OUTPUT_NAME _adam
 target_link_libraries(adam_python PRIVATE adam_reports adam_optim adam_sim adam_geometry adam_core)
 target_include_directories(adam_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The package's Python files, copied at build time (a change to them is picked up by the next build).
-set(ADAM_PYTHON_FILES __init__.py)
+set(ADAM_PYTHON_FILES __init__.py env.py)
 foreach(f ${ADAM_PYTHON_FILES})
   add_custom_command(TARGET adam_python POST_BUILD
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/adam/${f}

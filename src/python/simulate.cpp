@@ -18,6 +18,7 @@ struct SimulationRun {
   bool valid = false;
   std::string reason;
   std::uint64_t state_hash = 0;
+  std::vector<std::uint64_t> trial_hashes;  ///< each trial's own state hash
   py::dict audit;                  ///< the energy audit and the guards' figures
   py::object trajectory = py::none();  ///< frames x bodies x 7 (record=True)
   py::object times = py::none();       ///< [frames] s
@@ -71,6 +72,7 @@ SimulationRun simulate_robot(const Robot& robot, bool record, double rate, const
   out.valid = r.valid;
   out.reason = r.reason;
   out.state_hash = r.state_hash;
+  for (const SimResult& t : r.trials) out.trial_hashes.push_back(t.state_hash);
   for (const char* k : {"energy_j", "motor_work_j", "ground_work_j", "unexplained_work_j", "max_penetration_m",
                         "airborne_fraction", "max_body_speed_mps", "max_excess_energy_j", "engine_warnings"})
     out.audit[k] = to_python(report.at(k));
@@ -111,6 +113,7 @@ void bind_simulate(py::module_& m) {
       .def_readonly("valid", &SimulationRun::valid)
       .def_readonly("reason", &SimulationRun::reason, "why the run is invalid (empty when valid)")
       .def_readonly("state_hash", &SimulationRun::state_hash, "FNV-1a of every trial's final state: equal runs, equal hash")
+      .def_readonly("trial_hashes", &SimulationRun::trial_hashes, "each trial's final state hash")
       .def_readonly("audit", &SimulationRun::audit, "energy audit and guard figures (as in report)")
       .def_readonly("report", &SimulationRun::report, "the dict `adam simulate --json` prints")
       .def_readonly("trajectory", &SimulationRun::trajectory,

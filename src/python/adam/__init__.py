@@ -23,8 +23,9 @@ from ._adam import (  # noqa: F401  (the module's interface)
     parse,
     simulate,
 )
+from .env import Box, Env  # noqa: F401
 
 __all__ = [
-    "Problem", "Robot", "ScriptError", "SimulationResult", "ValidationError", "algorithms", "check",
+    "Box", "Env", "Problem", "Robot", "ScriptError", "SimulationResult", "ValidationError", "algorithms", "check",
     "default_options", "export", "fidelity", "load", "option_names", "optimize", "parse", "simulate",
 ]
