@@ -23,6 +23,8 @@ struct SimulationRun {
   py::object trajectory = py::none();  ///< frames x bodies x 7 (record=True)
   py::object times = py::none();       ///< [frames] s
   py::object body_cubes = py::none();  ///< [bodies] the cubes (2 * module + k) of each body
+  py::object cube_local = py::none();  ///< [cubes] x 7: each cube's pose in its body
+  py::object terrain = py::none();     ///< the trial's ground (None: flat at z = 0)
 };
 
 /// The trajectory's poses in one array (frames x bodies x 7), filled in place: one
@@ -80,6 +82,18 @@ SimulationRun simulate_robot(const Robot& robot, bool record, double rate, const
     out.trajectory = poses_array(traj);
     out.times = py::array_t<double>(static_cast<py::ssize_t>(traj.times_s.size()), traj.times_s.data());
     out.body_cubes = py::cast(traj.body_cubes);
+    py::array_t<double> local({static_cast<py::ssize_t>(traj.cube_local.size()), py::ssize_t{7}});
+    double* dst = local.mutable_data();
+    for (const auto& pose : traj.cube_local) dst = std::copy(pose.begin(), pose.end(), dst);
+    out.cube_local = local;
+    if (traj.terrain_samples > 0) {
+      const auto n = static_cast<py::ssize_t>(traj.terrain_samples);
+      py::dict t;
+      t["samples"] = traj.terrain_samples;
+      t["spacing_m"] = traj.terrain_spacing_m;  // the grid is centred on the origin
+      t["z"] = py::array_t<double>({n, n}, traj.terrain_z.data());  // [iy, ix]
+      out.terrain = t;
+    }
   }
   return out;
 }
@@ -120,6 +134,11 @@ void bind_simulate(py::module_& m) {
                     "record=True: trial 0's body poses, frames x bodies x 7 (x y z qw qx qy qz)")
       .def_readonly("times", &SimulationRun::times, "record=True: each frame's time (s)")
       .def_readonly("body_cubes", &SimulationRun::body_cubes, "record=True: the cubes (2 * module + k) of each body")
+      .def_readonly("cube_local", &SimulationRun::cube_local,
+                    "record=True: each cube's pose in its body, (2 * modules, 7): world = body pose * local")
+      .def_readonly("terrain", &SimulationRun::terrain,
+                    "record=True on a terrain: {samples, spacing_m, z[iy, ix]}, the grid centred on the origin; "
+                    "None on flat ground")
       .def("__repr__", [](const SimulationRun& r) {
         return "<adam.SimulationResult score " + std::to_string(r.score) + (r.valid ? "" : " INVALID: " + r.reason) + ">";
       });
