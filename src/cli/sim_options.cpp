@@ -62,21 +62,6 @@ const char* group_of(const OptionField& field) {
 }
 }  // namespace
 
-void apply_legacy_physics(SimulationOptions& o) {
-  const double inf = std::numeric_limits<double>::infinity();
-  o.stepper = Stepper::Quick;
-  o.dt_s = 0.01;
-  o.contact_max_correcting_vel = 1e30;
-  o.max_motor_torque_nm = inf;
-  o.max_motor_speed_rad_s = inf;
-  o.settle_s = 0;
-  o.trials = 1;
-  o.trial_yaw_deg = 0;
-  o.trial_drop_m = 0;
-  o.max_energy_gain = inf;
-  o.reduce_ground_contacts = false;
-}
-
 SimulationFlags& add_simulation_options(CLI::App& app, SimulationOptions& o, SimulationFlags& f, bool seed_alias) {
   // Every shared flag from the option table (adam/option_table.hpp), in its order; --help
   // shows them in groups, the same in every command (docs/cli.md).

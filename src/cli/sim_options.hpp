@@ -65,10 +65,7 @@ ProtocolUse apply_recorded_protocol(const std::string& file, const CLI::App& app
 /// --time" (or that the file records none, so the defaults and the command line apply).
 std::string protocol_note(const std::string& command, const std::string& file, const ProtocolUse& use);
 
-/// The old physics (before the fidelity protocol): QuickStep at dt 0.01, no actuator limits,
-/// no contact correction cap, no settling, one unperturbed trial, every ground contact. Scripts and runs made
-/// before keep their meaning with it.
-void apply_legacy_physics(SimulationOptions& options);
+// apply_legacy_physics(): adam/simulation.hpp.
 
 /// Why `robot` cannot be built, as `adam check` says it (what() of its ValidationError:
 /// "x3.adam:1:17: modules 'Hc' and 'Hb' intersect (depth 0.5 m)"); empty when it is valid.

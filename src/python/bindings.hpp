@@ -37,7 +37,8 @@ py::object to_python(const nlohmann::json& j);
 
 /// The simulation options of a call's keyword arguments, on top of `base`: each option by the
 /// name of its command-line flag (dt, trials, trial_seed, engine, terrain, target, ...) or by
-/// its settings.json key (dt_s, target_distance_m, ...); see option_names(). Every keyword
+/// its settings.json key (dt_s, target_distance_m, ...); see option_names(); and
+/// legacy_physics=True (the old physics under the others, as --legacy-physics). Every keyword
 /// used is removed from `kwargs`, so that what is left is unknown. Throws py::value_error
 /// naming the option for a value of the wrong type or outside its range.
 SimulationOptions take_options(py::dict& kwargs, SimulationOptions base);

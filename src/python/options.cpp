@@ -85,6 +85,17 @@ py::object to_python(const nlohmann::json& j) {
 }
 
 SimulationOptions take_options(py::dict& kwargs, SimulationOptions o) {
+  // --legacy-physics: the old physics first (setting a recorded protocol aside, as the
+  // commands do), so that the options given with it still win.
+  if (kwargs.contains("legacy_physics")) {
+    const py::object v = kwargs["legacy_physics"];
+    if (!py::isinstance<py::bool_>(v)) throw py::value_error("legacy_physics: expected True or False");
+    if (v.cast<bool>()) {
+      o = default_simulation_options();
+      apply_legacy_physics(o);
+    }
+    PyDict_DelItemString(kwargs.ptr(), "legacy_physics");
+  }
   for (const OptionField& f : option_fields()) {
     if (!settable(f)) continue;
     for (const std::string& name : {python_name(f), f.key}) {

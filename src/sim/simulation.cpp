@@ -232,6 +232,21 @@ std::array<double, 3> unturn(const std::array<double, 3>& p, double yaw_rad) {
 
 }  // namespace
 
+void apply_legacy_physics(SimulationOptions& o) {
+  const double inf = std::numeric_limits<double>::infinity();
+  o.stepper = Stepper::Quick;
+  o.dt_s = 0.01;
+  o.contact_max_correcting_vel = 1e30;
+  o.max_motor_torque_nm = inf;
+  o.max_motor_speed_rad_s = inf;
+  o.settle_s = 0;
+  o.trials = 1;
+  o.trial_yaw_deg = 0;
+  o.trial_drop_m = 0;
+  o.max_energy_gain = inf;
+  o.reduce_ground_contacts = false;
+}
+
 double invalid_fitness(const SimulationOptions& o) {
   if (!(o.target_distance_m > 0)) return 0.0;
   const double speed = std::isfinite(o.max_speed_mps) ? o.max_speed_mps : 100.0;

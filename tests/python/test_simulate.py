@@ -20,6 +20,8 @@ CASES = [
     ("cpg_worm.adam", {"sensor_noise": 0.1, "motor_noise": 2}, ["--sensor-noise", "0.1", "--motor-noise", "2"]),
     ("quadruped.adam", {"stepper": "quick", "dt": 0.005, "statistic": "median"},
      ["--quick", "--dt", "0.005", "--statistic", "median"]),
+    ("worm.adam", {"legacy_physics": True}, ["--legacy-physics"]),
+    ("worm.adam", {"legacy_physics": True, "dt": 0.005}, ["--legacy-physics", "--dt", "0.005"]),
 ]
 
 

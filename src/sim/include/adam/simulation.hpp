@@ -205,6 +205,10 @@ inline constexpr double kMaxStudiedDt = 0.01;
 /// The defaults above, in one place (Box2D's b2DefaultWorldDef pattern).
 SimulationOptions default_simulation_options();
 
+/// The old physics (before the fidelity protocol): QuickStep at dt 0.01, no actuator limits,
+/// no contact correction cap, no settling, one unperturbed trial, every ground contact. Scripts and runs made
+/// before keep their meaning with it.
+void apply_legacy_physics(SimulationOptions& options);
 /// Checks options by the ranges of the option table (adam/option_table.hpp) and the rules
 /// between fields; returns an empty string when usable, otherwise "field: expected X, got Y".
 std::string check_options(const SimulationOptions& options);
