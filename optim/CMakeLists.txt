@@ -22,6 +22,7 @@ add_library(adam_optim
   age_fitness.cpp
   memetic.cpp
   evolution_run.cpp
+  evolve_settings.cpp
   protocol.cpp
 )
 target_include_directories(adam_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "adam/evolution_run.hpp"
+#include "adam/evolve_settings.hpp"
 #include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/morphology.hpp"
@@ -48,18 +49,6 @@ std::string duration_text(double s) {
   return o.str();
 }
 
-/// "a,b,c" -> {"a", "b", "c"} (spaces around entries dropped, empty entries refused).
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string x; std::getline(ss, x, ',');) {
-    const std::size_t a = x.find_first_not_of(' '), b = x.find_last_not_of(' ');
-    if (a == std::string::npos) throw std::invalid_argument("expected a comma-separated list, got '" + text + "'");
-    out.push_back(x.substr(a, b - a + 1));
-  }
-  return out;
-}
-
 /// The seed's single-dash -pop / -mut become --pop / --mut.
 std::vector<std::string> translate_aliases(int argc, char** argv) {
   std::vector<std::string> out;
@@ -70,20 +59,19 @@ std::vector<std::string> translate_aliases(int argc, char** argv) {
   return out;
 }
 
+/// CLI11's check of a range that adam.evolve checks too (evolve_bounds).
+template <class T>
+CLI::Validator within(OptionBounds<T> b) {
+  return CLI::Range(b.lo, b.hi);
+}
+
 /// The command line of adam evolve: a new run's settings, or the folder to resume, and how
 /// to drive and report it.
 struct EvolveFlags {
   RunSettings s;
-  std::string out, resume, from, evolve, invalid = "retry";
+  EvolveChoices c;  ///< the options complete_run_settings turns into s (--generations, --archive, ...)
+  std::string out, resume, from;
   bool force = false, quiet = false, progress = false, no_report = false, json = false;
-  std::int64_t generations = s.generations;
-  std::string features;
-  std::string bins;
-  std::string archive_kind = "grid";
-  std::string mutate_what = "children";
-  std::string controller;
-  std::vector<std::string> ranges;
-  int threads = 0;
   SimulationFlags sim_flags;
   MpiOptions mpi_options;  // evaluation over MPI (docs/mpi.md): mpirun -np N adam evolve --mpi ...
   CLI::Option* gen_opt = nullptr;
@@ -101,10 +89,10 @@ void add_search_options(CLI::App& app, EvolveFlags& f) {
   RunSettings& s = f.s;
   std::string fitness_help = "fitness function:";
   for (const FitnessFunction& ff : fitness_functions()) fitness_help += std::string("\n  ") + ff.name + ": " + ff.description;
-  app.add_option("--pop", s.ga.population_size, "population size N (the seed's -pop)")->check(CLI::Range(2, 1000000))->capture_default_str();
+  app.add_option("--pop", s.ga.population_size, "population size N (the seed's -pop)")->check(within(evolve_bounds::pop))->capture_default_str();
   app.add_option("--mut", s.ga.operators.mutation_rate, "mutation rate: chance of each value and face mutating (the seed's -mut)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  f.gen_opt = app.add_option("--generations", f.generations, "generations after the initial population (with --resume: in all)")
+      ->check(within(evolve_bounds::mut))->capture_default_str();
+  f.gen_opt = app.add_option("--generations", f.c.generations, "generations after the initial population (with --resume: in all)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--algorithm", s.search.algorithm,
                  "search algorithm: ga (the tree GA; --mutate all --invalid random make it the seed's), random (random "
@@ -115,18 +103,18 @@ void add_search_options(CLI::App& app, EvolveFlags& f) {
   f.evals_opt = app.add_option("--evals", s.max_evaluations,
                                "budget: stop after this many evaluations, never more (compare algorithms at equal "
                                "cost); without --generations the budget alone ends the run")
-                    ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
-  app.add_option("--archive", f.archive_kind,
+                    ->check(within(evolve_bounds::evals));
+  app.add_option("--archive", f.c.archive,
                  "the quality-diversity archive every algorithm fills: grid (bins per feature) or cvt (--cells "
                  "centroids)")
       ->check(CLI::IsMember({"grid", "cvt"}))->capture_default_str();
   std::string feature_help = "morphology features of the archive, comma-separated (default modules,limbs):";
   for (const MorphologyFeatureInfo& m : morphology_feature_table()) feature_help += std::string("\n  ") + m.name + ": " + m.description;
-  app.add_option("--features", f.features, feature_help);
-  app.add_option("--bins", f.bins, "grid: bins per feature, comma-separated (default: each feature's own)");
-  app.add_option("--cells", s.archive.cells, "cvt: number of cells")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--features", f.c.features, feature_help);
+  app.add_option("--bins", f.c.bins, "grid: bins per feature, comma-separated (default: each feature's own)");
+  app.add_option("--cells", s.archive.cells, "cvt: number of cells")->check(within(evolve_bounds::cells))->capture_default_str();
   app.add_option("--crossover-rate", s.search.crossover_rate, "map-elites, afpo: chance a child crosses two parents")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(within(evolve_bounds::crossover_rate))->capture_default_str();
   app.add_option("--selection", s.search.selection,
                  "map-elites: parents drawn from the archive uniformly, by curiosity (elites whose children "
                  "entered the archive more often) or by rank (in proportion to the square of the elite's fitness rank)")
@@ -134,19 +122,19 @@ void add_search_options(CLI::App& app, EvolveFlags& f) {
   app.add_option("--emitters", s.search.emitters,
                  "map-elites: 0, or K improvement emitters: the children split among K parents, each kept while "
                  "its children enter the archive (docs/quality-diversity.md)")
-      ->check(CLI::Range(0, 1000000))->capture_default_str();
+      ->check(within(evolve_bounds::emitters))->capture_default_str();
   app.add_option("--qd-offset", s.archive.qd_offset,
                  "subtracted from each elite's fitness in the QD-score (0 suits distance and efficiency, which are "
                  "never negative)")
       ->capture_default_str();
   app.add_option("--seed", s.seed, "random seed; the same seed gives the same run")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  f.threads_opt = app.add_option("--threads", f.threads, "evaluation workers (0: all cores); results do not depend on it")
-      ->check(CLI::Range(0, 4096))->capture_default_str();
+  f.threads_opt = app.add_option("--threads", f.c.threads, "evaluation workers (0: all cores); results do not depend on it")
+      ->check(within(evolve_bounds::threads))->capture_default_str();
   app.add_option("--replace", s.ga.replace, "children per generation k (0: N/10, at least 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--invalid", f.invalid, "an invalid new robot is made again (retry) or replaced by a random one (random, the seed's)")
+  app.add_option("--invalid", f.c.invalid, "an invalid new robot is made again (retry) or replaced by a random one (random, the seed's)")
       ->check(CLI::IsMember({"random", "retry"}))->capture_default_str();
-  app.add_option("--mutate", f.mutate_what,
+  app.add_option("--mutate", f.c.mutate,
                  "what mutation reaches each generation: children (only the new children; their parents survive "
                  "unchanged) or all (every robot but the elite, the seed's)")
       ->check(CLI::IsMember({"all", "children"}))->capture_default_str();
@@ -160,31 +148,31 @@ void add_robot_options(CLI::App& app, EvolveFlags& f) {
   add_simulation_options(app, s.simulation, f.sim_flags);
   f.sim_flags.time->check(CLI::PositiveNumber);
   app.add_option("--max-modules", s.ga.operators.max_modules, "largest robot mutation and crossover may make")
-      ->check(CLI::Range(1, 10000))->capture_default_str();
-  app.add_option("--controller", f.controller,
+      ->check(within(evolve_bounds::max_modules))->capture_default_str();
+  app.add_option("--controller", f.c.controller,
                  "controller of the random initial robots: sine (the seed's, the default), cpg or neural; their "
                  "powered hinges draw the controller's genes, which mutate and cross over with them "
                  "(docs/controllers.md). A --from robot keeps the CONTROLLER of its script")
       ->check(CLI::IsMember({"sine", "cpg", "neural"}));
   app.add_option("--frequency", s.ga.operators.init.frequency_hz, "the one oscillation frequency of initial powered hinges (Hz)")
-      ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+      ->check(within(evolve_bounds::frequency))->capture_default_str();
   std::string range_help = "range a gene is drawn from by initialisation and mutation, NAME=LO:HI (repeatable; initial "
                            "frequencies are --frequency and initial phases multiples of 30 degrees); defaults:";
   range_help += gene_ranges_help(s.ga.operators.ranges);  // every GA row of kGenes (genes.hpp)
-  app.add_option("--range", f.ranges, range_help);
+  app.add_option("--range", f.c.ranges, range_help);
   app.add_option("--from", f.from, "seed the population with this script's robot and its mutants");
-  app.add_option("--evolve", f.evolve,
+  app.add_option("--evolve", f.c.evolve,
                  "freeze the structure (needs --from) and evolve only these parameters: comma-separated list of "
                  "init_angle, powered, stops, fmax, amplitude, frequency, phase, soft, spring, damping");
   app.add_option("--refine", s.refine.algorithm,
                  "memetic: refine the best robots' hinge parameters with this NLopt algorithm every --refine-every "
                  "generations and write them back (see adam optimize --list-algorithms)");
   app.add_option("--refine-evals", s.refine.evals, "simulations per refined robot")
-      ->check(CLI::Range(1, 100000000))->capture_default_str();
+      ->check(within(evolve_bounds::refine_evals))->capture_default_str();
   app.add_option("--refine-every", s.refine.every, "refine after every G-th generation")
-      ->check(CLI::Range(1, 100000000))->capture_default_str();
+      ->check(within(evolve_bounds::refine_every))->capture_default_str();
   app.add_option("--refine-top", s.refine.top, "how many of the fittest robots are refined")
-      ->check(CLI::Range(1, 1000000))->capture_default_str();
+      ->check(within(evolve_bounds::refine_top))->capture_default_str();
   app.add_option("--refine-params", s.refine.params,
                  "parameters refined, comma-separated, as adam optimize --params (bounds in its --help): " +
                      tuned_param_names() + " (initAngle, loStop, hiStop: aliases)")
@@ -219,68 +207,18 @@ std::string resume_conflict(const CLI::App& app, const EvolveFlags& f) {
   return {};
 }
 
-/// "a,b,c" of --bins -> whole numbers.
-std::vector<int> parse_bins(const std::string& bins) {
-  std::vector<int> out;
-  for (const std::string& b : split_list(bins)) {
-    try {
-      std::size_t used = 0;
-      const int v = std::stoi(b, &used);
-      if (used != b.size()) throw std::invalid_argument(b);
-      out.push_back(v);
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--bins: expected whole numbers, got '" + b + "'");
-    }
-  }
-  return out;
-}
-
 /// The settings of a new run from the flags given beside them (f.s holds the options' own
-/// values). Throws std::invalid_argument for a combination that makes no run.
+/// values): complete_run_settings, shared with adam.evolve. Throws std::invalid_argument for
+/// a combination that makes no run.
 void complete_new_run(EvolveFlags& f, const CLI::App& app) {
-  RunSettings& s = f.s;
-  s.generations = f.generations;
-  // A budget alone ends the run: no limit on generations unless --generations is given.
-  if (f.evals_opt->count() && !f.gen_opt->count()) s.generations = std::numeric_limits<std::int64_t>::max();
-  s.threads = f.threads;
-  s.archive.kind = parse_archive_kind(f.archive_kind);
-  s.ga.mutate_parents = f.mutate_what == "all";
-  if (!f.features.empty()) s.archive.features = split_list(f.features);
-  if (!f.bins.empty()) s.archive.bins = parse_bins(f.bins);
-  if (s.archive.kind == ArchiveKind::Cvt && !f.bins.empty()) throw std::invalid_argument("--bins needs --archive grid");
-  s.ga.invalid = parse_invalid_policy(f.invalid);
-  for (const std::string& r : f.ranges) set_gene_range(s.ga.operators.ranges, r);
-  // A directed task scores progress towards its targets unless told otherwise; progress
-  // without a target would score 0 for every robot.
-  if (s.simulation.target_distance_m > 0 && !f.fitness_opt->count()) s.fitness = "progress";
-  if (s.fitness == "progress" && !(s.simulation.target_distance_m > 0))
-    throw std::invalid_argument("--fitness progress needs targets: give --target DISTANCE");
-  find_fitness(s.fitness);
-  for (const CLI::Option* o : app.get_options())
-    if (o->count() && o->get_name().rfind("--refine-", 0) == 0 && !s.refine.enabled())
-      throw std::invalid_argument(o->get_name() + " needs --refine ALGO");
-  if (!f.evolve.empty()) {
-    try {
-      s.ga.operators.mask = GeneMask::parameters_only(f.evolve);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("--evolve: " + std::string(e.what()));  // the library names no flag
-    }
-    if (f.from.empty()) throw std::invalid_argument("--evolve freezes the structure of a robot: give it with --from FILE");
-  }
-  if (!f.controller.empty()) {
-    if (!f.from.empty())
-      throw std::invalid_argument("--controller sets the controller of random robots; the --from robot names its "
-                                  "own (CONTROLLER in its script)");
-    s.ga.operators.init.controller = parse_controller_name(f.controller);
-  }
+  EvolveChoices& c = f.c;
   if (!f.from.empty()) {
-    s.ga.seed_robot = expand(load_script(f.from, false));
-    // An invalid robot is refused as check refuses it (exit 1), before the folder is made.
-    require_valid_robot(*s.ga.seed_robot, s.simulation.cube_size_m);
-    s.from_file = valid_utf8(f.from);  // settings.json is JSON; a file name is bytes
-    // Random robots of the run (--invalid random) get the seed's controller too.
-    s.ga.operators.init.controller = s.ga.seed_robot->controller();
+    c.from_file = valid_utf8(f.from);  // settings.json is JSON; a file name is bytes
+    c.seed_robot = [&f] { return expand(load_script(f.from, false)); };
   }
+  for (const CLI::Option* o : app.get_options())
+    if (o->count()) c.given.insert(o->get_name());
+  complete_run_settings(f.s, c);
 }
 
 /// What the run shows while it goes on: the progress line, and OUT/report.html refreshed at
@@ -361,8 +299,8 @@ RunResult run_or_resume(EvolveFlags& f, const CLI::App& app, const RunControl& c
     if (resume_restarts(f.resume))
       std::cerr << "adam evolve: " << f.resume << " has no checkpoint (the run stopped before its initial population "
                 << "was complete): starting it again from generation 0 with its recorded settings\n";
-    return resume_evolution(f.resume, f.gen_opt->count() ? std::optional<std::int64_t>(f.generations) : std::nullopt,
-                            f.threads_opt->count() ? std::optional<int>(f.threads) : std::nullopt, control,
+    return resume_evolution(f.resume, f.gen_opt->count() ? std::optional<std::int64_t>(f.c.generations) : std::nullopt,
+                            f.threads_opt->count() ? std::optional<int>(f.c.threads) : std::nullopt, control,
                             f.evals_opt->count() ? std::optional<std::int64_t>(f.s.max_evaluations) : std::nullopt);
   }
   complete_new_run(f, app);
@@ -370,52 +308,7 @@ RunResult run_or_resume(EvolveFlags& f, const CLI::App& app, const RunControl& c
   return run_evolution(f.s, control);
 }
 
-/// The champion's fidelity check as the summary reports it (null: none to report).
-nlohmann::json fidelity_summary(const std::string& dir, const RunResult& r) {
-  if (dir.empty() || r.interrupted) return nullptr;
-  const std::optional<RecordedFidelity> f = recorded_fidelity(dir);
-  if (!f) return nullptr;
-  return {{"trustworthy", f->trustworthy}, {"reasons", f->reasons},
-          {"file", dir + "/fidelity.json"}, {"check", "adam fidelity " + dir + "/best.adam"}};
-}
-
-/// What the summary reports of a run that found a valid robot.
-struct Summary {
-  std::string dir, unit;
-  double held = 0;               ///< held-out median of the best robot (NaN: none)
-  std::string simulate_it;       ///< the command that replays the best robot
-  nlohmann::json fidelity;       ///< fidelity_summary()
-};
-
-void print_json_summary(const RunResult& r, const Summary& m) {
-  const Population& pop = r.population;
-  const std::string& dir = m.dir;
-  // One score, its key naming its unit (docs/cli.md, "Keys and units").
-  nlohmann::json j = {{"fitness", r.settings.fitness},
-                      {"score_unit", m.unit},
-                      {"best_generation", pop.best_generation},
-                      {"generations", pop.generation},
-                      {"target_generations", r.settings.generations == std::numeric_limits<std::int64_t>::max() ? nlohmann::json(nullptr) : nlohmann::json(r.settings.generations)},
-                      {"evaluations", pop.evaluations},
-                      {"algorithm", r.settings.search.algorithm},
-                      {"max_evaluations", r.settings.max_evaluations > 0 ? nlohmann::json(r.settings.max_evaluations) : nlohmann::json(nullptr)},
-                      {"archive_cells_filled", pop.archive.size()},
-                      {"qd_score", r.rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.rows.back().qd_score)},
-                      {"archive", dir + "/archive.csv"},
-                      {"wall_time_s", r.total_wall_s},
-                      {"interrupted", r.interrupted},
-                      {"out", dir},
-                      {"best_robot", dir + "/best.adam"},
-                      {"report", dir + "/report.html"},
-                      {"simulate", m.simulate_it}};
-  j[key_with_unit("best_score", m.unit)] = pop.best.fitness;
-  j[key_with_unit("held_out_median", m.unit)] = std::isnan(m.held) ? nlohmann::json(nullptr) : nlohmann::json(m.held);
-  j["fidelity"] = m.fidelity;
-  if (r.interrupted) j["resume"] = "adam evolve --resume " + dir;
-  print_json(j);
-}
-
-void print_text_summary(const RunResult& r, const Summary& m) {
+void print_text_summary(const RunResult& r, const EvolutionSummary& m) {
   const Population& pop = r.population;
   const std::string& dir = m.dir;
   std::cout << "best fitness " << sig(pop.best.fitness, 4) << " " << m.unit << " (" << r.settings.fitness
@@ -444,7 +337,7 @@ int report_run(const EvolveFlags& f, const std::string& dir, const RunResult& r)
   if (r.complete_already) {
     std::cerr << "adam evolve: " << dir << " is complete: it ran " << pop.generation << " generation"
               << (pop.generation == 1 ? "" : "s")
-              << (f.gen_opt->count() ? " (--generations " + std::to_string(f.generations) + " is not above that)" : std::string())
+              << (f.gen_opt->count() ? " (--generations " + std::to_string(f.c.generations) + " is not above that)" : std::string())
               << " and " << pop.evaluations << " evaluations; nothing to do. A larger --generations (or, for a "
               << "run with a budget, --evals) continues it, e.g. adam evolve --resume " << dir << " --generations "
               << pop.generation + 100 << "\n";
@@ -452,21 +345,13 @@ int report_run(const EvolveFlags& f, const std::string& dir, const RunResult& r)
   if (pop.best_generation < 0) {
     return report_error(f.json, "adam evolve: no robot of the run was valid", r.interrupted ? kExitInterrupted : kExitFailure);
   }
-  Summary m;
-  m.dir = dir;
-  m.unit = find_fitness(r.settings.fitness).unit;
-  m.held = dir.empty() ? std::nan("") : last_held_out(dir);
-  // The command, then --record, then what it cannot reproduce (simulate_command's note).
-  m.simulate_it = simulate_command(r.settings, dir + "/best.adam");
-  const std::size_t note = m.simulate_it.find("  (");
-  m.simulate_it.insert(note == std::string::npos ? m.simulate_it.size() : note, " --record best.html");
-  m.fidelity = fidelity_summary(dir, r);
+  const EvolutionSummary m = summarize_evolution(dir, r);
   if (m.fidelity.is_object() && !m.fidelity["trustworthy"].get<bool>()) {
     std::cerr << "adam evolve: the champion FAILED its fidelity check (NOT trustworthy):";
     for (const auto& reason : m.fidelity["reasons"]) std::cerr << "\n  - " << reason.get<std::string>();
     std::cerr << "\n  the same check: adam fidelity " << dir << "/best.adam (its protocol is recorded in the file)\n";
   }
-  if (f.json) print_json_summary(r, m);
+  if (f.json) print_json(evolution_summary_json(r, m));
   else print_text_summary(r, m);
   if (r.interrupted) {
     std::cerr << "adam evolve: interrupted after generation " << pop.generation;
@@ -528,7 +413,7 @@ int run_evolve(int argc, char** argv) {
   if (f.mpi_options.refuse_without_flag("evolve")) return kExitUsage;
   std::unique_ptr<MpiCommand> mpi;
   if (f.mpi_options.enabled) {
-    mpi = std::make_unique<MpiCommand>("evolve", f.mpi_options.timeout_s, f.threads);
+    mpi = std::make_unique<MpiCommand>("evolve", f.mpi_options.timeout_s, f.c.threads);
     if (mpi->worker()) return mpi->serve();
   }
   // A run is always saved: without --out it goes to a new folder under runs/ (rank 0 only).

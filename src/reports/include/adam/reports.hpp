@@ -1,6 +1,6 @@
-// The reports of the commands that look at one robot, as JSON objects: `adam check --json`,
-// `adam simulate --json` and `adam fidelity --json` print them, and the Python module
-// (docs/python.md) returns them as dicts, so both interfaces say the same of a robot.
+// The reports of the commands as JSON objects: `adam check --json`, `adam simulate --json`,
+// `adam fidelity --json` and `adam evolve --json` print them, and the Python module
+// (docs/python.md) returns them as dicts, so both interfaces say the same of a robot or a run.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "adam/evolution_run.hpp"
 #include "adam/fidelity.hpp"
 #include "adam/fitness.hpp"
 #include "adam/geometry_json.hpp"
@@ -73,5 +74,20 @@ nlohmann::json simulation_json(const std::string& file, const RobotSpec& robot, 
 nlohmann::json fidelity_report_json(const std::string& file, const FidelityReport& report,
                                     const SimulationOptions& protocol, const FitnessFunction& fitness,
                                     int held_out_trials, std::optional<int> protocol_line);
+
+/// What `adam evolve` reports of a run (in folder `dir`) that found a valid robot, beside
+/// the RunResult: the unit of its score, what the folder records of its champion, and how to
+/// replay it.
+struct EvolutionSummary {
+  std::string dir, unit;
+  double held = 0;          ///< held-out median of the best robot (NaN: none)
+  std::string simulate_it;  ///< the command that replays the best robot (with --record best.html)
+  nlohmann::json fidelity;  ///< the champion's fidelity verdict: trustworthy, reasons, file, check (null: none)
+};
+EvolutionSummary summarize_evolution(const std::string& dir, const RunResult& result);
+
+/// `adam evolve --json`'s object: the score (its key naming its unit, docs/cli.md), the
+/// counts, the archive, the files of the run and, for an interrupted run, how to resume it.
+nlohmann::json evolution_summary_json(const RunResult& result, const EvolutionSummary& summary);
 
 }  // namespace adam
