@@ -1,10 +1,12 @@
 // The Python module `adam` (docs/python.md): what its files share. Each binds one part of
-// the toolkit (robots, simulation, problems, the environment, searches) onto the module
+// the toolkit (robots, simulation, problems, the environment, evolution) onto the module
 // that module.cpp defines; the Python package src/python/adam/ re-exports it.
 #pragma once
 
 #include <pybind11/pybind11.h>
 
+#include <atomic>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -56,10 +58,27 @@ const FitnessFunction& fitness_of(const std::string& name, const SimulationOptio
 /// Throws adam.ValidationError (check's message) when `robot` is invalid.
 void require_valid(const Robot& robot, double cube_size_m);
 
+/// Python called from a search that runs with the GIL released (adam.optimize, adam.evolve):
+/// each call takes the GIL, runs the body, then checks for Ctrl-C; an exception of either
+/// stops the search (stop(): it ends after the step in progress) and is kept for after it.
+class SearchCallback {
+ public:
+  void operator()(const std::function<void()>& body);
+  const std::atomic<bool>* stop() const { return &m_stop; }
+  /// After the search, with the GIL held: true when Ctrl-C (a KeyboardInterrupt) stopped it;
+  /// throws any other exception the body raised.
+  bool interrupted();
+
+ private:
+  std::atomic<bool> m_stop{false};
+  std::optional<py::error_already_set> m_failure;
+};
+
 void bind_options(py::module_& m);
 void bind_robot(py::module_& m);
 void bind_simulate(py::module_& m);
 void bind_problem(py::module_& m);
 void bind_env(py::module_& m);
+void bind_search(py::module_& m);
 
 }  // namespace adam::python

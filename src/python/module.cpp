@@ -157,4 +157,5 @@ PYBIND11_MODULE(_adam, m) {
   adam::python::bind_simulate(m);
   adam::python::bind_problem(m);
   adam::python::bind_env(m);
+  adam::python::bind_search(m);
 }

@@ -1,5 +1,5 @@
 // Keyword arguments to simulation options, JSON to Python objects, a robot's recorded
-// protocol (bindings.hpp).
+// protocol, Python called from a search (bindings.hpp).
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -126,6 +126,25 @@ const FitnessFunction& fitness_of(const std::string& name, const SimulationOptio
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string("fitness: ") + e.what());
   }
+}
+
+void SearchCallback::operator()(const std::function<void()>& body) {
+  py::gil_scoped_acquire gil;
+  try {
+    body();
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  } catch (py::error_already_set& e) {
+    if (!m_failure) m_failure.emplace(std::move(e));
+    m_stop = true;
+  }
+}
+
+bool SearchCallback::interrupted() {
+  if (!m_failure) return false;
+  if (m_failure->matches(PyExc_KeyboardInterrupt)) return true;
+  py::error_already_set e = std::move(*m_failure);
+  m_failure.reset();
+  throw e;  // the callback's own error
 }
 
 void bind_options(py::module_& m) {

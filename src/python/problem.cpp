@@ -4,7 +4,6 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include <atomic>
 #include <memory>
 
 #include "adam/continuous_algorithm.hpp"
@@ -129,26 +128,19 @@ py::dict optimize(const Robot& robot, const std::vector<std::string>& params, co
   ro.seed = seed;
   ro.trial_threads = thread_count(threads);
   const ParameterMap map(robot.spec, tuned(params), modules);
-  std::atomic<bool> stop{false};
-  std::optional<py::error_already_set> failure;
-  ro.stop = &stop;
+  SearchCallback callback;
+  ro.stop = callback.stop();
   ro.on_eval = [&](const RefineEval& e) {
-    py::gil_scoped_acquire gil;
-    try {
+    callback([&] {
       if (!progress.is_none()) progress(e.index, e.fitness, e.best);
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    } catch (py::error_already_set& err) {
-      if (!failure) failure.emplace(std::move(err));
-      stop = true;
-    }
+    });
   };
   RefineResult r;
   {
     py::gil_scoped_release release;
     r = refine(robot.spec, map, ro);
   }
-  const bool interrupted = failure && failure->matches(PyExc_KeyboardInterrupt);
-  if (failure && !interrupted) throw std::move(*failure);  // the callback's own error
+  const bool interrupted = callback.interrupted();
   std::vector<double> trace;
   for (const RefineEval& e : r.trace) trace.push_back(e.fitness);
   py::dict out;

@@ -1,5 +1,5 @@
-"""Adam from Python: robots, simulation, fitness, an ask/tell problem and a control
-environment (docs/python.md).
+"""Adam from Python: robots, simulation, fitness, an ask/tell problem, a control environment
+and evolution (docs/python.md).
 
     import adam
     robot = adam.load("data/quadruped.adam")
@@ -15,6 +15,7 @@ from ._adam import (  # noqa: F401  (the module's interface)
     algorithms,
     check,
     default_options,
+    evolve,
     export,
     fidelity,
     load,
@@ -27,5 +28,5 @@ from .env import Box, Env  # noqa: F401
 
 __all__ = [
     "Box", "Env", "Problem", "Robot", "ScriptError", "SimulationResult", "ValidationError", "algorithms", "check",
-    "default_options", "export", "fidelity", "load", "option_names", "optimize", "parse", "simulate",
+    "default_options", "evolve", "export", "fidelity", "load", "option_names", "optimize", "parse", "simulate",
 ]
