@@ -55,6 +55,9 @@ def read_run(d):
     return {
         "trustworthy": trustworthy,
         "held_out": float(row["best_held_out"]),
+        # A figure is a claim about physics: the champion's score when `adam fidelity` trusts
+        # it, 0 when it does not (the run found no robot to report).
+        "held_out_trust0": float(row["best_held_out"]) if trustworthy == 1.0 else 0.0,
         # log.csv's best is the generation's population's best: for map-elites and random
         # the generation's new robots, so the run's training best is the maximum over rows.
         "training": best,
@@ -108,7 +111,11 @@ def main():
                 runs.setdefault(m, {})[s] = read_run(d)
     if base not in runs:
         sys.exit(f"summarize: no complete runs of the baseline '{base}' in {out}")
-    measures = [("held_out", "held-out best (m)"), ("qd_held_out", "held-out QD-score"), ("coverage", "coverage")]
+    trusted = lambda r: r["trustworthy"] == 1.0  # noqa: E731
+    measures = [("held_out", "held-out best (m)", None),
+                ("held_out_trust0", "held-out best, an untrustworthy champion as 0 (m)", None),
+                ("held_out", "held-out best, trustworthy champions only (m)", trusted),
+                ("qd_held_out", "held-out QD-score", None), ("coverage", "coverage", None)]
     print(f"# {out}: medians over seeds [quartiles]; tests against {base} (Mann-Whitney, Holm per measure)\n")
     print("| method | runs | evaluations | held-out best (m) | training best (m) | modules of best | best found at gen | "
           "QD-score training | QD-score held-out | coverage | evals on robots < 2 m | evals invalid in sim | "
@@ -125,20 +132,22 @@ def main():
               f"{med('invalid_sim_share', '{:.3f}')} | {med('intersections', '{:.0f}')} | "
               f"{sum(1 for r in v if r['trustworthy'] == 1.0)} of {len(v)} |")
     print()
-    print("| measure | method | median | baseline median | ratio | p | Holm p | A12 |")
-    print("|---|---|---|---|---|---|---|---|")
-    for key, label in measures:
+    print("| measure | method | runs | median | baseline runs | baseline median | ratio | p | Holm p | A12 |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for key, label, keep in measures:
+        def values(m):
+            return [r[key] for r in runs[m].values() if keep is None or keep(r)]
         others = [m for m in runs if m != base]
-        b = [r[key] for r in runs[base].values()]
+        b = values(base)
         ps, rows = [], []
         for m in others:
-            x = [r[key] for r in runs[m].values()]
+            x = values(m)
             p = mannwhitneyu(x, b, alternative="two-sided").pvalue if len(x) > 0 and len(b) > 0 else math.nan
             ps.append(p)
-            rows.append((m, np.median(x), np.median(b), a12(x, b)))
-        for (m, mx, mb, a), p, hp in zip(rows, ps, holm(ps)):
+            rows.append((m, len(x), np.median(x) if x else math.nan, len(b), np.median(b) if b else math.nan, a12(x, b) if x and b else math.nan))
+        for (m, nx, mx, nb, mb, a), p, hp in zip(rows, ps, holm(ps)):
             ratio = mx / mb if mb else math.nan
-            print(f"| {label} | {m} | {mx:.3f} | {mb:.3f} | {ratio:.2f} | {p:.3g} | {hp:.3g} | {a:.2f} |")
+            print(f"| {label} | {m} | {nx} | {mx:.3f} | {nb} | {mb:.3f} | {ratio:.2f} | {p:.3g} | {hp:.3g} | {a:.2f} |")
     # The issue's second goal: MAP-Elites against the GAs' evaluated robots placed in the same
     # archive (every run fills it), on the held-out QD-score, coverage and the best robot.
     qd_methods = [m for m in runs if m.startswith("map-elites")]
