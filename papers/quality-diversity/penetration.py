@@ -35,7 +35,7 @@ def compose(a, b):
 
 def height_at(terrain, x, y, depth):
     """Terrain::height_at: the cell's two triangles split along its (0,0)-(1,1) diagonal; off
-    the grid, the floor at -depth."""
+    the grid, the fallback floor at -(H + 1) s (`depth`, docs/simulation.md "Terrains")."""
     n, s, z = terrain["samples"], terrain["spacing_m"], terrain["z"]
     half = 0.5 * (n - 1) * s
     u, v = (x + half) / s, (y + half) / s
@@ -79,11 +79,11 @@ def main():
     print(f"{args.robot}: trial 0 of trial seeds {args.first_seed}..{args.first_seed + args.seeds - 1}, "
           "every step recorded; depths in cube edges")
     half = 24.0 * edge  # the grid's half side (src/sim/terrain.cpp: 48 cubes across)
-    print(f"  the terrain's grid reaches {half:g} m from the start in x and y; beyond it the floor is at -H")
+    print(f"  the terrain's grid reaches {half:g} m from the start in x and y; beyond it the floor is at -(H + 1)")
     print("  seed  reported  geometry  off the grid at  farthest  fitness")
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         r = adam.simulate(robot, trials=1, trial_seed=seed, record=True, rate=100)
-        depth_m = args.height * edge
+        depth_m = (args.height + 1) * edge  # the fallback floor's depth
         reported = r.audit["max_penetration_m"] / edge
         geometric, left, far = deepest_corner(r, edge, depth_m)
         off = "never" if left is None else f"{left:.2f} s"
