@@ -269,10 +269,7 @@ class RunView {
     m_line.end();
     if (dir.empty() || m_flags.no_report || m_report_failed || r.interrupted) return;
     try {
-      EvolutionReportOptions ro;
-      ro.running = false;
-      ro.fitness_unit = find_fitness(r.settings.fitness).unit;
-      write_evolution_report(dir, ro);
+      write_finished_evolution_report(dir, find_fitness(r.settings.fitness).unit);
     } catch (const std::exception& e) {
       std::cerr << "adam evolve: report.html not written (" << e.what() << ")\n";
     }

@@ -254,10 +254,7 @@ void write_report(const std::string& dir, const RunResult& r) {
   {
     py::gil_scoped_release release;
     try {
-      EvolutionReportOptions ro;
-      ro.running = false;
-      ro.fitness_unit = find_fitness(r.settings.fitness).unit;
-      write_evolution_report(dir, ro);
+      write_finished_evolution_report(dir, find_fitness(r.settings.fitness).unit);
     } catch (const std::exception& e) {
       failure = e.what();
     }

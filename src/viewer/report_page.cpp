@@ -454,4 +454,11 @@ std::string write_evolution_report(const std::string& dir, const EvolutionReport
   return path;
 }
 
+std::string write_finished_evolution_report(const std::string& dir, const std::string& fitness_unit) {
+  EvolutionReportOptions o;
+  o.running = false;
+  o.fitness_unit = fitness_unit;
+  return write_evolution_report(dir, o);
+}
+
 }  // namespace adam

@@ -4,6 +4,7 @@ CTest sets both variables (tests/CMakeLists.txt); PYTHONPATH points at build/pyt
 import json
 import os
 import subprocess
+import threading
 
 import pytest
 
@@ -28,6 +29,25 @@ def without_wall_times(d):
     if isinstance(d, list):
         return [without_wall_times(v) for v in d]
     return d
+
+
+def ticks_during(work):
+    """How often another Python thread ran (about every millisecond) while `work()` did: many
+    times when `work` released the GIL, hardly at all when it held it."""
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(1)
+            done.wait(0.001)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    work()
+    done.set()
+    t.join()
+    return len(ticks)
 
 
 @pytest.fixture(scope="session")

@@ -1,11 +1,10 @@
 """adam.Problem and adam.optimize: scored as `adam optimize` scores its candidates."""
-import threading
 
 import numpy as np
 import pytest
 
 import adam
-from conftest import cli_json, data
+from conftest import cli_json, data, ticks_during
 
 FAST = {"time": 1, "trials": 2}
 FAST_FLAGS = ["--time", "1", "--trials", "2"]
@@ -59,20 +58,7 @@ def test_wrong_shapes_are_refused(problem):
 
 
 def test_evaluate_releases_the_gil(problem):
-    ticks = []
-    done = threading.Event()
-
-    def tick():
-        while not done.is_set():
-            ticks.append(1)
-            done.wait(0.001)
-
-    t = threading.Thread(target=tick)
-    t.start()
-    problem.evaluate(np.tile(problem.x0, (4, 1)), threads=1)
-    done.set()
-    t.join()
-    assert len(ticks) > 10
+    assert ticks_during(lambda: problem.evaluate(np.tile(problem.x0, (4, 1)), threads=1)) > 10
 
 
 def test_optimize_is_adam_optimize(quadruped, tmp_path):

@@ -1,13 +1,12 @@
 """adam.simulate and adam.fidelity: bit for bit the command line's, in both engines."""
 import json
 import subprocess
-import threading
 
 import numpy as np
 import pytest
 
 import adam
-from conftest import ADAM_BIN, cli_json, data, without_wall_times
+from conftest import ADAM_BIN, cli_json, data, ticks_during, without_wall_times
 
 FAST = {"time": 1, "trials": 2}
 FAST_FLAGS = ["--time", "1", "--trials", "2"]
@@ -112,17 +111,4 @@ def test_options_by_key_and_by_flag_name_agree(quadruped):
 
 
 def test_simulate_releases_the_gil(worm):
-    ticks = []
-    done = threading.Event()
-
-    def tick():
-        while not done.is_set():
-            ticks.append(1)
-            done.wait(0.001)
-
-    t = threading.Thread(target=tick)
-    t.start()
-    adam.simulate(worm, time=3, trials=2)
-    done.set()
-    t.join()
-    assert len(ticks) > 10  # the other thread ran while the simulation did
+    assert ticks_during(lambda: adam.simulate(worm, time=3, trials=2)) > 10  # the other thread ran meanwhile

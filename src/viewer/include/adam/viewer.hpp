@@ -190,5 +190,8 @@ std::optional<ArchiveMap> read_archive_map(const std::string& dir);
 /// or the page cannot be written; a best.adam that does not parse is left out of the page.
 std::string write_evolution_report(const std::string& dir, const EvolutionReportOptions& options = {},
                                    const std::vector<MorphologyPoint>& population = {});
+/// write_evolution_report() of a finished run (the page does not reload), its fitness in
+/// `fitness_unit`: what `adam evolve` and adam.evolve write at the end of a complete run.
+std::string write_finished_evolution_report(const std::string& dir, const std::string& fitness_unit);
 
 }  // namespace adam
