@@ -74,14 +74,8 @@ std::string check_record(SimulateFlags& f) {
 SimResult evaluate(const SimulateFlags& f, const RobotSpec& robot) {
   const SimulationOptions& opt = f.opt;
   if (f.record.empty()) return simulate(robot, opt);
-  // The protocol's trials, trial 0 recorded (recording reads poses; it changes nothing),
-  // so that the recorded trial is not simulated a second time.
-  SimulationOptions ro = opt;
-  ro.record_rate_hz = f.rate;
   Trajectory traj;
-  std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), &traj)};
-  for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
-  SimResult r = aggregate_trials(std::move(trials), opt.statistic);
+  SimResult r = simulate_recorded(robot, opt, f.rate, traj);
   if (!f.record_json)  // the replay page (adam_viewer, docs/viewer.md)
     write_replay_html(f.record, robot, traj, r.trials.front(), {std::filesystem::path(f.file).filename().string()});
   else

@@ -39,16 +39,6 @@ py::array_t<double> poses_array(const Trajectory& t) {
   return out;
 }
 
-/// The evaluation of `adam simulate` (trial 0 recorded when `record`, not simulated twice).
-SimResult evaluate(const RobotSpec& robot, const SimulationOptions& opt, double rate, Trajectory* traj) {
-  if (!traj) return simulate(robot, opt);
-  SimulationOptions ro = opt;
-  ro.record_rate_hz = rate;
-  std::vector<SimResult> trials{simulate_trial(robot, ro, trial_setup(ro, 0), traj)};
-  for (int k = 1; k < opt.trials; ++k) trials.push_back(simulate_trial(robot, opt, trial_setup(opt, k)));
-  return aggregate_trials(std::move(trials), opt.statistic);
-}
-
 SimulationRun simulate_robot(const Robot& robot, bool record, double rate, const std::string& fitness_name,
                              bool ignore_protocol, py::kwargs kwargs) {
   py::dict rest(kwargs);
@@ -63,7 +53,7 @@ SimulationRun simulate_robot(const Robot& robot, bool record, double rate, const
   SimResult r;
   {
     py::gil_scoped_release release;
-    r = evaluate(robot.spec, opt, rate, record ? &traj : nullptr);
+    r = record ? simulate_recorded(robot.spec, opt, rate, traj) : simulate(robot.spec, opt);
   }
   const ScoredResult sc = score_result(f, r);
   SimulationRun out;

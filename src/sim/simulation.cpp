@@ -391,6 +391,16 @@ SimResult simulate(const RobotSpec& robot, const SimulationOptions& options) {
   return aggregate_trials(std::move(trials), options.statistic);
 }
 
+SimResult simulate_recorded(const RobotSpec& robot, const SimulationOptions& options, double rate_hz,
+                            Trajectory& trajectory) {
+  if (std::string e = check_options(options); !e.empty()) return simulate(robot, options);  // its refusal
+  SimulationOptions recorded = options;
+  recorded.record_rate_hz = rate_hz;
+  std::vector<SimResult> trials{simulate_trial(robot, recorded, trial_setup(recorded, 0), &trajectory)};
+  for (int k = 1; k < options.trials; ++k) trials.push_back(simulate_trial(robot, options, trial_setup(options, k)));
+  return aggregate_trials(std::move(trials), options.statistic);
+}
+
 SimulationOptions held_out(SimulationOptions options, int trials) {
   // A stream of trial seeds apart from the training ones: training uses trial_seed itself.
   options.trial_seed = splitmix64(options.trial_seed ^ 0x68656c642d6f7574ull);  // "held-out"

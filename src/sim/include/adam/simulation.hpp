@@ -408,6 +408,11 @@ SimResult simulate_trial(const RobotSpec& robot, const SimulationOptions& option
 /// aggregated as SimResult documents. fitness is the statistic of the trials' distances;
 /// the evaluation is invalid when any trial is. Never throws for a bad robot or options.
 SimResult simulate(const RobotSpec& robot, const SimulationOptions& options = default_simulation_options());
+/// simulate() with trial 0 recorded at `rate_hz` frames per simulated second into
+/// `trajectory` (recording reads poses; the recorded trial is not simulated a second time):
+/// `adam simulate --record` and adam.simulate(record=True).
+SimResult simulate_recorded(const RobotSpec& robot, const SimulationOptions& options, double rate_hz,
+                            Trajectory& trajectory);
 
 /// The evaluation of `trials` as SimResult documents it: the statistic of their fitness
 /// (0 when any is invalid, with "trial k: reason"), energies and audit figures as means,
